@@ -1,0 +1,1 @@
+//! The interactive explorer (see the explorer issue).

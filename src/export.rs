@@ -1,0 +1,1 @@
+//! JSON export of a solved scenario.

@@ -1,0 +1,1 @@
+//! The wgpu renderers (see the renderer issue).
