@@ -1,1 +1,87 @@
-//! analysis
+//! The numerics: from a scenario to the solved [`Solution`]. No GPU, no UI.
+//!
+//! Pipeline ([`solve`]): decoupling at every sample ([`decouple`]), root branches
+//! ([`roots`]), singular and transition points ([`events`]), clocks and amplitudes
+//! ([`clocks`]), the approximations ([`approx`]) and the exact integral ([`exact`],
+//! on the DOP853 integrator of [`ode`]).
+
+pub mod approx;
+pub mod clocks;
+pub mod decouple;
+pub mod events;
+pub mod exact;
+pub mod ode;
+pub mod roots;
+pub mod samples;
+pub mod solution;
+
+pub use decouple::{Decoupler, EquationPoint, Singular};
+pub use solution::{
+    Responses, RootBranch, SingularPoint, Solution, TransitionPoint, relative_rms_error,
+};
+
+use crate::scenario::Scenario;
+
+/// Why a scenario could not be solved. Each variant says where.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum AnalysisError {
+    #[error(
+        "the decoupled {output} equation is singular at time.start = {t} (det O = 0): \
+         the output's initial conditions cannot be mapped to the state; start the window after it"
+    )]
+    SingularAtStart { t: f64, output: &'static str },
+    #[error("the characteristic roots could not be found at t = {t}")]
+    RootsFailed { t: f64 },
+    #[error("exact response: {0}")]
+    Integration(#[from] ode::IntegrationError),
+    #[error("the scenario is invalid: {0}")]
+    Invalid(String),
+}
+
+/// Computes everything for a scenario.
+pub fn solve(scenario: &Scenario) -> Result<Solution, AnalysisError> {
+    scenario
+        .validate()
+        .map_err(|e| AnalysisError::Invalid(format!("key `{}`: {}", e.key, e.message)))?;
+    let dec = Decoupler::new(&scenario.model, scenario.output);
+    let grid = scenario.time;
+    let t = grid.times();
+    let mut sol = Solution {
+        name: scenario.name.clone(),
+        dof: Some(scenario.model.dof),
+        output: Some(scenario.output),
+        order: dec.order(),
+        velocity: t.iter().map(|&x| scenario.model.law.eval_f64(x)).collect(),
+        t,
+        ..Default::default()
+    };
+    sol.warnings = scenario.warnings();
+
+    let samples = samples::Samples::compute(&dec, &sol.t)?;
+    let ev = events::find(&dec, &samples, &sol.t);
+    let integrals = clocks::integrate(&dec, &samples, &ev, &sol.t);
+    let init = exact::initial_state(scenario, &dec)?;
+    let ex = exact::integrate_state(&scenario.model, &init.x0, &sol.t, grid.start)?;
+    let out_idx = scenario.output.state_index();
+    sol.responses.exact = ex[out_idx].clone();
+    sol.state = ex;
+    approx::fill(&mut sol, &samples, &integrals, &ev, &init.y0, &dec);
+
+    sol.coefficients = samples
+        .eq
+        .iter()
+        .map(|e| e.as_ref().map(|e| e.a[..e.n].to_vec()))
+        .collect();
+    sol.roots = samples
+        .roots
+        .iter()
+        .map(|r| r.as_ref().map(|r| r[..sol.order].to_vec()))
+        .collect();
+    sol.locus = events::locus_branches(&dec, &samples, &ev, &sol.t);
+    sol.transition_points = ev.transitions.iter().map(|e| e.point.clone()).collect();
+    sol.singular_points = ev.singulars.iter().map(|e| e.point.clone()).collect();
+    Ok(sol)
+}
+
+#[cfg(test)]
+mod tests;

@@ -1,1 +1,14 @@
-//! model
+//! The physics: stability derivatives as rational functions of V, the velocity
+//! schedule V(t), and the linearised longitudinal state matrix A(t) of paper Eq. 3.2
+//! (or Eq. 4.15 for two degrees of freedom), all evaluated on jets so that every
+//! time derivative is exact.
+
+pub mod derivatives;
+pub mod jet;
+pub mod schedule;
+pub mod system;
+
+pub use derivatives::{Derivative, Derivatives, Rational};
+pub use jet::{Field, Jet};
+pub use schedule::VelocityLaw;
+pub use system::{Dof, LinearModel, Output, STATE_NAMES};

@@ -1,1 +1,402 @@
-//! scenario
+//! Scenario files (`../shared/spec/scenario.md`): parsing with positions, and checks.
+//!
+//! The file is read with serde + toml into a raw form whose fields keep their spans
+//! (`toml::Spanned`), so every check — serde's own (unknown key, wrong type, missing
+//! key) and ours (non-finite numbers, ranges, laws, vanishing denominators) — reports
+//! the file, the dotted key and the line. Internally tagged and flattened serde enums
+//! would lose spans, so the velocity law is a plain struct checked by hand.
+
+mod raw;
+
+use crate::model::{Derivative, Derivatives, Dof, LinearModel, Output, Rational, VelocityLaw};
+use std::fmt;
+use std::path::Path;
+
+/// Uniform time grid, both ends included.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TimeGrid {
+    pub start: f64,
+    pub end: f64,
+    pub samples: usize,
+}
+
+impl TimeGrid {
+    pub const MAX_SAMPLES: usize = 1_000_000;
+
+    pub fn step(&self) -> f64 {
+        (self.end - self.start) / (self.samples - 1) as f64
+    }
+
+    /// t_j, computed so that the last point is exactly `end`.
+    pub fn t(&self, j: usize) -> f64 {
+        if j + 1 == self.samples {
+            self.end
+        } else {
+            self.start + (self.end - self.start) * (j as f64) / ((self.samples - 1) as f64)
+        }
+    }
+
+    pub fn times(&self) -> Vec<f64> {
+        (0..self.samples).map(|j| self.t(j)).collect()
+    }
+}
+
+/// How the initial condition is given.
+#[derive(Clone, Debug, PartialEq)]
+pub enum InitialCondition {
+    /// y, y', …, y^(n−1) of the output at `time.start`.
+    Output(Vec<f64>),
+    /// The physical state (u, w, θ, q) at `time.start`.
+    State([f64; 4]),
+}
+
+/// One transition to analyse.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Scenario {
+    pub name: String,
+    pub model: LinearModel,
+    pub output: Output,
+    pub time: TimeGrid,
+    pub initial: InitialCondition,
+}
+
+/// A bad scenario: what, where (key and line), in which file.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub struct ScenarioError {
+    pub file: String,
+    /// Dotted key, e.g. `velocity.t_half`; empty for the file as a whole.
+    pub key: String,
+    /// 1-based line and column, when the error comes from a file.
+    pub line: Option<usize>,
+    pub column: Option<usize>,
+    pub message: String,
+}
+
+impl fmt::Display for ScenarioError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{}", self.file)?;
+        if let Some(line) = self.line {
+            write!(f, ":{line}")?;
+            if let Some(c) = self.column {
+                write!(f, ":{c}")?;
+            }
+        }
+        if self.key.is_empty() {
+            write!(f, ": {}", self.message)
+        } else {
+            write!(f, ": key `{}`: {}", self.key, self.message)
+        }
+    }
+}
+
+/// A check failure before it is placed in a file: key and message (and span, if any).
+#[derive(Clone, Debug)]
+pub(crate) struct Problem {
+    pub key: String,
+    pub span: Option<std::ops::Range<usize>>,
+    pub message: String,
+}
+
+impl Problem {
+    pub(crate) fn new(key: impl Into<String>, message: impl Into<String>) -> Self {
+        Self {
+            key: key.into(),
+            span: None,
+            message: message.into(),
+        }
+    }
+}
+
+impl Scenario {
+    /// Reads and checks a scenario file.
+    pub fn from_file(path: &Path) -> Result<Self, ScenarioError> {
+        let label = path.display().to_string();
+        let text = std::fs::read(path).map_err(|e| ScenarioError {
+            file: label.clone(),
+            key: String::new(),
+            line: None,
+            column: None,
+            message: format!("cannot read the file: {e}"),
+        })?;
+        let text = String::from_utf8(text).map_err(|e| ScenarioError {
+            file: label.clone(),
+            key: String::new(),
+            line: None,
+            column: None,
+            message: format!("not UTF-8 text: {e}"),
+        })?;
+        Self::from_toml_str(&text, &label)
+    }
+
+    /// Parses and checks scenario text; `file` names it in messages.
+    pub fn from_toml_str(text: &str, file: &str) -> Result<Self, ScenarioError> {
+        raw::parse(text).map_err(|p| locate(p, text, file))
+    }
+
+    /// Re-checks a scenario built or edited in memory (the explorer's sliders):
+    /// the same rules as for a file, without line numbers.
+    pub fn validate(&self) -> Result<(), ScenarioError> {
+        check_semantics(self).map_err(|p| ScenarioError {
+            file: "(edited scenario)".into(),
+            key: p.key,
+            line: None,
+            column: None,
+            message: p.message,
+        })
+    }
+
+    pub fn order(&self) -> usize {
+        self.model.order(self.output)
+    }
+
+    /// Notes on settings that have no effect (2-DOF derivatives that Eq. 4.15 drops).
+    pub fn warnings(&self) -> Vec<String> {
+        let mut w = Vec::new();
+        if self.model.dof == Dof::Two {
+            for d in Derivative::ALL {
+                if !d.used_in_two_dof() && !self.model.derivatives.get(d).is_zero() {
+                    w.push(format!(
+                        "derivatives.{} is set but plays no part with dof = 2 (Eq. 4.15)",
+                        d.key()
+                    ));
+                }
+            }
+        }
+        w
+    }
+
+    /// The scenario as TOML text in the file format (for the explorer's save).
+    pub fn to_toml(&self) -> String {
+        raw::to_toml(self)
+    }
+}
+
+/// Line and column (1-based) of a byte offset.
+fn line_col(text: &str, offset: usize) -> (usize, usize) {
+    let offset = offset.min(text.len());
+    let before = &text.as_bytes()[..offset];
+    let line = before.iter().filter(|&&b| b == b'\n').count() + 1;
+    let col = before.iter().rev().take_while(|&&b| b != b'\n').count() + 1;
+    (line, col)
+}
+
+fn locate(p: Problem, text: &str, file: &str) -> ScenarioError {
+    let (line, column) = match &p.span {
+        Some(s) => {
+            let (l, c) = line_col(text, s.start);
+            (Some(l), Some(c))
+        }
+        None => (None, None),
+    };
+    ScenarioError {
+        file: file.to_string(),
+        key: p.key,
+        line,
+        column,
+        message: p.message,
+    }
+}
+
+fn finite(key: &str, x: f64) -> Result<f64, Problem> {
+    if x.is_finite() {
+        Ok(x)
+    } else {
+        Err(Problem::new(key, format!("must be a finite number (got {x})")))
+    }
+}
+
+/// The checks that do not depend on the file's syntax, shared by files and edits.
+pub(crate) fn check_semantics(s: &Scenario) -> Result<(), Problem> {
+    finite("g", s.model.g)?;
+    if s.model.g <= 0.0 {
+        return Err(Problem::new("g", format!("must be > 0 (got {})", s.model.g)));
+    }
+    let t = s.time;
+    finite("time.start", t.start)?;
+    finite("time.end", t.end)?;
+    if t.end <= t.start {
+        return Err(Problem::new(
+            "time.end",
+            format!("must be greater than time.start ({} ≤ {})", t.end, t.start),
+        ));
+    }
+    if !(2..=TimeGrid::MAX_SAMPLES).contains(&t.samples) {
+        return Err(Problem::new(
+            "time.samples",
+            format!(
+                "must be in 2 ..= {} (got {})",
+                TimeGrid::MAX_SAMPLES,
+                t.samples
+            ),
+        ));
+    }
+    check_law(&s.model.law, t)?;
+    for d in Derivative::ALL {
+        check_rational(d, s.model.derivatives.get(d), &s.model.law, t)?;
+    }
+    match &s.initial {
+        InitialCondition::Output(y) => {
+            let n = s.order();
+            if y.len() != n {
+                return Err(Problem::new(
+                    "initial.output",
+                    format!(
+                        "needs {n} values (y … y^({})) for the order-{n} {} equation, got {}",
+                        n - 1,
+                        s.output.name(),
+                        y.len()
+                    ),
+                ));
+            }
+            for (i, &v) in y.iter().enumerate() {
+                finite(&format!("initial.output[{i}]"), v)?;
+            }
+        }
+        InitialCondition::State(x) => {
+            for (i, &v) in x.iter().enumerate() {
+                finite(
+                    &format!("initial.state.{}", crate::model::STATE_NAMES[i]),
+                    v,
+                )?;
+            }
+        }
+    }
+    Ok(())
+}
+
+fn check_law(law: &VelocityLaw, t: TimeGrid) -> Result<(), Problem> {
+    match *law {
+        VelocityLaw::Hyperbolic { v0, v1, t_half } => {
+            finite("velocity.v0", v0)?;
+            finite("velocity.v1", v1)?;
+            finite("velocity.t_half", t_half)?;
+            if t_half == 0.0 {
+                return Err(Problem::new("velocity.t_half", "must not be 0"));
+            }
+            let pole = -t_half;
+            if pole >= t.start && pole <= t.end {
+                return Err(Problem::new(
+                    "velocity.t_half",
+                    format!(
+                        "V = v0 + (v1 − v0) t/(t_half + t) is singular at t = {pole}, inside the window [{}, {}]",
+                        t.start, t.end
+                    ),
+                ));
+            }
+        }
+        VelocityLaw::Linear { v0, accel } => {
+            finite("velocity.v0", v0)?;
+            finite("velocity.accel", accel)?;
+        }
+        VelocityLaw::Tanh { v0, v1, t_scale } => {
+            finite("velocity.v0", v0)?;
+            finite("velocity.v1", v1)?;
+            finite("velocity.t_scale", t_scale)?;
+            if t_scale == 0.0 {
+                return Err(Problem::new("velocity.t_scale", "must not be 0"));
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Number of probes of a denominator over the velocity range; a sign change or an
+/// exact zero between probes is refined by bisection.
+const DENOMINATOR_PROBES: usize = 4096;
+
+fn check_rational(
+    d: Derivative,
+    r: &Rational,
+    law: &VelocityLaw,
+    t: TimeGrid,
+) -> Result<(), Problem> {
+    let key = format!("derivatives.{}", d.key());
+    if r.num.is_empty() {
+        return Err(Problem::new(format!("{key}.num"), "needs at least one coefficient"));
+    }
+    if r.den.is_empty() {
+        return Err(Problem::new(format!("{key}.den"), "needs at least one coefficient"));
+    }
+    for (i, &c) in r.num.iter().enumerate() {
+        finite(&format!("{key}.num[{i}]"), c)?;
+    }
+    for (i, &c) in r.den.iter().enumerate() {
+        finite(&format!("{key}.den[{i}]"), c)?;
+    }
+    if r.den.iter().all(|&c| c == 0.0) {
+        return Err(Problem::new(format!("{key}.den"), "is identically zero"));
+    }
+    if r.den.len() == 1 {
+        return Ok(());
+    }
+    // V is monotone on the window for every law, so probing t probes the V range.
+    let mut prev: Option<(f64, f64)> = None;
+    for i in 0..=DENOMINATOR_PROBES {
+        let ti = t.start + (t.end - t.start) * i as f64 / DENOMINATOR_PROBES as f64;
+        let q = r.denominator_f64(law.eval_f64(ti));
+        let vanishes = |tz: f64| {
+            Problem::new(
+                format!("{key}.den"),
+                format!(
+                    "the denominator vanishes on the schedule at t ≈ {tz:.6} s (V ≈ {:.6} ft/s)",
+                    law.eval_f64(tz)
+                ),
+            )
+        };
+        if q == 0.0 || !q.is_finite() {
+            return Err(vanishes(ti));
+        }
+        if let Some((tp, qp)) = prev
+            && qp.signum() != q.signum()
+        {
+            let (mut a, mut b) = (tp, ti);
+            for _ in 0..60 {
+                let m = 0.5 * (a + b);
+                let qm = r.denominator_f64(law.eval_f64(m));
+                if qm.signum() == qp.signum() {
+                    a = m;
+                } else {
+                    b = m;
+                }
+            }
+            return Err(vanishes(0.5 * (a + b)));
+        }
+        prev = Some((ti, q));
+    }
+    Ok(())
+}
+
+impl Scenario {
+    /// Builds the default Table 1 derivatives (2-DOF or 3-DOF with M_w row (i)).
+    pub fn table1_derivatives(mw_row_i: bool) -> Derivatives {
+        let mut d = Derivatives::default();
+        d.set(Derivative::Xu, Rational::constant(-0.2));
+        d.set(Derivative::Zw, Rational::polynomial(vec![-0.1, -0.004]));
+        d.set(
+            Derivative::Zu,
+            Rational {
+                num: vec![0.0, -0.25],
+                den: vec![10.0, 1.0],
+            },
+        );
+        d.set(Derivative::Mq, Rational::polynomial(vec![-0.1, -0.0034]));
+        d.set(Derivative::Mu, Rational::polynomial(vec![0.015, -0.0001]));
+        if mw_row_i {
+            // −M_w = (−0.02 + 0.00025 V)(V/150)
+            d.set(
+                Derivative::Mw,
+                Rational::polynomial(vec![0.0, 0.02 / 150.0, -0.00025 / 150.0]),
+            );
+        } else {
+            // −M_w = 0.005 + 0.015 (V/150)^2
+            d.set(
+                Derivative::Mw,
+                Rational::polynomial(vec![-0.005, 0.0, -0.015 / 22500.0]),
+            );
+        }
+        d
+    }
+}
+
+#[cfg(test)]
+mod tests;

@@ -1,0 +1,363 @@
+//! The fast clocks τ_{1i} = ∫ k_i dt and the slow amplitudes of Eq. 2.12.
+//!
+//! Per branch, three quantities are carried along the grid:
+//!
+//! - τ_i, integrated with the Hermite rule h/2 (k₀ + k₁) + h²/12 (k₀' − k₁') (k' is
+//!   exact: −F_t/F_k), fourth order;
+//! - ln A_i, A_i = (∂F/∂k)^{−1/2} γ_i, from d ln A/dt = ½ F_kk F_t / F_k² with the
+//!   four-point rule h/24 (−f₋₁ + 13 f₀ + 13 f₁ − f₂), fourth order;
+//! - Ln ∂F/∂k, continued by unwrapping its argument (the γ = 1 amplitude).
+//!
+//! Close to an event the integrands are not smooth and the grid rules are replaced on
+//! the event's window by 5-point Gauss–Legendre with the roots solved at the nodes:
+//!
+//! - at a transition point t_c, k − k_c ~ √(t − t_c): substituting t = t_c ± σ²
+//!   makes every integrand smooth in σ. There ½ F_kk F_t / F_k² ~ 1/(t − t_c) is not
+//!   integrable (the amplitude blows up), so the two coalescing branches carry
+//!   ln γ = ∫ ½ ∂_tF_k / F_k dt (integrable, ~ (t − t_c)^{−1/2}) and
+//!   ln A = ln γ − ½ Ln F_k;
+//! - at a singular point t_s an integrand q with residue ρ is integrated as
+//!   q − ρ/(t − t_s) (regular) plus ρ ln|t − t_s|, continued along t + i0: −iπρ
+//!   after t_s (export.md's convention).
+
+use super::decouple::{Decoupler, MAX_ORDER};
+use super::events::{EventRef, Events, SingularEvent, Transition};
+use super::roots::Roots;
+use super::samples::{Point, Samples, point_at};
+use num_complex::Complex64 as C64;
+use std::f64::consts::PI;
+
+type Row = [Option<C64>; MAX_ORDER];
+
+/// Per-sample, per-branch integrals.
+#[derive(Clone, Debug)]
+pub struct Integrals {
+    pub tau: Vec<Row>,
+    pub ln_a: Vec<Row>,
+    pub ln_fk: Vec<Row>,
+}
+
+const GL_X: [f64; 5] = [
+    0.5 - 0.5 * 0.906_179_845_938_664,
+    0.5 - 0.5 * 0.538_469_310_105_683_1,
+    0.5,
+    0.5 + 0.5 * 0.538_469_310_105_683_1,
+    0.5 + 0.5 * 0.906_179_845_938_664,
+];
+const GL_W: [f64; 5] = [
+    0.5 * 0.236_926_885_056_189_1,
+    0.5 * 0.478_628_670_499_366_5,
+    0.5 * 0.568_888_888_888_888_9,
+    0.5 * 0.478_628_670_499_366_5,
+    0.5 * 0.236_926_885_056_189_1,
+];
+
+/// ½ F_kk F_t / F_k²: d ln A_i / dt.
+#[inline]
+pub fn g_amp(p: &Point, i: usize) -> C64 {
+    let q = p.partials[i];
+    0.5 * q.fkk * q.ft / (q.fk * q.fk)
+}
+
+/// ½ ∂_tF_k / F_k: d ln γ_i / dt (Eq. 2.13).
+#[inline]
+pub fn g_gamma(p: &Point, i: usize) -> C64 {
+    let q = p.partials[i];
+    0.5 * q.fkt / q.fk
+}
+
+fn finite(z: C64) -> bool {
+    z.re.is_finite() && z.im.is_finite()
+}
+
+fn nearest_branch(raw: f64, target: f64) -> f64 {
+    raw + 2.0 * PI * ((target - raw) / (2.0 * PI)).round()
+}
+
+pub fn integrate(dec: &Decoupler, s: &Samples, ev: &Events, t: &[f64]) -> Integrals {
+    let n = s.n;
+    let len = t.len();
+    let none: Row = [None; MAX_ORDER];
+    let mut out = Integrals {
+        tau: vec![none; len],
+        ln_a: vec![none; len],
+        ln_fk: vec![none; len],
+    };
+    if len == 0 {
+        return out;
+    }
+    let h = if len > 1 { t[1] - t[0] } else { 1.0 };
+
+    // --- Ln F_k, unwrapped sample to sample ------------------------------------
+    let mut prev: [Option<(f64, C64)>; MAX_ORDER] = [None; MAX_ORDER];
+    for j in 0..len {
+        let Some(p) = s.partials[j] else { continue };
+        for i in 0..n {
+            let fk = p[i].fk;
+            if !(finite(fk) && fk.norm() > 0.0) {
+                continue;
+            }
+            let raw = fk.ln();
+            let im = match prev[i] {
+                None => raw.im,
+                Some((tp, lp)) => {
+                    // across a singular point arg F_k turns by −mπ (along t + i0)
+                    let mut target = lp.im;
+                    for sp in &ev.singulars {
+                        if tp < sp.point.t && sp.point.t < t[j] {
+                            target -= sp.res_lnfk[i] * PI;
+                        }
+                    }
+                    nearest_branch(raw.im, target)
+                }
+            };
+            let v = C64::new(raw.re, im);
+            out.ln_fk[j][i] = Some(v);
+            prev[i] = Some((t[j], v));
+        }
+    }
+
+    // --- the cumulative integrals -----------------------------------------------
+    let Some(first) = s.point(0) else {
+        return out;
+    };
+    let mut tau = [Some(C64::new(0.0, 0.0)); MAX_ORDER];
+    let mut ln_a: [Option<C64>; MAX_ORDER] = std::array::from_fn(|i| {
+        out.ln_fk[0][i].map(|l| -0.5 * l)
+    });
+    // ln γ for a coalescing branch inside a transition window
+    let mut ln_g: [Option<C64>; MAX_ORDER] = [None; MAX_ORDER];
+    let _ = first;
+    for i in 0..n {
+        out.tau[0][i] = tau[i];
+        out.ln_a[0][i] = ln_a[i];
+    }
+    let g_at = |j: usize, i: usize| -> Option<C64> {
+        let p = s.point(j)?;
+        let g = g_amp(&p, i);
+        finite(g).then_some(g)
+    };
+    for j in 0..len - 1 {
+        match ev.window_of(j) {
+            None => {
+                let (Some(p0), Some(p1)) = (s.point(j), s.point(j + 1)) else {
+                    // a sample with no equation: bridge it with Gauss–Legendre
+                    let d = gl_interval(dec, s, t, j, None);
+                    for i in 0..n {
+                        let (dk, da, _) = d.map(|d| d[i]).unwrap_or((None, None, None));
+                        tau[i] = tau[i].zip(dk).map(|(a, b)| a + b);
+                        ln_a[i] = ln_a[i].zip(da).map(|(a, b)| a + b);
+                    }
+                    store(&mut out, j + 1, &tau, &ln_a);
+                    continue;
+                };
+                for i in 0..n {
+                    let dk = 0.5 * h * (p0.roots[i] + p1.roots[i])
+                        + h * h / 12.0 * (p0.dk(i) - p1.dk(i));
+                    tau[i] = tau[i].map(|x| x + dk).filter(|x| finite(*x));
+                    let da = four_point(&g_at, j, i, len, h);
+                    ln_a[i] = ln_a[i].zip(da).map(|(a, b)| a + b).filter(|x| finite(*x));
+                }
+                store(&mut out, j + 1, &tau, &ln_a);
+            }
+            Some(EventRef::Transition(e)) => {
+                let tr = &ev.transitions[e];
+                let (a, b) = tr.point.branches;
+                if j == tr.window.0 {
+                    for i in [a, b] {
+                        ln_g[i] = ln_a[i]
+                            .zip(out.ln_fk[j][i])
+                            .map(|(la, lf)| la + 0.5 * lf);
+                    }
+                }
+                let d = sigma_interval(dec, s, t, j, tr);
+                for i in 0..n {
+                    let (dk, da, dg) = d.map(|d| d[i]).unwrap_or((None, None, None));
+                    tau[i] = tau[i].zip(dk).map(|(x, y)| x + y);
+                    if i == a || i == b {
+                        ln_g[i] = ln_g[i].zip(dg).map(|(x, y)| x + y);
+                        ln_a[i] = ln_g[i]
+                            .zip(out.ln_fk[j + 1][i])
+                            .map(|(lg, lf)| lg - 0.5 * lf);
+                    } else {
+                        ln_a[i] = ln_a[i].zip(da).map(|(x, y)| x + y);
+                    }
+                }
+                store(&mut out, j + 1, &tau, &ln_a);
+                // leave the window: if ln A at its edge is missing, carry ln γ
+                if j + 1 == tr.window.1 {
+                    for i in [a, b] {
+                        if ln_a[i].is_none() {
+                            ln_a[i] = ln_g[i].zip(out.ln_fk[j + 1][i]).map(|(g, f)| g - 0.5 * f);
+                        }
+                        ln_g[i] = None;
+                    }
+                }
+            }
+            Some(EventRef::Singular(e)) => {
+                let sp = &ev.singulars[e];
+                let d = gl_interval(dec, s, t, j, Some(sp));
+                for i in 0..n {
+                    let (dk, da, _) = d.map(|d| d[i]).unwrap_or((None, None, None));
+                    tau[i] = tau[i].zip(dk).map(|(x, y)| x + y);
+                    ln_a[i] = ln_a[i].zip(da).map(|(x, y)| x + y);
+                }
+                store(&mut out, j + 1, &tau, &ln_a);
+            }
+        }
+    }
+    out
+}
+
+fn store(out: &mut Integrals, j: usize, tau: &Row, ln_a: &Row) {
+    out.tau[j] = *tau;
+    out.ln_a[j] = *ln_a;
+}
+
+/// ∫ over [t_j, t_{j+1}] of a grid function by the four-point rule (one-sided at
+/// the ends of the grid or of the data).
+fn four_point(
+    g: &impl Fn(usize, usize) -> Option<C64>,
+    j: usize,
+    i: usize,
+    len: usize,
+    h: f64,
+) -> Option<C64> {
+    let f0 = g(j, i)?;
+    let f1 = g(j + 1, i)?;
+    let fm = if j >= 1 { g(j - 1, i) } else { None };
+    let f2 = if j + 2 < len { g(j + 2, i) } else { None };
+    Some(match (fm, f2) {
+        (Some(fm), Some(f2)) => h / 24.0 * (-fm + 13.0 * f0 + 13.0 * f1 - f2),
+        (None, Some(f2)) => match if j + 3 < len { g(j + 3, i) } else { None } {
+            Some(f3) => h / 24.0 * (9.0 * f0 + 19.0 * f1 - 5.0 * f2 + f3),
+            None => 0.5 * h * (f0 + f1),
+        },
+        (Some(fm), None) => match if j >= 2 { g(j - 2, i) } else { None } {
+            Some(fmm) => h / 24.0 * (fmm - 5.0 * fm + 19.0 * f0 + 9.0 * f1),
+            None => 0.5 * h * (f0 + f1),
+        },
+        (None, None) => 0.5 * h * (f0 + f1),
+    })
+}
+
+type Deltas = [(Option<C64>, Option<C64>, Option<C64>); MAX_ORDER];
+
+/// Gauss–Legendre over [t_j, t_{j+1}] in t, with the pole parts at a singular point
+/// taken out and integrated exactly. Returns (Δτ, Δ ln A, —) per branch.
+fn gl_interval(
+    dec: &Decoupler,
+    s: &Samples,
+    t: &[f64],
+    j: usize,
+    sing: Option<&SingularEvent>,
+) -> Option<Deltas> {
+    let n = s.n;
+    let (ta, tb) = (t[j], t[j + 1]);
+    let h = tb - ta;
+    let ra = s.roots[j];
+    let rb = s.roots[j + 1];
+    let base: Roots = ra.or(rb)?;
+    let mut acc_k = [C64::new(0.0, 0.0); MAX_ORDER];
+    let mut acc_a = [C64::new(0.0, 0.0); MAX_ORDER];
+    for (x, w) in GL_X.iter().zip(GL_W) {
+        let tn = ta + x * h;
+        let mut pred = base;
+        for i in 0..n {
+            pred[i] = match (ra, rb) {
+                (Some(a), Some(b)) => a[i] + (b[i] - a[i]) * *x,
+                _ => base[i],
+            };
+        }
+        if let Some(sp) = sing {
+            // the pole branch scales like 1/(t − t_s) from the endpoint on its side
+            let i = sp.point.branch;
+            let (te, re) = if tn < sp.point.t { (ta, ra) } else { (tb, rb) };
+            if let Some(re) = re {
+                pred[i] = re[i] * ((te - sp.point.t) / (tn - sp.point.t));
+            }
+        }
+        let p = point_at(dec, tn, &pred)?;
+        for i in 0..n {
+            let mut k = p.roots[i];
+            let mut ga = g_amp(&p, i);
+            if let Some(sp) = sing {
+                let d = tn - sp.point.t;
+                k -= sp.res_k[i] / d;
+                ga -= sp.res_lna[i] / d;
+            }
+            acc_k[i] += w * h * k;
+            acc_a[i] += w * h * ga;
+        }
+    }
+    let mut out: Deltas = [(None, None, None); MAX_ORDER];
+    for i in 0..n {
+        let (mut dk, mut da) = (acc_k[i], acc_a[i]);
+        if let Some(sp) = sing {
+            let ts = sp.point.t;
+            let log = (tb - ts).abs().ln() - (ta - ts).abs().ln();
+            let cross = if ta < ts && ts < tb { 1.0 } else { 0.0 };
+            dk += C64::new(sp.res_k[i] * log, -PI * sp.res_k[i] * cross);
+            da += C64::new(sp.res_lna[i] * log, -PI * sp.res_lna[i] * cross);
+        }
+        out[i] = (
+            Some(dk).filter(|z| finite(*z)),
+            Some(da).filter(|z| finite(*z)),
+            None,
+        );
+    }
+    Some(out)
+}
+
+/// Gauss–Legendre in σ, t = t_c ± σ², on the part(s) of [t_j, t_{j+1}] on each side
+/// of t_c. Returns (Δτ, Δ ln A, Δ ln γ) per branch.
+fn sigma_interval(
+    dec: &Decoupler,
+    s: &Samples,
+    t: &[f64],
+    j: usize,
+    tr: &Transition,
+) -> Option<Deltas> {
+    let n = s.n;
+    let tc = tr.point.t;
+    let (ta, tb) = (t[j], t[j + 1]);
+    let ra = s.roots[j]?;
+    let rb = s.roots[j + 1]?;
+    let mut pieces: Vec<(f64, Roots, f64, Roots)> = Vec::with_capacity(2);
+    if ta < tc && tc < tb {
+        pieces.push((ta, ra, tc, tr.roots_at));
+        pieces.push((tc, tr.roots_at, tb, rb));
+    } else {
+        pieces.push((ta, ra, tb, rb));
+    }
+    let mut acc = [[C64::new(0.0, 0.0); 3]; MAX_ORDER];
+    for (p, kp, q, kq) in pieces {
+        let mid = 0.5 * (p + q);
+        let side = if mid >= tc { 1.0 } else { -1.0 };
+        let sp = (p - tc).abs().sqrt();
+        let sq = (q - tc).abs().sqrt();
+        for (x, w) in GL_X.iter().zip(GL_W) {
+            let sig = sp + (sq - sp) * x;
+            let tn = tc + side * sig * sig;
+            let dt_dsig = 2.0 * side * sig;
+            let frac = if sq != sp { (sig - sp) / (sq - sp) } else { 0.5 };
+            let mut pred = kp;
+            for i in 0..n {
+                pred[i] = kp[i] + (kq[i] - kp[i]) * frac;
+            }
+            let pt = point_at(dec, tn, &pred)?;
+            let jac = w * (sq - sp) * dt_dsig;
+            for i in 0..n {
+                acc[i][0] += jac * pt.roots[i];
+                acc[i][1] += jac * g_amp(&pt, i);
+                acc[i][2] += jac * g_gamma(&pt, i);
+            }
+        }
+    }
+    let mut out: Deltas = [(None, None, None); MAX_ORDER];
+    for i in 0..n {
+        let f = |z: C64| Some(z).filter(|z| finite(*z));
+        out[i] = (f(acc[i][0]), f(acc[i][1]), f(acc[i][2]));
+    }
+    Some(out)
+}

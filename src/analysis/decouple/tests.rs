@@ -1,0 +1,203 @@
+//! The decoupling against the paper's printed equations, derived by hand from
+//! Table 1 with V = 150 t/(10 + t). Where the scan's numbers differ from what Table 1
+//! implies, the test says so and checks the derivation, never the misprint.
+
+use super::*;
+use crate::model::{Dof, LinearModel, VelocityLaw};
+use crate::scenario::Scenario;
+
+fn table1(dof: Dof, mw_row_i: bool) -> LinearModel {
+    LinearModel {
+        dof,
+        g: 32.2,
+        law: VelocityLaw::Hyperbolic {
+            v0: 0.0,
+            v1: 150.0,
+            t_half: 10.0,
+        },
+        derivatives: Scenario::table1_derivatives(mw_row_i),
+    }
+}
+
+/// Relative agreement for quantities computed two ways in double precision.
+const TIGHT: f64 = 1e-11;
+
+fn close(a: f64, b: f64, tol: f64) -> bool {
+    (a - b).abs() <= tol * a.abs().max(b.abs()).max(1e-12)
+}
+
+#[test]
+fn eq_4_18_two_dof_u() {
+    // (1 + 0.1t)u''' + (0.3 + 0.081t)u'' + (0.02 + 0.0122t)u' + 0.483u = 0.
+    // The paper prints 0.48 for g M_u(0) = 32.2 · 0.015 = 0.483, and "u'''" twice
+    // (the second term is u''; scenario.md notes it).
+    let m = table1(Dof::Two, true);
+    let d = Decoupler::new(&m, Output::U);
+    assert_eq!(d.order(), 3);
+    for t in [0.0, 1.0, 7.5, 20.0, 55.0] {
+        let e = d.at(t).expect("regular");
+        let p3 = 1.0 + 0.1 * t;
+        let want = [0.483 / p3, (0.02 + 0.0122 * t) / p3, (0.3 + 0.081 * t) / p3];
+        for j in 0..3 {
+            assert!(close(e.a[j], want[j], TIGHT), "t={t} a{j}: {} vs {}", e.a[j], want[j]);
+        }
+        // da/dt of a₀ = 0.483/(1 + 0.1t)
+        assert!(close(e.da[0], -0.0483 / (p3 * p3), TIGHT), "t={t}");
+    }
+}
+
+#[test]
+fn eq_4_19_two_dof_theta_with_its_misprint() {
+    // Derived from Eq. 4.17 with Table 1 (M_u'/M_u = −1/(10+t), M_q' = −5.1/(10+t)²):
+    // (1+0.1t)²θ''' + (0.4+0.081t)(1+0.1t)θ'' + (0.081 + 0.0203t + 0.00122t²)θ'
+    //   + 0.483(1+0.1t)θ = 0.
+    // The scan prints 0.0183t in the θ' coefficient: a misprint (0.0203 follows).
+    let m = table1(Dof::Two, true);
+    let d = Decoupler::new(&m, Output::Theta);
+    for t in [0.0, 2.0, 10.0, 33.0] {
+        let e = d.at(t).expect("regular");
+        let p = 1.0 + 0.1 * t;
+        let want = [
+            0.483 / p,
+            (0.081 + 0.0203 * t + 0.00122 * t * t) / (p * p),
+            (0.4 + 0.081 * t) / p,
+        ];
+        for j in 0..3 {
+            assert!(close(e.a[j], want[j], TIGHT), "t={t} a{j}: {} vs {}", e.a[j], want[j]);
+        }
+        let misprint = (0.081 + 0.0183 * t + 0.00122 * t * t) / (p * p);
+        if t > 0.0 {
+            assert!(!close(e.a[1], misprint, 1e-3), "the printed 0.0183 must not fit");
+        }
+    }
+}
+
+#[test]
+fn eq_4_20_two_dof_w() {
+    let m = table1(Dof::Two, true);
+    let d = Decoupler::new(&m, Output::W);
+    assert_eq!(d.order(), 1);
+    for t in [0.0, 3.0, 40.0] {
+        let e = d.at(t).expect("regular");
+        let want = (0.1 + 0.07 * t) / (1.0 + 0.1 * t);
+        assert!(close(e.a[0], want, TIGHT));
+    }
+}
+
+/// Table 1's derivatives with their exact time derivatives, by hand, for Eq. 4.23.
+struct Hand {
+    xu: f64,
+    zw: f64,
+    zu: f64,
+    mq: f64,
+    mq1: f64,
+    mu: f64,
+    mu1: f64,
+    mw: f64,
+    mw1: f64,
+    v: f64,
+}
+
+fn hand(t: f64) -> Hand {
+    let v = 150.0 * t / (10.0 + t);
+    let v1 = 1500.0 / (10.0 + t).powi(2);
+    let mw = -(-0.02 + 0.00025 * v) * v / 150.0;
+    let mw1 = -(0.00025 * v / 150.0 + (-0.02 + 0.00025 * v) / 150.0) * v1;
+    Hand {
+        xu: -0.2,
+        zw: -(0.1 + 0.004 * v),
+        zu: -0.25 * v / (10.0 + v),
+        mq: -(0.1 + 0.0034 * v),
+        mq1: -0.0034 * v1,
+        mu: -0.015 * (-1.0 + v / 150.0),
+        mu1: -0.015 * v1 / 150.0,
+        mw,
+        mw1,
+        v,
+    }
+}
+
+#[test]
+fn eq_4_23_three_dof_u_leading_coefficients() {
+    // X_u is constant in Table 1, so Eq. 4.23's a₃ and a₂ reduce to
+    // a₃ = −(X_u + Z_w + M_q + M_w'/M_w),
+    // a₂ = X_uZ_w + Z_wM_q + M_qX_u − V M_w − M_q' + (M_w'/M_w)(X_u + M_q).
+    let m = table1(Dof::Three, true);
+    let d = Decoupler::new(&m, Output::U);
+    for t in [1.0, 5.0, 14.0, 30.0, 59.0] {
+        let e = d.at(t).expect("regular");
+        let h = hand(t);
+        let r = h.mw1 / h.mw;
+        let a3 = -(h.xu + h.zw + h.mq + r);
+        let a2 = h.xu * h.zw + h.zw * h.mq + h.mq * h.xu - h.v * h.mw - h.mq1 + r * (h.xu + h.mq);
+        assert!(close(e.a[3], a3, 1e-10), "t={t}: a3 {} vs {a3}", e.a[3]);
+        assert!(close(e.a[2], a2, 1e-10), "t={t}: a2 {} vs {a2}", e.a[2]);
+        // The u coefficient of Eq. 4.23 with X_u' = 0:
+        // a₀ = g(Z_u M_w − Z_w M_u − (M_w'/M_w) M_u − M_u').
+        let a0 = 32.2 * (h.zu * h.mw - h.zw * h.mu - r * h.mu - h.mu1);
+        assert!(close(e.a[0], a0, 1e-10), "t={t}: a0 {} vs {a0}", e.a[0]);
+    }
+}
+
+#[test]
+fn eq_4_26_factors_of_p4_and_p3() {
+    // p₄ = (10+16t)(10+t)³(−0.2+0.0175t)t and
+    // p₃ = (2 − 1.35t − 0.232t² + 0.02643t³)(10+16t)(10+t)², so a₃ = p₃/p₄ =
+    // (2 − 1.35t − 0.232t² + 0.02643t³)/((10+t)(−0.2+0.0175t)t). The printed cubic
+    // is rounded to 3–4 digits: 2e-3 relative.
+    let m = table1(Dof::Three, true);
+    let d = Decoupler::new(&m, Output::U);
+    for t in [2.0, 6.0, 20.0, 45.0] {
+        let e = d.at(t).expect("regular");
+        let printed = (2.0 - 1.35 * t - 0.232 * t * t + 0.02643 * t.powi(3))
+            / ((10.0 + t) * (-0.2 + 0.0175 * t) * t);
+        assert!(close(e.a[3], printed, 2e-3), "t={t}: {} vs {printed}", e.a[3]);
+    }
+    // p₄'s factor (−0.2 + 0.0175t) vanishes at t = 0.2/0.0175 = 11.4286 — the singular
+    // point the text names: det O changes sign there.
+    let ts = 0.2 / 0.0175;
+    assert!(d.det_rel(ts - 1e-3).signum() != d.det_rel(ts + 1e-3).signum());
+    assert!(d.at(ts).is_err(), "det O must vanish at t = {ts}");
+}
+
+#[test]
+fn misprints_of_eq_4_26_lower_coefficients_are_not_followed() {
+    // Eq. 4.26's p₂ = (60 + 13.7t − 10.4875t² + 4.19t³ − 0.9988t⁴ + 0.058t⁵)(10+16t)
+    // does not follow from Table 1: the derived a₂ (checked against Eq. 4.23 above)
+    // differs from p₂/p₄ by more than rounding of the printed digits.
+    let m = table1(Dof::Three, true);
+    let d = Decoupler::new(&m, Output::U);
+    let t: f64 = 20.0;
+    let e = d.at(t).expect("regular");
+    let p4 = (10.0 + 16.0 * t) * (10.0 + t).powi(3) * (-0.2 + 0.0175 * t) * t;
+    let p2 = (60.0 + 13.7 * t - 10.4875 * t * t + 4.19 * t.powi(3) - 0.9988 * t.powi(4)
+        + 0.058 * t.powi(5))
+        * (10.0 + 16.0 * t);
+    assert!(!close(e.a[2], p2 / p4, 0.05), "a2 {} vs printed {}", e.a[2], p2 / p4);
+}
+
+#[test]
+fn constant_coefficients_reduce_to_eq_4_24() {
+    // With constant derivatives (V fixed: linear law with accel = 0) Eq. 4.23 becomes
+    // Eq. 4.24: the characteristic polynomial of A.
+    let mut m = table1(Dof::Three, false);
+    m.law = VelocityLaw::Linear {
+        v0: 80.0,
+        accel: 0.0,
+    };
+    let d = Decoupler::new(&m, Output::U);
+    let e = d.at(3.0).expect("regular");
+    let a = m.a_value(3.0);
+    let mat = nalgebra::Matrix4::from_fn(|i, j| a[i][j]);
+    // Characteristic polynomial coefficients via Faddeev–LeVerrier.
+    let mut mk = nalgebra::Matrix4::<f64>::zeros();
+    let mut c = [0.0; 5];
+    c[4] = 1.0;
+    for k in 1..=4 {
+        mk = mat * mk + nalgebra::Matrix4::identity() * c[5 - k];
+        c[4 - k] = -(mat * mk).trace() / k as f64;
+    }
+    for j in 0..4 {
+        assert!(close(e.a[j], c[j], 1e-10), "a{j}: {} vs {}", e.a[j], c[j]);
+    }
+}

@@ -1,0 +1,355 @@
+//! Singular points (det O = 0) and transition points (two branches coalesce), located
+//! between grid samples and refined, and the windows around them where the clocks
+//! and amplitudes need a quadrature that knows the local behaviour.
+
+use super::decouple::{Decoupler, MAX_ORDER};
+use super::roots::Roots;
+use super::samples::{Point, Samples, point_at};
+use super::solution::{RootBranch, SingularPoint, TransitionPoint};
+use num_complex::Complex64 as C64;
+
+/// Half-width of an event's window in grid steps: outside it, the 4th-order grid
+/// rules meet 1e-9 per step next to a √(t − t_c) or 1/(t − t_s) behaviour
+/// (error ≈ 0.09 (h/d)^5 per step at distance d).
+pub const WINDOW_STEPS: f64 = 24.0;
+
+#[derive(Clone, Debug)]
+pub struct Transition {
+    pub point: TransitionPoint,
+    /// All roots at t_c, branch-ordered (the pair equal to the double root).
+    pub roots_at: Roots,
+    /// Grid index range [lo, hi] of the window (samples).
+    pub window: (usize, usize),
+}
+
+#[derive(Clone, Debug)]
+pub struct SingularEvent {
+    pub point: SingularPoint,
+    pub window: (usize, usize),
+    /// Residues of k_i, d ln A_i/dt and d ln F_k/dt at t_s, per branch.
+    pub res_k: [f64; MAX_ORDER],
+    pub res_lna: [f64; MAX_ORDER],
+    pub res_lnfk: [f64; MAX_ORDER],
+}
+
+#[derive(Clone, Debug, Default)]
+pub struct Events {
+    pub transitions: Vec<Transition>,
+    pub singulars: Vec<SingularEvent>,
+}
+
+impl Events {
+    /// The event whose window contains interval [j, j+1].
+    pub fn window_of(&self, j: usize) -> Option<EventRef> {
+        for (i, e) in self.transitions.iter().enumerate() {
+            if j >= e.window.0 && j < e.window.1 {
+                return Some(EventRef::Transition(i));
+            }
+        }
+        for (i, e) in self.singulars.iter().enumerate() {
+            if j >= e.window.0 && j < e.window.1 {
+                return Some(EventRef::Singular(i));
+            }
+        }
+        None
+    }
+}
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum EventRef {
+    Transition(usize),
+    Singular(usize),
+}
+
+fn bisect(mut a: f64, mut b: f64, fa_sign: f64, mut f: impl FnMut(f64) -> f64) -> f64 {
+    for _ in 0..100 {
+        let m = 0.5 * (a + b);
+        if m <= a || m >= b {
+            break;
+        }
+        let fm = f(m);
+        if fm == 0.0 {
+            return m;
+        }
+        if fm.signum() == fa_sign {
+            a = m;
+        } else {
+            b = m;
+        }
+    }
+    0.5 * (a + b)
+}
+
+fn is_real(z: C64) -> bool {
+    z.im == 0.0
+}
+
+pub fn find(dec: &Decoupler, s: &Samples, t: &[f64]) -> Events {
+    let n = s.n;
+    let len = t.len();
+    let h = if len > 1 { t[1] - t[0] } else { 1.0 };
+    let mut ev = Events::default();
+    if n < 2 && dec.order() >= 1 {
+        // first-order equations have one root: no coalescence, and det O = 1.
+        return ev;
+    }
+
+    // --- singular points: sign changes of det O / Hadamard --------------------
+    let det: Vec<f64> = (0..len)
+        .map(|j| match &s.eq[j] {
+            Some(e) => e.det_rel,
+            None => dec.det_rel(t[j]),
+        })
+        .collect();
+    let mut sing_times = Vec::new();
+    for j in 0..len.saturating_sub(1) {
+        if det[j] == 0.0 {
+            sing_times.push(t[j]);
+        } else if det[j + 1] != 0.0 && det[j].signum() != det[j + 1].signum() {
+            let ts = bisect(t[j], t[j + 1], det[j].signum(), |x| dec.det_rel(x));
+            sing_times.push(ts);
+        }
+    }
+    sing_times.dedup_by(|a, b| (*a - *b).abs() < 1e-12);
+
+    // --- transition points: the number of real roots changes -------------------
+    let mut trans = Vec::new();
+    let mut j = 0;
+    while j + 1 < len {
+        let (Some(ra), Some(rb)) = (s.roots[j], s.roots[j + 1]) else {
+            j += 1;
+            continue;
+        };
+        if sing_times.iter().any(|&x| x >= t[j] && x <= t[j + 1]) {
+            j += 1;
+            continue;
+        }
+        let changed: Vec<usize> = (0..n)
+            .filter(|&i| is_real(ra[i]) != is_real(rb[i]))
+            .collect();
+        if changed.len() == 2 {
+            if let Some(tp) = refine_transition(dec, s, t, j, (changed[0], changed[1])) {
+                trans.push(tp);
+            }
+        }
+        j += 1;
+    }
+
+    // --- windows ------------------------------------------------------------------
+    let mut all: Vec<f64> = sing_times
+        .iter()
+        .copied()
+        .chain(trans.iter().map(|x: &(TransitionPoint, Roots)| x.0.t))
+        .collect();
+    all.sort_by(f64::total_cmp);
+    let window = |te: f64| -> (usize, usize) {
+        let mut w = WINDOW_STEPS * h;
+        for &o in &all {
+            if o != te {
+                w = w.min(0.45 * (o - te).abs());
+            }
+        }
+        let w = w.max(1.0 * h);
+        let lo = ((te - w - t[0]) / h).floor().max(0.0) as usize;
+        let hi = (((te + w - t[0]) / h).ceil() as usize).min(len - 1);
+        (lo.min(len - 1), hi)
+    };
+    for (p, roots_at) in trans {
+        let w = window(p.t);
+        ev.transitions.push(Transition {
+            point: p,
+            roots_at,
+            window: w,
+        });
+    }
+    for ts in sing_times {
+        let w = window(ts);
+        if let Some(e) = singular_event(dec, s, t, ts, w) {
+            ev.singulars.push(e);
+        }
+    }
+    ev
+}
+
+/// Bisection on the sign of (k_a − k_b)² (positive for a real pair, negative for a
+/// conjugate pair) with the roots at each trial time; then the double root.
+fn refine_transition(
+    dec: &Decoupler,
+    s: &Samples,
+    t: &[f64],
+    j: usize,
+    pair: (usize, usize),
+) -> Option<(TransitionPoint, Roots)> {
+    let ra = s.roots[j]?;
+    let rb = s.roots[j + 1]?;
+    let (a, b) = pair;
+    let sign_of = |r: &Roots| ((r[a] - r[b]) * (r[a] - r[b])).re.signum();
+    let sa = sign_of(&ra);
+    let n = s.n;
+    let (t0, t1) = (t[j], t[j + 1]);
+    let mut last: Option<Point> = None;
+    let pred_at = |x: f64| -> Roots {
+        let w = (x - t0) / (t1 - t0);
+        let mut p = ra;
+        for i in 0..n {
+            p[i] = ra[i] + (rb[i] - ra[i]) * w;
+        }
+        p
+    };
+    let tc = bisect(t0, t1, sa, |x| {
+        let pred = pred_at(x);
+        match point_at(dec, x, &pred) {
+            Some(p) => {
+                let v = ((p.roots[a] - p.roots[b]) * (p.roots[a] - p.roots[b])).re;
+                last = Some(p);
+                if v == 0.0 { sa } else { v }
+            }
+            None => sa,
+        }
+    });
+    let p = point_at(dec, tc, &pred_at(tc)).or(last)?;
+    let kc = 0.5 * (p.roots[a] + p.roots[b]);
+    let kc = C64::new(kc.re, 0.0);
+    let mut roots_at = p.roots;
+    roots_at[a] = kc;
+    roots_at[b] = kc;
+    Some((
+        TransitionPoint {
+            t: tc,
+            root: kc,
+            branches: (a.min(b), a.max(b)),
+            real_to_complex: is_real(ra[a]),
+        },
+        roots_at,
+    ))
+}
+
+/// The pole branch and the residues of the integrands at t_s, from (t − t_s) q(t)
+/// averaged at t_s ± δ (the O(δ) regular parts cancel).
+fn singular_event(
+    dec: &Decoupler,
+    s: &Samples,
+    t: &[f64],
+    ts: f64,
+    window: (usize, usize),
+) -> Option<SingularEvent> {
+    let n = s.n;
+    let h = if t.len() > 1 { t[1] - t[0] } else { 1.0 };
+    // nearest valid samples on each side for predictions
+    let before = (0..t.len()).rev().find(|&j| t[j] < ts && s.roots[j].is_some())?;
+    let after = (0..t.len()).find(|&j| t[j] > ts && s.roots[j].is_some())?;
+    let rb = s.roots[before]?;
+    let ra = s.roots[after]?;
+    // pole branch: the largest |k| next to t_s
+    let branch = (0..n)
+        .max_by(|&x, &y| (rb[x].norm() + ra[x].norm()).total_cmp(&(rb[y].norm() + ra[y].norm())))?;
+    let delta = 1e-5 * h.max(1e-3);
+    let eval = |x: f64, base: &Roots, tb: f64| -> Option<Point> {
+        // predict the pole branch by r/(t − t_s) scaling, the others unchanged
+        let mut pred = *base;
+        pred[branch] = base[branch] * ((tb - ts) / (x - ts));
+        point_at(dec, x, &pred)
+    };
+    let pm = eval(ts - delta, &rb, t[before])?;
+    let pp = eval(ts + delta, &ra, t[after])?;
+    let mut res_k = [0.0; MAX_ORDER];
+    let mut res_lna = [0.0; MAX_ORDER];
+    let mut res_lnfk = [0.0; MAX_ORDER];
+    for i in 0..n {
+        let q = |p: &Point| {
+            let pa = p.partials[i];
+            let dk = -pa.ft / pa.fk;
+            let g_a = 0.5 * pa.fkk * pa.ft / (pa.fk * pa.fk);
+            let dlnfk = (pa.fkk * dk + pa.fkt) / pa.fk;
+            (p.roots[i], g_a, dlnfk)
+        };
+        let (k1, g1, l1) = q(&pm);
+        let (k2, g2, l2) = q(&pp);
+        let avg = |x1: C64, x2: C64| 0.5 * ((-delta) * x1.re + delta * x2.re);
+        res_k[i] = snap(avg(k1, k2));
+        res_lna[i] = snap(avg(g1, g2));
+        res_lnfk[i] = snap(avg(l1, l2));
+    }
+    Some(SingularEvent {
+        point: SingularPoint {
+            t: ts,
+            branch,
+            residue: res_k[branch],
+        },
+        window,
+        res_k,
+        res_lna,
+        res_lnfk,
+    })
+}
+
+/// Residues of apparent singularities are multiples of ½; snap numerical noise.
+fn snap(x: f64) -> f64 {
+    let r = (2.0 * x).round() / 2.0;
+    if (x - r).abs() < 1e-3 { r } else { x }
+}
+
+/// Branch polylines for the locus: the samples, plus points at t_c ± σ² close to
+/// each transition point so the drawn branches meet at the double root, and a break
+/// where a branch passes through infinity.
+pub fn locus_branches(dec: &Decoupler, s: &Samples, ev: &Events, t: &[f64]) -> Vec<RootBranch> {
+    let n = s.n;
+    let mut pts: Vec<Vec<Option<(f64, C64)>>> = vec![Vec::with_capacity(t.len() + 64); n];
+    for (j, &tj) in t.iter().enumerate() {
+        for (i, b) in pts.iter_mut().enumerate() {
+            b.push(s.roots[j].map(|r| (tj, r[i])));
+        }
+    }
+    let h = if t.len() > 1 { t[1] - t[0] } else { 1.0 };
+    let mut extra: Vec<(f64, Roots)> = Vec::new();
+    for tr in &ev.transitions {
+        let tc = tr.point.t;
+        extra.push((tc, tr.roots_at));
+        // σ from h/2 down geometrically: the √ shape is resolved to ~1e-3 h
+        for side in [-1.0, 1.0] {
+            let j_side = if side < 0.0 {
+                ((tc - t[0]) / h).floor() as usize
+            } else {
+                (((tc - t[0]) / h).ceil() as usize).min(t.len() - 1)
+            };
+            let Some(rs) = s.roots[j_side] else { continue };
+            let sig_end = (t[j_side] - tc).abs().sqrt();
+            for m in 1..12 {
+                let sig = sig_end * (m as f64 / 12.0);
+                let x = tc + side * sig * sig;
+                let mut pred = rs;
+                for i in 0..n {
+                    pred[i] = tr.roots_at[i] + (rs[i] - tr.roots_at[i]) * (sig / sig_end);
+                }
+                if let Some(p) = point_at(dec, x, &pred) {
+                    extra.push((x, p.roots));
+                }
+            }
+        }
+    }
+    for (x, r) in extra {
+        for (i, b) in pts.iter_mut().enumerate() {
+            b.push(Some((x, r[i])));
+        }
+    }
+    let mut out = Vec::with_capacity(n);
+    for (i, b) in pts.into_iter().enumerate() {
+        // sort by time, keeping breaks at singular points
+        let mut with_t: Vec<(f64, Option<C64>)> = Vec::with_capacity(b.len());
+        for p in b.iter().flatten() {
+            with_t.push((p.0, Some(p.1)));
+        }
+        for sp in &ev.singulars {
+            if sp.point.branch == i {
+                with_t.push((sp.point.t, None));
+            }
+        }
+        with_t.sort_by(|a, b| a.0.total_cmp(&b.0));
+        let points = with_t
+            .into_iter()
+            .map(|(tt, k)| k.map(|k| (tt, k)))
+            .collect();
+        out.push(RootBranch { points });
+    }
+    out
+}

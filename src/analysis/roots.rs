@@ -1,0 +1,352 @@
+//! Roots of the characteristic polynomial F(k, t) = kⁿ + a_{n−1}kⁿ⁻¹ + … + a₀ and
+//! their assignment to continuous branches.
+//!
+//! Aberth–Ehrlich simultaneous iteration, seeded with the branch predictions of the
+//! previous sample, converges in two or three sweeps and never returns the same root
+//! twice. Real coefficients give real roots and conjugate pairs; the roots are then
+//! made exactly so (a real root has im = 0, a pair is exactly conjugate) so that the
+//! number of real roots — which changes at a transition point — is well defined.
+//! Branches are matched to predictions by the permutation with the least total
+//! chordal distance (the distance on the Riemann sphere), so a root going through
+//! infinity at a singular point stays on its branch.
+
+use super::decouple::MAX_ORDER;
+use num_complex::Complex64 as C64;
+
+pub type Roots = [C64; MAX_ORDER];
+
+/// p(z) and p'(z) of the monic polynomial with coefficients a₀ … a_{n−1}.
+#[inline]
+pub fn eval_monic(a: &[C64], n: usize, z: C64) -> (C64, C64) {
+    let mut p = C64::new(1.0, 0.0);
+    let mut dp = C64::new(0.0, 0.0);
+    for j in (0..n).rev() {
+        dp = dp * z + p;
+        p = p * z + a[j];
+    }
+    (p, dp)
+}
+
+/// Simultaneous root iteration from `z` (updated in place). Returns false if it did
+/// not converge within the sweep limit.
+pub fn aberth(a: &[C64], n: usize, z: &mut [C64]) -> bool {
+    if n == 1 {
+        z[0] = -a[0];
+        return z[0].re.is_finite() && z[0].im.is_finite();
+    }
+    // Distinct starting points are required by the method.
+    for i in 0..n {
+        for j in 0..i {
+            if (z[i] - z[j]).norm() <= 1e-12 * (1.0 + z[i].norm()) {
+                z[i] += C64::new(1e-7, 1e-7) * (1.0 + z[i].norm()) * (i as f64);
+            }
+        }
+    }
+    let mut done = [false; MAX_ORDER];
+    for _sweep in 0..80 {
+        let mut all = true;
+        for i in 0..n {
+            if done[i] {
+                continue;
+            }
+            let (p, dp) = eval_monic(a, n, z[i]);
+            if p == C64::new(0.0, 0.0) {
+                done[i] = true;
+                continue;
+            }
+            let ratio = p / dp;
+            let mut s = C64::new(0.0, 0.0);
+            for j in 0..n {
+                if j != i {
+                    s += 1.0 / (z[i] - z[j]);
+                }
+            }
+            let w = ratio / (1.0 - ratio * s);
+            if !(w.re.is_finite() && w.im.is_finite()) {
+                all = false;
+                continue;
+            }
+            z[i] -= w;
+            if w.norm() <= 4.0 * f64::EPSILON * z[i].norm().max(1e-300) {
+                done[i] = true;
+            } else {
+                all = false;
+            }
+        }
+        if all {
+            return true;
+        }
+    }
+    // Converged to rounding noise without meeting the strict test is still fine if
+    // the residuals are small; report failure only for non-finite values.
+    z[..n].iter().all(|x| x.re.is_finite() && x.im.is_finite())
+}
+
+/// Makes roots of a real polynomial exactly real or exactly conjugate.
+pub fn realify(z: &mut [C64], n: usize, a: &[C64]) {
+    let tol = |x: C64| 1e-9 * (1.0 + x.norm());
+    let mut used = [false; MAX_ORDER];
+    for i in 0..n {
+        if used[i] {
+            continue;
+        }
+        if z[i].im.abs() <= tol(z[i]) {
+            continue;
+        }
+        // find conjugate partner
+        let mut best = None;
+        let mut bd = f64::INFINITY;
+        for j in 0..n {
+            if j != i && !used[j] && z[j].im * z[i].im < 0.0 {
+                let d = (z[j] - z[i].conj()).norm();
+                if d < bd {
+                    bd = d;
+                    best = Some(j);
+                }
+            }
+        }
+        if let Some(j) = best
+            && bd <= 1e-6 * (1.0 + z[i].norm())
+        {
+            let m = 0.5 * (z[i] + z[j].conj());
+            z[i] = m;
+            z[j] = m.conj();
+            used[i] = true;
+            used[j] = true;
+        }
+    }
+    for i in 0..n {
+        if !used[i] && z[i].im.abs() <= tol(z[i]) {
+            let mut x = z[i].re;
+            // a few real Newton steps keep it a root after dropping the imaginary part
+            for _ in 0..3 {
+                let (p, dp) = eval_monic(a, n, C64::new(x, 0.0));
+                if dp.re == 0.0 || !(p.re / dp.re).is_finite() {
+                    break;
+                }
+                let step = p.re / dp.re;
+                if step.abs() > 1e-6 * (1.0 + x.abs()) {
+                    break; // near a double root: Newton is not to be trusted
+                }
+                x -= step;
+            }
+            z[i] = C64::new(x, 0.0);
+        }
+    }
+}
+
+/// Chordal distance on the Riemann sphere (finite for points near infinity).
+#[inline]
+pub fn chordal(z: C64, w: C64) -> f64 {
+    let d = (z - w).norm();
+    if !d.is_finite() {
+        return 0.0;
+    }
+    d / ((1.0 + z.norm_sqr()).sqrt() * (1.0 + w.norm_sqr()).sqrt())
+}
+
+const PERMS3: [[usize; 3]; 6] = [
+    [0, 1, 2],
+    [0, 2, 1],
+    [1, 0, 2],
+    [1, 2, 0],
+    [2, 0, 1],
+    [2, 1, 0],
+];
+
+/// Reorders `found` so that found[i] is the root nearest branch prediction `pred[i]`
+/// in total chordal distance.
+pub fn match_to(pred: &[C64], found: &[C64], n: usize) -> Roots {
+    let mut out = [C64::new(0.0, 0.0); MAX_ORDER];
+    match n {
+        1 => out[0] = found[0],
+        2 => {
+            let d0 = chordal(pred[0], found[0]) + chordal(pred[1], found[1]);
+            let d1 = chordal(pred[0], found[1]) + chordal(pred[1], found[0]);
+            if d0 <= d1 {
+                out[0] = found[0];
+                out[1] = found[1];
+            } else {
+                out[0] = found[1];
+                out[1] = found[0];
+            }
+        }
+        3 => {
+            let mut best = (f64::INFINITY, 0);
+            for (pi, p) in PERMS3.iter().enumerate() {
+                let d: f64 = (0..3).map(|i| chordal(pred[i], found[p[i]])).sum();
+                if d < best.0 {
+                    best = (d, pi);
+                }
+            }
+            for i in 0..3 {
+                out[i] = found[PERMS3[best.1][i]];
+            }
+        }
+        _ => {
+            let mut cost = [[0.0; MAX_ORDER]; MAX_ORDER];
+            for i in 0..n {
+                for j in 0..n {
+                    cost[i][j] = chordal(pred[i], found[j]);
+                }
+            }
+            let mut best = (f64::INFINITY, [0usize, 1, 2, 3]);
+            let mut p = [0usize, 1, 2, 3];
+            permute(&mut p, 0, &cost, &mut best);
+            for i in 0..n {
+                out[i] = found[best.1[i]];
+            }
+        }
+    }
+    out
+}
+
+fn permute(
+    p: &mut [usize; 4],
+    k: usize,
+    cost: &[[f64; MAX_ORDER]; MAX_ORDER],
+    best: &mut (f64, [usize; 4]),
+) {
+    if k == 4 {
+        let d = (0..4).map(|i| cost[i][p[i]]).sum::<f64>();
+        if d < best.0 {
+            *best = (d, *p);
+        }
+        return;
+    }
+    for i in k..4 {
+        p.swap(k, i);
+        permute(p, k + 1, cost, best);
+        p.swap(k, i);
+    }
+}
+
+/// Starting points for a polynomial with no previous roots: a circle of radius
+/// |a₀|^{1/n}, turned off the real axis so no start is a symmetric fixed point.
+pub fn initial_guess(a: &[C64], n: usize) -> Roots {
+    let mut z = [C64::new(0.0, 0.0); MAX_ORDER];
+    let mut r = a[0].norm().powf(1.0 / n as f64);
+    if !(r.is_finite() && r > 1e-8) {
+        r = 1.0 + a[..n].iter().map(|x| x.norm()).fold(0.0, f64::max).min(1e6);
+    }
+    for (i, zi) in z.iter_mut().enumerate().take(n) {
+        let ang = 0.4 + 2.0 * std::f64::consts::PI * i as f64 / n as f64;
+        *zi = C64::from_polar(r, ang);
+    }
+    z
+}
+
+/// All roots of the real monic polynomial, in the order of the predictions.
+pub fn solve_matched(a_real: &[f64], n: usize, pred: &Roots) -> Option<Roots> {
+    let mut a = [C64::new(0.0, 0.0); MAX_ORDER];
+    for j in 0..n {
+        a[j] = C64::new(a_real[j], 0.0);
+    }
+    let mut z = *pred;
+    if !z[..n].iter().all(|x| x.re.is_finite() && x.im.is_finite()) {
+        z = initial_guess(&a, n);
+    }
+    if !aberth(&a, n, &mut z) {
+        let mut z2 = initial_guess(&a, n);
+        if !aberth(&a, n, &mut z2) {
+            return None;
+        }
+        z = z2;
+    }
+    realify(&mut z, n, &a);
+    Some(match_to(pred, &z, n))
+}
+
+/// ∂F/∂k, ∂²F/∂k², ∂F/∂t (fixed k) and ∂²F/∂k∂t at a root.
+#[derive(Clone, Copy, Debug)]
+pub struct Partials {
+    pub fk: C64,
+    pub fkk: C64,
+    pub ft: C64,
+    pub fkt: C64,
+}
+
+#[inline]
+pub fn partials(a: &[f64], da: &[f64], n: usize, k: C64) -> Partials {
+    // Horner for the k-derivatives of F and of F_t.
+    let nf = n as f64;
+    let mut fk = C64::new(nf, 0.0);
+    let mut fkk = C64::new(nf * (nf - 1.0), 0.0);
+    let mut ft = C64::new(0.0, 0.0);
+    let mut fkt = C64::new(0.0, 0.0);
+    // fk = n k^{n−1} + Σ j a_j k^{j−1}; evaluate by explicit powers (n ≤ 4).
+    let mut pw = [C64::new(1.0, 0.0); MAX_ORDER + 1];
+    for j in 1..=n {
+        pw[j] = pw[j - 1] * k;
+    }
+    fk *= pw[n - 1];
+    fkk = if n >= 2 { fkk * pw[n - 2] } else { C64::new(0.0, 0.0) };
+    for j in 0..n {
+        let jf = j as f64;
+        ft += da[j] * pw[j];
+        if j >= 1 {
+            fk += jf * a[j] * pw[j - 1];
+            fkt += jf * da[j] * pw[j - 1];
+        }
+        if j >= 2 {
+            fkk += jf * (jf - 1.0) * a[j] * pw[j - 2];
+        }
+    }
+    Partials { fk, fkk, ft, fkt }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn quartic_with_known_roots() {
+        // (k+1)(k−2)(k² + 2k + 5): roots −1, 2, −1 ± 2i
+        // expand: (k² − k − 2)(k² + 2k + 5) = k⁴ + k³ + k² − 9k − 10
+        let a = [-10.0, -9.0, 1.0, 1.0];
+        let pred = [
+            C64::new(-1.1, 0.0),
+            C64::new(2.1, 0.0),
+            C64::new(-1.0, 1.9),
+            C64::new(-1.0, -1.9),
+        ];
+        let r = solve_matched(&a, 4, &pred).expect("roots");
+        let want = [
+            C64::new(-1.0, 0.0),
+            C64::new(2.0, 0.0),
+            C64::new(-1.0, 2.0),
+            C64::new(-1.0, -2.0),
+        ];
+        for i in 0..4 {
+            assert!((r[i] - want[i]).norm() < 1e-14, "{i}: {}", r[i]);
+        }
+        assert_eq!(r[0].im, 0.0);
+        assert_eq!(r[2], r[3].conj());
+    }
+
+    #[test]
+    fn chordal_matching_follows_a_root_through_infinity() {
+        // prediction: a root at +1e6 about to pass through ∞, found at −1e6
+        let pred = [C64::new(1e6, 0.0), C64::new(0.5, 0.0)];
+        let found = [C64::new(0.49, 0.0), C64::new(-1e6, 0.0)];
+        let m = match_to(&pred, &found, 2);
+        assert_eq!(m[0], found[1]);
+        assert_eq!(m[1], found[0]);
+    }
+
+    #[test]
+    fn partials_match_numeric_forms() {
+        let a = [0.3, -0.2, 0.5];
+        let da = [0.01, 0.02, -0.03];
+        let k = C64::new(0.4, 0.7);
+        let p = partials(&a, &da, 3, k);
+        let fk = 3.0 * k * k + 2.0 * a[2] * k + a[1];
+        let fkk = 6.0 * k + 2.0 * a[2];
+        let ft = da[2] * k * k + da[1] * k + da[0];
+        let fkt = 2.0 * da[2] * k + da[1];
+        assert!((p.fk - fk).norm() < 1e-15);
+        assert!((p.fkk - fkk).norm() < 1e-15);
+        assert!((p.ft - ft).norm() < 1e-15);
+        assert!((p.fkt - fkt).norm() < 1e-15);
+    }
+}

@@ -1,0 +1,127 @@
+//! The scalar equation and its root branches at every grid sample.
+
+use super::AnalysisError;
+use super::decouple::{Decoupler, EquationPoint, MAX_ORDER};
+use super::roots::{self, Partials, Roots};
+use num_complex::Complex64 as C64;
+
+/// The equation, the branch-ordered roots and the partials of F at each root.
+#[derive(Clone, Debug)]
+pub struct Samples {
+    pub n: usize,
+    pub eq: Vec<Option<EquationPoint<f64>>>,
+    pub roots: Vec<Option<Roots>>,
+    pub partials: Vec<Option<[Partials; MAX_ORDER]>>,
+}
+
+/// Everything at one instant off the grid.
+#[derive(Clone, Copy, Debug)]
+pub struct Point {
+    pub eq: EquationPoint<f64>,
+    pub roots: Roots,
+    pub partials: [Partials; MAX_ORDER],
+}
+
+impl Point {
+    /// dk_i/dt = −F_t/F_k.
+    pub fn dk(&self, i: usize) -> C64 {
+        -self.partials[i].ft / self.partials[i].fk
+    }
+}
+
+pub fn partials_all(eq: &EquationPoint<f64>, r: &Roots) -> [Partials; MAX_ORDER] {
+    let zero = C64::new(0.0, 0.0);
+    let mut p = [Partials {
+        fk: zero,
+        fkk: zero,
+        ft: zero,
+        fkt: zero,
+    }; MAX_ORDER];
+    for i in 0..eq.n {
+        p[i] = roots::partials(&eq.a, &eq.da, eq.n, r[i]);
+    }
+    p
+}
+
+/// The equation and roots at t, matched to the branch predictions `pred`.
+pub fn point_at(dec: &Decoupler, t: f64, pred: &Roots) -> Option<Point> {
+    let eq = dec.at(t).ok()?;
+    let r = roots::solve_matched(&eq.a, eq.n, pred)?;
+    Some(Point {
+        partials: partials_all(&eq, &r),
+        eq,
+        roots: r,
+    })
+}
+
+impl Samples {
+    pub fn compute(dec: &Decoupler, t: &[f64]) -> Result<Self, AnalysisError> {
+        let n = dec.order();
+        let len = t.len();
+        let mut eqs = Vec::with_capacity(len);
+        let mut rts: Vec<Option<Roots>> = Vec::with_capacity(len);
+        let mut parts = Vec::with_capacity(len);
+        let mut prev: Option<(Roots, Roots)> = None; // roots, dk
+        let mut prev_t = t.first().copied().unwrap_or(0.0);
+        for &tj in t {
+            let eq = dec.at(tj).ok();
+            let Some(e) = eq else {
+                eqs.push(None);
+                rts.push(None);
+                parts.push(None);
+                continue;
+            };
+            let a_c: [C64; MAX_ORDER] = std::array::from_fn(|j| C64::new(e.a[j], 0.0));
+            let pred = match &prev {
+                Some((r, dk)) => predict(r, dk, n, tj - prev_t),
+                None => roots::initial_guess(&a_c, n),
+            };
+            let r = roots::solve_matched(&e.a, n, &pred)
+                .ok_or(AnalysisError::RootsFailed { t: tj })?;
+            let p = partials_all(&e, &r);
+            let mut dk = [C64::new(0.0, 0.0); MAX_ORDER];
+            for i in 0..n {
+                dk[i] = -p[i].ft / p[i].fk;
+            }
+            prev = Some((r, dk));
+            prev_t = tj;
+            eqs.push(Some(e));
+            rts.push(Some(r));
+            parts.push(Some(p));
+        }
+        Ok(Self {
+            n,
+            eq: eqs,
+            roots: rts,
+            partials: parts,
+        })
+    }
+
+    pub fn point(&self, j: usize) -> Option<Point> {
+        Some(Point {
+            eq: self.eq[j]?,
+            roots: self.roots[j]?,
+            partials: self.partials[j]?,
+        })
+    }
+}
+
+/// Linear prediction from the slope, unless the step would carry a root more than a
+/// quarter of the way to its nearest neighbour (near a double root the slope is
+/// unbounded and the plain previous value predicts better).
+pub fn predict(r: &Roots, dk: &Roots, n: usize, h: f64) -> Roots {
+    let mut p = *r;
+    for i in 0..n {
+        let step = dk[i] * h;
+        let mut nearest = f64::INFINITY;
+        for j in 0..n {
+            if j != i {
+                nearest = nearest.min((r[i] - r[j]).norm());
+            }
+        }
+        if step.re.is_finite() && step.im.is_finite() && step.norm() < 0.25 * nearest {
+            p[i] = r[i] + step;
+        }
+    }
+    p
+}

@@ -1,0 +1,155 @@
+//! The solved scenario: the one thing the exporter, the renderer's views and the
+//! explorer all read.
+
+use crate::model::{Dof, Output};
+use num_complex::Complex64 as C64;
+
+/// A point where two root branches coalesce: a real pair turns into a conjugate pair
+/// (or back) and the multiple-scales amplitude (∂F/∂k)^{−1/2} blows up.
+#[derive(Clone, Debug, PartialEq)]
+pub struct TransitionPoint {
+    pub t: f64,
+    /// The double root k_c.
+    pub root: C64,
+    /// The two branch columns that meet.
+    pub branches: (usize, usize),
+    /// Real pair → complex pair as t increases (false: complex → real).
+    pub real_to_complex: bool,
+}
+
+/// A regular singular point of the scalar equation (det O = 0): one branch has a
+/// simple pole k ≈ r/(t − t_s).
+#[derive(Clone, Debug, PartialEq)]
+pub struct SingularPoint {
+    pub t: f64,
+    /// The branch through infinity.
+    pub branch: usize,
+    /// Its residue r (an integer for an apparent singularity).
+    pub residue: f64,
+}
+
+/// One root branch as a polyline for the locus: the grid samples plus extra samples
+/// close to transition points, so the drawn branches meet at the double root.
+/// `None` breaks the line (a pole at a singular point).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct RootBranch {
+    pub points: Vec<Option<(f64, C64)>>,
+}
+
+/// The output variable's responses on the grid; `None` where a value does not exist
+/// (a singular point, a blow-up).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Responses {
+    pub exact: Vec<f64>,
+    pub frozen: Vec<Option<f64>>,
+    pub fast: Vec<Option<f64>>,
+    pub composite: Vec<Option<f64>>,
+    pub composite_gamma1: Vec<Option<f64>>,
+}
+
+impl Responses {
+    /// The approximations with their export names.
+    pub fn approximations(&self) -> [(&'static str, &Vec<Option<f64>>); 4] {
+        [
+            ("frozen", &self.frozen),
+            ("fast", &self.fast),
+            ("composite", &self.composite),
+            ("composite_gamma1", &self.composite_gamma1),
+        ]
+    }
+}
+
+/// Relative RMS error of an approximation over the samples where it exists.
+pub fn relative_rms_error(approx: &[Option<f64>], exact: &[f64]) -> Option<f64> {
+    let rms_exact = (exact.iter().map(|y| y * y).sum::<f64>() / exact.len().max(1) as f64).sqrt();
+    let mut s = 0.0;
+    let mut count = 0usize;
+    for (a, y) in approx.iter().zip(exact) {
+        if let Some(a) = a {
+            s += (a - y) * (a - y);
+            count += 1;
+        }
+    }
+    if count == 0 || rms_exact == 0.0 {
+        return None;
+    }
+    Some((s / count as f64).sqrt() / rms_exact)
+}
+
+/// Everything computed for one scenario.
+#[derive(Clone, Debug, Default)]
+pub struct Solution {
+    pub name: String,
+    pub dof: Option<Dof>,
+    pub output: Option<Output>,
+    pub order: usize,
+    pub t: Vec<f64>,
+    pub velocity: Vec<f64>,
+    /// a₀ … a_{n−1} per sample; `None` where the decoupling is singular.
+    pub coefficients: Vec<Option<Vec<f64>>>,
+    /// Branch-ordered roots per sample (column i is branch i).
+    pub roots: Vec<Option<Vec<C64>>>,
+    /// τ_{1i}(t) = ∫ k_i dt per sample and branch.
+    pub clocks: Vec<Vec<Option<C64>>>,
+    /// The composite amplitude A_i = (∂F/∂k)^{−1/2} γ_i per sample and branch.
+    pub amplitudes: Vec<Vec<Option<C64>>>,
+    /// (∂F/∂k)^{−1/2}, continued along each branch (the γ = 1 amplitude).
+    pub amplitudes_gamma1: Vec<Vec<Option<C64>>>,
+    /// The constants c_i of the composite (with A_i) and of the fast solution.
+    pub c_composite: Vec<C64>,
+    pub c_fast: Vec<C64>,
+    pub responses: Responses,
+    /// Exact physical state u, w, θ, q.
+    pub state: [Vec<f64>; 4],
+    pub transition_points: Vec<TransitionPoint>,
+    pub singular_points: Vec<SingularPoint>,
+    pub locus: Vec<RootBranch>,
+    /// Things the user should know that are not errors.
+    pub warnings: Vec<String>,
+}
+
+impl Solution {
+    /// Samples of the time grid.
+    pub fn len(&self) -> usize {
+        self.t.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.t.is_empty()
+    }
+
+    /// The approximate variable impulse response of Eq. 4.27 (with the composite
+    /// amplitude of Eq. 2.12): ỹ(t, t_i), the response at t to a unit impulse at
+    /// sample `i` (y = … = y^(n−2) = 0, y^(n−1) = 1 just after it). `None` before
+    /// the impulse, where it does not exist, or where the c_i cannot be fixed.
+    pub fn impulse_response(&self, impulse: usize, observe: usize) -> Option<f64> {
+        let n = self.order;
+        if observe < impulse || n == 0 {
+            return None;
+        }
+        let roots = self.roots.get(impulse)?.as_ref()?;
+        let amp_i = &self.amplitudes[impulse];
+        let amp_t = &self.amplitudes[observe];
+        let tau_i = &self.clocks[impulse];
+        let tau_t = &self.clocks[observe];
+        // Solve Σ c_j A_j(t_i) k_j^m = δ_{m, n−1}.
+        let mut m = nalgebra::DMatrix::<C64>::zeros(n, n);
+        let mut rhs = nalgebra::DVector::<C64>::zeros(n);
+        for j in 0..n {
+            let a = amp_i[j]?;
+            let mut p = C64::new(1.0, 0.0);
+            for r in 0..n {
+                m[(r, j)] = a * p;
+                p *= roots[j];
+            }
+        }
+        rhs[n - 1] = C64::new(1.0, 0.0);
+        let c = m.lu().solve(&rhs)?;
+        let mut y = C64::new(0.0, 0.0);
+        for j in 0..n {
+            let dtau = tau_t[j]? - tau_i[j]?;
+            y += c[j] * amp_t[j]? * dtau.exp();
+        }
+        y.re.is_finite().then_some(y.re)
+    }
+}

@@ -1,0 +1,198 @@
+//! The linearised longitudinal equations as x' = A(t) x.
+//!
+//! State x = (u, w, θ, q) in ft/s, ft/s, rad, rad/s (paper Eq. 3.2):
+//!
+//! ```text
+//! u' = X_u u + X_w w − g θ
+//! w' = Z_u u + Z_w w + V q
+//! θ' = q
+//! q' = M_u u + M_w w + M_q q + M_ẇ w'
+//! ```
+//!
+//! With two degrees of freedom (Eq. 4.15) the plunge decouples: w' = Z_w w, and
+//! Z_u, M_w, X_w, M_ẇ and the V q coupling play no part.
+
+use super::derivatives::{Derivative as D, Derivatives};
+use super::jet::{Field, Jet};
+use super::schedule::VelocityLaw;
+
+pub const STATE_NAMES: [&str; 4] = ["u", "w", "theta", "q"];
+pub const U: usize = 0;
+pub const W: usize = 1;
+pub const THETA: usize = 2;
+pub const Q: usize = 3;
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Dof {
+    Two,
+    Three,
+}
+
+impl Dof {
+    pub fn number(self) -> u32 {
+        match self {
+            Dof::Two => 2,
+            Dof::Three => 3,
+        }
+    }
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Output {
+    U,
+    W,
+    Theta,
+}
+
+impl Output {
+    pub fn name(self) -> &'static str {
+        match self {
+            Output::U => "u",
+            Output::W => "w",
+            Output::Theta => "theta",
+        }
+    }
+
+    pub fn state_index(self) -> usize {
+        match self {
+            Output::U => U,
+            Output::W => W,
+            Output::Theta => THETA,
+        }
+    }
+
+    pub fn unit(self) -> &'static str {
+        match self {
+            Output::U | Output::W => "ft/s",
+            Output::Theta => "rad",
+        }
+    }
+}
+
+/// Everything that defines A(t).
+#[derive(Clone, Debug, PartialEq)]
+pub struct LinearModel {
+    pub dof: Dof,
+    pub g: f64,
+    pub law: VelocityLaw,
+    pub derivatives: Derivatives,
+}
+
+/// A(t) restricted to the states coupled with the output, entries as jets.
+pub type JetMatrix<T, const N: usize> = [[Jet<T, N>; 4]; 4];
+
+impl LinearModel {
+    /// The states whose equations couple with `output`: the scalar equation's order
+    /// is their number (2-DOF u, θ: 3; 2-DOF w: 1; 3-DOF: 4).
+    pub fn subsystem(&self, output: Output) -> &'static [usize] {
+        match (self.dof, output) {
+            (Dof::Two, Output::W) => &[W],
+            (Dof::Two, _) => &[U, THETA, Q],
+            (Dof::Three, _) => &[U, W, THETA, Q],
+        }
+    }
+
+    pub fn order(&self, output: Output) -> usize {
+        self.subsystem(output).len()
+    }
+
+    /// The full 4×4 A(t) as jets (orders 0 … N − 1 exact).
+    pub fn a_jet<T: Field, const N: usize>(&self, t: T) -> JetMatrix<T, N> {
+        let tj = Jet::<T, N>::variable(t);
+        let v = self.law.eval(&tj);
+        let d = |k: D| self.derivatives.get(k).eval(&v);
+        let zero = Jet::zero();
+        let mut a = [[zero; 4]; 4];
+        a[U][U] = d(D::Xu);
+        a[U][THETA] = Jet::constant(T::from_f64(-self.g));
+        a[THETA][Q] = Jet::constant(T::one());
+        a[W][W] = d(D::Zw);
+        match self.dof {
+            Dof::Two => {
+                a[Q][U] = d(D::Mu);
+                a[Q][Q] = d(D::Mq);
+            }
+            Dof::Three => {
+                let zu = d(D::Zu);
+                let zw = a[W][W];
+                let mwd = d(D::Mwdot);
+                a[U][W] = d(D::Xw);
+                a[W][U] = zu;
+                a[W][Q] = v;
+                a[Q][U] = d(D::Mu) + mwd * zu;
+                a[Q][W] = d(D::Mw) + mwd * zw;
+                a[Q][Q] = d(D::Mq) + mwd * v;
+            }
+        }
+        a
+    }
+
+    /// A(t) values only, for the integrator's right-hand side.
+    pub fn a_value(&self, t: f64) -> [[f64; 4]; 4] {
+        let v = self.law.eval_f64(t);
+        let d = |k: D| self.derivatives.get(k).eval_f64(v);
+        let mut a = [[0.0; 4]; 4];
+        a[U][U] = d(D::Xu);
+        a[U][THETA] = -self.g;
+        a[THETA][Q] = 1.0;
+        a[W][W] = d(D::Zw);
+        match self.dof {
+            Dof::Two => {
+                a[Q][U] = d(D::Mu);
+                a[Q][Q] = d(D::Mq);
+            }
+            Dof::Three => {
+                let zu = d(D::Zu);
+                let zw = a[W][W];
+                let mwd = d(D::Mwdot);
+                a[U][W] = d(D::Xw);
+                a[W][U] = zu;
+                a[W][Q] = v;
+                a[Q][U] = d(D::Mu) + mwd * zu;
+                a[Q][W] = d(D::Mw) + mwd * zw;
+                a[Q][Q] = d(D::Mq) + mwd * v;
+            }
+        }
+        a
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::Rational;
+
+    #[test]
+    fn jet_and_value_agree() {
+        let mut derivatives = Derivatives::default();
+        derivatives.set(D::Xu, Rational::constant(-0.2));
+        derivatives.set(D::Zw, Rational::polynomial(vec![-0.1, -0.004]));
+        derivatives.set(
+            D::Zu,
+            Rational {
+                num: vec![0.0, -0.25],
+                den: vec![10.0, 1.0],
+            },
+        );
+        derivatives.set(D::Mwdot, Rational::constant(-0.001));
+        let m = LinearModel {
+            dof: Dof::Three,
+            g: 32.2,
+            law: VelocityLaw::Hyperbolic {
+                v0: 0.0,
+                v1: 150.0,
+                t_half: 10.0,
+            },
+            derivatives,
+        };
+        let aj = m.a_jet::<f64, 3>(4.0);
+        let av = m.a_value(4.0);
+        for i in 0..4 {
+            for j in 0..4 {
+                assert!((aj[i][j].value() - av[i][j]).abs() < 1e-14, "{i},{j}");
+            }
+        }
+        // w' = … + V q with V = 150·4/14
+        assert!((av[W][Q] - 600.0 / 14.0).abs() < 1e-12);
+    }
+}

@@ -1,0 +1,85 @@
+use super::*;
+
+const GOOD: &str = include_str!("../../assets/scenarios/table1-3dof-u-mw1.toml");
+
+fn err(text: &str) -> ScenarioError {
+    match Scenario::from_toml_str(text, "case.toml") {
+        Ok(_) => panic!("expected an error for:\n{text}"),
+        Err(e) => e,
+    }
+}
+
+#[test]
+fn shipped_scenario_parses_and_round_trips() {
+    let s = Scenario::from_toml_str(GOOD, "good.toml").expect("valid");
+    assert_eq!(s.order(), 4);
+    assert_eq!(s.time.samples, 2001);
+    let again = Scenario::from_toml_str(&s.to_toml(), "again.toml").expect("round trip");
+    assert_eq!(s, again);
+}
+
+#[test]
+fn unknown_key_names_key_and_line() {
+    let text = GOOD.replace("t_half = 10.0", "t_half = 10.0\nt_halff = 3.0");
+    let e = err(&text);
+    assert_eq!(e.key, "velocity.t_halff", "{e}");
+    let line = text.lines().position(|l| l.starts_with("t_halff")).unwrap() + 1;
+    assert_eq!(e.line, Some(line), "{e}");
+}
+
+#[test]
+fn wrong_type_and_missing_key() {
+    let e = err(&GOOD.replace("samples = 2001", "samples = \"many\""));
+    assert!(e.key.contains("time.samples"), "{e}");
+    assert!(e.line.is_some());
+    let e = err(&GOOD.replace("end = 60.0\n", ""));
+    assert_eq!(e.key, "time.end", "{e}");
+}
+
+#[test]
+fn non_finite_and_ranges() {
+    let e = err(&GOOD.replace("X_u = { num = [-0.2] }", "X_u = { num = [nan] }"));
+    assert_eq!(e.key, "derivatives.X_u.num[0]", "{e}");
+    let e = err(&GOOD.replace("samples = 2001", "samples = 1"));
+    assert_eq!(e.key, "time.samples");
+    let e = err(&GOOD.replace("end = 60.0", "end = 1.0"));
+    assert_eq!(e.key, "time.end");
+    let e = err(&GOOD.replace("end = 60.0", "end = inf"));
+    assert_eq!(e.key, "time.end");
+}
+
+#[test]
+fn initial_forms() {
+    let e = err(&GOOD.replace("output = [0.0, 1.0, 0.0, 0.0]", "output = [0.0, 1.0]"));
+    assert_eq!(e.key, "initial.output", "{e}");
+    let e = err(&GOOD.replace(
+        "output = [0.0, 1.0, 0.0, 0.0]",
+        "output = [0.0, 1.0, 0.0, 0.0]\nstate = { u = 1.0, w = 0.0, theta = 0.0, q = 0.0 }",
+    ));
+    assert_eq!(e.key, "initial", "{e}");
+    let e = err(&GOOD.replace("output = [0.0, 1.0, 0.0, 0.0]", ""));
+    assert_eq!(e.key, "initial", "{e}");
+}
+
+#[test]
+fn singular_law_and_vanishing_denominator() {
+    let e = err(&GOOD.replace("t_half = 10.0", "t_half = -20.0"));
+    assert_eq!(e.key, "velocity.t_half", "{e}");
+    assert!(e.message.contains("singular"), "{e}");
+    // den = 100 − V vanishes at V = 100 ft/s, inside 0 … 150.
+    let e = err(&GOOD.replace("den = [10.0, 1.0]", "den = [100.0, -1.0]"));
+    assert_eq!(e.key, "derivatives.Z_u.den", "{e}");
+    assert!(e.message.contains("vanishes"), "{e}");
+    // a key of another law
+    let e = err(&GOOD.replace("t_half = 10.0", "t_half = 10.0\naccel = 2.0"));
+    assert_eq!(e.key, "velocity.accel", "{e}");
+}
+
+#[test]
+fn message_names_file_key_and_line() {
+    let e = err(&GOOD.replace("dof = 3", "dof = 5"));
+    let text = e.to_string();
+    assert!(text.starts_with("case.toml:"), "{text}");
+    assert!(text.contains("`dof`"), "{text}");
+    assert_eq!(e.line, Some(2));
+}
