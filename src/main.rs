@@ -9,12 +9,22 @@ use vtol_transition::export;
 use vtol_transition::scenario::{Scenario, ScenarioError};
 
 #[derive(Parser)]
-#[command(name = "vtol", version, about = "Multiple time scales for VTOL transition dynamics (Ramnath)")]
+#[command(
+    name = "vtol",
+    version,
+    about = "Multiple time scales for VTOL transition dynamics (Ramnath)"
+)]
 struct Cli {
     #[command(subcommand)]
     command: Option<Command>,
     /// Scenario to open in the explorer.
     scenario: Option<PathBuf>,
+    /// Explorer: close after N frames with a result on screen (end-to-end tests).
+    #[arg(long, value_name = "N")]
+    frames: Option<u64>,
+    /// Explorer: write the last frame to this PNG (with --frames; alone: after 10 frames).
+    #[arg(long, value_name = "FILE.png")]
+    screenshot: Option<PathBuf>,
 }
 
 #[derive(Subcommand)]
@@ -76,8 +86,9 @@ fn run(cli: Cli) -> Result<(), Failure> {
             let sol = analysis::solve(&s).map_err(|e| analysis_failure(&scenario, e))?;
             let text = serde_json::to_string(&export::to_json(&sol)).context("serialising")?;
             match out {
-                Some(p) => std::fs::write(&p, text)
-                    .with_context(|| format!("writing {}", p.display()))?,
+                Some(p) => {
+                    std::fs::write(&p, text).with_context(|| format!("writing {}", p.display()))?
+                }
                 None => println!("{text}"),
             }
             Ok(())
@@ -104,9 +115,16 @@ fn run(cli: Cli) -> Result<(), Failure> {
             );
             Ok(())
         }
-        None => Err(Failure::Other(anyhow::anyhow!(
-            "the interactive explorer is not built yet; use `vtol export` or `vtol bench`"
-        ))),
+        None => {
+            let opts = vtol_transition::app::Options {
+                frames: cli.frames.or(cli.screenshot.as_ref().map(|_| 10)),
+                screenshot: cli.screenshot,
+            };
+            vtol_transition::app::run(cli.scenario.as_deref(), opts).map_err(|e| match e {
+                vtol_transition::app::AppError::BadScenario(m) => Failure::BadInput(m),
+                other => Failure::Other(other.into()),
+            })
+        }
     }
 }
 

@@ -280,7 +280,11 @@ pub fn partials(a: &[f64], da: &[f64], n: usize, k: C64) -> Partials {
         pw[j] = pw[j - 1] * k;
     }
     fk *= pw[n - 1];
-    fkk = if n >= 2 { fkk * pw[n - 2] } else { C64::new(0.0, 0.0) };
+    fkk = if n >= 2 {
+        fkk * pw[n - 2]
+    } else {
+        C64::new(0.0, 0.0)
+    };
     for j in 0..n {
         let jf = j as f64;
         ft += da[j] * pw[j];

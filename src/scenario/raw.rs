@@ -89,7 +89,11 @@ fn num(key: &str, v: &Spanned<f64>) -> Result<f64, Problem> {
     if x.is_finite() {
         Ok(x)
     } else {
-        Err(at(key, v.span(), format!("must be a finite number (got {x})")))
+        Err(at(
+            key,
+            v.span(),
+            format!("must be a finite number (got {x})"),
+        ))
     }
 }
 
@@ -213,10 +217,7 @@ pub(super) fn parse(text: &str) -> Result<Scenario, Problem> {
         return Err(at(
             "time.samples",
             rt.samples.span(),
-            format!(
-                "must be in 2 ..= {} (got {samples})",
-                TimeGrid::MAX_SAMPLES
-            ),
+            format!("must be in 2 ..= {} (got {samples})", TimeGrid::MAX_SAMPLES),
         ));
     }
     let time = TimeGrid {
@@ -351,8 +352,7 @@ fn parse_law(v: &Spanned<RawVelocity>) -> Result<VelocityLaw, Problem> {
         ("accel", &rv.accel),
         ("t_scale", &rv.t_scale),
     ];
-    let (law_keys, build): (&[&str], fn(&[f64]) -> VelocityLaw) = match rv.law.get_ref().as_str()
-    {
+    let (law_keys, build): (&[&str], fn(&[f64]) -> VelocityLaw) = match rv.law.get_ref().as_str() {
         "hyperbolic" => (&["v0", "v1", "t_half"], |x| VelocityLaw::Hyperbolic {
             v0: x[0],
             v1: x[1],

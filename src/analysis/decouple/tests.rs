@@ -39,7 +39,12 @@ fn eq_4_18_two_dof_u() {
         let p3 = 1.0 + 0.1 * t;
         let want = [0.483 / p3, (0.02 + 0.0122 * t) / p3, (0.3 + 0.081 * t) / p3];
         for j in 0..3 {
-            assert!(close(e.a[j], want[j], TIGHT), "t={t} a{j}: {} vs {}", e.a[j], want[j]);
+            assert!(
+                close(e.a[j], want[j], TIGHT),
+                "t={t} a{j}: {} vs {}",
+                e.a[j],
+                want[j]
+            );
         }
         // da/dt of a₀ = 0.483/(1 + 0.1t)
         assert!(close(e.da[0], -0.0483 / (p3 * p3), TIGHT), "t={t}");
@@ -63,11 +68,19 @@ fn eq_4_19_two_dof_theta_with_its_misprint() {
             (0.4 + 0.081 * t) / p,
         ];
         for j in 0..3 {
-            assert!(close(e.a[j], want[j], TIGHT), "t={t} a{j}: {} vs {}", e.a[j], want[j]);
+            assert!(
+                close(e.a[j], want[j], TIGHT),
+                "t={t} a{j}: {} vs {}",
+                e.a[j],
+                want[j]
+            );
         }
         let misprint = (0.081 + 0.0183 * t + 0.00122 * t * t) / (p * p);
         if t > 0.0 {
-            assert!(!close(e.a[1], misprint, 1e-3), "the printed 0.0183 must not fit");
+            assert!(
+                !close(e.a[1], misprint, 1e-3),
+                "the printed 0.0183 must not fit"
+            );
         }
     }
 }
@@ -151,7 +164,11 @@ fn eq_4_26_factors_of_p4_and_p3() {
         let e = d.at(t).expect("regular");
         let printed = (2.0 - 1.35 * t - 0.232 * t * t + 0.02643 * t.powi(3))
             / ((10.0 + t) * (-0.2 + 0.0175 * t) * t);
-        assert!(close(e.a[3], printed, 2e-3), "t={t}: {} vs {printed}", e.a[3]);
+        assert!(
+            close(e.a[3], printed, 2e-3),
+            "t={t}: {} vs {printed}",
+            e.a[3]
+        );
     }
     // p₄'s factor (−0.2 + 0.0175t) vanishes at t = 0.2/0.0175 = 11.4286 — the singular
     // point the text names: det O changes sign there.
@@ -173,7 +190,12 @@ fn misprints_of_eq_4_26_lower_coefficients_are_not_followed() {
     let p2 = (60.0 + 13.7 * t - 10.4875 * t * t + 4.19 * t.powi(3) - 0.9988 * t.powi(4)
         + 0.058 * t.powi(5))
         * (10.0 + 16.0 * t);
-    assert!(!close(e.a[2], p2 / p4, 0.05), "a2 {} vs printed {}", e.a[2], p2 / p4);
+    assert!(
+        !close(e.a[2], p2 / p4, 0.05),
+        "a2 {} vs printed {}",
+        e.a[2],
+        p2 / p4
+    );
 }
 
 #[test]

@@ -1,0 +1,1249 @@
+//! The explorer's egui UI: editor panel, time bar, views, help, shortcuts. It runs
+//! on any [`egui::Context`] (the window in [`super::window`], or a bare context in
+//! tests), owns the document and talks to the solver thread.
+
+use super::files::{self, DialogPurpose, Dialogs, SHIPPED};
+use super::settings::Settings;
+use super::solver::{SolverHandle, WakeFn};
+use super::state::{Cursor, Document, Results, index_at};
+use super::views_panel::{self, Frame, Views};
+use crate::model::{Derivative, Dof, Output, Rational, VelocityLaw};
+use crate::scenario::{InitialCondition, Scenario};
+use egui::{Color32, Key, KeyboardShortcut, Modifiers, RichText, Slider, SliderClamping, Ui};
+use std::path::PathBuf;
+use std::sync::Arc;
+use std::time::{Duration, Instant};
+
+/// The shortcuts, as listed in the help panel.
+pub const SHORTCUTS: [(&str, &str); 11] = [
+    ("Space", "play / pause the time cursor"),
+    ("← / →", "step the time cursor (1 % of the window)"),
+    ("Home / End", "cursor to the start / end"),
+    ("D", "transition-point demo"),
+    ("P", "pin the current result (again: unpin)"),
+    ("R", "reset all views (pan, zoom, orbit)"),
+    ("Ctrl+O", "open a scenario file"),
+    ("Ctrl+S", "save (a shipped case: save as)"),
+    ("Ctrl+Shift+S", "save as"),
+    ("Ctrl+Z", "reset every edit to the scenario as loaded"),
+    ("F1", "show / hide this help"),
+];
+
+const OPEN: KeyboardShortcut = KeyboardShortcut::new(Modifiers::COMMAND, Key::O);
+const SAVE: KeyboardShortcut = KeyboardShortcut::new(Modifiers::COMMAND, Key::S);
+const SAVE_AS: KeyboardShortcut =
+    KeyboardShortcut::new(Modifiers::COMMAND.plus(Modifiers::SHIFT), Key::S);
+const RESET_ALL: KeyboardShortcut = KeyboardShortcut::new(Modifiers::COMMAND, Key::Z);
+
+/// The whole explorer.
+pub struct Explorer {
+    pub doc: Document,
+    pub cursor: Cursor,
+    pub results: Results,
+    pub solver: SolverHandle,
+    pub settings: Settings,
+    pub views: Views,
+    pub help_open: bool,
+    dialogs: Dialogs,
+    /// The scenario last handed to the solver (edits are detected against it).
+    sent: Option<Scenario>,
+    /// Why the edited scenario was not sent (it fails `Scenario::validate`).
+    invalid: Option<String>,
+    /// A transient note (saved, exported, could not open …) and when it was set.
+    note: Option<(String, bool, Instant)>,
+    /// A document waiting for "discard unsaved changes?".
+    pending: Option<Document>,
+    path_text: String,
+}
+
+impl Explorer {
+    pub fn new(doc: Document, settings: Settings, wake: Arc<WakeFn>) -> Self {
+        let mut e = Self {
+            cursor: Cursor {
+                t: doc.scenario.time.start,
+                ..Default::default()
+            },
+            doc,
+            results: Results::default(),
+            solver: SolverHandle::spawn(wake.clone()),
+            settings,
+            views: Views::default(),
+            help_open: false,
+            dialogs: Dialogs::new(wake),
+            sent: None,
+            invalid: None,
+            note: None,
+            pending: None,
+            path_text: String::new(),
+        };
+        e.settings.last_scenario = Some(e.doc.settings_key());
+        e.sync_solver();
+        e
+    }
+
+    pub fn title(&self) -> String {
+        self.doc.title()
+    }
+
+    /// Whether frames must keep coming (play, a demo, a solve in flight).
+    pub fn animating(&self) -> bool {
+        self.cursor.playing
+    }
+
+    /// Sends the edited scenario to the solver if it changed and is valid.
+    fn sync_solver(&mut self) {
+        if self.sent.as_ref() == Some(&self.doc.scenario) {
+            return;
+        }
+        self.sent = Some(self.doc.scenario.clone());
+        match self.doc.scenario.validate() {
+            Ok(()) => {
+                self.invalid = None;
+                self.solver.submit(self.doc.scenario.clone());
+            }
+            Err(e) => self.invalid = Some(format!("{}: {}", e.key, e.message)),
+        }
+    }
+
+    /// Takes in finished solves and dialogs.
+    pub fn poll(&mut self) {
+        if let Some(r) = self.solver.poll() {
+            self.results.apply(r);
+        }
+        while let Some(d) = self.dialogs.poll() {
+            if let Some(path) = d.path {
+                self.on_path_chosen(d.purpose, path);
+            }
+        }
+    }
+
+    fn set_note(&mut self, text: impl Into<String>, error: bool) {
+        let text = text.into();
+        if error {
+            log::warn!("{text}");
+        }
+        self.note = Some((text, error, Instant::now()));
+    }
+
+    fn replace_document(&mut self, doc: Document) {
+        if self.doc.dirty() {
+            self.pending = Some(doc);
+        } else {
+            self.install_document(doc);
+        }
+    }
+
+    fn install_document(&mut self, doc: Document) {
+        self.doc = doc;
+        self.cursor = Cursor {
+            t: self.doc.scenario.time.start,
+            speed: self.cursor.speed,
+            ..Default::default()
+        };
+        self.views.reset();
+        self.settings.last_scenario = Some(self.doc.settings_key());
+        self.sync_solver();
+    }
+
+    fn start_dir(&self) -> Option<PathBuf> {
+        self.doc
+            .save_path()
+            .and_then(|p| p.parent())
+            .filter(|d| !d.as_os_str().is_empty())
+            .map(|d| d.to_path_buf())
+            .or_else(|| std::env::current_dir().ok())
+    }
+
+    pub fn open_dialog(&mut self) {
+        let dir = self.start_dir();
+        self.dialogs.show(DialogPurpose::Open, dir, "");
+    }
+
+    pub fn save(&mut self) {
+        match self.doc.save_path().map(|p| p.to_path_buf()) {
+            Some(p) => self.save_to(p),
+            None => self.save_as_dialog(),
+        }
+    }
+
+    pub fn save_as_dialog(&mut self) {
+        let dir = self.start_dir();
+        let name = self.doc.file_name();
+        self.dialogs.show(DialogPurpose::SaveAs, dir, &name);
+    }
+
+    fn save_to(&mut self, p: PathBuf) {
+        match self.doc.save_to(&p) {
+            Ok(()) => {
+                self.settings.last_scenario = Some(self.doc.settings_key());
+                self.set_note(format!("saved {}", p.display()), false);
+            }
+            Err(e) => self.set_note(format!("cannot save {}: {e}", p.display()), true),
+        }
+    }
+
+    fn export_dialog(&mut self, purpose: DialogPurpose) {
+        let stem = self.doc.file_name().trim_end_matches(".toml").to_string();
+        let ext = match purpose {
+            DialogPurpose::ExportCsv => "csv",
+            DialogPurpose::ExportPng => "png",
+            _ => "json",
+        };
+        let dir = self.start_dir();
+        self.dialogs.show(purpose, dir, &format!("{stem}.{ext}"));
+    }
+
+    fn on_path_chosen(&mut self, purpose: DialogPurpose, path: PathBuf) {
+        match purpose {
+            DialogPurpose::Open => match Document::open(&path) {
+                Ok(d) => self.replace_document(d),
+                Err(e) => self.set_note(e, true),
+            },
+            DialogPurpose::SaveAs => self.save_to(path),
+            DialogPurpose::ExportJson | DialogPurpose::ExportCsv => self.export_to(purpose, &path),
+            DialogPurpose::ExportPng => {
+                self.set_note("PNG export needs the wgpu renderer (not built yet)", true)
+            }
+        }
+    }
+
+    /// Writes the current solution as JSON (export.md) or CSV.
+    pub fn export_to(&mut self, purpose: DialogPurpose, path: &std::path::Path) {
+        let Some(sol) = self.results.current.clone() else {
+            self.set_note("nothing to export yet", true);
+            return;
+        };
+        let text = match purpose {
+            DialogPurpose::ExportCsv => files::to_csv(&sol),
+            _ => match serde_json::to_string_pretty(&crate::export::to_json(&sol)) {
+                Ok(t) => t,
+                Err(e) => {
+                    self.set_note(format!("cannot serialise: {e}"), true);
+                    return;
+                }
+            },
+        };
+        match files::write_atomic(path, text.as_bytes()) {
+            Ok(()) => self.set_note(format!("exported {}", path.display()), false),
+            Err(e) => self.set_note(format!("cannot write {}: {e}", path.display()), true),
+        }
+    }
+
+    pub fn start_demo(&mut self) {
+        match self.results.current.clone() {
+            Some(sol) if self.cursor.start_demo(&sol) => {}
+            _ => self.set_note("this result has no transition point", true),
+        }
+    }
+
+    fn time_range(&self) -> (f64, f64) {
+        match &self.results.current {
+            Some(s) if !s.t.is_empty() => (s.t[0], s.t[s.t.len() - 1]),
+            _ => (self.doc.scenario.time.start, self.doc.scenario.time.end),
+        }
+    }
+
+    fn shortcuts(&mut self, ui: &mut Ui) {
+        let ctx = ui.ctx().clone();
+        let (open, save_as, save, reset_all) = ctx.input_mut(|i| {
+            (
+                i.consume_shortcut(&OPEN),
+                i.consume_shortcut(&SAVE_AS),
+                i.consume_shortcut(&SAVE),
+                i.consume_shortcut(&RESET_ALL),
+            )
+        });
+        if open {
+            self.open_dialog();
+        }
+        if save_as {
+            self.save_as_dialog();
+        } else if save {
+            self.save();
+        }
+        if reset_all {
+            self.doc.reset_all();
+        }
+        if ctx.text_edit_focused() {
+            return;
+        }
+        let (start, end) = self.time_range();
+        let step = (end - start) * 0.01;
+        let keys = ctx.input_mut(|i| {
+            [
+                Key::Space,
+                Key::ArrowLeft,
+                Key::ArrowRight,
+                Key::Home,
+                Key::End,
+                Key::D,
+                Key::P,
+                Key::R,
+                Key::F1,
+            ]
+            .map(|k| i.consume_key(Modifiers::NONE, k))
+        });
+        let [space, left, right, home, end_k, demo, pin, reset, help] = keys;
+        if space {
+            self.cursor.toggle_play(start, end);
+        }
+        if left {
+            self.cursor.scrub((self.cursor.t - step).max(start));
+        }
+        if right {
+            self.cursor.scrub((self.cursor.t + step).min(end));
+        }
+        if home {
+            self.cursor.scrub(start);
+        }
+        if end_k {
+            self.cursor.scrub(end);
+        }
+        if demo {
+            self.start_demo();
+        }
+        if pin {
+            self.results.toggle_pin();
+        }
+        if reset {
+            self.views.reset();
+        }
+        if help {
+            self.help_open = !self.help_open;
+        }
+    }
+
+    /// One frame of UI.
+    pub fn ui(&mut self, ui: &mut Ui) {
+        self.poll();
+        self.shortcuts(ui);
+        let dt = ui.input(|i| i.stable_dt).min(0.1) as f64;
+        let (start, end) = self.time_range();
+        self.cursor.advance(dt, start, end);
+
+        egui::Panel::top("menu").show(ui, |ui| self.top_bar(ui));
+        egui::Panel::bottom("time").show(ui, |ui| self.time_bar(ui));
+        let panel = egui::Panel::left("editor")
+            .resizable(true)
+            .default_size(self.settings.layout.editor_width)
+            .show(ui, |ui| {
+                egui::ScrollArea::vertical().show(ui, |ui| self.editor(ui));
+            });
+        self.settings.layout.editor_width = panel.response.rect.width();
+        egui::CentralPanel::default().show(ui, |ui| self.views_ui(ui));
+        self.help_window(ui);
+        self.discard_window(ui);
+
+        self.sync_solver();
+        if self.cursor.playing {
+            ui.ctx().request_repaint();
+        }
+    }
+
+    fn top_bar(&mut self, ui: &mut Ui) {
+        egui::MenuBar::new().ui(ui, |ui| {
+            ui.menu_button("File", |ui| {
+                if ui.button("Open…  (Ctrl+O)").clicked() {
+                    self.open_dialog();
+                    ui.close();
+                }
+                if ui.button("Save  (Ctrl+S)").clicked() {
+                    self.save();
+                    ui.close();
+                }
+                if ui.button("Save as…  (Ctrl+Shift+S)").clicked() {
+                    self.save_as_dialog();
+                    ui.close();
+                }
+                ui.separator();
+                let has = self.results.current.is_some();
+                if ui
+                    .add_enabled(has, egui::Button::new("Export JSON…"))
+                    .clicked()
+                {
+                    self.export_dialog(DialogPurpose::ExportJson);
+                    ui.close();
+                }
+                if ui
+                    .add_enabled(has, egui::Button::new("Export CSV…"))
+                    .clicked()
+                {
+                    self.export_dialog(DialogPurpose::ExportCsv);
+                    ui.close();
+                }
+                ui.add_enabled(false, egui::Button::new("Export PNG…"))
+                    .on_disabled_hover_text("needs the wgpu renderer, which is not merged yet");
+            });
+            ui.menu_button("View", |ui| {
+                let l = &mut self.settings.layout;
+                ui.checkbox(&mut l.show_locus, "Root locus");
+                ui.checkbox(&mut l.show_response, "Response");
+                ui.checkbox(&mut l.show_velocity, "Velocity V(t)");
+                ui.checkbox(&mut l.show_locus_3d, "Locus in (σ, ω, t)");
+                ui.checkbox(&mut l.show_aircraft, "Aircraft");
+                ui.separator();
+                ui.label("Response traces");
+                ui.checkbox(&mut l.show_frozen, "frozen");
+                ui.checkbox(&mut l.show_fast, "fast");
+                ui.checkbox(&mut l.show_composite, "composite");
+                ui.checkbox(&mut l.show_composite_gamma1, "composite, γ = 1");
+                ui.separator();
+                if ui.button("Reset views  (R)").clicked() {
+                    self.views.reset();
+                }
+            });
+            if ui.button("Help (F1)").clicked() {
+                self.help_open = !self.help_open;
+            }
+            ui.separator();
+            if self.solver.busy() {
+                ui.add(egui::Spinner::new());
+                ui.label("computing…");
+            } else if let Some(d) = self.results.last_elapsed {
+                ui.label(format!("solved in {:.1} ms", d.as_secs_f64() * 1e3));
+            }
+            if self.dialogs.is_open() {
+                ui.label("(file dialog open)");
+            }
+            if let Some((text, error, at)) = &self.note {
+                if at.elapsed() < Duration::from_secs(6) {
+                    let c = if *error {
+                        Color32::from_rgb(255, 120, 80)
+                    } else {
+                        Color32::LIGHT_GREEN
+                    };
+                    ui.colored_label(c, text);
+                }
+            }
+        });
+        if let Some(e) = self.invalid.as_ref().or(self.results.error.as_ref()) {
+            ui.colored_label(
+                Color32::from_rgb(255, 110, 90),
+                format!("⚠ {e} — showing the last good result"),
+            );
+        }
+        let mut warnings = self.doc.scenario.warnings();
+        if let Some(s) = &self.results.current {
+            warnings.extend(s.warnings.iter().cloned());
+        }
+        for w in warnings {
+            ui.colored_label(Color32::from_rgb(230, 200, 80), format!("note: {w}"));
+        }
+    }
+
+    fn time_bar(&mut self, ui: &mut Ui) {
+        let (start, end) = self.time_range();
+        ui.horizontal(|ui| {
+            let label = if self.cursor.playing {
+                "⏸ Pause"
+            } else {
+                "▶ Play"
+            };
+            if ui.button(label).on_hover_text("Space").clicked() {
+                self.cursor.toggle_play(start, end);
+            }
+            let mut t = self.cursor.t;
+            let w = (ui.available_width() - 520.0).max(120.0);
+            ui.spacing_mut().slider_width = w;
+            let r = ui.add(
+                Slider::new(&mut t, start..=end)
+                    .text("t (s)")
+                    .max_decimals(3),
+            );
+            if r.changed() {
+                self.cursor.scrub(t);
+            }
+            ui.add(
+                egui::DragValue::new(&mut self.cursor.speed)
+                    .range(0.1..=100.0)
+                    .speed(0.1)
+                    .suffix(" s/s"),
+            )
+            .on_hover_text("play speed: scenario seconds per second");
+            if ui
+                .button("Transition-point demo")
+                .on_hover_text("D: jump before a transition point and play slowly through it")
+                .clicked()
+            {
+                self.start_demo();
+            }
+            let pin = if self.results.pinned.is_some() {
+                "Unpin"
+            } else {
+                "Pin"
+            };
+            if ui
+                .button(pin)
+                .on_hover_text("P: overlay this result, dimmed")
+                .clicked()
+            {
+                self.results.toggle_pin();
+            }
+        });
+        // V(t) and the frozen roots at the cursor.
+        if let Some(sol) = &self.results.current {
+            let j = index_at(&sol.t, self.cursor.t);
+            let v = sol.velocity.get(j).copied().unwrap_or(f64::NAN);
+            let roots = match sol.roots.get(j) {
+                Some(Some(r)) => r
+                    .iter()
+                    .map(|k| format!("{:.4}{:+.4}i", k.re, k.im))
+                    .collect::<Vec<_>>()
+                    .join(",  "),
+                _ => "— (singular)".into(),
+            };
+            ui.label(
+                RichText::new(format!(
+                    "t = {:.3} s   V(t) = {v:.2} ft/s   frozen roots: {roots}",
+                    self.cursor.t
+                ))
+                .monospace(),
+            );
+            if let Some(d) = &self.cursor.demo {
+                ui.label(format!(
+                    "demo: roots meet at t = {:.3} s (k = {:.4}) and split into a {} — the composite blows up there",
+                    d.point.t,
+                    d.point.root.re,
+                    if d.point.real_to_complex { "complex pair" } else { "real pair" }
+                ));
+            }
+        }
+    }
+
+    fn editor(&mut self, ui: &mut Ui) {
+        ui.heading("Scenario");
+        let current = match &self.doc.source {
+            super::state::Source::Shipped(n) => n.clone(),
+            super::state::Source::File(_) => "(file)".into(),
+        };
+        let mut chosen = None;
+        egui::ComboBox::from_id_salt("shipped")
+            .selected_text(current)
+            .width(260.0)
+            .show_ui(ui, |ui| {
+                for (name, _) in SHIPPED {
+                    if ui.selectable_label(false, name).clicked() {
+                        chosen = Some(name);
+                    }
+                }
+            });
+        if let Some(d) = chosen.and_then(Document::shipped) {
+            self.replace_document(d);
+        }
+        ui.horizontal(|ui| {
+            if ui.button("Open…").on_hover_text("Ctrl+O").clicked() {
+                self.open_dialog();
+            }
+            if ui.button("Save").on_hover_text("Ctrl+S").clicked() {
+                self.save();
+            }
+            if ui
+                .button("Save as…")
+                .on_hover_text("Ctrl+Shift+S")
+                .clicked()
+            {
+                self.save_as_dialog();
+            }
+            if ui
+                .add_enabled(self.doc.dirty(), egui::Button::new("Reset all"))
+                .on_hover_text("Ctrl+Z: back to the scenario as loaded")
+                .clicked()
+            {
+                self.doc.reset_all();
+            }
+        });
+        ui.horizontal(|ui| {
+            ui.add(
+                egui::TextEdit::singleline(&mut self.path_text)
+                    .hint_text("path/to/scenario.toml")
+                    .desired_width(170.0),
+            );
+            let p = PathBuf::from(self.path_text.trim());
+            let ok = !self.path_text.trim().is_empty();
+            if ui.add_enabled(ok, egui::Button::new("Open path")).clicked() {
+                match Document::open(&p) {
+                    Ok(d) => self.replace_document(d),
+                    Err(e) => self.set_note(e, true),
+                }
+            }
+            if ui.add_enabled(ok, egui::Button::new("Save to")).clicked() {
+                self.save_to(p);
+            }
+        })
+        .response
+        .on_hover_text("without a desktop file-dialog portal, type a path here");
+        ui.horizontal(|ui| {
+            ui.label("name");
+            ui.text_edit_singleline(&mut self.doc.scenario.name);
+        });
+        ui.separator();
+        self.model_editor(ui);
+        ui.separator();
+        self.law_editor(ui);
+        ui.separator();
+        self.time_editor(ui);
+        ui.separator();
+        self.initial_editor(ui);
+        ui.separator();
+        self.derivatives_editor(ui);
+    }
+
+    fn model_editor(&mut self, ui: &mut Ui) {
+        ui.heading("Model");
+        let mut dof = self.doc.scenario.model.dof;
+        let mut output = self.doc.scenario.output;
+        ui.horizontal(|ui| {
+            ui.label("degrees of freedom");
+            ui.radio_value(&mut dof, Dof::Two, "2 (Eq. 4.15)");
+            ui.radio_value(&mut dof, Dof::Three, "3 (Eq. 3.2)");
+        });
+        ui.horizontal(|ui| {
+            ui.label("output");
+            ui.radio_value(&mut output, Output::U, "u");
+            ui.radio_value(&mut output, Output::W, "w");
+            ui.radio_value(&mut output, Output::Theta, "θ");
+        });
+        if dof != self.doc.scenario.model.dof {
+            self.doc.set_dof(dof);
+        }
+        if output != self.doc.scenario.output {
+            self.doc.set_output(output);
+        }
+        ui.horizontal(|ui| {
+            ui.label("g");
+            ui.add(
+                egui::DragValue::new(&mut self.doc.scenario.model.g)
+                    .speed(0.1)
+                    .suffix(" ft/s²"),
+            );
+            if ui.small_button("↺").on_hover_text("reset g").clicked() {
+                self.doc.scenario.model.g = self.doc.baseline.model.g;
+            }
+            ui.label(format!("order n = {}", self.doc.scenario.order()));
+        });
+    }
+
+    fn law_editor(&mut self, ui: &mut Ui) {
+        ui.horizontal(|ui| {
+            ui.heading("Velocity schedule");
+            if ui
+                .small_button("↺")
+                .on_hover_text("reset the schedule")
+                .clicked()
+            {
+                self.doc.reset_law();
+            }
+        });
+        let law = &mut self.doc.scenario.model.law;
+        let base = self.doc.baseline.model.law.clone();
+        let v0 = match law {
+            VelocityLaw::Hyperbolic { v0, .. }
+            | VelocityLaw::Linear { v0, .. }
+            | VelocityLaw::Tanh { v0, .. } => *v0,
+        };
+        let v1 = match law {
+            VelocityLaw::Hyperbolic { v1, .. } | VelocityLaw::Tanh { v1, .. } => *v1,
+            VelocityLaw::Linear { .. } => 150.0,
+        };
+        let mut name = law.name();
+        egui::ComboBox::from_id_salt("law")
+            .selected_text(name)
+            .show_ui(ui, |ui| {
+                ui.selectable_value(
+                    &mut name,
+                    "hyperbolic",
+                    "hyperbolic: v0 + (v1 − v0) t/(t½ + t)",
+                );
+                ui.selectable_value(&mut name, "linear", "linear: v0 + a t");
+                ui.selectable_value(&mut name, "tanh", "tanh: v0 + (v1 − v0) tanh(t/τ)");
+            });
+        if name != law.name() {
+            *law = match name {
+                "linear" => VelocityLaw::Linear { v0, accel: 2.5 },
+                "tanh" => VelocityLaw::Tanh {
+                    v0,
+                    v1,
+                    t_scale: 15.0,
+                },
+                _ => VelocityLaw::Hyperbolic {
+                    v0,
+                    v1,
+                    t_half: 10.0,
+                },
+            };
+        }
+        let b = |f: fn(&VelocityLaw) -> Option<f64>, fallback: f64| f(&base).unwrap_or(fallback);
+        match law {
+            VelocityLaw::Hyperbolic { v0, v1, t_half } => {
+                param(ui, "v0", v0, "ft/s", 0.0..=300.0, b(|l| law_v0(l), 0.0));
+                param(ui, "v1", v1, "ft/s", 0.0..=400.0, b(|l| law_v1(l), 150.0));
+                param(
+                    ui,
+                    "t½",
+                    t_half,
+                    "s",
+                    0.1..=60.0,
+                    b(
+                        |l| match l {
+                            VelocityLaw::Hyperbolic { t_half, .. } => Some(*t_half),
+                            _ => None,
+                        },
+                        10.0,
+                    ),
+                );
+            }
+            VelocityLaw::Linear { v0, accel } => {
+                param(ui, "v0", v0, "ft/s", 0.0..=300.0, b(|l| law_v0(l), 0.0));
+                param(
+                    ui,
+                    "a",
+                    accel,
+                    "ft/s²",
+                    -10.0..=20.0,
+                    b(
+                        |l| match l {
+                            VelocityLaw::Linear { accel, .. } => Some(*accel),
+                            _ => None,
+                        },
+                        2.5,
+                    ),
+                );
+            }
+            VelocityLaw::Tanh { v0, v1, t_scale } => {
+                param(ui, "v0", v0, "ft/s", 0.0..=300.0, b(|l| law_v0(l), 0.0));
+                param(ui, "v1", v1, "ft/s", 0.0..=400.0, b(|l| law_v1(l), 150.0));
+                param(
+                    ui,
+                    "τ",
+                    t_scale,
+                    "s",
+                    0.1..=60.0,
+                    b(
+                        |l| match l {
+                            VelocityLaw::Tanh { t_scale, .. } => Some(*t_scale),
+                            _ => None,
+                        },
+                        15.0,
+                    ),
+                );
+            }
+        }
+    }
+
+    fn time_editor(&mut self, ui: &mut Ui) {
+        ui.horizontal(|ui| {
+            ui.heading("Time window");
+            if ui
+                .small_button("↺")
+                .on_hover_text("reset the time window")
+                .clicked()
+            {
+                self.doc.reset_time();
+            }
+        });
+        let tg = &mut self.doc.scenario.time;
+        ui.horizontal(|ui| {
+            ui.label("start");
+            ui.add(egui::DragValue::new(&mut tg.start).speed(0.1).suffix(" s"));
+            ui.label("end");
+            ui.add(egui::DragValue::new(&mut tg.end).speed(0.1).suffix(" s"));
+        });
+        ui.horizontal(|ui| {
+            ui.label("samples");
+            ui.add(
+                egui::DragValue::new(&mut tg.samples)
+                    .range(2..=200_000)
+                    .speed(10),
+            );
+        });
+    }
+
+    fn initial_editor(&mut self, ui: &mut Ui) {
+        ui.horizontal(|ui| {
+            ui.heading("Initial condition");
+            if ui
+                .small_button("↺")
+                .on_hover_text("reset the initial condition")
+                .clicked()
+            {
+                self.doc.reset_initial();
+            }
+        });
+        let n = self.doc.scenario.order();
+        let out = self.doc.scenario.output.name();
+        let mut is_state = matches!(self.doc.scenario.initial, InitialCondition::State(_));
+        ui.horizontal(|ui| {
+            ui.radio_value(
+                &mut is_state,
+                false,
+                format!("output {out}, its derivatives"),
+            );
+            ui.radio_value(&mut is_state, true, "state u, w, θ, q");
+        });
+        match (&self.doc.scenario.initial, is_state) {
+            (InitialCondition::Output(_), true) => {
+                self.doc.scenario.initial = InitialCondition::State([0.0, 0.0, 0.0, 0.0]);
+            }
+            (InitialCondition::State(_), false) => {
+                let mut v = vec![0.0; n];
+                if let Some(last) = v.last_mut() {
+                    *last = 1.0;
+                }
+                self.doc.scenario.initial = InitialCondition::Output(v);
+            }
+            _ => {}
+        }
+        ui.horizontal_wrapped(|ui| match &mut self.doc.scenario.initial {
+            InitialCondition::Output(v) => {
+                for (i, x) in v.iter_mut().enumerate() {
+                    ui.label(format!("{out}{}", "′".repeat(i)));
+                    ui.add(egui::DragValue::new(x).speed(0.01));
+                }
+            }
+            InitialCondition::State(s) => {
+                for (name, x) in ["u", "w", "θ", "q"].iter().zip(s.iter_mut()) {
+                    ui.label(*name);
+                    ui.add(egui::DragValue::new(x).speed(0.01));
+                }
+            }
+        });
+    }
+
+    fn derivatives_editor(&mut self, ui: &mut Ui) {
+        ui.heading("Stability derivatives");
+        ui.label(RichText::new("each is (Σ num[i] Vⁱ)/(Σ den[i] Vⁱ)").weak());
+        let v_now = self.results.current.as_ref().map(|s| {
+            s.velocity
+                .get(index_at(&s.t, self.cursor.t))
+                .copied()
+                .unwrap_or(0.0)
+        });
+        let two = self.doc.scenario.model.dof == Dof::Two;
+        for d in Derivative::ALL {
+            let unused = two && !d.used_in_two_dof();
+            let value = self.doc.scenario.model.derivatives.get(d).clone();
+            let mut title = format!("{}  [{}]", d.key(), d.unit());
+            if let Some(v) = v_now {
+                title.push_str(&format!("   = {:.5} at V(t)", value.eval_f64(v)));
+            }
+            if unused {
+                title.push_str("   (unused with 2 DOF)");
+            }
+            let changed = value != *self.doc.baseline.model.derivatives.get(d);
+            let title = if changed {
+                RichText::new(title).strong()
+            } else {
+                RichText::new(title)
+            };
+            egui::CollapsingHeader::new(title)
+                .id_salt(d.key())
+                .default_open(!value.is_zero() && !unused)
+                .show(ui, |ui| {
+                    let base = self.doc.baseline.model.derivatives.get(d).clone();
+                    let r = self.doc.scenario.model.derivatives.get_mut(d);
+                    rational_editor(ui, d, r, &base);
+                    if ui
+                        .add_enabled(changed, egui::Button::new("↺ reset"))
+                        .clicked()
+                    {
+                        self.doc.reset_derivative(d);
+                    }
+                });
+        }
+    }
+
+    fn views_ui(&mut self, ui: &mut Ui) {
+        let Some(sol) = self.results.current.clone() else {
+            ui.centered_and_justified(|ui| {
+                if self.solver.busy() {
+                    ui.spinner();
+                } else {
+                    ui.label("no result yet");
+                }
+            });
+            return;
+        };
+        let pinned = self.results.pinned.clone();
+        let idx = index_at(&sol.t, self.cursor.t);
+        let mut layout = self.settings.layout.clone();
+        if self.cursor.demo.is_some() {
+            layout.show_composite = true;
+        }
+        let frame = Frame {
+            sol: &sol,
+            pinned: pinned.as_deref(),
+            t: self.cursor.t,
+            idx,
+            demo: self.cursor.demo.as_ref(),
+            layout: &layout,
+        };
+        #[derive(Clone, Copy)]
+        enum V {
+            Locus,
+            Response,
+            Velocity,
+            Locus3d,
+            Aircraft,
+        }
+        let l = &self.settings.layout;
+        let shown: Vec<(V, &str)> = [
+            (
+                l.show_locus,
+                V::Locus,
+                "Root locus k(t) — hover for t, σ, ω, ζ, |k|",
+            ),
+            (
+                l.show_response,
+                V::Response,
+                "Response — exact and approximations",
+            ),
+            (l.show_locus_3d, V::Locus3d, "Locus in (σ, ω, t)"),
+            (l.show_aircraft, V::Aircraft, "Aircraft (side view)"),
+            (l.show_velocity, V::Velocity, "Velocity schedule V(t)"),
+        ]
+        .into_iter()
+        .filter(|(on, _, _)| *on)
+        .map(|(_, v, t)| (v, t))
+        .collect();
+        if shown.is_empty() {
+            ui.label("all views hidden (View menu)");
+            return;
+        }
+        let full = ui.available_rect_before_wrap();
+        let count = shown.len();
+        let cols = if shown.len() == 1 { 1 } else { 2 };
+        let rows = shown.len().div_ceil(cols);
+        let cell = egui::vec2(full.width() / cols as f32, full.height() / rows as f32);
+        for (n, (v, title)) in shown.into_iter().enumerate() {
+            let (r, c) = (n / cols, n % cols);
+            // The last view of an odd count spans the row.
+            let w = if cols == 2 && n + 1 == count && count % 2 == 1 {
+                full.width()
+            } else {
+                cell.x
+            };
+            let min = full.min + egui::vec2(c as f32 * cell.x, r as f32 * cell.y);
+            let rect = egui::Rect::from_min_size(min, egui::vec2(w, cell.y)).shrink(3.0);
+            let mut child =
+                ui.new_child(egui::UiBuilder::new().max_rect(rect).id_salt(("view", n)));
+            child.label(RichText::new(title).small().strong());
+            match v {
+                V::Locus => views_panel::locus_view(&mut child, &mut self.views.locus, &frame),
+                V::Response => {
+                    views_panel::response_view(&mut child, &mut self.views.response, &frame)
+                }
+                V::Velocity => {
+                    views_panel::velocity_view(&mut child, &mut self.views.velocity, &frame)
+                }
+                V::Locus3d => views_panel::locus_3d_view(&mut child, &mut self.views.orbit, &frame),
+                V::Aircraft => views_panel::aircraft_view(&mut child, &frame),
+            }
+        }
+        ui.allocate_rect(full, egui::Sense::hover());
+    }
+
+    fn help_window(&mut self, ui: &mut Ui) {
+        let mut open = self.help_open;
+        egui::Window::new("Help").open(&mut open).resizable(false).show(ui.ctx(), |ui| {
+            egui::Grid::new("shortcuts").striped(true).show(ui, |ui| {
+                for (k, what) in SHORTCUTS {
+                    ui.label(RichText::new(k).monospace().strong());
+                    ui.label(what);
+                    ui.end_row();
+                }
+            });
+            ui.separator();
+            ui.label("Views: drag to pan, scroll or pinch to zoom, double-click to reset; drag the 3-D locus to orbit. Hover a branch or trace for its values.");
+            ui.label("Edits recompute on a background thread; a bad value shows a message and the last good result stays.");
+        });
+        self.help_open = open;
+    }
+
+    fn discard_window(&mut self, ui: &mut Ui) {
+        if self.pending.is_none() {
+            return;
+        }
+        let mut choice = None;
+        egui::Window::new("Unsaved changes")
+            .collapsible(false)
+            .resizable(false)
+            .anchor(egui::Align2::CENTER_CENTER, egui::Vec2::ZERO)
+            .show(ui.ctx(), |ui| {
+                ui.label(format!(
+                    "Discard the unsaved edits to {}?",
+                    self.doc.file_name()
+                ));
+                ui.horizontal(|ui| {
+                    if ui.button("Discard").clicked() {
+                        choice = Some(true);
+                    }
+                    if ui.button("Cancel").clicked() {
+                        choice = Some(false);
+                    }
+                });
+            });
+        match choice {
+            Some(true) => {
+                if let Some(d) = self.pending.take() {
+                    self.install_document(d);
+                }
+            }
+            Some(false) => self.pending = None,
+            None => {}
+        }
+    }
+}
+
+fn law_v0(l: &VelocityLaw) -> Option<f64> {
+    match l {
+        VelocityLaw::Hyperbolic { v0, .. }
+        | VelocityLaw::Linear { v0, .. }
+        | VelocityLaw::Tanh { v0, .. } => Some(*v0),
+    }
+}
+
+fn law_v1(l: &VelocityLaw) -> Option<f64> {
+    match l {
+        VelocityLaw::Hyperbolic { v1, .. } | VelocityLaw::Tanh { v1, .. } => Some(*v1),
+        VelocityLaw::Linear { .. } => None,
+    }
+}
+
+/// A labelled slider (typed values beyond the range are allowed) with its unit and a reset.
+fn param(
+    ui: &mut Ui,
+    label: &str,
+    v: &mut f64,
+    unit: &str,
+    range: std::ops::RangeInclusive<f64>,
+    base: f64,
+) {
+    ui.horizontal(|ui| {
+        ui.label(label);
+        ui.add(
+            Slider::new(v, range)
+                .clamping(SliderClamping::Never)
+                .suffix(format!(" {unit}"))
+                .max_decimals(4),
+        );
+        if ui
+            .add_enabled(*v != base, egui::Button::new("↺").small())
+            .on_hover_text(format!("reset to {base}"))
+            .clicked()
+        {
+            *v = base;
+        }
+    });
+}
+
+/// Sliders for the numerator and denominator coefficients of one derivative.
+fn rational_editor(ui: &mut Ui, d: Derivative, r: &mut Rational, base: &Rational) {
+    for (part, coeffs, base_coeffs) in [
+        ("num", &mut r.num, &base.num),
+        ("den", &mut r.den, &base.den),
+    ] {
+        if part == "den" && coeffs.is_empty() {
+            ui.horizontal(|ui| {
+                ui.label(RichText::new("den = 1").weak());
+                if ui.small_button("+ denominator").clicked() {
+                    coeffs.push(1.0);
+                }
+            });
+            continue;
+        }
+        let mut remove = None;
+        for (i, c) in coeffs.iter_mut().enumerate() {
+            let b = base_coeffs
+                .get(i)
+                .copied()
+                .unwrap_or(if part == "den" && i == 0 { 1.0 } else { 0.0 });
+            // A range that suits the coefficient of Vⁱ (V up to ~150 ft/s).
+            let half =
+                (2.0 * b.abs()).max(if part == "num" { 0.05 } else { 1.0 } / 100f64.powi(i as i32));
+            let unit = match (part, i) {
+                ("num", 0) => d.unit().to_string(),
+                ("num", _) => format!("{}·(s/ft){}", d.unit(), superscript(i)),
+                (_, 0) => String::new(),
+                _ => format!("(s/ft){}", superscript(i)),
+            };
+            ui.horizontal(|ui| {
+                ui.label(RichText::new(format!("{part}[{i}]")).monospace());
+                ui.add(
+                    Slider::new(c, (b - half)..=(b + half))
+                        .clamping(SliderClamping::Never)
+                        .max_decimals(6)
+                        .suffix(if unit.is_empty() {
+                            String::new()
+                        } else {
+                            format!(" {unit}")
+                        }),
+                );
+                if ui
+                    .add_enabled(*c != b, egui::Button::new("↺").small())
+                    .on_hover_text(format!("reset to {b}"))
+                    .clicked()
+                {
+                    *c = b;
+                }
+                if ui
+                    .small_button("−")
+                    .on_hover_text("remove this term")
+                    .clicked()
+                {
+                    remove = Some(i);
+                }
+            });
+        }
+        if let Some(i) = remove {
+            coeffs.remove(i);
+        }
+        if ui
+            .small_button(format!("+ {part} term V{}", superscript(coeffs.len())))
+            .clicked()
+        {
+            coeffs.push(0.0);
+        }
+    }
+}
+
+fn superscript(i: usize) -> String {
+    const S: [char; 10] = ['⁰', '¹', '²', '³', '⁴', '⁵', '⁶', '⁷', '⁸', '⁹'];
+    i.to_string()
+        .chars()
+        .map(|c| S[c.to_digit(10).unwrap_or(0) as usize])
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn explorer() -> Explorer {
+        Explorer::new(
+            Document::shipped("table1-2dof-u.toml").unwrap(),
+            Settings::default(),
+            Arc::new(|| {}),
+        )
+    }
+
+    /// Runs frames on a bare context (no window, no GPU) until the solver is idle.
+    fn run_frames(e: &mut Explorer, ctx: &egui::Context, n: usize) {
+        for _ in 0..n {
+            let input = egui::RawInput {
+                screen_rect: Some(egui::Rect::from_min_size(
+                    egui::Pos2::ZERO,
+                    egui::vec2(1280.0, 800.0),
+                )),
+                ..Default::default()
+            };
+            let _ = ctx.run_ui(input, |ui| e.ui(ui));
+            if !e.solver.busy() {
+                break;
+            }
+            std::thread::sleep(Duration::from_millis(5));
+        }
+    }
+
+    #[test]
+    fn frames_show_a_result_and_edits_resubmit() {
+        let ctx = egui::Context::default();
+        let mut e = explorer();
+        run_frames(&mut e, &ctx, 2000);
+        assert!(e.results.current.is_some());
+        let g = e.solver.submitted();
+        e.doc.scenario.model.derivatives.get_mut(Derivative::Xu).num[0] = -0.3;
+        run_frames(&mut e, &ctx, 1);
+        assert_eq!(e.solver.submitted(), g + 1, "an edit is sent once");
+        run_frames(&mut e, &ctx, 2000);
+        assert_eq!(e.solver.submitted(), g + 1, "no edit, no new request");
+        assert!(e.title().contains('●'));
+    }
+
+    #[test]
+    fn an_absurd_value_shows_a_message_and_keeps_the_last_result() {
+        let ctx = egui::Context::default();
+        let mut e = explorer();
+        run_frames(&mut e, &ctx, 2000);
+        let good = e.results.current.clone().unwrap();
+        let g = e.solver.submitted();
+        e.doc.scenario.time.end = f64::NAN;
+        run_frames(&mut e, &ctx, 3);
+        assert_eq!(e.solver.submitted(), g, "an invalid scenario is not sent");
+        assert!(
+            e.invalid.as_deref().is_some_and(|m| m.contains("time")),
+            "{:?}",
+            e.invalid
+        );
+        assert!(Arc::ptr_eq(e.results.current.as_ref().unwrap(), &good));
+        // Back to a good value clears the message.
+        e.doc.reset_time();
+        run_frames(&mut e, &ctx, 2000);
+        assert!(e.invalid.is_none());
+    }
+
+    #[test]
+    fn shortcuts_play_pin_and_demo() {
+        let ctx = egui::Context::default();
+        let mut e = explorer();
+        run_frames(&mut e, &ctx, 2000);
+        let press = |e: &mut Explorer, key: Key| {
+            let input = egui::RawInput {
+                events: vec![egui::Event::Key {
+                    key,
+                    physical_key: None,
+                    pressed: true,
+                    repeat: false,
+                    modifiers: Modifiers::NONE,
+                }],
+                ..Default::default()
+            };
+            let _ = ctx.run_ui(input, |ui| e.ui(ui));
+        };
+        press(&mut e, Key::Space);
+        assert!(e.cursor.playing);
+        press(&mut e, Key::Space);
+        assert!(!e.cursor.playing);
+        press(&mut e, Key::P);
+        assert!(e.results.pinned.is_some());
+        press(&mut e, Key::D);
+        assert!(e.cursor.demo.is_some() && e.cursor.playing);
+        press(&mut e, Key::F1);
+        assert!(e.help_open);
+    }
+
+    #[test]
+    fn switching_to_a_shipped_case_with_unsaved_edits_asks_first() {
+        let mut e = explorer();
+        e.doc.scenario.model.g = 30.0;
+        e.replace_document(Document::shipped("table1-3dof-u-mw1.toml").unwrap());
+        assert!(e.pending.is_some());
+        assert_eq!(e.doc.file_name(), "table1-2dof-u.toml");
+        let d = e.pending.take().unwrap();
+        e.install_document(d);
+        assert_eq!(e.doc.file_name(), "table1-3dof-u-mw1.toml");
+        assert_eq!(
+            e.settings.last_scenario.as_deref(),
+            Some("shipped:table1-3dof-u-mw1.toml")
+        );
+    }
+
+    #[test]
+    fn export_writes_json_and_csv() {
+        let ctx = egui::Context::default();
+        let mut e = explorer();
+        run_frames(&mut e, &ctx, 2000);
+        let dir = std::env::temp_dir().join(format!("vtol-app-export-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        e.export_to(DialogPurpose::ExportJson, &dir.join("a.json"));
+        e.export_to(DialogPurpose::ExportCsv, &dir.join("a.csv"));
+        let v: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(dir.join("a.json")).unwrap()).unwrap();
+        assert_eq!(v["order"], 3);
+        assert!(
+            std::fs::read_to_string(dir.join("a.csv"))
+                .unwrap()
+                .starts_with("t,velocity")
+        );
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+}

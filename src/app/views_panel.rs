@@ -1,0 +1,837 @@
+//! PLACEHOLDER views drawn with egui's own painter, until the wgpu renderer
+//! (`src/render/`) lands; the lead swaps these bodies for the renderer's figure
+//! widget. Kept deliberately plain: polylines and dots in a rect, with the view
+//! interaction (pan, zoom, orbit, double-click reset, hover read-out) the real
+//! widget needs too.
+//!
+//! Views: root locus (σ, ω), response y(t), velocity V(t), a 3-D locus (σ, ω, t)
+//! to orbit, and the aircraft side view.
+
+use super::settings::Layout;
+use super::state::Demo;
+use crate::analysis::Solution;
+use egui::{Align2, Color32, FontId, Pos2, Rect, Response, Sense, Shape, Stroke, Ui, Vec2, pos2};
+use num_complex::Complex64;
+
+/// Branch colours (also what the end-to-end test looks for in the locus panel).
+pub const BRANCH_COLOURS: [Color32; 4] = [
+    Color32::from_rgb(255, 140, 0),
+    Color32::from_rgb(60, 170, 255),
+    Color32::from_rgb(80, 220, 100),
+    Color32::from_rgb(230, 80, 220),
+];
+pub const EXACT_COLOUR: Color32 = Color32::from_rgb(250, 250, 250);
+pub const CURSOR_COLOUR: Color32 = Color32::from_rgb(255, 220, 60);
+const FROZEN_COLOUR: Color32 = Color32::from_rgb(120, 200, 255);
+const FAST_COLOUR: Color32 = Color32::from_rgb(170, 170, 170);
+const COMPOSITE_COLOUR: Color32 = Color32::from_rgb(255, 90, 90);
+const GAMMA1_COLOUR: Color32 = Color32::from_rgb(200, 120, 255);
+const TRANSITION_COLOUR: Color32 = Color32::from_rgb(255, 255, 255);
+const PIN_ALPHA: f32 = 0.3;
+
+/// Axis-aligned data bounds.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Bounds {
+    pub x: (f64, f64),
+    pub y: (f64, f64),
+}
+
+impl Bounds {
+    fn padded(self, f: f64) -> Self {
+        let px = (self.x.1 - self.x.0).abs().max(1e-9) * f;
+        let py = (self.y.1 - self.y.0).abs().max(1e-9) * f;
+        Self {
+            x: (self.x.0 - px, self.x.1 + px),
+            y: (self.y.0 - py, self.y.1 + py),
+        }
+    }
+
+    fn to_screen(&self, rect: Rect, x: f64, y: f64) -> Pos2 {
+        let fx = (x - self.x.0) / (self.x.1 - self.x.0);
+        let fy = (y - self.y.0) / (self.y.1 - self.y.0);
+        // Far off-screen points are pulled in so huge values (a blow-up) still tessellate.
+        let lim = 4.0 * rect.width().max(rect.height()) as f64;
+        let sx = (rect.left() as f64 + fx * rect.width() as f64)
+            .clamp(rect.left() as f64 - lim, rect.right() as f64 + lim);
+        let sy = (rect.bottom() as f64 - fy * rect.height() as f64)
+            .clamp(rect.top() as f64 - lim, rect.bottom() as f64 + lim);
+        pos2(sx as f32, sy as f32)
+    }
+
+    fn from_screen(&self, rect: Rect, p: Pos2) -> (f64, f64) {
+        let fx = ((p.x - rect.left()) / rect.width()) as f64;
+        let fy = ((rect.bottom() - p.y) / rect.height()) as f64;
+        (
+            self.x.0 + fx * (self.x.1 - self.x.0),
+            self.y.0 + fy * (self.y.1 - self.y.0),
+        )
+    }
+}
+
+/// Bounds over the central 96 % of the values (a pole's huge values don't flatten the plot).
+fn robust_range(mut v: Vec<f64>) -> Option<(f64, f64)> {
+    v.retain(|x| x.is_finite());
+    if v.is_empty() {
+        return None;
+    }
+    v.sort_by(f64::total_cmp);
+    let lo = v[(v.len() as f64 * 0.02) as usize];
+    let hi = v[((v.len() as f64 * 0.98) as usize).min(v.len() - 1)];
+    if hi - lo < 1e-12 {
+        Some((lo - 1.0, hi + 1.0))
+    } else {
+        Some((lo, hi))
+    }
+}
+
+/// Pan and zoom state of one 2D view; `None` follows the data.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct PlotView {
+    pub bounds: Option<Bounds>,
+}
+
+impl PlotView {
+    /// Applies this frame's drag (pan), scroll or pinch (zoom about the pointer) and
+    /// double-click (reset) to the view; returns the bounds to draw with.
+    pub fn interact(&mut self, ui: &Ui, resp: &Response, rect: Rect, auto: Bounds) -> Bounds {
+        if resp.double_clicked() {
+            self.bounds = None;
+            return auto;
+        }
+        let mut b = self.bounds.unwrap_or(auto);
+        if resp.dragged() {
+            let d = resp.drag_delta();
+            let sx = (b.x.1 - b.x.0) / rect.width() as f64;
+            let sy = (b.y.1 - b.y.0) / rect.height() as f64;
+            let (dx, dy) = (-(d.x as f64) * sx, d.y as f64 * sy);
+            b.x = (b.x.0 + dx, b.x.1 + dx);
+            b.y = (b.y.0 + dy, b.y.1 + dy);
+            self.bounds = Some(b);
+        }
+        if let Some(p) = resp.hover_pos() {
+            let (scroll, zoom) = ui.input(|i| (i.smooth_scroll_delta.y, i.zoom_delta()));
+            let factor = (zoom as f64) * (scroll as f64 * 0.003).exp();
+            if (factor - 1.0).abs() > 1e-6 {
+                let (cx, cy) = b.from_screen(rect, p);
+                let z = 1.0 / factor;
+                b.x = (cx + (b.x.0 - cx) * z, cx + (b.x.1 - cx) * z);
+                b.y = (cy + (b.y.0 - cy) * z, cy + (b.y.1 - cy) * z);
+                self.bounds = Some(b);
+            }
+        }
+        b
+    }
+}
+
+/// Orbit state of a 3D view.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Orbit {
+    pub yaw: f32,
+    pub pitch: f32,
+    pub zoom: f32,
+}
+
+impl Default for Orbit {
+    fn default() -> Self {
+        Self {
+            yaw: 0.6,
+            pitch: 0.35,
+            zoom: 1.0,
+        }
+    }
+}
+
+/// All view states (reset together by the "reset views" shortcut).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Views {
+    pub locus: PlotView,
+    pub response: PlotView,
+    pub velocity: PlotView,
+    pub orbit: Orbit,
+}
+
+impl Views {
+    pub fn reset(&mut self) {
+        *self = Self::default();
+    }
+}
+
+/// Everything the views read this frame.
+pub struct Frame<'a> {
+    pub sol: &'a Solution,
+    pub pinned: Option<&'a Solution>,
+    pub t: f64,
+    pub idx: usize,
+    pub demo: Option<&'a Demo>,
+    pub layout: &'a Layout,
+}
+
+fn dim(c: Color32) -> Color32 {
+    c.gamma_multiply(PIN_ALPHA)
+}
+
+fn nice_step(span: f64, n: f64) -> f64 {
+    let raw = span.abs().max(1e-12) / n;
+    let mag = 10f64.powf(raw.log10().floor());
+    let r = raw / mag;
+    mag * if r < 1.5 {
+        1.0
+    } else if r < 3.5 {
+        2.0
+    } else if r < 7.5 {
+        5.0
+    } else {
+        10.0
+    }
+}
+
+/// Frame, grid, zero lines and tick labels.
+fn axes(ui: &Ui, rect: Rect, b: &Bounds, x_label: &str, y_label: &str) {
+    let p = ui.painter_at(rect);
+    let weak = ui.visuals().weak_text_color();
+    let grid = ui.visuals().widgets.noninteractive.bg_stroke.color;
+    p.rect_filled(rect, 2.0, ui.visuals().extreme_bg_color);
+    let font = FontId::proportional(10.0);
+    let sx = nice_step(b.x.1 - b.x.0, 6.0);
+    let mut x = (b.x.0 / sx).ceil() * sx;
+    while x <= b.x.1 {
+        let s = b.to_screen(rect, x, b.y.0);
+        let zero = x.abs() < sx * 1e-6;
+        p.line_segment(
+            [pos2(s.x, rect.top()), pos2(s.x, rect.bottom())],
+            Stroke::new(if zero { 1.5 } else { 0.5 }, grid),
+        );
+        p.text(
+            s + Vec2::new(2.0, -2.0),
+            Align2::LEFT_BOTTOM,
+            fmt_tick(x, sx),
+            font.clone(),
+            weak,
+        );
+        x += sx;
+    }
+    let sy = nice_step(b.y.1 - b.y.0, 5.0);
+    let mut y = (b.y.0 / sy).ceil() * sy;
+    while y <= b.y.1 {
+        let s = b.to_screen(rect, b.x.0, y);
+        let zero = y.abs() < sy * 1e-6;
+        p.line_segment(
+            [pos2(rect.left(), s.y), pos2(rect.right(), s.y)],
+            Stroke::new(if zero { 1.5 } else { 0.5 }, grid),
+        );
+        p.text(
+            s + Vec2::new(2.0, -1.0),
+            Align2::LEFT_BOTTOM,
+            fmt_tick(y, sy),
+            font.clone(),
+            weak,
+        );
+        y += sy;
+    }
+    p.text(
+        rect.right_bottom() - Vec2::new(4.0, 4.0),
+        Align2::RIGHT_BOTTOM,
+        x_label,
+        font.clone(),
+        weak,
+    );
+    p.text(
+        rect.left_top() + Vec2::new(4.0, 4.0),
+        Align2::LEFT_TOP,
+        y_label,
+        font,
+        weak,
+    );
+}
+
+fn fmt_tick(v: f64, step: f64) -> String {
+    let decimals = (-step.log10().floor()).max(0.0) as usize;
+    format!("{v:.decimals$}")
+}
+
+/// Nearest hover candidate within `radius` pixels.
+struct Hover {
+    pointer: Option<Pos2>,
+    best: Option<(f32, String)>,
+}
+
+impl Hover {
+    fn new(resp: &Response) -> Self {
+        Self {
+            pointer: resp.hover_pos().filter(|_| !resp.dragged()),
+            best: None,
+        }
+    }
+
+    fn offer(&mut self, p: Pos2, text: impl FnOnce() -> String) {
+        if let Some(ptr) = self.pointer {
+            let d = ptr.distance(p);
+            if d < 10.0 && self.best.as_ref().is_none_or(|(b, _)| d < *b) {
+                self.best = Some((d, text()));
+            }
+        }
+    }
+
+    fn show(self, resp: Response) {
+        if let Some((_, text)) = self.best {
+            resp.on_hover_text_at_pointer(text);
+        }
+    }
+}
+
+/// σ, ω, ζ, |k| of a root.
+pub fn describe_root(k: Complex64) -> String {
+    let wn = k.norm();
+    let zeta = if wn > 0.0 { -k.re / wn } else { f64::NAN };
+    format!(
+        "σ = {:.4} 1/s, ω = {:.4} rad/s\nζ = {:.3}, |k| = {:.4} rad/s",
+        k.re, k.im, zeta, wn
+    )
+}
+
+fn view_rect(ui: &mut Ui) -> (Rect, Response) {
+    let size = ui.available_size().max(Vec2::new(60.0, 60.0));
+    let (rect, resp) = ui.allocate_exact_size(size, Sense::click_and_drag());
+    (rect, resp)
+}
+
+/// Root locus in the complex plane: branches, transition points, roots at t.
+pub fn locus_view(ui: &mut Ui, view: &mut PlotView, f: &Frame) {
+    let (rect, resp) = view_rect(ui);
+    let all: Vec<Complex64> = f
+        .sol
+        .locus
+        .iter()
+        .flat_map(|b| b.points.iter().flatten().map(|p| p.1))
+        .collect();
+    let auto = match (
+        robust_range(all.iter().map(|k| k.re).collect()),
+        robust_range(all.iter().map(|k| k.im).collect()),
+    ) {
+        (Some(x), Some(y)) => Bounds { x, y }.padded(0.08),
+        _ => Bounds {
+            x: (-1.0, 1.0),
+            y: (-1.0, 1.0),
+        },
+    };
+    let b = view.interact(ui, &resp, rect, auto);
+    axes(ui, rect, &b, "σ (1/s)", "ω (rad/s)");
+    let p = ui.painter_at(rect);
+    let mut hover = Hover::new(&resp);
+    let draw = |sol: &Solution, pinned: bool, hover: &mut Hover| {
+        for (i, branch) in sol.locus.iter().enumerate() {
+            let c = BRANCH_COLOURS[i % BRANCH_COLOURS.len()];
+            let c = if pinned { dim(c) } else { c };
+            let mut seg: Vec<Pos2> = Vec::new();
+            for pt in &branch.points {
+                match pt {
+                    Some((t, k)) if k.re.is_finite() && k.im.is_finite() => {
+                        let s = b.to_screen(rect, k.re, k.im);
+                        if !pinned {
+                            hover.offer(s, || {
+                                format!("branch {i}, t = {t:.3} s\n{}", describe_root(*k))
+                            });
+                        }
+                        seg.push(s);
+                    }
+                    _ => flush(&p, &mut seg, c, 2.0),
+                }
+            }
+            flush(&p, &mut seg, c, 2.0);
+        }
+    };
+    if let Some(pin) = f.pinned {
+        draw(pin, true, &mut hover);
+    }
+    draw(f.sol, false, &mut hover);
+    for tp in &f.sol.transition_points {
+        let s = b.to_screen(rect, tp.root.re, tp.root.im);
+        p.circle_stroke(s, 6.0, Stroke::new(1.5, TRANSITION_COLOUR));
+        hover.offer(s, || {
+            format!(
+                "transition point, t = {:.3} s ({})\n{}",
+                tp.t,
+                if tp.real_to_complex {
+                    "real pair → complex pair"
+                } else {
+                    "complex pair → real pair"
+                },
+                describe_root(tp.root)
+            )
+        });
+    }
+    if let Some(Some(roots)) = f.sol.roots.get(f.idx) {
+        for (i, k) in roots.iter().enumerate() {
+            if k.re.is_finite() && k.im.is_finite() {
+                let s = b.to_screen(rect, k.re, k.im);
+                p.circle_filled(s, 5.0, BRANCH_COLOURS[i % BRANCH_COLOURS.len()]);
+                p.circle_stroke(s, 5.0, Stroke::new(1.5, CURSOR_COLOUR));
+                hover.offer(s, || {
+                    format!("root {i} at t = {:.3} s\n{}", f.t, describe_root(*k))
+                });
+            }
+        }
+    }
+    hover.show(resp);
+}
+
+fn flush(p: &egui::Painter, seg: &mut Vec<Pos2>, c: Color32, w: f32) {
+    if seg.len() >= 2 {
+        p.add(Shape::line(std::mem::take(seg), Stroke::new(w, c)));
+    } else {
+        seg.clear();
+    }
+}
+
+/// A time series with gaps.
+struct Trace<'a> {
+    name: &'static str,
+    colour: Color32,
+    values: TraceValues<'a>,
+}
+
+enum TraceValues<'a> {
+    Plain(&'a [f64]),
+    Gappy(&'a [Option<f64>]),
+}
+
+impl TraceValues<'_> {
+    fn get(&self, j: usize) -> Option<f64> {
+        match self {
+            TraceValues::Plain(v) => v.get(j).copied(),
+            TraceValues::Gappy(v) => v.get(j).copied().flatten(),
+        }
+        .filter(|x| x.is_finite())
+    }
+}
+
+fn traces<'a>(sol: &'a Solution, l: &Layout) -> Vec<Trace<'a>> {
+    let r = &sol.responses;
+    let mut v = vec![Trace {
+        name: "exact",
+        colour: EXACT_COLOUR,
+        values: TraceValues::Plain(&r.exact),
+    }];
+    for (on, name, colour, values) in [
+        (l.show_frozen, "frozen", FROZEN_COLOUR, &r.frozen),
+        (l.show_fast, "fast", FAST_COLOUR, &r.fast),
+        (
+            l.show_composite,
+            "composite",
+            COMPOSITE_COLOUR,
+            &r.composite,
+        ),
+        (
+            l.show_composite_gamma1,
+            "composite γ=1",
+            GAMMA1_COLOUR,
+            &r.composite_gamma1,
+        ),
+    ] {
+        if on {
+            v.push(Trace {
+                name,
+                colour,
+                values: TraceValues::Gappy(values),
+            });
+        }
+    }
+    v
+}
+
+/// The output's responses against t, with the time cursor.
+pub fn response_view(ui: &mut Ui, view: &mut PlotView, f: &Frame) {
+    let (rect, resp) = view_rect(ui);
+    let sol = f.sol;
+    let x = match f.demo {
+        Some(d) => d.window,
+        None => (
+            *sol.t.first().unwrap_or(&0.0),
+            *sol.t.last().unwrap_or(&1.0),
+        ),
+    };
+    let in_x: Vec<f64> = sol
+        .t
+        .iter()
+        .zip(&sol.responses.exact)
+        .filter(|(t, _)| **t >= x.0 && **t <= x.1)
+        .map(|(_, y)| *y)
+        .collect();
+    let (lo, hi) = in_x
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), y| {
+            (a.min(*y), b.max(*y))
+        });
+    let y = if lo.is_finite() && hi > lo {
+        (lo, hi)
+    } else {
+        (lo.min(0.0) - 1.0, hi.max(0.0) + 1.0)
+    };
+    let mut auto = Bounds { x, y }.padded(0.05);
+    auto.x = x;
+    if f.demo.is_some() {
+        // Room for the composite's blow-up beside the exact response.
+        auto = Bounds { x, y }.padded(1.0);
+        auto.x = x;
+    }
+    // A demo overrides the view until it ends.
+    let b = if f.demo.is_some() {
+        view.bounds = None;
+        auto
+    } else {
+        view.interact(ui, &resp, rect, auto)
+    };
+    let unit = sol.output.map(|o| o.unit()).unwrap_or("");
+    let name = sol.output.map(|o| o.name()).unwrap_or("y");
+    axes(ui, rect, &b, "t (s)", &format!("{name} ({unit})"));
+    let p = ui.painter_at(rect);
+    let mut hover = Hover::new(&resp);
+    if let Some(pin) = f.pinned {
+        for tr in traces(pin, f.layout) {
+            draw_trace(&p, rect, &b, &pin.t, &tr, dim(tr.colour), None);
+        }
+    }
+    for tr in traces(sol, f.layout) {
+        draw_trace(&p, rect, &b, &sol.t, &tr, tr.colour, Some(&mut hover));
+    }
+    for tp in &sol.transition_points {
+        let s = b.to_screen(rect, tp.t, b.y.0);
+        p.line_segment(
+            [pos2(s.x, rect.top()), pos2(s.x, rect.bottom())],
+            Stroke::new(1.0, TRANSITION_COLOUR.gamma_multiply(0.4)),
+        );
+    }
+    cursor_line(&p, rect, &b, f.t);
+    // Legend with the values at the cursor.
+    let mut y0 = rect.top() + 18.0;
+    for tr in traces(sol, f.layout) {
+        let v = tr
+            .values
+            .get(f.idx)
+            .map(|v| format!("{v:.4}"))
+            .unwrap_or_else(|| "—".into());
+        p.text(
+            pos2(rect.right() - 6.0, y0),
+            Align2::RIGHT_TOP,
+            format!("{} {v}", tr.name),
+            FontId::proportional(11.0),
+            tr.colour,
+        );
+        y0 += 14.0;
+    }
+    hover.show(resp);
+}
+
+fn draw_trace(
+    p: &egui::Painter,
+    rect: Rect,
+    b: &Bounds,
+    t: &[f64],
+    tr: &Trace,
+    c: Color32,
+    mut hover: Option<&mut Hover>,
+) {
+    let mut seg = Vec::new();
+    for (j, &tj) in t.iter().enumerate() {
+        match tr.values.get(j) {
+            Some(v) => {
+                let s = b.to_screen(rect, tj, v);
+                if let Some(h) = hover.as_deref_mut() {
+                    h.offer(s, || format!("{}: {v:.5} at t = {tj:.3} s", tr.name));
+                }
+                seg.push(s);
+            }
+            None => flush(p, &mut seg, c, 1.5),
+        }
+    }
+    flush(p, &mut seg, c, 1.5);
+}
+
+fn cursor_line(p: &egui::Painter, rect: Rect, b: &Bounds, t: f64) {
+    let s = b.to_screen(rect, t, b.y.0);
+    p.line_segment(
+        [pos2(s.x, rect.top()), pos2(s.x, rect.bottom())],
+        Stroke::new(1.5, CURSOR_COLOUR),
+    );
+}
+
+/// The velocity schedule V(t) with the cursor.
+pub fn velocity_view(ui: &mut Ui, view: &mut PlotView, f: &Frame) {
+    let (rect, resp) = view_rect(ui);
+    let sol = f.sol;
+    let x = (
+        *sol.t.first().unwrap_or(&0.0),
+        *sol.t.last().unwrap_or(&1.0),
+    );
+    let y = robust_range(sol.velocity.clone()).unwrap_or((0.0, 1.0));
+    let mut auto = Bounds { x, y }.padded(0.08);
+    auto.x = x;
+    let b = view.interact(ui, &resp, rect, auto);
+    axes(ui, rect, &b, "t (s)", "V (ft/s)");
+    let p = ui.painter_at(rect);
+    let mut hover = Hover::new(&resp);
+    let tr = Trace {
+        name: "V",
+        colour: FROZEN_COLOUR,
+        values: TraceValues::Plain(&sol.velocity),
+    };
+    if let Some(pin) = f.pinned {
+        let ptr = Trace {
+            name: "V",
+            colour: FROZEN_COLOUR,
+            values: TraceValues::Plain(&pin.velocity),
+        };
+        draw_trace(&p, rect, &b, &pin.t, &ptr, dim(FROZEN_COLOUR), None);
+    }
+    draw_trace(&p, rect, &b, &sol.t, &tr, FROZEN_COLOUR, Some(&mut hover));
+    cursor_line(&p, rect, &b, f.t);
+    hover.show(resp);
+}
+
+/// The locus as a curve in (σ, ω, t), orthographic, orbited by dragging.
+pub fn locus_3d_view(ui: &mut Ui, orbit: &mut Orbit, f: &Frame) {
+    let (rect, resp) = view_rect(ui);
+    if resp.double_clicked() {
+        *orbit = Orbit::default();
+    } else if resp.dragged() {
+        let d = resp.drag_delta();
+        orbit.yaw += d.x * 0.01;
+        orbit.pitch = (orbit.pitch + d.y * 0.01).clamp(-1.5, 1.5);
+    }
+    if resp.hover_pos().is_some() {
+        let (scroll, zoom) = ui.input(|i| (i.smooth_scroll_delta.y, i.zoom_delta()));
+        orbit.zoom = (orbit.zoom * zoom * (scroll * 0.003).exp()).clamp(0.2, 20.0);
+    }
+    let p = ui.painter_at(rect);
+    p.rect_filled(rect, 2.0, ui.visuals().extreme_bg_color);
+    let sol = f.sol;
+    let all: Vec<Complex64> = sol
+        .locus
+        .iter()
+        .flat_map(|b| b.points.iter().flatten().map(|p| p.1))
+        .collect();
+    let (Some(xr), Some(yr)) = (
+        robust_range(all.iter().map(|k| k.re).collect()),
+        robust_range(all.iter().map(|k| k.im).collect()),
+    ) else {
+        return;
+    };
+    let tr = (
+        *sol.t.first().unwrap_or(&0.0),
+        *sol.t.last().unwrap_or(&1.0),
+    );
+    let norm = |v: f64, r: (f64, f64)| (2.0 * (v - r.0) / (r.1 - r.0).max(1e-12) - 1.0) as f32;
+    let (cy, sy, cp, sp) = (
+        orbit.yaw.cos(),
+        orbit.yaw.sin(),
+        orbit.pitch.cos(),
+        orbit.pitch.sin(),
+    );
+    let scale = rect.width().min(rect.height()) * 0.3 * orbit.zoom;
+    let project = |x: f32, y: f32, z: f32| -> Pos2 {
+        // x = σ, y = ω (up), z = t; yaw about the up axis, then pitch.
+        let (x1, z1) = (x * cy - z * sy, x * sy + z * cy);
+        let (y2, _z2) = (y * cp - z1 * sp, y * sp + z1 * cp);
+        let q = rect.center() + Vec2::new(x1, -y2) * scale;
+        pos2(q.x.clamp(-1e4, 1e4), q.y.clamp(-1e4, 1e4))
+    };
+    let weak = ui.visuals().weak_text_color();
+    for (a, bb, label) in [
+        ((-1.0, -1.0, -1.0), (1.0, -1.0, -1.0), "σ"),
+        ((-1.0, -1.0, -1.0), (-1.0, 1.0, -1.0), "ω"),
+        ((-1.0, -1.0, -1.0), (-1.0, -1.0, 1.0), "t"),
+    ] {
+        let (pa, pb) = (project(a.0, a.1, a.2), project(bb.0, bb.1, bb.2));
+        p.line_segment([pa, pb], Stroke::new(1.0, weak));
+        p.text(
+            pb,
+            Align2::CENTER_CENTER,
+            label,
+            FontId::proportional(12.0),
+            weak,
+        );
+    }
+    for (i, branch) in sol.locus.iter().enumerate() {
+        let c = BRANCH_COLOURS[i % BRANCH_COLOURS.len()];
+        let mut seg = Vec::new();
+        for pt in &branch.points {
+            match pt {
+                Some((t, k)) if k.re.is_finite() && k.im.is_finite() => {
+                    seg.push(project(norm(k.re, xr), norm(k.im, yr), norm(*t, tr)));
+                }
+                _ => flush(&p, &mut seg, c, 1.5),
+            }
+        }
+        flush(&p, &mut seg, c, 1.5);
+    }
+    if let Some(Some(roots)) = sol.roots.get(f.idx) {
+        for k in roots
+            .iter()
+            .filter(|k| k.re.is_finite() && k.im.is_finite())
+        {
+            p.circle_filled(
+                project(norm(k.re, xr), norm(k.im, yr), norm(f.t, tr)),
+                4.0,
+                CURSOR_COLOUR,
+            );
+        }
+    }
+    p.text(
+        rect.left_bottom() + Vec2::new(4.0, -4.0),
+        Align2::LEFT_BOTTOM,
+        "drag: orbit · scroll: zoom · double-click: reset",
+        FontId::proportional(10.0),
+        weak,
+    );
+}
+
+/// Side view of a tilt-wing aircraft pitching with θ(t) and displaced by ∫u, ∫w
+/// along the exact response; the wing tilts from 90° (hover) towards 0° with V.
+pub fn aircraft_view(ui: &mut Ui, f: &Frame) {
+    let (rect, _resp) = view_rect(ui);
+    let p = ui.painter_at(rect);
+    p.rect_filled(rect, 2.0, Color32::from_rgb(24, 34, 48));
+    let sol = f.sol;
+    let [u, w, theta, _q] = &sol.state;
+    if u.is_empty() || sol.t.len() != u.len() {
+        return;
+    }
+    // Displacements x = ∫u dt, z = ∫w dt (trapezoid), scaled to fit the panel.
+    let mut x = vec![0.0; u.len()];
+    let mut z = vec![0.0; u.len()];
+    for j in 1..u.len() {
+        let dt = sol.t[j] - sol.t[j - 1];
+        x[j] = x[j - 1] + 0.5 * (u[j] + u[j - 1]) * dt;
+        z[j] = z[j - 1] + 0.5 * (w[j] + w[j - 1]) * dt;
+    }
+    let max_d = x
+        .iter()
+        .chain(&z)
+        .fold(0.0f64, |m, v| m.max(v.abs()))
+        .max(1e-9);
+    let d_scale = (rect.width().min(rect.height()) as f64 * 0.3) / max_d;
+    let max_th = theta.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    let th_gain = if max_th > 0.0 {
+        (0.45 / max_th).min(1.0)
+    } else {
+        1.0
+    };
+    let j = f.idx.min(u.len() - 1);
+    let pos =
+        |j: usize| rect.center() + Vec2::new((x[j] * d_scale) as f32, (z[j] * d_scale) as f32);
+    // Trail of the path so far.
+    let trail: Vec<Pos2> = (0..=j)
+        .step_by((j / 300).max(1))
+        .map(pos)
+        .chain(std::iter::once(pos(j)))
+        .collect();
+    if trail.len() >= 2 {
+        p.add(Shape::line(
+            trail,
+            Stroke::new(1.0, Color32::from_gray(110)),
+        ));
+    }
+    let c = pos(j);
+    let th = (theta[j] * th_gain) as f32;
+    let v = sol.velocity.get(j).copied().unwrap_or(0.0);
+    let v_max = sol.velocity.iter().fold(1e-9f64, |m, v| m.max(v.abs()));
+    let tilt = (std::f64::consts::FRAC_PI_2 * (1.0 - (v / v_max).clamp(0.0, 1.0))) as f32;
+    let s = rect.width().min(rect.height()) * 0.09;
+    // Nose-up θ turns the body counter-clockwise on screen (y points down).
+    let rot = |dx: f32, dy: f32, a: f32| {
+        let (ca, sa) = (a.cos(), a.sin());
+        c + Vec2::new(dx * ca + dy * sa, -dx * sa + dy * ca) * s
+    };
+    let body: Vec<Pos2> = [
+        (1.6, 0.0),
+        (1.1, -0.25),
+        (-1.2, -0.2),
+        (-1.6, -0.15),
+        (-1.6, 0.1),
+        (1.1, 0.25),
+    ]
+    .iter()
+    .map(|&(dx, dy)| rot(dx, dy, th))
+    .collect();
+    p.add(Shape::convex_polygon(
+        body,
+        Color32::from_rgb(200, 210, 225),
+        Stroke::new(1.0, Color32::BLACK),
+    ));
+    // Tail fin.
+    let fin = vec![
+        rot(-1.2, -0.2, th),
+        rot(-1.6, -0.9, th),
+        rot(-1.6, -0.15, th),
+    ];
+    p.add(Shape::convex_polygon(
+        fin,
+        Color32::from_rgb(170, 180, 200),
+        Stroke::new(1.0, Color32::BLACK),
+    ));
+    // The tilting wing: a chord through the pivot, rotated by tilt on top of θ.
+    let wing_a = th + tilt;
+    let pivot = rot(0.2, -0.25, th);
+    let (ca, sa) = (wing_a.cos(), wing_a.sin());
+    let chord = Vec2::new(ca, -sa) * s * 0.7;
+    p.line_segment(
+        [pivot - chord * 0.4, pivot + chord],
+        Stroke::new(4.0, Color32::from_rgb(255, 140, 0)),
+    );
+    // Propeller disc at the wing's leading edge, normal to the chord.
+    let hub = pivot + chord * 1.05;
+    let normal = Vec2::new(-chord.y, chord.x) * 0.9;
+    p.line_segment(
+        [hub - normal, hub + normal],
+        Stroke::new(2.0, Color32::from_gray(230)),
+    );
+    let weak = Color32::from_gray(180);
+    p.text(
+        rect.left_top() + Vec2::new(6.0, 4.0),
+        Align2::LEFT_TOP,
+        format!(
+            "t = {:.2} s   V = {v:.1} ft/s   wing tilt ≈ {:.0}°\nθ = {:.4} rad{}   u = {:.3}  w = {:.3} ft/s",
+            f.t,
+            tilt.to_degrees(),
+            theta[j],
+            if th_gain < 1.0 { format!(" (drawn ×{th_gain:.1})") } else { String::new() },
+            u[j],
+            w[j],
+        ),
+        FontId::proportional(11.0),
+        weak,
+    );
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn bounds_map_both_ways() {
+        let b = Bounds {
+            x: (-2.0, 2.0),
+            y: (0.0, 10.0),
+        };
+        let r = Rect::from_min_size(pos2(10.0, 20.0), Vec2::new(100.0, 50.0));
+        let s = b.to_screen(r, 0.0, 5.0);
+        assert_eq!(s, pos2(60.0, 45.0));
+        let (x, y) = b.from_screen(r, s);
+        assert!((x - 0.0).abs() < 1e-9 && (y - 5.0).abs() < 1e-9);
+    }
+
+    #[test]
+    fn robust_range_ignores_a_pole() {
+        let mut v: Vec<f64> = (0..1000).map(|i| i as f64 / 1000.0).collect();
+        v.push(1e12);
+        v.push(f64::NAN);
+        let (lo, hi) = robust_range(v).unwrap();
+        assert!(lo >= 0.0 && hi <= 1.0);
+    }
+
+    #[test]
+    fn root_description_has_damping_and_frequency() {
+        let d = describe_root(Complex64::new(-3.0, 4.0));
+        assert!(d.contains("ζ = 0.600") && d.contains("|k| = 5.0000"), "{d}");
+    }
+}
