@@ -398,9 +398,10 @@ mod tests {
 
     #[test]
     fn demo_plays_through_a_transition_point() {
-        let s = files::shipped("table1-2dof-u.toml").unwrap();
+        let s = files::shipped("table1-3dof-u-mw1.toml").unwrap();
         let sol = crate::analysis::solve(&s).unwrap();
         assert!(!sol.transition_points.is_empty());
+        let (t0, t1) = (sol.t[0], *sol.t.last().unwrap());
         let mut c = Cursor::default();
         assert!(c.start_demo(&sol));
         let d = c.demo.clone().unwrap();
@@ -408,7 +409,7 @@ mod tests {
         assert_eq!(c.t, d.window.0);
         let mut passed = false;
         for _ in 0..1000 {
-            c.advance(1.0 / 60.0, 0.0, 60.0);
+            c.advance(1.0 / 60.0, t0, t1);
             passed |= c.t > d.point.t;
         }
         assert!(passed && !c.playing);

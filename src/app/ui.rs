@@ -245,6 +245,10 @@ impl Explorer {
 
     fn shortcuts(&mut self, ui: &mut Ui) {
         let ctx = ui.ctx().clone();
+        // A discarded pass is run again with the same input: act on keys once.
+        if ctx.current_pass_index() > 0 {
+            return;
+        }
         let (open, save_as, save, reset_all) = ctx.input_mut(|i| {
             (
                 i.consume_shortcut(&OPEN),
@@ -434,11 +438,7 @@ impl Explorer {
     fn time_bar(&mut self, ui: &mut Ui) {
         let (start, end) = self.time_range();
         ui.horizontal(|ui| {
-            let label = if self.cursor.playing {
-                "⏸ Pause"
-            } else {
-                "▶ Play"
-            };
+            let label = if self.cursor.playing { "Pause" } else { "Play" };
             if ui.button(label).on_hover_text("Space").clicked() {
                 self.cursor.toggle_play(start, end);
             }
@@ -450,7 +450,9 @@ impl Explorer {
                     .text("t (s)")
                     .max_decimals(3),
             );
-            if r.changed() {
+            // The slider may round the value it shows (a "change" while playing):
+            // only a real move of the handle scrubs.
+            if r.changed() && (r.dragged() || (t - self.cursor.t).abs() > (end - start) * 1e-4) {
                 self.cursor.scrub(t);
             }
             ui.add(
@@ -616,7 +618,7 @@ impl Explorer {
                     .speed(0.1)
                     .suffix(" ft/s²"),
             );
-            if ui.small_button("↺").on_hover_text("reset g").clicked() {
+            if ui.small_button("reset").on_hover_text("reset g").clicked() {
                 self.doc.scenario.model.g = self.doc.baseline.model.g;
             }
             ui.label(format!("order n = {}", self.doc.scenario.order()));
@@ -627,7 +629,7 @@ impl Explorer {
         ui.horizontal(|ui| {
             ui.heading("Velocity schedule");
             if ui
-                .small_button("↺")
+                .small_button("reset")
                 .on_hover_text("reset the schedule")
                 .clicked()
             {
@@ -675,8 +677,8 @@ impl Explorer {
         let b = |f: fn(&VelocityLaw) -> Option<f64>, fallback: f64| f(&base).unwrap_or(fallback);
         match law {
             VelocityLaw::Hyperbolic { v0, v1, t_half } => {
-                param(ui, "v0", v0, "ft/s", 0.0..=300.0, b(|l| law_v0(l), 0.0));
-                param(ui, "v1", v1, "ft/s", 0.0..=400.0, b(|l| law_v1(l), 150.0));
+                param(ui, "v0", v0, "ft/s", 0.0..=300.0, b(law_v0, 0.0));
+                param(ui, "v1", v1, "ft/s", 0.0..=400.0, b(law_v1, 150.0));
                 param(
                     ui,
                     "t½",
@@ -693,7 +695,7 @@ impl Explorer {
                 );
             }
             VelocityLaw::Linear { v0, accel } => {
-                param(ui, "v0", v0, "ft/s", 0.0..=300.0, b(|l| law_v0(l), 0.0));
+                param(ui, "v0", v0, "ft/s", 0.0..=300.0, b(law_v0, 0.0));
                 param(
                     ui,
                     "a",
@@ -710,8 +712,8 @@ impl Explorer {
                 );
             }
             VelocityLaw::Tanh { v0, v1, t_scale } => {
-                param(ui, "v0", v0, "ft/s", 0.0..=300.0, b(|l| law_v0(l), 0.0));
-                param(ui, "v1", v1, "ft/s", 0.0..=400.0, b(|l| law_v1(l), 150.0));
+                param(ui, "v0", v0, "ft/s", 0.0..=300.0, b(law_v0, 0.0));
+                param(ui, "v1", v1, "ft/s", 0.0..=400.0, b(law_v1, 150.0));
                 param(
                     ui,
                     "τ",
@@ -734,7 +736,7 @@ impl Explorer {
         ui.horizontal(|ui| {
             ui.heading("Time window");
             if ui
-                .small_button("↺")
+                .small_button("reset")
                 .on_hover_text("reset the time window")
                 .clicked()
             {
@@ -762,7 +764,7 @@ impl Explorer {
         ui.horizontal(|ui| {
             ui.heading("Initial condition");
             if ui
-                .small_button("↺")
+                .small_button("reset")
                 .on_hover_text("reset the initial condition")
                 .clicked()
             {
@@ -796,7 +798,7 @@ impl Explorer {
         ui.horizontal_wrapped(|ui| match &mut self.doc.scenario.initial {
             InitialCondition::Output(v) => {
                 for (i, x) in v.iter_mut().enumerate() {
-                    ui.label(format!("{out}{}", "′".repeat(i)));
+                    ui.label(format!("{out}{}", "'".repeat(i)));
                     ui.add(egui::DragValue::new(x).speed(0.01));
                 }
             }
@@ -811,7 +813,7 @@ impl Explorer {
 
     fn derivatives_editor(&mut self, ui: &mut Ui) {
         ui.heading("Stability derivatives");
-        ui.label(RichText::new("each is (Σ num[i] Vⁱ)/(Σ den[i] Vⁱ)").weak());
+        ui.label(RichText::new("each is (Σ num[i] V^i) / (Σ den[i] V^i), V in ft/s").weak());
         let v_now = self.results.current.as_ref().map(|s| {
             s.velocity
                 .get(index_at(&s.t, self.cursor.t))
@@ -843,7 +845,7 @@ impl Explorer {
                     let r = self.doc.scenario.model.derivatives.get_mut(d);
                     rational_editor(ui, d, r, &base);
                     if ui
-                        .add_enabled(changed, egui::Button::new("↺ reset"))
+                        .add_enabled(changed, egui::Button::new("reset"))
                         .clicked()
                     {
                         self.doc.reset_derivative(d);
@@ -1027,7 +1029,7 @@ fn param(
                 .max_decimals(4),
         );
         if ui
-            .add_enabled(*v != base, egui::Button::new("↺").small())
+            .add_enabled(*v != base, egui::Button::new("reset").small())
             .on_hover_text(format!("reset to {base}"))
             .clicked()
         {
@@ -1079,7 +1081,7 @@ fn rational_editor(ui: &mut Ui, d: Derivative, r: &mut Rational, base: &Rational
                         }),
                 );
                 if ui
-                    .add_enabled(*c != b, egui::Button::new("↺").small())
+                    .add_enabled(*c != b, egui::Button::new("reset").small())
                     .on_hover_text(format!("reset to {b}"))
                     .clicked()
                 {
@@ -1119,8 +1121,12 @@ mod tests {
     use super::*;
 
     fn explorer() -> Explorer {
+        explorer_on("table1-2dof-u.toml")
+    }
+
+    fn explorer_on(name: &str) -> Explorer {
         Explorer::new(
-            Document::shipped("table1-2dof-u.toml").unwrap(),
+            Document::shipped(name).unwrap(),
             Settings::default(),
             Arc::new(|| {}),
         )
@@ -1136,7 +1142,8 @@ mod tests {
                 )),
                 ..Default::default()
             };
-            let _ = ctx.run_ui(input, |ui| e.ui(ui));
+            ctx.run_ui(input, |ui| e.ui(ui))
+                .drop_without_applying_deltas();
             if !e.solver.busy() {
                 break;
             }
@@ -1184,7 +1191,7 @@ mod tests {
     #[test]
     fn shortcuts_play_pin_and_demo() {
         let ctx = egui::Context::default();
-        let mut e = explorer();
+        let mut e = explorer_on("table1-3dof-u-mw1.toml");
         run_frames(&mut e, &ctx, 2000);
         let press = |e: &mut Explorer, key: Key| {
             let input = egui::RawInput {
@@ -1195,9 +1202,11 @@ mod tests {
                     repeat: false,
                     modifiers: Modifiers::NONE,
                 }],
+                focused: true,
                 ..Default::default()
             };
-            let _ = ctx.run_ui(input, |ui| e.ui(ui));
+            ctx.run_ui(input, |ui| e.ui(ui))
+                .drop_without_applying_deltas();
         };
         press(&mut e, Key::Space);
         assert!(e.cursor.playing);

@@ -75,8 +75,14 @@ fn robust_range(mut v: Vec<f64>) -> Option<(f64, f64)> {
         return None;
     }
     v.sort_by(f64::total_cmp);
-    let lo = v[(v.len() as f64 * 0.02) as usize];
-    let hi = v[((v.len() as f64 * 0.98) as usize).min(v.len() - 1)];
+    let lo = v[(v.len() as f64 * 0.01) as usize];
+    let hi = v[((v.len() as f64 * 0.99) as usize).min(v.len() - 1)];
+    // Everything not far outside the central 98 % (a pole's values are).
+    let span = (hi - lo).max(1e-9);
+    let (lo, hi) = v
+        .iter()
+        .filter(|x| **x >= lo - 2.0 * span && **x <= hi + 2.0 * span)
+        .fold((lo, hi), |(a, b), x| (a.min(*x), b.max(*x)));
     if hi - lo < 1e-12 {
         Some((lo - 1.0, hi + 1.0))
     } else {
@@ -711,8 +717,9 @@ pub fn aircraft_view(ui: &mut Ui, f: &Frame) {
         .max(1e-9);
     let d_scale = (rect.width().min(rect.height()) as f64 * 0.3) / max_d;
     let max_th = theta.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    // Pitch drawn so that the largest |θ| shows as about 25°.
     let th_gain = if max_th > 0.0 {
-        (0.45 / max_th).min(1.0)
+        (0.45 / max_th).clamp(0.02, 50.0)
     } else {
         1.0
     };
@@ -794,7 +801,7 @@ pub fn aircraft_view(ui: &mut Ui, f: &Frame) {
             f.t,
             tilt.to_degrees(),
             theta[j],
-            if th_gain < 1.0 { format!(" (drawn ×{th_gain:.1})") } else { String::new() },
+            if (th_gain - 1.0).abs() > 1e-3 { format!(" (drawn ×{th_gain:.1})") } else { String::new() },
             u[j],
             w[j],
         ),
