@@ -94,10 +94,10 @@ pub fn integrate(dec: &Decoupler, s: &Samples, ev: &Events, t: &[f64]) -> Integr
         let Some(p) = s.partials[j] else { continue };
         for i in 0..n {
             let fk = p[i].fk;
-            if !(finite(fk) && fk.norm() > 0.0) {
+            if !(finite(fk) && fk.norm_sqr() > 0.0) {
                 continue;
             }
-            let raw = fk.ln();
+            let raw = C64::new(0.5 * fk.norm_sqr().ln(), fk.im.atan2(fk.re));
             let im = match prev[i] {
                 None => raw.im,
                 Some((tp, lp)) => {
@@ -132,11 +132,20 @@ pub fn integrate(dec: &Decoupler, s: &Samples, ev: &Events, t: &[f64]) -> Integr
         out.tau[0][i] = tau[i];
         out.ln_a[0][i] = ln_a[i];
     }
-    let g_at = |j: usize, i: usize| -> Option<C64> {
-        let p = s.point(j)?;
-        let g = g_amp(&p, i);
-        finite(g).then_some(g)
-    };
+    // d ln A/dt at every sample, once (the four-point stencil reads each four times)
+    let g_grid: Vec<[Option<C64>; MAX_ORDER]> = (0..len)
+        .map(|j| {
+            let mut row = [None; MAX_ORDER];
+            if let Some(p) = s.point(j) {
+                for (i, r) in row.iter_mut().enumerate().take(n) {
+                    let g = g_amp(&p, i);
+                    *r = finite(g).then_some(g);
+                }
+            }
+            row
+        })
+        .collect();
+    let g_at = |j: usize, i: usize| -> Option<C64> { g_grid[j][i] };
     for j in 0..len - 1 {
         match ev.window_of(j) {
             None => {

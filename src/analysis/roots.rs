@@ -15,6 +15,13 @@ use num_complex::Complex64 as C64;
 
 pub type Roots = [C64; MAX_ORDER];
 
+/// |z| without `hypot` (which is slow and guards against overflow we cannot reach
+/// with these magnitudes).
+#[inline]
+pub fn abs(z: C64) -> f64 {
+    (z.re * z.re + z.im * z.im).sqrt()
+}
+
 /// p(z) and p'(z) of the monic polynomial with coefficients a₀ … a_{n−1}.
 #[inline]
 pub fn eval_monic(a: &[C64], n: usize, z: C64) -> (C64, C64) {
@@ -37,12 +44,13 @@ pub fn aberth(a: &[C64], n: usize, z: &mut [C64]) -> bool {
     // Distinct starting points are required by the method.
     for i in 0..n {
         for j in 0..i {
-            if (z[i] - z[j]).norm() <= 1e-12 * (1.0 + z[i].norm()) {
+            if abs(z[i] - z[j]) <= 1e-12 * (1.0 + abs(z[i])) {
                 z[i] += C64::new(1e-7, 1e-7) * (1.0 + z[i].norm()) * (i as f64);
             }
         }
     }
     let mut done = [false; MAX_ORDER];
+    let mut last_step = [f64::INFINITY; MAX_ORDER];
     for _sweep in 0..80 {
         let mut all = true;
         for i in 0..n {
@@ -67,11 +75,17 @@ pub fn aberth(a: &[C64], n: usize, z: &mut [C64]) -> bool {
                 continue;
             }
             z[i] -= w;
-            if w.norm() <= 4.0 * f64::EPSILON * z[i].norm().max(1e-300) {
+            let step = abs(w);
+            let size = abs(z[i]).max(1e-300);
+            // converged: at rounding level, or no longer shrinking once tiny
+            if step <= 4.0 * f64::EPSILON * size
+                || (step <= 1e-11 * size && step > 0.5 * last_step[i])
+            {
                 done[i] = true;
             } else {
                 all = false;
             }
+            last_step[i] = step;
         }
         if all {
             return true;
@@ -84,7 +98,7 @@ pub fn aberth(a: &[C64], n: usize, z: &mut [C64]) -> bool {
 
 /// Makes roots of a real polynomial exactly real or exactly conjugate.
 pub fn realify(z: &mut [C64], n: usize, a: &[C64]) {
-    let tol = |x: C64| 1e-9 * (1.0 + x.norm());
+    let tol = |x: C64| 1e-9 * (1.0 + abs(x));
     let mut used = [false; MAX_ORDER];
     for i in 0..n {
         if used[i] {
@@ -98,7 +112,7 @@ pub fn realify(z: &mut [C64], n: usize, a: &[C64]) {
         let mut bd = f64::INFINITY;
         for j in 0..n {
             if j != i && !used[j] && z[j].im * z[i].im < 0.0 {
-                let d = (z[j] - z[i].conj()).norm();
+                let d = abs(z[j] - z[i].conj());
                 if d < bd {
                     bd = d;
                     best = Some(j);
@@ -106,7 +120,7 @@ pub fn realify(z: &mut [C64], n: usize, a: &[C64]) {
             }
         }
         if let Some(j) = best
-            && bd <= 1e-6 * (1.0 + z[i].norm())
+            && bd <= 1e-6 * (1.0 + abs(z[i]))
         {
             let m = 0.5 * (z[i] + z[j].conj());
             z[i] = m;
@@ -138,7 +152,7 @@ pub fn realify(z: &mut [C64], n: usize, a: &[C64]) {
 /// Chordal distance on the Riemann sphere (finite for points near infinity).
 #[inline]
 pub fn chordal(z: C64, w: C64) -> f64 {
-    let d = (z - w).norm();
+    let d = abs(z - w);
     if !d.is_finite() {
         return 0.0;
     }
@@ -158,6 +172,12 @@ const PERMS3: [[usize; 3]; 6] = [
 /// in total chordal distance.
 pub fn match_to(pred: &[C64], found: &[C64], n: usize) -> Roots {
     let mut out = [C64::new(0.0, 0.0); MAX_ORDER];
+    if let Some(p) = unambiguous(pred, found, n) {
+        for i in 0..n {
+            out[i] = found[p[i]];
+        }
+        return out;
+    }
     match n {
         1 => out[0] = found[0],
         2 => {
@@ -201,6 +221,33 @@ pub fn match_to(pred: &[C64], found: &[C64], n: usize) -> Roots {
     out
 }
 
+/// The nearest-root assignment when it is a permutation and every prediction's
+/// nearest root is less than half as far as its second nearest (then it is also the
+/// least-total-distance assignment); `None` sends the caller to the full search.
+fn unambiguous(pred: &[C64], found: &[C64], n: usize) -> Option<[usize; MAX_ORDER]> {
+    let mut p = [0usize; MAX_ORDER];
+    let mut taken = [false; MAX_ORDER];
+    for i in 0..n {
+        let (mut b1, mut b2, mut arg) = (f64::INFINITY, f64::INFINITY, 0);
+        for j in 0..n {
+            let d = (pred[i] - found[j]).norm_sqr();
+            if d < b1 {
+                b2 = b1;
+                b1 = d;
+                arg = j;
+            } else if d < b2 {
+                b2 = d;
+            }
+        }
+        if !(b1.is_finite() && b1 * 4.0 < b2) || taken[arg] {
+            return None;
+        }
+        taken[arg] = true;
+        p[i] = arg;
+    }
+    Some(p)
+}
+
 fn permute(
     p: &mut [usize; 4],
     k: usize,
@@ -225,9 +272,9 @@ fn permute(
 /// |a₀|^{1/n}, turned off the real axis so no start is a symmetric fixed point.
 pub fn initial_guess(a: &[C64], n: usize) -> Roots {
     let mut z = [C64::new(0.0, 0.0); MAX_ORDER];
-    let mut r = a[0].norm().powf(1.0 / n as f64);
+    let mut r = abs(a[0]).powf(1.0 / n as f64);
     if !(r.is_finite() && r > 1e-8) {
-        r = 1.0 + a[..n].iter().map(|x| x.norm()).fold(0.0, f64::max).min(1e6);
+        r = 1.0 + a[..n].iter().map(|x| abs(*x)).fold(0.0, f64::max).min(1e6);
     }
     for (i, zi) in z.iter_mut().enumerate().take(n) {
         let ang = 0.4 + 2.0 * std::f64::consts::PI * i as f64 / n as f64;
@@ -236,14 +283,74 @@ pub fn initial_guess(a: &[C64], n: usize) -> Roots {
     z
 }
 
+/// Newton from each prediction (one root of each conjugate pair, the other by
+/// symmetry). Accepted only if every root converged, stayed within a third of the
+/// distance to the nearest other prediction, and the roots are distinct — otherwise
+/// the caller falls back to Aberth's simultaneous iteration.
+fn newton_from(a: &[C64], n: usize, pred: &Roots) -> Option<Roots> {
+    let mut z = *pred;
+    let mut sep = [f64::INFINITY; MAX_ORDER];
+    for i in 0..n {
+        for j in 0..n {
+            if j != i {
+                sep[i] = sep[i].min(abs(pred[i] - pred[j]));
+            }
+        }
+    }
+    for i in 0..n {
+        // the partner of an exact conjugate pair is filled in afterwards
+        if pred[i].im < 0.0 && (0..n).any(|j| j != i && pred[j] == pred[i].conj()) {
+            continue;
+        }
+        let mut x = pred[i];
+        let mut ok = false;
+        for _ in 0..8 {
+            let (p, dp) = eval_monic(a, n, x);
+            let step = p / dp;
+            if !(step.re.is_finite() && step.im.is_finite()) {
+                break;
+            }
+            x -= step;
+            if abs(step) <= 4.0 * f64::EPSILON * abs(x).max(1e-300) {
+                ok = true;
+                break;
+            }
+        }
+        if !ok || !(abs(x - pred[i]) < sep[i] / 3.0) {
+            return None;
+        }
+        z[i] = x;
+    }
+    for i in 0..n {
+        if pred[i].im < 0.0
+            && let Some(j) = (0..n).find(|&j| j != i && pred[j] == pred[i].conj())
+        {
+            z[i] = z[j].conj();
+        }
+    }
+    for i in 0..n {
+        for j in 0..i {
+            if abs(z[i] - z[j]) <= 1e-9 * (1.0 + abs(z[i])) {
+                return None;
+            }
+        }
+    }
+    Some(z)
+}
+
 /// All roots of the real monic polynomial, in the order of the predictions.
 pub fn solve_matched(a_real: &[f64], n: usize, pred: &Roots) -> Option<Roots> {
     let mut a = [C64::new(0.0, 0.0); MAX_ORDER];
     for j in 0..n {
         a[j] = C64::new(a_real[j], 0.0);
     }
+    let finite_pred = pred[..n].iter().all(|x| x.re.is_finite() && x.im.is_finite());
+    if finite_pred && let Some(mut z) = newton_from(&a, n, pred) {
+        realify(&mut z, n, &a);
+        return Some(z);
+    }
     let mut z = *pred;
-    if !z[..n].iter().all(|x| x.re.is_finite() && x.im.is_finite()) {
+    if !finite_pred {
         z = initial_guess(&a, n);
     }
     if !aberth(&a, n, &mut z) {

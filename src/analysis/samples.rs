@@ -116,10 +116,10 @@ pub fn predict(r: &Roots, dk: &Roots, n: usize, h: f64) -> Roots {
         let mut nearest = f64::INFINITY;
         for j in 0..n {
             if j != i {
-                nearest = nearest.min((r[i] - r[j]).norm());
+                nearest = nearest.min(super::roots::abs(r[i] - r[j]));
             }
         }
-        if step.re.is_finite() && step.im.is_finite() && step.norm() < 0.25 * nearest {
+        if step.re.is_finite() && step.im.is_finite() && super::roots::abs(step) < 0.25 * nearest {
             p[i] = r[i] + step;
         }
     }
