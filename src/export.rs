@@ -30,10 +30,19 @@ fn opt_cpx(z: Option<C64>) -> Value {
 pub fn to_json(sol: &Solution) -> Value {
     let mut m = Map::new();
     m.insert("name".into(), json!(sol.name));
-    m.insert("dof".into(), json!(sol.dof.map(|d| d.number()).unwrap_or(0)));
-    m.insert("output".into(), json!(sol.output.map(|o| o.name()).unwrap_or("")));
+    m.insert(
+        "dof".into(),
+        json!(sol.dof.map(|d| d.number()).unwrap_or(0)),
+    );
+    m.insert(
+        "output".into(),
+        json!(sol.output.map(|o| o.name()).unwrap_or("")),
+    );
     m.insert("order".into(), json!(sol.order));
-    m.insert("t".into(), Value::Array(sol.t.iter().map(|&x| num(x)).collect()));
+    m.insert(
+        "t".into(),
+        Value::Array(sol.t.iter().map(|&x| num(x)).collect()),
+    );
     m.insert(
         "velocity".into(),
         Value::Array(sol.velocity.iter().map(|&x| num(x)).collect()),

@@ -9,7 +9,11 @@ use vtol_transition::export;
 use vtol_transition::scenario::{Scenario, ScenarioError};
 
 #[derive(Parser)]
-#[command(name = "vtol", version, about = "Multiple time scales for VTOL transition dynamics (Ramnath)")]
+#[command(
+    name = "vtol",
+    version,
+    about = "Multiple time scales for VTOL transition dynamics (Ramnath)"
+)]
 struct Cli {
     #[command(subcommand)]
     command: Option<Command>,
@@ -76,8 +80,9 @@ fn run(cli: Cli) -> Result<(), Failure> {
             let sol = analysis::solve(&s).map_err(|e| analysis_failure(&scenario, e))?;
             let text = serde_json::to_string(&export::to_json(&sol)).context("serialising")?;
             match out {
-                Some(p) => std::fs::write(&p, text)
-                    .with_context(|| format!("writing {}", p.display()))?,
+                Some(p) => {
+                    std::fs::write(&p, text).with_context(|| format!("writing {}", p.display()))?
+                }
                 None => println!("{text}"),
             }
             Ok(())

@@ -60,9 +60,9 @@ pub fn fill(
         .collect();
     sol.responses.frozen = frozen(s, y0, &sol.t);
     let none = vec![None; len];
-    let (Some(k0), Some(a0)) = (s.roots.first().copied().flatten(), sol.amplitudes.first())
-    else {
-        sol.warnings.push("no roots at time.start: approximations unavailable".into());
+    let (Some(k0), Some(a0)) = (s.roots.first().copied().flatten(), sol.amplitudes.first()) else {
+        sol.warnings
+            .push("no roots at time.start: approximations unavailable".into());
         sol.responses.fast = none.clone();
         sol.responses.composite = none.clone();
         sol.responses.composite_gamma1 = none;

@@ -122,9 +122,8 @@ pub fn integrate(dec: &Decoupler, s: &Samples, ev: &Events, t: &[f64]) -> Integr
         return out;
     };
     let mut tau = [Some(C64::new(0.0, 0.0)); MAX_ORDER];
-    let mut ln_a: [Option<C64>; MAX_ORDER] = std::array::from_fn(|i| {
-        out.ln_fk[0][i].map(|l| -0.5 * l)
-    });
+    let mut ln_a: [Option<C64>; MAX_ORDER] =
+        std::array::from_fn(|i| out.ln_fk[0][i].map(|l| -0.5 * l));
     // ln γ for a coalescing branch inside a transition window
     let mut ln_g: [Option<C64>; MAX_ORDER] = [None; MAX_ORDER];
     let _ = first;
@@ -174,9 +173,7 @@ pub fn integrate(dec: &Decoupler, s: &Samples, ev: &Events, t: &[f64]) -> Integr
                 let (a, b) = tr.point.branches;
                 if j == tr.window.0 {
                     for i in [a, b] {
-                        ln_g[i] = ln_a[i]
-                            .zip(out.ln_fk[j][i])
-                            .map(|(la, lf)| la + 0.5 * lf);
+                        ln_g[i] = ln_a[i].zip(out.ln_fk[j][i]).map(|(la, lf)| la + 0.5 * lf);
                     }
                 }
                 let d = sigma_interval(dec, s, t, j, tr);
@@ -349,7 +346,11 @@ fn sigma_interval(
             let sig = sp + (sq - sp) * x;
             let tn = tc + side * sig * sig;
             let dt_dsig = 2.0 * side * sig;
-            let frac = if sq != sp { (sig - sp) / (sq - sp) } else { 0.5 };
+            let frac = if sq != sp {
+                (sig - sp) / (sq - sp)
+            } else {
+                0.5
+            };
             let mut pred = kp;
             for i in 0..n {
                 pred[i] = kp[i] + (kq[i] - kp[i]) * frac;

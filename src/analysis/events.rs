@@ -236,7 +236,9 @@ fn singular_event(
     let n = s.n;
     let h = if t.len() > 1 { t[1] - t[0] } else { 1.0 };
     // nearest valid samples on each side for predictions
-    let before = (0..t.len()).rev().find(|&j| t[j] < ts && s.roots[j].is_some())?;
+    let before = (0..t.len())
+        .rev()
+        .find(|&j| t[j] < ts && s.roots[j].is_some())?;
     let after = (0..t.len()).find(|&j| t[j] > ts && s.roots[j].is_some())?;
     let rb = s.roots[before]?;
     let ra = s.roots[after]?;

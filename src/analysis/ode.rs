@@ -336,7 +336,11 @@ fn initial_step<const N: usize>(
     let sc = |i: usize| tol.atol + tol.rtol * y[i].abs();
     let d0 = (0..N).map(|i| (y[i] / sc(i)).powi(2)).sum::<f64>().sqrt() / (N as f64).sqrt();
     let d1 = (0..N).map(|i| (fy[i] / sc(i)).powi(2)).sum::<f64>().sqrt() / (N as f64).sqrt();
-    let h0 = if d0 < 1e-5 || d1 < 1e-5 { 1e-6 } else { 0.01 * d0 / d1 };
+    let h0 = if d0 < 1e-5 || d1 < 1e-5 {
+        1e-6
+    } else {
+        0.01 * d0 / d1
+    };
     let h0 = h0.min(span);
     let mut y1 = *y;
     for i in 0..N {
@@ -382,7 +386,11 @@ mod tests {
         )
         .expect("integrates");
         for (i, &t) in out.iter().enumerate() {
-            assert!((got[i][0] - (w * t).cos()).abs() < 1e-9, "t={t}: {}", got[i][0]);
+            assert!(
+                (got[i][0] - (w * t).cos()).abs() < 1e-9,
+                "t={t}: {}",
+                got[i][0]
+            );
         }
     }
 
@@ -415,7 +423,14 @@ mod tests {
     fn blow_up_is_an_error_not_a_panic() {
         // y' = y², y(0) = 1 blows up at t = 1.
         let out = [0.5, 2.0];
-        let r = integrate(|_, y: &[f64; 1]| [y[0] * y[0]], 0.0, [1.0], &out, TOL, |_, _| {});
+        let r = integrate(
+            |_, y: &[f64; 1]| [y[0] * y[0]],
+            0.0,
+            [1.0],
+            &out,
+            TOL,
+            |_, _| {},
+        );
         assert!(r.is_err(), "{r:?}");
     }
 }

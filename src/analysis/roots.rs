@@ -41,6 +41,13 @@ pub fn aberth(a: &[C64], n: usize, z: &mut [C64]) -> bool {
         z[0] = -a[0];
         return z[0].re.is_finite() && z[0].im.is_finite();
     }
+    // Seeds on the real axis (or in exact conjugate pairs) keep a real polynomial's
+    // iteration real, so a real pair that turned complex could never be found: turn
+    // every seed slightly off its symmetric position.
+    for (i, zi) in z.iter_mut().enumerate().take(n) {
+        let r = 1e-3 * (1.0 + abs(*zi));
+        *zi += C64::new(0.3 * r * (i as f64 + 1.0), r * (1.0 + 0.7 * i as f64));
+    }
     // Distinct starting points are required by the method.
     for i in 0..n {
         for j in 0..i {
@@ -91,9 +98,16 @@ pub fn aberth(a: &[C64], n: usize, z: &mut [C64]) -> bool {
             return true;
         }
     }
-    // Converged to rounding noise without meeting the strict test is still fine if
-    // the residuals are small; report failure only for non-finite values.
-    z[..n].iter().all(|x| x.re.is_finite() && x.im.is_finite())
+    // Not converged within the sweep limit: accept only if every residual is at the
+    // rounding level of the polynomial's evaluation.
+    z[..n].iter().all(|&x| {
+        let (p, _) = eval_monic(a, n, x);
+        let scale: f64 = (0..n)
+            .map(|j| abs(a[j]) * abs(x).powi(j as i32))
+            .sum::<f64>()
+            + abs(x).powi(n as i32);
+        abs(p) <= 1e-12 * scale
+    })
 }
 
 /// Makes roots of a real polynomial exactly real or exactly conjugate.
@@ -344,7 +358,9 @@ pub fn solve_matched(a_real: &[f64], n: usize, pred: &Roots) -> Option<Roots> {
     for j in 0..n {
         a[j] = C64::new(a_real[j], 0.0);
     }
-    let finite_pred = pred[..n].iter().all(|x| x.re.is_finite() && x.im.is_finite());
+    let finite_pred = pred[..n]
+        .iter()
+        .all(|x| x.re.is_finite() && x.im.is_finite());
     if finite_pred && let Some(mut z) = newton_from(&a, n, pred) {
         realify(&mut z, n, &a);
         return Some(z);
@@ -387,7 +403,11 @@ pub fn partials(a: &[f64], da: &[f64], n: usize, k: C64) -> Partials {
         pw[j] = pw[j - 1] * k;
     }
     fk *= pw[n - 1];
-    fkk = if n >= 2 { fkk * pw[n - 2] } else { C64::new(0.0, 0.0) };
+    fkk = if n >= 2 {
+        fkk * pw[n - 2]
+    } else {
+        C64::new(0.0, 0.0)
+    };
     for j in 0..n {
         let jf = j as f64;
         ft += da[j] * pw[j];

@@ -76,8 +76,8 @@ impl Samples {
                 Some((r, dk)) => predict(r, dk, n, tj - prev_t),
                 None => roots::initial_guess(&a_c, n),
             };
-            let r = roots::solve_matched(&e.a, n, &pred)
-                .ok_or(AnalysisError::RootsFailed { t: tj })?;
+            let r =
+                roots::solve_matched(&e.a, n, &pred).ok_or(AnalysisError::RootsFailed { t: tj })?;
             let p = partials_all(&e, &r);
             let mut dk = [C64::new(0.0, 0.0); MAX_ORDER];
             for i in 0..n {

@@ -1,1 +1,407 @@
+//! The whole pipeline against independent truths: closed forms (Eq. 4.10/4.14,
+//! Eq. 4.21, a cubic with a closed-form discriminant, constant coefficients), the
+//! scalar equation integrated on its own, and invariants.
+//!
+//! Tolerances, and why:
+//! - `EXACT_REL` 1e-8: the bound for the exact response; DOP853 at rtol 1e-11
+//!   meets it with two digits to spare.
+//! - `CLOCK_REL` 1e-8: the bound for the clock quadrature (fourth-order
+//!   Hermite at h = 0.03 s leaves ~1e-10).
+//! - `CONSTANT_REL` 1e-9: for constant coefficients every approximation is exact; the
+//!   residue is the integrator's error.
 
+use super::*;
+use crate::model::{Derivative, Derivatives, Dof, LinearModel, Output, Rational, VelocityLaw};
+use crate::scenario::{InitialCondition, Scenario, TimeGrid};
+
+const EXACT_REL: f64 = 1e-8;
+const CLOCK_REL: f64 = 1e-8;
+const CONSTANT_REL: f64 = 1e-9;
+
+fn scenario(
+    dof: Dof,
+    output: Output,
+    law: VelocityLaw,
+    derivatives: Derivatives,
+    time: (f64, f64, usize),
+    initial: InitialCondition,
+) -> Scenario {
+    Scenario {
+        name: "test".into(),
+        model: LinearModel {
+            dof,
+            g: 32.2,
+            law,
+            derivatives,
+        },
+        output,
+        time: TimeGrid {
+            start: time.0,
+            end: time.1,
+            samples: time.2,
+        },
+        initial,
+    }
+}
+
+fn shipped(name: &str) -> Scenario {
+    let path = format!(
+        "{}/assets/scenarios/{name}.toml",
+        env!("CARGO_MANIFEST_DIR")
+    );
+    Scenario::from_file(std::path::Path::new(&path)).expect("shipped scenario parses")
+}
+
+fn max_rel(a: &[f64], b: &[f64]) -> f64 {
+    let scale = b.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+    a.iter()
+        .zip(b)
+        .map(|(x, y)| (x - y).abs())
+        .fold(0.0, f64::max)
+        / scale
+}
+
+#[test]
+fn eq_4_10_exact_and_composite_equal_eq_4_14() {
+    // y' = (1 − εt)/(1 + εt) y, y(0) = 1, as a 2-DOF w equation with V = t and
+    // Z_w(V) = (1 − εV)/(1 + εV). Exact solution (Eq. 4.14): e^{−t}(1 + εt)^{2/ε}.
+    // For a first-order equation the multiple-scales solution is exact (Sec. 2.2).
+    let eps = 0.1;
+    let mut d = Derivatives::default();
+    d.set(
+        Derivative::Zw,
+        Rational {
+            num: vec![1.0, -eps],
+            den: vec![1.0, eps],
+        },
+    );
+    let s = scenario(
+        Dof::Two,
+        Output::W,
+        VelocityLaw::Linear {
+            v0: 0.0,
+            accel: 1.0,
+        },
+        d,
+        (0.0, 40.0, 801),
+        InitialCondition::Output(vec![1.0]),
+    );
+    let sol = solve(&s).expect("solves");
+    let exact: Vec<f64> = sol
+        .t
+        .iter()
+        .map(|&t| (-t + (2.0 / eps) * (1.0 + eps * t).ln()).exp())
+        .collect();
+    assert!(max_rel(&sol.responses.exact, &exact) < EXACT_REL);
+    for (name, approx) in [
+        ("fast", &sol.responses.fast),
+        ("composite", &sol.responses.composite),
+        ("composite_gamma1", &sol.responses.composite_gamma1),
+    ] {
+        let a: Vec<f64> = approx.iter().map(|x| x.expect("finite")).collect();
+        let e = max_rel(&a, &exact);
+        assert!(e < EXACT_REL, "{name}: {e}");
+    }
+    // the clock is the closed-form integral −t + (2/ε) ln(1 + εt)
+    for (j, &t) in sol.t.iter().enumerate() {
+        let tau = sol.clocks[j][0].expect("clock");
+        let want = -t + (2.0 / eps) * (1.0 + eps * t).ln();
+        assert!(
+            (tau.re - want).abs() <= CLOCK_REL * want.abs().max(1.0),
+            "t={t}"
+        );
+        assert_eq!(tau.im, 0.0);
+    }
+    // the frozen solution is e^{t} (root +1 at t = 0): wrong, as the paper says
+    let frozen_end = sol
+        .responses
+        .frozen
+        .last()
+        .copied()
+        .flatten()
+        .expect("frozen");
+    assert!((frozen_end - 40f64.exp()).abs() < 1e-6 * 40f64.exp());
+}
+
+#[test]
+fn eq_4_21_two_dof_w() {
+    // w = e^{−0.7t}(1 + 0.1t)^6, the closed form of Eq. 4.21.
+    let s = shipped("table1-2dof-w");
+    let sol = solve(&s).expect("solves");
+    let exact: Vec<f64> = sol
+        .t
+        .iter()
+        .map(|&t| (-0.7 * t).exp() * (1.0 + 0.1 * t).powi(6))
+        .collect();
+    assert!(max_rel(&sol.responses.exact, &exact) < EXACT_REL);
+    let comp: Vec<f64> = sol.responses.composite.iter().map(|x| x.unwrap()).collect();
+    assert!(max_rel(&comp, &exact) < EXACT_REL);
+    let w: Vec<f64> = sol.state[1].clone();
+    assert!(max_rel(&w, &exact) < EXACT_REL, "state.w is the plunge");
+}
+
+fn constant_scenario(output: Output, initial: InitialCondition) -> Scenario {
+    let mut d = Scenario::table1_derivatives(false);
+    d.set(Derivative::Mwdot, Rational::constant(-0.002));
+    d.set(Derivative::Xw, Rational::constant(0.01));
+    scenario(
+        Dof::Three,
+        output,
+        VelocityLaw::Linear {
+            v0: 90.0,
+            accel: 0.0,
+        },
+        d,
+        (0.0, 30.0, 601),
+        initial,
+    )
+}
+
+#[test]
+fn constant_coefficients_every_approximation_is_exact() {
+    // With V fixed the system is stationary: frozen, fast and composite all equal the
+    // exact solution (Sec. 4.1: linear scales give exact solutions).
+    for output in [Output::U, Output::W, Output::Theta] {
+        let s = constant_scenario(
+            output,
+            InitialCondition::Output(vec![0.3, -0.1, 0.05, 0.02]),
+        );
+        let sol = solve(&s).expect("solves");
+        let ex = &sol.responses.exact;
+        for (name, approx) in sol.responses.approximations() {
+            let a: Vec<f64> = approx.iter().map(|x| x.expect("finite")).collect();
+            let e = max_rel(&a, ex);
+            assert!(e < CONSTANT_REL, "{}: {name} off by {e}", output.name());
+        }
+    }
+}
+
+#[test]
+fn constant_coefficients_exact_response_matches_matrix_exponential() {
+    let x0 = [1.0, -0.5, 0.02, 0.01];
+    let s = constant_scenario(Output::U, InitialCondition::State(x0));
+    let sol = solve(&s).expect("solves");
+    let a = s.model.a_value(0.0);
+    let m = nalgebra::Matrix4::from_fn(|i, j| a[i][j]);
+    let x = nalgebra::Vector4::from_column_slice(&x0);
+    for (j, &t) in sol.t.iter().enumerate().step_by(50) {
+        let want = (m * t).exp() * x;
+        for i in 0..4 {
+            let scale = sol.state[i].iter().fold(0.0f64, |q, v| q.max(v.abs()));
+            assert!(
+                (sol.state[i][j] - want[i]).abs() <= EXACT_REL * scale,
+                "state {i} at t={t}: {} vs {}",
+                sol.state[i][j],
+                want[i]
+            );
+        }
+    }
+}
+
+#[test]
+fn scalar_equation_integrated_alone_reproduces_the_state_space_output() {
+    // Integrate y^(n) = −Σ a_j(t) y^(j) with the decoupled coefficients evaluated at
+    // the integrator's own times: it must give the same output as x' = A x.
+    for (name, start) in [
+        ("table1-2dof-u", None),
+        ("table1-2dof-theta", None),
+        ("table1-3dof-u-mw2", None),
+        // past their singular points, where the coefficients exist throughout
+        ("table1-3dof-u-mw1", Some(12.0)),
+        ("table1-3dof-theta-mw1", Some(15.5)),
+    ] {
+        let mut s = shipped(name);
+        if let Some(t0) = start {
+            s.time.start = t0;
+        }
+        let sol = solve(&s).expect("solves");
+        let dec = Decoupler::new(&s.model, s.output);
+        let n = dec.order();
+        let InitialCondition::Output(y0) = &s.initial else {
+            unreachable!("shipped scenarios give output initial conditions")
+        };
+        let mut init = [0.0; 4];
+        init[..n].copy_from_slice(y0);
+        let mut y = vec![0.0; sol.t.len()];
+        ode::integrate(
+            |t, z: &[f64; 4]| {
+                let e = dec.at(t).expect("regular");
+                let mut dz = [0.0; 4];
+                for k in 0..n - 1 {
+                    dz[k] = z[k + 1];
+                }
+                dz[n - 1] = -(0..n).map(|j| e.a[j] * z[j]).sum::<f64>();
+                dz
+            },
+            s.time.start,
+            init,
+            &sol.t,
+            exact::TOLERANCE,
+            |j, z| y[j] = z[0],
+        )
+        .expect("integrates");
+        let e = max_rel(&y, &sol.responses.exact);
+        assert!(e < 1e-7, "{name}: scalar vs state space {e}");
+    }
+}
+
+#[test]
+fn transition_point_of_a_cubic_with_closed_form_discriminant() {
+    // 2-DOF u with X_u = −0.5, M_q = −1 constant and g M_u = 0.01 + 0.001 V, V = t:
+    // F = k(k + ½)(k + 1) + a₀(t). Two real roots meet where F_k = 0,
+    // k₁ = (−3 + √3)/6, at a₀* = −k₁(k₁ + ½)(k₁ + 1), i.e. t_c = (a₀* − 0.01)/0.001.
+    let mut d = Derivatives::default();
+    d.set(Derivative::Xu, Rational::constant(-0.5));
+    d.set(Derivative::Mq, Rational::constant(-1.0));
+    d.set(
+        Derivative::Mu,
+        Rational::polynomial(vec![0.01 / 32.2, 0.001 / 32.2]),
+    );
+    let s = scenario(
+        Dof::Two,
+        Output::U,
+        VelocityLaw::Linear {
+            v0: 0.0,
+            accel: 1.0,
+        },
+        d,
+        (0.0, 60.0, 1201),
+        InitialCondition::Output(vec![1.0, 0.0, 0.0]),
+    );
+    let sol = solve(&s).expect("solves");
+    let k1 = (-3.0 + 3f64.sqrt()) / 6.0;
+    let a0 = -k1 * (k1 + 0.5) * (k1 + 1.0);
+    let tc = (a0 - 0.01) / 0.001;
+    assert_eq!(
+        sol.transition_points.len(),
+        1,
+        "{:?}",
+        sol.transition_points
+    );
+    let tp = &sol.transition_points[0];
+    assert!((tp.t - tc).abs() < 1e-6, "t_c {} vs {tc}", tp.t);
+    assert!(
+        (tp.root.re - k1).abs() < 1e-6 && tp.root.im == 0.0,
+        "k_c {}",
+        tp.root
+    );
+    assert!(tp.real_to_complex);
+    // the composite is null or finite, never NaN, next to it
+    for v in sol.responses.composite.iter().flatten() {
+        assert!(v.is_finite());
+    }
+}
+
+#[test]
+fn singular_point_of_the_three_dof_u_equation() {
+    // M_w row (i) vanishes at V = 80 ft/s: t_s = 800/70 with V = 150t/(10 + t).
+    let s = shipped("table1-3dof-u-mw1");
+    let sol = solve(&s).expect("solves");
+    assert_eq!(sol.singular_points.len(), 1);
+    let sp = &sol.singular_points[0];
+    assert!((sp.t - 800.0 / 70.0).abs() < 1e-9, "t_s = {}", sp.t);
+    assert_eq!(
+        sp.residue,
+        sp.residue.round(),
+        "integer residue, got {}",
+        sp.residue
+    );
+    // the approximations are carried through: finite values on both sides
+    let after = sol.t.iter().position(|&t| t > sp.t + 0.5).unwrap();
+    assert!(sol.responses.composite[after].is_some());
+}
+
+#[test]
+fn branches_are_continuous_on_the_paper_cases() {
+    // No swaps: each step of a branch is at most a few times its neighbouring steps,
+    // except at a singular point (a pole) and a transition point (√ behaviour).
+    for name in [
+        "table1-2dof-u",
+        "table1-3dof-u-mw1",
+        "table1-3dof-u-mw2",
+        "table1-3dof-theta-mw1",
+    ] {
+        let sol = solve(&shipped(name)).expect("solves");
+        let h = sol.t[1] - sol.t[0];
+        let near_event = |t: f64| {
+            sol.singular_points
+                .iter()
+                .any(|p| (p.t - t).abs() < 3.0 * h)
+                || sol
+                    .transition_points
+                    .iter()
+                    .any(|p| (p.t - t).abs() < 3.0 * h)
+        };
+        for i in 0..sol.order {
+            let k: Vec<_> = sol.roots.iter().map(|r| r.as_ref().unwrap()[i]).collect();
+            for j in 2..k.len() - 2 {
+                if near_event(sol.t[j]) {
+                    continue;
+                }
+                let step = (k[j + 1] - k[j]).norm();
+                let before = (k[j] - k[j - 1]).norm();
+                let after = (k[j + 2] - k[j + 1]).norm();
+                assert!(
+                    step <= 3.0 * before.max(after) + 1e-9,
+                    "{name}: branch {i} jumps at t={}: {step} vs {before}, {after}",
+                    sol.t[j]
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn composite_follows_the_two_dof_cases_to_a_few_per_cent() {
+    for name in ["table1-2dof-u", "table1-2dof-theta"] {
+        let sol = solve(&shipped(name)).expect("solves");
+        let e = relative_rms_error(&sol.responses.composite, &sol.responses.exact).unwrap();
+        assert!(e < 0.03, "{name}: composite RMS error {e}");
+        let g1 = relative_rms_error(&sol.responses.composite_gamma1, &sol.responses.exact).unwrap();
+        assert!(g1 > e, "γ of Eq. 2.13 must improve on γ = 1 ({g1} vs {e})");
+    }
+}
+
+#[test]
+fn singular_start_is_a_clear_error() {
+    let mut s = shipped("table1-3dof-u-mw1");
+    s.time.start = 0.0;
+    match solve(&s) {
+        Err(AnalysisError::SingularAtStart { t, .. }) => assert_eq!(t, 0.0),
+        other => panic!("expected SingularAtStart, got {other:?}"),
+    }
+}
+
+#[test]
+fn impulse_response_follows_the_exact_one() {
+    // Eq. 4.27 against the scalar equation integrated from y = y' = 0, y'' = 1 at the
+    // impulse time t_i = 10 s, over the next 30 s: the composite's few-per-cent
+    // accuracy carries over (measured 1.5 %).
+    let s = shipped("table1-2dof-u");
+    let sol = solve(&s).expect("solves");
+    let dec = Decoupler::new(&s.model, s.output);
+    let i = sol.t.iter().position(|&t| t >= 10.0).unwrap();
+    let obs: Vec<f64> = sol.t[i..].iter().copied().filter(|&t| t <= 40.0).collect();
+    let mut exact = vec![0.0; obs.len()];
+    ode::integrate(
+        |t, z: &[f64; 3]| {
+            let e = dec.at(t).expect("regular");
+            [z[1], z[2], -(e.a[0] * z[0] + e.a[1] * z[1] + e.a[2] * z[2])]
+        },
+        sol.t[i],
+        [0.0, 0.0, 1.0],
+        &obs,
+        exact::TOLERANCE,
+        |j, z| exact[j] = z[0],
+    )
+    .expect("integrates");
+    let approx: Vec<Option<f64>> = (0..obs.len())
+        .map(|j| sol.impulse_response(i, i + j))
+        .collect();
+    let e = relative_rms_error(&approx, &exact).expect("finite");
+    assert!(e < 0.05, "impulse response RMS error {e}");
+    assert!(
+        sol.impulse_response(i, i - 1).is_none(),
+        "nothing before the impulse"
+    );
+}

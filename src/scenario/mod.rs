@@ -201,7 +201,10 @@ fn finite(key: &str, x: f64) -> Result<f64, Problem> {
     if x.is_finite() {
         Ok(x)
     } else {
-        Err(Problem::new(key, format!("must be a finite number (got {x})")))
+        Err(Problem::new(
+            key,
+            format!("must be a finite number (got {x})"),
+        ))
     }
 }
 
@@ -209,7 +212,10 @@ fn finite(key: &str, x: f64) -> Result<f64, Problem> {
 pub(crate) fn check_semantics(s: &Scenario) -> Result<(), Problem> {
     finite("g", s.model.g)?;
     if s.model.g <= 0.0 {
-        return Err(Problem::new("g", format!("must be > 0 (got {})", s.model.g)));
+        return Err(Problem::new(
+            "g",
+            format!("must be > 0 (got {})", s.model.g),
+        ));
     }
     let t = s.time;
     finite("time.start", t.start)?;
@@ -312,10 +318,16 @@ fn check_rational(
 ) -> Result<(), Problem> {
     let key = format!("derivatives.{}", d.key());
     if r.num.is_empty() {
-        return Err(Problem::new(format!("{key}.num"), "needs at least one coefficient"));
+        return Err(Problem::new(
+            format!("{key}.num"),
+            "needs at least one coefficient",
+        ));
     }
     if r.den.is_empty() {
-        return Err(Problem::new(format!("{key}.den"), "needs at least one coefficient"));
+        return Err(Problem::new(
+            format!("{key}.den"),
+            "needs at least one coefficient",
+        ));
     }
     for (i, &c) in r.num.iter().enumerate() {
         finite(&format!("{key}.num[{i}]"), c)?;

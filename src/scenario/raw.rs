@@ -89,7 +89,11 @@ fn num(key: &str, v: &Spanned<f64>) -> Result<f64, Problem> {
     if x.is_finite() {
         Ok(x)
     } else {
-        Err(at(key, v.span(), format!("must be a finite number (got {x})")))
+        Err(at(
+            key,
+            v.span(),
+            format!("must be a finite number (got {x})"),
+        ))
     }
 }
 
@@ -101,30 +105,38 @@ fn nums(key: &str, v: &Spanned<Vec<Spanned<f64>>>) -> Result<Vec<f64>, Problem> 
         .collect()
 }
 
-/// Finds the dotted key whose text contains `offset` (for serde's own errors, which
-/// give a span but not the path).
+/// The dotted key at a byte offset, from the text: the last `[table]` header above
+/// it, and — when the offset lies inside an inline table's value — that line's key.
+/// (serde's errors give a span but not the path.)
 fn key_at(text: &str, offset: usize) -> String {
-    let Ok(doc) = toml::de::DeTable::parse(text) else {
-        return String::new();
-    };
+    let offset = offset.min(text.len());
+    let line_start = text[..offset].rfind('\n').map(|i| i + 1).unwrap_or(0);
+    let line_end = text[offset..]
+        .find('\n')
+        .map(|i| offset + i)
+        .unwrap_or(text.len());
+    let line = &text[line_start..line_end];
     let mut path = Vec::new();
-    let mut table = doc.get_ref();
-    loop {
-        let mut next = None;
-        for (k, v) in table.iter() {
-            let ks = k.span();
-            let vs = v.span();
-            if (ks.start <= offset && offset < ks.end.max(ks.start + 1))
-                || (vs.start <= offset && offset < vs.end)
-            {
-                path.push(k.get_ref().to_string());
-                next = v.get_ref().as_table();
-                break;
-            }
-        }
-        match next {
-            Some(t) => table = t,
-            None => break,
+    if line.trim_start().starts_with('[') {
+        // a table's own span (e.g. a missing field): the header on this line
+        return line
+            .trim()
+            .trim_matches(|c| c == '[' || c == ']')
+            .trim()
+            .to_string();
+    }
+    if let Some(h) = text[..line_start]
+        .lines()
+        .rev()
+        .map(str::trim)
+        .find(|l| l.starts_with('[') && !l.starts_with("[["))
+    {
+        path.push(h.trim_matches(|c| c == '[' || c == ']').trim().to_string());
+    }
+    if let Some(eq) = line.find('=') {
+        let key = line[..eq].trim();
+        if offset >= line_start + eq && !key.is_empty() && !key.starts_with('#') {
+            path.push(key.to_string());
         }
     }
     path.join(".")
@@ -213,10 +225,7 @@ pub(super) fn parse(text: &str) -> Result<Scenario, Problem> {
         return Err(at(
             "time.samples",
             rt.samples.span(),
-            format!(
-                "must be in 2 ..= {} (got {samples})",
-                TimeGrid::MAX_SAMPLES
-            ),
+            format!("must be in 2 ..= {} (got {samples})", TimeGrid::MAX_SAMPLES),
         ));
     }
     let time = TimeGrid {
@@ -351,8 +360,7 @@ fn parse_law(v: &Spanned<RawVelocity>) -> Result<VelocityLaw, Problem> {
         ("accel", &rv.accel),
         ("t_scale", &rv.t_scale),
     ];
-    let (law_keys, build): (&[&str], fn(&[f64]) -> VelocityLaw) = match rv.law.get_ref().as_str()
-    {
+    let (law_keys, build): (&[&str], fn(&[f64]) -> VelocityLaw) = match rv.law.get_ref().as_str() {
         "hyperbolic" => (&["v0", "v1", "t_half"], |x| VelocityLaw::Hyperbolic {
             v0: x[0],
             v1: x[1],

@@ -277,7 +277,11 @@ impl<T: Field> Lu<T> {
 }
 
 /// Solves the n×n real system m x = b (values only), or `None` if singular.
-pub fn solve_small(m: [[f64; MAX_ORDER]; MAX_ORDER], b: [f64; MAX_ORDER], n: usize) -> Option<[f64; MAX_ORDER]> {
+pub fn solve_small(
+    m: [[f64; MAX_ORDER]; MAX_ORDER],
+    b: [f64; MAX_ORDER],
+    n: usize,
+) -> Option<[f64; MAX_ORDER]> {
     let lu = Lu::factor(m, n);
     let mut scale = 0.0f64;
     for row in m.iter().take(n) {

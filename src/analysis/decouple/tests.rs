@@ -39,7 +39,12 @@ fn eq_4_18_two_dof_u() {
         let p3 = 1.0 + 0.1 * t;
         let want = [0.483 / p3, (0.02 + 0.0122 * t) / p3, (0.3 + 0.081 * t) / p3];
         for j in 0..3 {
-            assert!(close(e.a[j], want[j], TIGHT), "t={t} a{j}: {} vs {}", e.a[j], want[j]);
+            assert!(
+                close(e.a[j], want[j], TIGHT),
+                "t={t} a{j}: {} vs {}",
+                e.a[j],
+                want[j]
+            );
         }
         // da/dt of a₀ = 0.483/(1 + 0.1t)
         assert!(close(e.da[0], -0.0483 / (p3 * p3), TIGHT), "t={t}");
@@ -63,11 +68,19 @@ fn eq_4_19_two_dof_theta_with_its_misprint() {
             (0.4 + 0.081 * t) / p,
         ];
         for j in 0..3 {
-            assert!(close(e.a[j], want[j], TIGHT), "t={t} a{j}: {} vs {}", e.a[j], want[j]);
+            assert!(
+                close(e.a[j], want[j], TIGHT),
+                "t={t} a{j}: {} vs {}",
+                e.a[j],
+                want[j]
+            );
         }
         let misprint = (0.081 + 0.0183 * t + 0.00122 * t * t) / (p * p);
         if t > 0.0 {
-            assert!(!close(e.a[1], misprint, 1e-3), "the printed 0.0183 must not fit");
+            assert!(
+                !close(e.a[1], misprint, 1e-3),
+                "the printed 0.0183 must not fit"
+            );
         }
     }
 }
@@ -132,10 +145,20 @@ fn eq_4_23_three_dof_u_leading_coefficients() {
         let a2 = h.xu * h.zw + h.zw * h.mq + h.mq * h.xu - h.v * h.mw - h.mq1 + r * (h.xu + h.mq);
         assert!(close(e.a[3], a3, 1e-10), "t={t}: a3 {} vs {a3}", e.a[3]);
         assert!(close(e.a[2], a2, 1e-10), "t={t}: a2 {} vs {a2}", e.a[2]);
-        // The u coefficient of Eq. 4.23 with X_u' = 0:
-        // a₀ = g(Z_u M_w − Z_w M_u − (M_w'/M_w) M_u − M_u').
-        let a0 = 32.2 * (h.zu * h.mw - h.zw * h.mu - r * h.mu - h.mu1);
-        assert!(close(e.a[0], a0, 1e-10), "t={t}: a0 {} vs {a0}", e.a[0]);
+        // Eq. 4.23's u' and u coefficients have no terms in V' although the plunge
+        // equation carries V q: printed with X_u' = 0 its u coefficient reads
+        // a₀ = g(Z_u M_w − Z_w M_u − (M_w'/M_w) M_u − M_u'), which does not follow
+        // from Table 1 (off by 10–40 %). The derived a₀, a₁ are checked instead by
+        // integrating the scalar equation alone (analysis::tests).
+        let a0_printed = 32.2 * (h.zu * h.mw - h.zw * h.mu - r * h.mu - h.mu1);
+        if t < 20.0 {
+            // (late in the transition V' is small and the omission matters less)
+            assert!(
+                !close(e.a[0], a0_printed, 0.05),
+                "t={t}: a0 {} vs {a0_printed}",
+                e.a[0]
+            );
+        }
     }
 }
 
@@ -151,7 +174,11 @@ fn eq_4_26_factors_of_p4_and_p3() {
         let e = d.at(t).expect("regular");
         let printed = (2.0 - 1.35 * t - 0.232 * t * t + 0.02643 * t.powi(3))
             / ((10.0 + t) * (-0.2 + 0.0175 * t) * t);
-        assert!(close(e.a[3], printed, 2e-3), "t={t}: {} vs {printed}", e.a[3]);
+        assert!(
+            close(e.a[3], printed, 2e-3),
+            "t={t}: {} vs {printed}",
+            e.a[3]
+        );
     }
     // p₄'s factor (−0.2 + 0.0175t) vanishes at t = 0.2/0.0175 = 11.4286 — the singular
     // point the text names: det O changes sign there.
@@ -162,18 +189,42 @@ fn eq_4_26_factors_of_p4_and_p3() {
 
 #[test]
 fn misprints_of_eq_4_26_lower_coefficients_are_not_followed() {
-    // Eq. 4.26's p₂ = (60 + 13.7t − 10.4875t² + 4.19t³ − 0.9988t⁴ + 0.058t⁵)(10+16t)
-    // does not follow from Table 1: the derived a₂ (checked against Eq. 4.23 above)
-    // differs from p₂/p₄ by more than rounding of the printed digits.
+    // Eq. 4.26's p₂, p₁, p₀ do not follow from Table 1 (nor from Eq. 4.23's p₂): the
+    // derived a_j (checked by integrating the scalar equation alone) differ from the
+    // printed p_j/p₄ by far more than the rounding of the printed digits:
+    // a₂ at t = 1: −0.146 vs printed −0.274; a₀ at t = 30: 0.105 vs 0.077.
     let m = table1(Dof::Three, true);
     let d = Decoupler::new(&m, Output::U);
-    let t: f64 = 20.0;
-    let e = d.at(t).expect("regular");
-    let p4 = (10.0 + 16.0 * t) * (10.0 + t).powi(3) * (-0.2 + 0.0175 * t) * t;
+    let p4 = |t: f64| (10.0 + 16.0 * t) * (10.0 + t).powi(3) * (-0.2 + 0.0175 * t) * t;
+    let t: f64 = 1.0;
     let p2 = (60.0 + 13.7 * t - 10.4875 * t * t + 4.19 * t.powi(3) - 0.9988 * t.powi(4)
         + 0.058 * t.powi(5))
         * (10.0 + 16.0 * t);
-    assert!(!close(e.a[2], p2 / p4, 0.05), "a2 {} vs printed {}", e.a[2], p2 / p4);
+    let e = d.at(t).expect("regular");
+    assert!(
+        !close(e.a[2], p2 / p4(t), 0.3),
+        "a2 {} vs printed {}",
+        e.a[2],
+        p2 / p4(t)
+    );
+    let t: f64 = 30.0;
+    let p0 = 3.22
+        * (10.0 + t)
+        * (30.3 + 23.07 * t - 15.7 * t * t - 1.4573 * t.powi(3)
+            + 0.0034 * t.powi(4)
+            + 0.0095 * t.powi(5));
+    let e = d.at(t).expect("regular");
+    assert!(
+        !close(e.a[0], p0 / p4(t), 0.2),
+        "a0 {} vs printed {}",
+        e.a[0],
+        p0 / p4(t)
+    );
+    // … while the leading coefficient agrees there to the printed digits
+    let p3 = (2.0 - 1.35 * t - 0.232 * t * t + 0.02643 * t.powi(3))
+        * (10.0 + 16.0 * t)
+        * (10.0 + t).powi(2);
+    assert!(close(e.a[3], p3 / p4(t), 2e-3));
 }
 
 #[test]
