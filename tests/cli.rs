@@ -1,0 +1,115 @@
+//! The command line contract: exit codes, one clear message, the JSON schema.
+
+use std::process::Command;
+
+fn vtol() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_vtol"))
+}
+
+fn asset(name: &str) -> String {
+    format!("{}/assets/scenarios/{name}", env!("CARGO_MANIFEST_DIR"))
+}
+
+#[test]
+fn export_writes_the_schema_without_nan() {
+    let out = vtol()
+        .args(["export", &asset("table1-3dof-u-mw1.toml")])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = String::from_utf8(out.stdout).unwrap();
+    assert!(!text.contains("NaN"));
+    let v: serde_json::Value = serde_json::from_str(&text).unwrap();
+    for key in [
+        "name",
+        "dof",
+        "output",
+        "order",
+        "t",
+        "velocity",
+        "coefficients",
+        "roots",
+        "clocks",
+        "responses",
+        "state",
+        "transition_points",
+        "singular_points",
+    ] {
+        assert!(v.get(key).is_some(), "missing {key}");
+    }
+    for key in ["exact", "frozen", "fast", "composite", "composite_gamma1"] {
+        assert_eq!(v["responses"][key].as_array().unwrap().len(), 2001, "{key}");
+    }
+    assert_eq!(v["order"], 4);
+    assert_eq!(v["roots"][0].as_array().unwrap().len(), 4);
+    assert_eq!(v["singular_points"].as_array().unwrap().len(), 1);
+}
+
+#[test]
+fn bad_scenario_exits_2_naming_file_key_and_line() {
+    let dir = std::env::temp_dir().join(format!("vtol-cli-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let bad = dir.join("bad.toml");
+    let good = std::fs::read_to_string(asset("table1-2dof-u.toml")).unwrap();
+    std::fs::write(&bad, good.replace("samples = 2001", "samples = -3")).unwrap();
+    let out = vtol()
+        .args(["export", bad.to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("bad.toml:") && err.contains("time.samples"),
+        "{err}"
+    );
+    assert_eq!(err.lines().count(), 1, "one message: {err}");
+    assert!(!err.contains("panicked"));
+}
+
+#[test]
+fn singular_start_exits_2_with_key() {
+    let dir = std::env::temp_dir().join(format!("vtol-cli-s-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let p = dir.join("singular.toml");
+    let good = std::fs::read_to_string(asset("table1-3dof-u-mw1.toml")).unwrap();
+    std::fs::write(&p, good.replace("start = 1.0", "start = 0.0")).unwrap();
+    let out = vtol()
+        .args(["export", p.to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("time.start") && err.contains("singular"),
+        "{err}"
+    );
+}
+
+#[test]
+fn missing_file_and_bad_arguments() {
+    let out = vtol()
+        .args(["export", "/nonexistent/x.toml"])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("/nonexistent/x.toml"));
+    let out = vtol().args(["export"]).output().unwrap();
+    assert_eq!(out.status.code(), Some(2));
+}
+
+#[test]
+fn bench_prints_the_contract_line() {
+    let out = vtol()
+        .args(["bench", &asset("table1-2dof-u.toml"), "--repeat", "3"])
+        .output()
+        .unwrap();
+    assert!(out.status.success());
+    let text = String::from_utf8(out.stdout).unwrap();
+    let last = text.lines().last().unwrap();
+    assert!(last.starts_with("recompute_ms median="), "{last}");
+    assert!(last.contains(" min=") && last.contains(" max=") && last.ends_with("samples=2001"));
+}
