@@ -53,11 +53,6 @@ pub fn fill(
         .iter()
         .map(|r| r[..n].iter().map(|x| x.map(|z| z.exp())).collect())
         .collect();
-    sol.amplitudes_gamma1 = ig
-        .ln_fk
-        .iter()
-        .map(|r| r[..n].iter().map(|x| x.map(|z| (-0.5 * z).exp())).collect())
-        .collect();
     sol.responses.frozen = frozen(s, y0, &sol.t);
     let none = vec![None; len];
     let (Some(k0), Some(a0)) = (s.roots.first().copied().flatten(), sol.amplitudes.first()) else {
@@ -85,9 +80,29 @@ pub fn fill(
             .iter()
             .any(|e| (tj - e.point.t).abs() < SINGULAR_NULL_STEPS * h)
     };
+    // Branches that are an exact conjugate pair from the start (and never meet another
+    // branch) carry conjugate clocks, amplitudes and c_i: their sum is 2 Re of one.
+    let k_start = &k0[..n];
+    let in_transition = |i: usize| {
+        ev.transitions
+            .iter()
+            .any(|tr| tr.point.branches.0 == i || tr.point.branches.1 == i)
+    };
+    let mut weight = [1.0f64; MAX_ORDER];
+    for i in 0..n {
+        if k_start[i].im > 0.0 && !in_transition(i) {
+            if let Some(j) = (0..n).find(|&j| {
+                j != i && k_start[j] == k_start[i].conj() && weight[j] == 1.0 && !in_transition(j)
+            }) {
+                weight[i] = 2.0;
+                weight[j] = 0.0;
+            }
+        }
+    }
     let mut fast = Vec::with_capacity(len);
     let mut comp = Vec::with_capacity(len);
     let mut g1 = Vec::with_capacity(len);
+    let zero = C64::new(0.0, 0.0);
     for j in 0..len {
         if near_singular(sol.t[j]) {
             fast.push(None);
@@ -95,29 +110,45 @@ pub fn fill(
             g1.push(None);
             continue;
         }
-        let mut yf = Some(C64::new(0.0, 0.0));
-        let mut yc = Some(C64::new(0.0, 0.0));
-        let mut yg = Some(C64::new(0.0, 0.0));
+        let (mut yf, mut yc, mut yg) = (Some(0.0), Some(0.0), Some(0.0));
         for i in 0..n {
-            let tau = ig.tau[j][i];
-            let e_tau = tau.map(|z| z.exp());
-            yf = match (&c_fast, yf, e_tau) {
-                (Some(c), Some(y), Some(e)) => Some(y + c[i] * e),
-                _ => None,
+            if weight[i] == 0.0 {
+                continue;
+            }
+            let w = weight[i];
+            let Some(tau) = ig.tau[j][i] else {
+                yf = None;
+                yc = None;
+                yg = None;
+                continue;
             };
-            yc = match (&c_comp, yc, tau, ig.ln_a[j][i]) {
-                (Some(c), Some(y), Some(tau), Some(la)) => Some(y + c[i] * (la + tau).exp()),
-                _ => None,
-            };
-            yg = match (&c_comp, yg, tau, ig.ln_fk[j][i]) {
-                (Some(c), Some(y), Some(tau), Some(lf)) => Some(y + c[i] * (tau - 0.5 * lf).exp()),
-                _ => None,
-            };
+            let e_tau = tau.exp();
+            if let Some(c) = &c_fast {
+                yf = yf.map(|y| y + w * (c[i] * e_tau).re);
+            }
+            match (&c_comp, sol.amplitudes[j][i]) {
+                (Some(c), Some(a)) => yc = yc.map(|y| y + w * (c[i] * a * e_tau).re),
+                _ => yc = None,
+            }
+            match (&c_comp, ig.ln_fk[j][i]) {
+                (Some(c), Some(lf)) => {
+                    yg = yg.map(|y| y + w * (c[i] * (tau - 0.5 * lf).exp()).re)
+                }
+                _ => yg = None,
+            }
         }
-        let re = |y: Option<C64>| y.map(|z| z.re).filter(|v| v.is_finite());
-        fast.push(re(yf));
-        comp.push(re(yc));
-        g1.push(re(yg));
+        if c_fast.is_none() {
+            yf = None;
+        }
+        if c_comp.is_none() {
+            yc = None;
+            yg = None;
+        }
+        let _ = zero;
+        let fin = |y: Option<f64>| y.filter(|v| v.is_finite());
+        fast.push(fin(yf));
+        comp.push(fin(yc));
+        g1.push(fin(yg));
     }
     sol.c_fast = c_fast.unwrap_or_default();
     sol.c_composite = c_comp.unwrap_or_default();

@@ -61,20 +61,36 @@ pub enum EventRef {
     Singular(usize),
 }
 
-fn bisect(mut a: f64, mut b: f64, fa_sign: f64, mut f: impl FnMut(f64) -> f64) -> f64 {
+/// A root of f in [a, b] (f(a), f(b) of opposite signs) by the Illinois variant of
+/// regula falsi: superlinear on smooth f, and the bracket always holds the root.
+fn illinois(mut a: f64, mut fa: f64, mut b: f64, mut fb: f64, mut f: impl FnMut(f64) -> f64) -> f64 {
+    let mut side = 0;
     for _ in 0..100 {
-        let m = 0.5 * (a + b);
-        if m <= a || m >= b {
+        if (b - a).abs() <= 1e-14 * a.abs().max(b.abs()).max(1.0) {
             break;
         }
-        let fm = f(m);
-        if fm == 0.0 {
-            return m;
+        let mut x = b - fb * (b - a) / (fb - fa);
+        if !(x > a.min(b) && x < a.max(b)) {
+            x = 0.5 * (a + b);
         }
-        if fm.signum() == fa_sign {
-            a = m;
+        let fx = f(x);
+        if fx == 0.0 {
+            return x;
+        }
+        if fx.signum() == fb.signum() {
+            b = x;
+            fb = fx;
+            if side == -1 {
+                fa *= 0.5;
+            }
+            side = -1;
         } else {
-            b = m;
+            a = x;
+            fa = fx;
+            if side == 1 {
+                fb *= 0.5;
+            }
+            side = 1;
         }
     }
     0.5 * (a + b)
@@ -106,7 +122,7 @@ pub fn find(dec: &Decoupler, s: &Samples, t: &[f64]) -> Events {
         if det[j] == 0.0 {
             sing_times.push(t[j]);
         } else if det[j + 1] != 0.0 && det[j].signum() != det[j + 1].signum() {
-            let ts = bisect(t[j], t[j + 1], det[j].signum(), |x| dec.det_rel(x));
+            let ts = illinois(t[j], det[j], t[j + 1], det[j + 1], |x| dec.det_rel(x));
             sing_times.push(ts);
         }
     }
@@ -183,8 +199,7 @@ fn refine_transition(
     let ra = s.roots[j]?;
     let rb = s.roots[j + 1]?;
     let (a, b) = pair;
-    let sign_of = |r: &Roots| ((r[a] - r[b]) * (r[a] - r[b])).re.signum();
-    let sa = sign_of(&ra);
+    let d2 = |r: &Roots| ((r[a] - r[b]) * (r[a] - r[b])).re;
     let n = s.n;
     let (t0, t1) = (t[j], t[j + 1]);
     let mut last: Option<Point> = None;
@@ -196,16 +211,14 @@ fn refine_transition(
         }
         p
     };
-    let tc = bisect(t0, t1, sa, |x| {
-        let pred = pred_at(x);
-        match point_at(dec, x, &pred) {
-            Some(p) => {
-                let v = ((p.roots[a] - p.roots[b]) * (p.roots[a] - p.roots[b])).re;
-                last = Some(p);
-                if v == 0.0 { sa } else { v }
-            }
-            None => sa,
+    let (fa, fb) = (d2(&ra), d2(&rb));
+    let tc = illinois(t0, fa, t1, fb, |x| match point_at(dec, x, &pred_at(x)) {
+        Some(p) => {
+            let v = d2(&p.roots);
+            last = Some(p);
+            v
         }
+        None => fa,
     });
     let p = point_at(dec, tc, &pred_at(tc)).or(last)?;
     let kc = 0.5 * (p.roots[a] + p.roots[b]);

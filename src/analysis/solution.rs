@@ -93,8 +93,6 @@ pub struct Solution {
     pub clocks: Vec<Vec<Option<C64>>>,
     /// The composite amplitude A_i = (∂F/∂k)^{−1/2} γ_i per sample and branch.
     pub amplitudes: Vec<Vec<Option<C64>>>,
-    /// (∂F/∂k)^{−1/2}, continued along each branch (the γ = 1 amplitude).
-    pub amplitudes_gamma1: Vec<Vec<Option<C64>>>,
     /// The constants c_i of the composite (with A_i) and of the fast solution.
     pub c_composite: Vec<C64>,
     pub c_fast: Vec<C64>,

@@ -183,6 +183,25 @@ impl<T: Field, const N: usize> Jet<T, N> {
         Self { c }
     }
 
+    /// Product accumulated into `acc`, only for the orders below `M` (the caller
+    /// knows the higher ones are not valid anyway). A constant factor costs `M` ops.
+    #[inline(always)]
+    pub fn mul_add_trunc<const M: usize>(&self, o: &Self, o_constant: bool, acc: &mut Self) {
+        if o_constant {
+            let b = o.c[0];
+            for k in 0..M.min(N) {
+                acc.c[k] += self.c[k] * b;
+            }
+            return;
+        }
+        for i in 0..M.min(N) {
+            let a = self.c[i];
+            for j in 0..M.min(N) - i {
+                acc.c[i + j] += a * o.c[j];
+            }
+        }
+    }
+
     /// Truncated quotient. The caller guarantees `o.value() != 0`; a zero divisor
     /// gives non-finite coefficients, which every consumer checks.
     #[inline]

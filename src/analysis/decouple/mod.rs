@@ -78,15 +78,21 @@ impl<'m> Decoupler<'m> {
         let zero = Jet::<T, JET>::zero();
         let mut a = [[zero; MAX_ORDER]; MAX_ORDER];
         let mut nonzero = [[false; MAX_ORDER]; MAX_ORDER];
+        let mut constant = [[false; MAX_ORDER]; MAX_ORDER];
         for i in 0..n {
             for j in 0..n {
                 a[i][j] = full[self.idx[i]][self.idx[j]];
                 nonzero[i][j] = a[i][j].c.iter().any(|&x| x != T::zero());
+                constant[i][j] = a[i][j].c[1..].iter().all(|&x| x == T::zero());
             }
         }
         let mut c = [[zero; MAX_ORDER]; MAX_ORDER + 1];
         c[0][self.out_row] = Jet::constant(T::one());
-        for k in 0..n {
+        // c₁ = c₀ A is the output's row of A.
+        c[1][..n].copy_from_slice(&a[self.out_row][..n]);
+        // c_{k+1} = c_k' + c_k A, valid to order JET − 1 − k: only those orders.
+        for k in 1..n {
+            let valid = JET - k;
             let mut next = [zero; MAX_ORDER];
             for j in 0..n {
                 next[j] = c[k][j].diff();
@@ -98,7 +104,14 @@ impl<'m> Decoupler<'m> {
                 }
                 for j in 0..n {
                     if nonzero[i][j] {
-                        next[j] += ci * a[i][j];
+                        let (aij, cst, acc) = (&a[i][j], constant[i][j], &mut next[j]);
+                        match valid {
+                            1 => ci.mul_add_trunc::<1>(aij, cst, acc),
+                            2 => ci.mul_add_trunc::<2>(aij, cst, acc),
+                            3 => ci.mul_add_trunc::<3>(aij, cst, acc),
+                            4 => ci.mul_add_trunc::<4>(aij, cst, acc),
+                            _ => ci.mul_add_trunc::<JET>(aij, cst, acc),
+                        }
                     }
                 }
             }
