@@ -1,0 +1,897 @@
+//! The figure widget: [`paint_figure`] paints a [`Figure`] into an egui `Ui`.
+//!
+//! One code path for the window and for headless images: axes, grid, ticks, text,
+//! legends and colour bars are egui shapes; curves, markers, heatmaps and surfaces
+//! go through one [`PanelCallback`] per panel. Paint order per 2D panel:
+//! grid → bands → GPU layers (heatmap, reference lines, curves, arrows, markers)
+//! → frame, ticks, labels, cursor, legend, colour bar.
+
+use std::f32::consts::FRAC_PI_2;
+
+use egui::{Align2, Color32, FontId, Pos2, Rect, Sense, Shape, Stroke, StrokeKind, Vec2};
+
+use crate::render::callback::{PanelCallback, PanelDrawData};
+use crate::render::colormap::{Colormap, normalize};
+use crate::render::data::{
+    Color, Figure, LegendKind, LineColor, MarkerShape, OrbitCamera, PanelContent, Plot2D,
+    RefLineKind, Surface3D,
+};
+use crate::render::heatmap::HeatmapDrawData;
+use crate::render::layout::{PlotLayout, format_tick, layout_plot, metrics, nice_ticks};
+use crate::render::lines::{LineDrawData, LineStyle, LineVertex};
+use crate::render::markers::{MarkerDrawData, MarkerInstance, shape_id};
+use crate::render::surface::{SurfaceDrawData, height_range, to_box};
+
+const TEXT: Color32 = Color32::from_rgb(32, 32, 32);
+const AXIS: Color32 = Color32::from_rgb(90, 90, 90);
+const GRID: Color32 = Color32::from_rgb(228, 228, 228);
+const BACKGROUND: Color32 = Color32::WHITE;
+
+/// Interactive state of a figure that the explorer keeps between frames.
+/// Headless rendering uses `FigureView::default()` (the figure's own ranges and
+/// cameras).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct FigureView {
+    pub panels: Vec<PanelView>,
+}
+
+/// Pan/zoom of a 2D panel or orbit of a 3D panel. `None` = the figure's default.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct PanelView {
+    /// `(x_range, y_range)` overriding the plot's ranges.
+    pub range: Option<((f64, f64), (f64, f64))>,
+    pub camera: Option<OrbitCamera>,
+}
+
+pub(crate) fn c32(c: Color) -> Color32 {
+    let [r, g, b, a] = c.0;
+    Color32::from_rgba_unmultiplied(r, g, b, a)
+}
+
+/// Screen rect of panel `rect` (normalized) inside the figure area `area`.
+pub fn panel_rect(area: Rect, rect: [f32; 4]) -> Rect {
+    let p = |x: f32, y: f32| {
+        Pos2::new(
+            area.min.x + area.width() * x.clamp(0.0, 1.0),
+            area.min.y + area.height() * y.clamp(0.0, 1.0),
+        )
+    };
+    Rect::from_two_pos(p(rect[0], rect[1]), p(rect[2], rect[3]))
+}
+
+/// Paints `figure` into `rect` of `ui` and handles pan/zoom (drag, scroll,
+/// double-click resets) and orbit (drag, scroll) through `view`.
+///
+/// Needs [`crate::render::install`] to have been called on the egui-wgpu renderer
+/// that will render this frame; without it the GPU layers are skipped (and an
+/// error is logged) but the text still appears.
+pub fn paint_figure(
+    ui: &mut egui::Ui,
+    rect: Rect,
+    figure: &Figure,
+    view: &mut FigureView,
+) -> egui::Response {
+    let response = ui.allocate_rect(rect, Sense::click_and_drag());
+    let painter = ui.painter_at(rect);
+    let ppp = ui.ctx().pixels_per_point();
+    painter.rect_filled(rect, 0.0, BACKGROUND);
+    let mut area = rect;
+    if let Some(title) = &figure.title {
+        painter.text(
+            Pos2::new(rect.center().x, rect.min.y + 6.0),
+            Align2::CENTER_TOP,
+            title,
+            FontId::proportional(metrics::TITLE_FONT + 2.0),
+            TEXT,
+        );
+        area.min.y += metrics::TITLE_FONT + 14.0;
+    }
+    view.panels
+        .resize(figure.panels.len(), PanelView::default());
+    let pointer = ui.input(|i| i.pointer.hover_pos());
+    let scroll = ui.input(|i| i.smooth_scroll_delta.y);
+    for (panel, pv) in figure.panels.iter().zip(view.panels.iter_mut()) {
+        let prect = panel_rect(area, panel.rect);
+        let over = response.hovered() && pointer.is_some_and(|p| prect.contains(p));
+        match &panel.content {
+            PanelContent::Plot2D(plot) => {
+                let lay = layout_plot(plot, to_arr(prect), pv.range);
+                if over {
+                    interact_2d(&response, pointer, scroll, &lay, pv);
+                }
+                let lay = layout_plot(plot, to_arr(prect), pv.range);
+                paint_plot(&painter, plot, &lay, ppp);
+            }
+            PanelContent::Surface3D(surface) => {
+                let mut cam = pv.camera.unwrap_or(surface.camera);
+                if over {
+                    let d = response.drag_delta();
+                    if d != Vec2::ZERO || scroll != 0.0 || response.double_clicked() {
+                        cam.yaw -= d.x * 0.01;
+                        cam.pitch += d.y * 0.01;
+                        cam.distance *= (-scroll * 0.002).exp();
+                        pv.camera = if response.double_clicked() {
+                            None
+                        } else {
+                            Some(cam.clamped())
+                        };
+                    }
+                }
+                let cam = pv.camera.unwrap_or(surface.camera);
+                paint_surface(&painter, surface, prect, &cam, ppp);
+            }
+        }
+    }
+    response
+}
+
+fn to_arr(r: Rect) -> [f32; 4] {
+    [r.min.x, r.min.y, r.max.x, r.max.y]
+}
+
+fn interact_2d(
+    response: &egui::Response,
+    pointer: Option<Pos2>,
+    scroll: f32,
+    lay: &PlotLayout,
+    pv: &mut PanelView,
+) {
+    let t = &lay.transform;
+    let (mut xr, mut yr) = (t.x_range, t.y_range);
+    let mut changed = false;
+    let d = response.drag_delta();
+    if d != Vec2::ZERO {
+        let w = f64::from(t.rect[2] - t.rect[0]).max(1.0);
+        let h = f64::from(t.rect[3] - t.rect[1]).max(1.0);
+        let dx = -f64::from(d.x) * (xr.1 - xr.0) / w;
+        let dy = f64::from(d.y) * (yr.1 - yr.0) / h;
+        xr = (xr.0 + dx, xr.1 + dx);
+        yr = (yr.0 + dy, yr.1 + dy);
+        changed = true;
+    }
+    if let (Some(p), true) = (pointer, scroll != 0.0) {
+        let c = t.to_data([f64::from(p.x), f64::from(p.y)]);
+        let f = f64::from((-scroll * 0.002).exp());
+        xr = (c[0] + (xr.0 - c[0]) * f, c[0] + (xr.1 - c[0]) * f);
+        yr = (c[1] + (yr.0 - c[1]) * f, c[1] + (yr.1 - c[1]) * f);
+        changed = true;
+    }
+    if response.double_clicked() {
+        pv.range = None;
+    } else if changed {
+        pv.range = Some((xr, yr));
+    }
+}
+
+/// Text rotated 90° counter-clockwise, centred at `center`.
+fn vertical_text(painter: &egui::Painter, center: Pos2, text: &str, font: FontId, color: Color32) {
+    let galley = painter.layout_no_wrap(text.to_string(), font, color);
+    let pos = center - galley.size() * 0.5;
+    painter.add(
+        egui::epaint::TextShape::new(pos, galley, color)
+            .with_angle_and_anchor(-FRAC_PI_2, Align2::CENTER_CENTER),
+    );
+}
+
+fn paint_plot(painter: &egui::Painter, plot: &Plot2D, lay: &PlotLayout, ppp: f32) {
+    let t = lay.transform;
+    let pr = Rect::from_min_max(
+        Pos2::new(t.rect[0], t.rect[1]),
+        Pos2::new(t.rect[2], t.rect[3]),
+    );
+    if pr.width() < 2.0 || pr.height() < 2.0 {
+        return;
+    }
+    let sx = |x: f64| t.to_screen([x, t.y_range.0])[0] as f32;
+    let sy = |y: f64| t.to_screen([t.x_range.0, y])[1] as f32;
+    let clip = painter.with_clip_rect(pr.intersect(painter.clip_rect()));
+
+    // Grid.
+    for &x in &lay.x_ticks {
+        clip.line_segment(
+            [Pos2::new(sx(x), pr.min.y), Pos2::new(sx(x), pr.max.y)],
+            Stroke::new(1.0, GRID),
+        );
+    }
+    for &y in &lay.y_ticks {
+        clip.line_segment(
+            [Pos2::new(pr.min.x, sy(y)), Pos2::new(pr.max.x, sy(y))],
+            Stroke::new(1.0, GRID),
+        );
+    }
+    // Bands.
+    for b in &plot.bands {
+        let (a, c) = (
+            sx(b.x0.min(b.x1)),
+            sx(b.x0.max(b.x1)).max(sx(b.x0.min(b.x1)) + 1.0),
+        );
+        if a.is_finite() && c.is_finite() {
+            clip.rect_filled(
+                Rect::from_min_max(Pos2::new(a, pr.min.y), Pos2::new(c, pr.max.y)),
+                0.0,
+                c32(b.color),
+            );
+        }
+    }
+
+    // GPU layers.
+    let data = plot_draw_data(plot, lay, ppp);
+    let vp = [
+        pr.min.x * ppp,
+        pr.min.y * ppp,
+        pr.width() * ppp,
+        pr.height() * ppp,
+    ];
+    clip.add(egui_wgpu::Callback::new_paint_callback(
+        pr,
+        PanelCallback::new(data, vp),
+    ));
+
+    // Cursor.
+    if let Some(cx) = plot.cursor_x {
+        let x = sx(cx);
+        if x >= pr.min.x && x <= pr.max.x {
+            clip.line_segment(
+                [Pos2::new(x, pr.min.y), Pos2::new(x, pr.max.y)],
+                Stroke::new(1.5, Color32::from_rgb(60, 60, 60)),
+            );
+        }
+    }
+    // Marker labels and annotations.
+    let small = FontId::proportional(metrics::TICK_FONT);
+    for m in &plot.markers {
+        if let Some(l) = &m.label {
+            let p = t.to_screen(m.pos);
+            let off = m.size_px * 0.5 + 3.0;
+            clip.text(
+                Pos2::new(p[0] as f32 + off, p[1] as f32 - off),
+                Align2::LEFT_BOTTOM,
+                l,
+                small.clone(),
+                TEXT,
+            );
+        }
+    }
+    for a in &plot.annotations {
+        let p = t.to_screen(a.pos);
+        clip.text(
+            Pos2::new(p[0] as f32, p[1] as f32),
+            Align2::LEFT_BOTTOM,
+            &a.text,
+            small.clone(),
+            c32(a.color),
+        );
+    }
+
+    // Frame, ticks, tick labels.
+    painter.rect_stroke(pr, 0.0, Stroke::new(1.0, AXIS), StrokeKind::Outside);
+    let tick_font = FontId::proportional(metrics::TICK_FONT);
+    for &x in &lay.x_ticks {
+        let px = sx(x);
+        painter.line_segment(
+            [
+                Pos2::new(px, pr.max.y),
+                Pos2::new(px, pr.max.y + metrics::TICK_LEN),
+            ],
+            Stroke::new(1.0, AXIS),
+        );
+        painter.text(
+            Pos2::new(px, pr.max.y + metrics::TICK_LEN + 2.0),
+            Align2::CENTER_TOP,
+            format_tick(x, &lay.x_ticks),
+            tick_font.clone(),
+            TEXT,
+        );
+    }
+    let mut y_label_w = 0.0f32;
+    for &y in &lay.y_ticks {
+        let py = sy(y);
+        painter.line_segment(
+            [
+                Pos2::new(pr.min.x - metrics::TICK_LEN, py),
+                Pos2::new(pr.min.x, py),
+            ],
+            Stroke::new(1.0, AXIS),
+        );
+        let r = painter.text(
+            Pos2::new(pr.min.x - metrics::TICK_LEN - 3.0, py),
+            Align2::RIGHT_CENTER,
+            format_tick(y, &lay.y_ticks),
+            tick_font.clone(),
+            TEXT,
+        );
+        y_label_w = y_label_w.max(r.width());
+    }
+    let label_font = FontId::proportional(metrics::LABEL_FONT);
+    painter.text(
+        Pos2::new(
+            pr.center().x,
+            pr.max.y + metrics::TICK_LEN + metrics::TICK_FONT + 6.0,
+        ),
+        Align2::CENTER_TOP,
+        plot.x_axis.title(),
+        label_font.clone(),
+        TEXT,
+    );
+    vertical_text(
+        painter,
+        Pos2::new(
+            pr.min.x - metrics::TICK_LEN - 6.0 - y_label_w - metrics::LABEL_FONT * 0.6,
+            pr.center().y,
+        ),
+        &plot.y_axis.title(),
+        label_font.clone(),
+        TEXT,
+    );
+    if !plot.title.is_empty() {
+        painter.text(
+            Pos2::new(pr.center().x, lay.title_pos[1]),
+            Align2::CENTER_TOP,
+            &plot.title,
+            FontId::proportional(metrics::TITLE_FONT),
+            TEXT,
+        );
+    }
+
+    // Legend.
+    if let Some(lr) = lay.legend_rect {
+        let lr = Rect::from_min_max(Pos2::new(lr[0], lr[1]), Pos2::new(lr[2], lr[3]));
+        painter.rect_filled(lr, 3.0, Color32::from_rgb(250, 250, 250));
+        painter.rect_stroke(
+            lr,
+            3.0,
+            Stroke::new(1.0, Color32::from_rgb(200, 200, 200)),
+            StrokeKind::Inside,
+        );
+        let font = FontId::proportional(metrics::LEGEND_FONT);
+        for (e, pos) in &lay.legend {
+            let y = pos[1];
+            let x0 = pos[0];
+            let x1 = x0 + metrics::LEGEND_SWATCH - 6.0;
+            let col = c32(e.color);
+            match &e.kind {
+                LegendKind::Line => {
+                    let stroke = Stroke::new(2.0, col);
+                    match &e.dash {
+                        Some(d) if d.len() >= 2 => {
+                            painter.extend(Shape::dashed_line(
+                                &[Pos2::new(x0, y), Pos2::new(x1, y)],
+                                stroke,
+                                d[0].max(1.0),
+                                d[1].max(1.0),
+                            ));
+                        }
+                        _ => {
+                            painter.line_segment([Pos2::new(x0, y), Pos2::new(x1, y)], stroke);
+                        }
+                    }
+                }
+                LegendKind::Marker(shape) => {
+                    legend_marker(painter, Pos2::new(0.5 * (x0 + x1), y), *shape, col)
+                }
+                LegendKind::Band => {
+                    painter.rect_filled(
+                        Rect::from_center_size(
+                            Pos2::new(0.5 * (x0 + x1), y),
+                            Vec2::new(x1 - x0, 10.0),
+                        ),
+                        1.0,
+                        col,
+                    );
+                }
+            }
+            painter.text(
+                Pos2::new(x0 + metrics::LEGEND_SWATCH, y),
+                Align2::LEFT_CENTER,
+                &e.label,
+                font.clone(),
+                TEXT,
+            );
+        }
+    }
+
+    // Colour bar.
+    if let (Some(cb), Some(r)) = (&plot.colorbar, lay.colorbar_rect) {
+        let r = Rect::from_min_max(Pos2::new(r[0], r[1]), Pos2::new(r[2], r[3]));
+        paint_colorbar(
+            painter,
+            r,
+            cb.colormap,
+            cb.range,
+            &crate::render::data::Axis::new(cb.label.clone(), cb.unit.clone()).title(),
+        );
+    }
+}
+
+fn legend_marker(painter: &egui::Painter, c: Pos2, shape: MarkerShape, col: Color32) {
+    let s = Stroke::new(1.8, col);
+    let r = 4.5;
+    match shape {
+        MarkerShape::Cross => {
+            painter.line_segment([c + Vec2::new(-r, -r), c + Vec2::new(r, r)], s);
+            painter.line_segment([c + Vec2::new(-r, r), c + Vec2::new(r, -r)], s);
+        }
+        MarkerShape::Circle => {
+            painter.circle_stroke(c, r, s);
+        }
+        MarkerShape::Square => {
+            painter.rect_stroke(
+                Rect::from_center_size(c, Vec2::splat(2.0 * r * 0.82)),
+                0.0,
+                s,
+                StrokeKind::Middle,
+            );
+        }
+        MarkerShape::Diamond => {
+            let pts = vec![
+                c + Vec2::new(0.0, -r),
+                c + Vec2::new(r, 0.0),
+                c + Vec2::new(0.0, r),
+                c + Vec2::new(-r, 0.0),
+            ];
+            painter.add(Shape::closed_line(pts, s));
+        }
+        MarkerShape::Triangle => {
+            let pts = vec![
+                c + Vec2::new(0.0, -r),
+                c + Vec2::new(r * 0.87, r * 0.5),
+                c + Vec2::new(-r * 0.87, r * 0.5),
+            ];
+            painter.add(Shape::convex_polygon(pts, col, Stroke::NONE));
+        }
+    }
+}
+
+/// A vertical colour bar in `r` with ticks and the rotated label to its right.
+fn paint_colorbar(
+    painter: &egui::Painter,
+    r: Rect,
+    cmap: Colormap,
+    range: (f64, f64),
+    label: &str,
+) {
+    let mut mesh = egui::Mesh::default();
+    let steps = 64u32;
+    for k in 0..=steps {
+        let f = k as f32 / steps as f32;
+        let y = r.max.y - f * r.height();
+        let col = c32(cmap.sample(f64::from(f)));
+        mesh.colored_vertex(Pos2::new(r.min.x, y), col);
+        mesh.colored_vertex(Pos2::new(r.max.x, y), col);
+        if k > 0 {
+            let i = 2 * k;
+            mesh.add_triangle(i - 2, i - 1, i);
+            mesh.add_triangle(i - 1, i + 1, i);
+        }
+    }
+    painter.add(Shape::mesh(mesh));
+    painter.rect_stroke(r, 0.0, Stroke::new(1.0, AXIS), StrokeKind::Outside);
+    let ticks = nice_ticks(range, ((r.height() / 40.0) as usize).clamp(2, 8));
+    let font = FontId::proportional(metrics::TICK_FONT);
+    let mut w = 0.0f32;
+    for &v in &ticks {
+        let y = r.max.y - normalize(v, range) as f32 * r.height();
+        painter.line_segment(
+            [Pos2::new(r.max.x, y), Pos2::new(r.max.x + 3.0, y)],
+            Stroke::new(1.0, AXIS),
+        );
+        let tr = painter.text(
+            Pos2::new(r.max.x + 5.0, y),
+            Align2::LEFT_CENTER,
+            format_tick(v, &ticks),
+            font.clone(),
+            TEXT,
+        );
+        w = w.max(tr.width());
+    }
+    vertical_text(
+        painter,
+        Pos2::new(r.max.x + 10.0 + w + metrics::LABEL_FONT * 0.5, r.center().y),
+        label,
+        FontId::proportional(metrics::LABEL_FONT),
+        TEXT,
+    );
+}
+
+/// Builds the GPU layers of a 2D plot in physical pixels relative to the plot rect.
+pub fn plot_draw_data(plot: &Plot2D, lay: &PlotLayout, ppp: f32) -> PanelDrawData {
+    let t = lay.transform;
+    let ppp64 = f64::from(ppp);
+    let ox = f64::from(t.rect[0]);
+    let oy = f64::from(t.rect[1]);
+    let to_px = |p: [f64; 2]| {
+        let s = t.to_screen(p);
+        [(s[0] - ox) * ppp64, (s[1] - oy) * ppp64]
+    };
+    let w = f64::from(t.rect[2] - t.rect[0]) * ppp64;
+    let h = f64::from(t.rect[3] - t.rect[1]) * ppp64;
+    let clip = [0.0, 0.0, w, h];
+    let mut out = PanelDrawData::default();
+
+    if let Some(hm) = &plot.heatmap {
+        let (nx, ny) = (hm.nx.max(1), hm.ny.max(1));
+        let hx = if nx > 1 {
+            0.5 * (hm.x_range.1 - hm.x_range.0) / (nx - 1) as f64
+        } else {
+            0.5
+        };
+        let hy = if ny > 1 {
+            0.5 * (hm.y_range.1 - hm.y_range.0) / (ny - 1) as f64
+        } else {
+            0.5
+        };
+        let a = to_px([hm.x_range.0 - hx, hm.y_range.1 + hy]);
+        let b = to_px([hm.x_range.1 + hx, hm.y_range.0 - hy]);
+        let vr = hm.value_range.unwrap_or_else(|| finite_range(&hm.values));
+        out.heatmap = Some(HeatmapDrawData {
+            nx: hm.nx as u32,
+            ny: hm.ny as u32,
+            values: hm.values.clone(),
+            rect_px: [a[0] as f32, a[1] as f32, b[0] as f32, b[1] as f32],
+            value_range: (vr.0 as f32, vr.1 as f32),
+            colormap: hm.colormap,
+        });
+    }
+
+    let mut lines = LineDrawData::default();
+    let mut markers = MarkerDrawData::default();
+    let dash_px = |d: &Option<Vec<f32>>| {
+        let mut out = [0.0f32; 4];
+        if let Some(d) = d {
+            for (o, v) in out.iter_mut().zip(d.iter()) {
+                *o = v.max(0.0) * ppp;
+            }
+            if out[1] == 0.0 && out[0] > 0.0 {
+                out[1] = out[0];
+            }
+        }
+        out
+    };
+    let (xr, yr) = (t.x_range, t.y_range);
+    let far = 4.0 * ((xr.1 - xr.0).abs() + (yr.1 - yr.0).abs());
+    for r in &plot.ref_lines {
+        let (a, b) = match r.kind {
+            RefLineKind::Vertical(x) => ([x, yr.0 - far], [x, yr.1 + far]),
+            RefLineKind::Horizontal(y) => ([xr.0 - far, y], [xr.1 + far, y]),
+            RefLineKind::Through { from, to }
+            | RefLineKind::Ray {
+                origin: from,
+                toward: to,
+            } => {
+                let d = [to[0] - from[0], to[1] - from[1]];
+                let n = d[0].hypot(d[1]);
+                if !(n > 0.0 && n.is_finite()) {
+                    continue;
+                }
+                let e = [d[0] / n * far, d[1] / n * far];
+                let start = if matches!(r.kind, RefLineKind::Ray { .. }) {
+                    from
+                } else {
+                    [from[0] - e[0], from[1] - e[1]]
+                };
+                (start, [from[0] + e[0], from[1] + e[1]])
+            }
+        };
+        let color = r.color.to_linear_premultiplied();
+        let verts = [a, b].map(|p| {
+            Some(LineVertex {
+                pos: to_px(p),
+                color,
+            })
+        });
+        lines.add_polyline(
+            verts,
+            LineStyle {
+                width_px: r.width_px * ppp,
+                dash_px: dash_px(&r.dash),
+                arrow_spacing_px: None,
+            },
+            clip,
+            &mut markers.markers,
+        );
+    }
+    for s in &plot.lines {
+        let style = LineStyle {
+            width_px: s.width_px * ppp,
+            dash_px: dash_px(&s.dash),
+            arrow_spacing_px: s.arrows.then_some(150.0 * ppp),
+        };
+        match &s.color {
+            LineColor::Solid(c) => {
+                let color = c.to_linear_premultiplied();
+                lines.add_polyline(
+                    s.points.iter().map(|p| {
+                        Some(LineVertex {
+                            pos: to_px(*p),
+                            color,
+                        })
+                    }),
+                    style,
+                    clip,
+                    &mut markers.markers,
+                );
+            }
+            LineColor::Mapped {
+                values,
+                colormap,
+                range,
+            } => {
+                let verts = s.points.iter().enumerate().map(|(i, p)| {
+                    let v = values.get(i).copied().unwrap_or(f64::NAN);
+                    Some(LineVertex {
+                        pos: to_px(*p),
+                        color: colormap.sample_color(v, *range).to_linear_premultiplied(),
+                    })
+                });
+                lines.add_polyline(verts, style, clip, &mut markers.markers);
+            }
+        }
+    }
+    for m in &plot.markers {
+        let p = to_px(m.pos);
+        if !(p[0].is_finite() && p[1].is_finite()) {
+            continue;
+        }
+        let r = (m.size_px * 0.5 * ppp).max(1.0);
+        let stroke = match m.shape {
+            MarkerShape::Cross => 2.2 * ppp,
+            _ if m.filled => 0.0,
+            _ => 1.8 * ppp,
+        };
+        let rot = if m.shape == MarkerShape::Triangle {
+            -FRAC_PI_2
+        } else {
+            FRAC_PI_2
+        };
+        // A white halo keeps markers readable on top of curves.
+        let halo_stroke = if stroke > 0.0 {
+            stroke + 2.5 * ppp
+        } else {
+            0.0
+        };
+        let halo_r = if stroke > 0.0 { r } else { r + 1.2 * ppp };
+        markers.markers.push(MarkerInstance::new(
+            [p[0] as f32, p[1] as f32],
+            halo_r,
+            rot,
+            shape_id(m.shape),
+            halo_stroke,
+            [1.0, 1.0, 1.0, 1.0],
+        ));
+        markers.markers.push(MarkerInstance::new(
+            [p[0] as f32, p[1] as f32],
+            r,
+            rot,
+            shape_id(m.shape),
+            stroke,
+            m.color.to_linear_premultiplied(),
+        ));
+    }
+    out.lines = lines;
+    out.markers = markers;
+    out
+}
+
+fn finite_range(v: &[f32]) -> (f64, f64) {
+    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+    for x in v.iter().filter(|x| x.is_finite()) {
+        lo = lo.min(f64::from(*x));
+        hi = hi.max(f64::from(*x));
+    }
+    if lo > hi { (0.0, 1.0) } else { (lo, hi) }
+}
+
+/// Screen rect of the 3D viewport inside a surface panel (room for title and
+/// colour bar).
+pub fn surface_viewport(s: &Surface3D, panel: Rect) -> Rect {
+    let mut r = panel.shrink(4.0);
+    if !s.title.is_empty() {
+        r.min.y += metrics::TITLE_FONT + 8.0;
+    }
+    if s.colorbar {
+        r.max.x -= 70.0;
+    }
+    r
+}
+
+fn paint_surface(painter: &egui::Painter, s: &Surface3D, panel: Rect, cam: &OrbitCamera, ppp: f32) {
+    let vr = surface_viewport(s, panel);
+    if vr.width() < 4.0 || vr.height() < 4.0 {
+        return;
+    }
+    if !s.title.is_empty() {
+        painter.text(
+            Pos2::new(vr.center().x, panel.min.y + 4.0),
+            Align2::CENTER_TOP,
+            &s.title,
+            FontId::proportional(metrics::TITLE_FONT),
+            TEXT,
+        );
+    }
+    let aspect = vr.width() / vr.height();
+    let mut data = PanelDrawData {
+        surface: Some(SurfaceDrawData::build(s, cam, aspect)),
+        ..Default::default()
+    };
+    let vp = data
+        .surface
+        .as_ref()
+        .map(|d| d.view_proj)
+        .unwrap_or_default();
+    let zr = height_range(s);
+    // Project box coordinates to screen points; None behind the camera.
+    let project = |p: glam::Vec3| -> Option<Pos2> {
+        let c = vp * p.extend(1.0);
+        (c.w > 1e-4).then(|| {
+            let n = c.truncate() / c.w;
+            Pos2::new(
+                vr.min.x + (n.x + 1.0) * 0.5 * vr.width(),
+                vr.min.y + (1.0 - n.y) * 0.5 * vr.height(),
+            )
+        })
+    };
+    let eye = cam.eye();
+    // Axis edges on the floor nearest the viewer, z axis at the left-back corner.
+    let ys = if eye.y >= 0.0 { 1.0 } else { -1.0 };
+    let xs = if eye.x >= 0.0 { 1.0 } else { -1.0 };
+    let zf = -crate::render::surface::BOX[2];
+    let center = project(glam::Vec3::new(0.0, 0.0, zf)).unwrap_or(vr.center());
+    let axis_stroke = Stroke::new(1.0, AXIS);
+    let floor = [
+        (-1.0, -1.0),
+        (1.0, -1.0),
+        (1.0, 1.0),
+        (-1.0, 1.0),
+        (-1.0, -1.0),
+    ];
+    for w in floor.windows(2) {
+        if let (Some(a), Some(b)) = (
+            project(glam::Vec3::new(w[0].0, w[0].1, zf)),
+            project(glam::Vec3::new(w[1].0, w[1].1, zf)),
+        ) {
+            painter.line_segment([a, b], Stroke::new(1.0, GRID));
+        }
+    }
+    let font = FontId::proportional(metrics::TICK_FONT);
+    let label_font = FontId::proportional(metrics::LABEL_FONT);
+    let axis = |from: glam::Vec3,
+                to: glam::Vec3,
+                range: (f64, f64),
+                title: String,
+                world: &dyn Fn(f64) -> glam::Vec3| {
+        let (Some(a), Some(b)) = (project(from), project(to)) else {
+            return;
+        };
+        painter.line_segment([a, b], axis_stroke);
+        let mid = Pos2::new(0.5 * (a.x + b.x), 0.5 * (a.y + b.y));
+        let out_dir = (mid - center).normalized();
+        let ticks = nice_ticks(range, 5);
+        for &v in &ticks {
+            if let Some(p) = project(world(v)) {
+                painter.line_segment([p, p + out_dir * 4.0], axis_stroke);
+                painter.text(
+                    p + out_dir * 12.0,
+                    Align2::CENTER_CENTER,
+                    format_tick(v, &ticks),
+                    font.clone(),
+                    TEXT,
+                );
+            }
+        }
+        painter.text(
+            mid + out_dir * 30.0,
+            Align2::CENTER_CENTER,
+            title,
+            label_font.clone(),
+            TEXT,
+        );
+    };
+    let xw = |v: f64| {
+        to_box(
+            s,
+            zr,
+            [v, if ys > 0.0 { s.y_range.1 } else { s.y_range.0 }, zr.0],
+        )
+    };
+    axis(
+        glam::Vec3::new(-1.0, ys, zf),
+        glam::Vec3::new(1.0, ys, zf),
+        s.x_range,
+        s.x_axis.title(),
+        &xw,
+    );
+    let yw = |v: f64| {
+        to_box(
+            s,
+            zr,
+            [if xs > 0.0 { s.x_range.1 } else { s.x_range.0 }, v, zr.0],
+        )
+    };
+    axis(
+        glam::Vec3::new(xs, -1.0, zf),
+        glam::Vec3::new(xs, 1.0, zf),
+        s.y_range,
+        s.y_axis.title(),
+        &yw,
+    );
+    let zx = if xs > 0.0 { s.x_range.1 } else { s.x_range.0 };
+    let zy = if ys > 0.0 { s.y_range.0 } else { s.y_range.1 };
+    let zw = |v: f64| to_box(s, zr, [zx, zy, v]);
+    axis(zw(zr.0), zw(zr.1), zr, s.z_axis.title(), &zw);
+
+    // 3D curves, projected on the CPU, drawn over the surface.
+    let ox = vr.min.x;
+    let oy = vr.min.y;
+    let clip = [
+        0.0,
+        0.0,
+        f64::from(vr.width() * ppp),
+        f64::from(vr.height() * ppp),
+    ];
+    let mut lines = LineDrawData::default();
+    let mut arrows = Vec::new();
+    for l in &s.lines_3d {
+        let color = l.color.to_linear_premultiplied();
+        let verts = l.points.iter().map(|p| {
+            let q = project(to_box(s, zr, *p))?;
+            Some(LineVertex {
+                pos: [f64::from((q.x - ox) * ppp), f64::from((q.y - oy) * ppp)],
+                color,
+            })
+        });
+        lines.add_polyline(
+            verts,
+            LineStyle {
+                width_px: l.width_px * ppp,
+                dash_px: [0.0; 4],
+                arrow_spacing_px: None,
+            },
+            clip,
+            &mut arrows,
+        );
+    }
+    data.lines = lines;
+    data.markers.markers = arrows;
+    let vpx = [
+        vr.min.x * ppp,
+        vr.min.y * ppp,
+        vr.width() * ppp,
+        vr.height() * ppp,
+    ];
+    painter
+        .with_clip_rect(vr.intersect(painter.clip_rect()))
+        .add(egui_wgpu::Callback::new_paint_callback(
+            vr,
+            PanelCallback::new(data, vpx),
+        ));
+    // Labels of 3D curves at their last point.
+    for l in &s.lines_3d {
+        if let (Some(label), Some(p)) = (
+            &l.label,
+            l.points
+                .iter()
+                .rev()
+                .find(|p| p.iter().all(|v| v.is_finite())),
+        ) {
+            if let Some(q) = project(to_box(s, zr, *p)) {
+                painter.text(
+                    q + Vec2::new(6.0, -6.0),
+                    Align2::LEFT_BOTTOM,
+                    label,
+                    font.clone(),
+                    c32(l.color),
+                );
+            }
+        }
+    }
+    if s.colorbar {
+        let r = Rect::from_min_max(
+            Pos2::new(vr.max.x + 8.0, vr.min.y + 0.15 * vr.height()),
+            Pos2::new(
+                vr.max.x + 8.0 + metrics::COLORBAR_WIDTH,
+                vr.max.y - 0.15 * vr.height(),
+            ),
+        );
+        paint_colorbar(painter, r, s.colormap, zr, &s.z_axis.title());
+    }
+}

@@ -1,0 +1,353 @@
+//! CPU-side plot layout: data ranges, nice ticks, the data→screen transform and
+//! where the legend and colour bar go. No GPU, no egui: the same numbers drive the
+//! egui text, the GPU geometry and the geometry tests.
+
+use crate::render::data::{LegendEntry, LineColor, Plot2D};
+
+/// Affine map from data coordinates to screen points (y down) inside `rect`.
+///
+/// Computed in `f64` so that data far from the origin keeps its precision; only
+/// the final screen positions become `f32`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PlotTransform {
+    pub x_range: (f64, f64),
+    pub y_range: (f64, f64),
+    /// `[x0, y0, x1, y1]` in screen points.
+    pub rect: [f32; 4],
+}
+
+impl PlotTransform {
+    /// Data → screen points.
+    pub fn to_screen(&self, p: [f64; 2]) -> [f64; 2] {
+        let [x0, y0, x1, y1] = self.rect.map(f64::from);
+        let sx = (p[0] - self.x_range.0) / span(self.x_range);
+        let sy = (p[1] - self.y_range.0) / span(self.y_range);
+        [x0 + sx * (x1 - x0), y1 - sy * (y1 - y0)]
+    }
+    /// Screen points → data.
+    pub fn to_data(&self, s: [f64; 2]) -> [f64; 2] {
+        let [x0, y0, x1, y1] = self.rect.map(f64::from);
+        let sx = (s[0] - x0) / (x1 - x0).max(f64::MIN_POSITIVE);
+        let sy = (y1 - s[1]) / (y1 - y0).max(f64::MIN_POSITIVE);
+        [
+            self.x_range.0 + sx * span(self.x_range),
+            self.y_range.0 + sy * span(self.y_range),
+        ]
+    }
+}
+
+fn span(r: (f64, f64)) -> f64 {
+    let s = r.1 - r.0;
+    if s.abs() < 1e-300 { 1.0 } else { s }
+}
+
+/// Tick positions at 1-2-5 steps covering `range`, roughly `target` of them.
+pub fn nice_ticks(range: (f64, f64), target: usize) -> Vec<f64> {
+    let (lo, hi) = (range.0.min(range.1), range.0.max(range.1));
+    if !(lo.is_finite() && hi.is_finite()) || hi <= lo {
+        return Vec::new();
+    }
+    let step = nice_step((hi - lo) / target.max(1) as f64);
+    let first = (lo / step).ceil() as i64;
+    let last = (hi / step).floor() as i64;
+    (first..=last.min(first + 100))
+        .map(|k| {
+            let v = k as f64 * step;
+            if v.abs() < step * 1e-9 { 0.0 } else { v }
+        })
+        .collect()
+}
+
+/// The 1-2-5 step not smaller than `raw`.
+pub fn nice_step(raw: f64) -> f64 {
+    if !(raw.is_finite() && raw > 0.0) {
+        return 1.0;
+    }
+    let mag = 10f64.powf(raw.log10().floor());
+    let f = raw / mag;
+    let m = if f <= 1.0 {
+        1.0
+    } else if f <= 2.0 {
+        2.0
+    } else if f <= 5.0 {
+        5.0
+    } else {
+        10.0
+    };
+    m * mag
+}
+
+/// Tick label text with as many decimals as the step needs.
+pub fn format_tick(v: f64, ticks: &[f64]) -> String {
+    let step = if ticks.len() >= 2 {
+        (ticks[1] - ticks[0]).abs()
+    } else {
+        v.abs().max(1.0)
+    };
+    let max_abs = ticks.iter().fold(0.0f64, |m, t| m.max(t.abs()));
+    if max_abs >= 1e5 || (step < 1e-3 && max_abs > 0.0) {
+        let s = format!("{v:.1e}");
+        return s;
+    }
+    let decimals = (-step.log10().floor()).max(0.0) as usize;
+    let s = format!("{v:.decimals$}");
+    if s.starts_with('-') && s[1..].chars().all(|c| c == '0' || c == '.') {
+        s[1..].to_string()
+    } else {
+        s
+    }
+}
+
+/// Font sizes and margins in points: one place for the look of every plot.
+pub mod metrics {
+    pub const TICK_FONT: f32 = 11.0;
+    pub const LABEL_FONT: f32 = 12.5;
+    pub const TITLE_FONT: f32 = 14.0;
+    pub const LEGEND_FONT: f32 = 11.5;
+    /// Width of a digit relative to the font size, for the proportional default
+    /// font; used to reserve room for labels before egui lays them out.
+    pub const CHAR_WIDTH: f32 = 0.58;
+    pub const LEGEND_ROW: f32 = 17.0;
+    pub const LEGEND_SWATCH: f32 = 26.0;
+    pub const COLORBAR_WIDTH: f32 = 14.0;
+    pub const TICK_LEN: f32 = 4.0;
+}
+
+/// Estimated width in points of `text` at `size` (see [`metrics::CHAR_WIDTH`]).
+pub fn text_width(text: &str, size: f32) -> f32 {
+    text.chars().count() as f32 * size * metrics::CHAR_WIDTH
+}
+
+/// Where everything of a [`Plot2D`] goes inside its panel.
+#[derive(Clone, Debug)]
+pub struct PlotLayout {
+    pub transform: PlotTransform,
+    pub x_ticks: Vec<f64>,
+    pub y_ticks: Vec<f64>,
+    /// Legend box, right of the plot area so it never covers data.
+    pub legend_rect: Option<[f32; 4]>,
+    /// `(entry, row centre-left position)`.
+    pub legend: Vec<(LegendEntry, [f32; 2])>,
+    pub colorbar_rect: Option<[f32; 4]>,
+    pub title_pos: [f32; 2],
+}
+
+/// Fallback data range: finite extents of everything drawn, padded by 4 %.
+pub fn data_ranges(plot: &Plot2D) -> ((f64, f64), (f64, f64)) {
+    let mut bx = Bounds::default();
+    let mut by = Bounds::default();
+    for l in &plot.lines {
+        for p in &l.points {
+            if p[0].is_finite() && p[1].is_finite() {
+                bx.add(p[0]);
+                by.add(p[1]);
+            }
+        }
+    }
+    for m in &plot.markers {
+        bx.add(m.pos[0]);
+        by.add(m.pos[1]);
+    }
+    for b in &plot.bands {
+        bx.add(b.x0);
+        bx.add(b.x1);
+    }
+    if let Some(h) = &plot.heatmap {
+        bx.add(h.x_range.0);
+        bx.add(h.x_range.1);
+        by.add(h.y_range.0);
+        by.add(h.y_range.1);
+    }
+    let pad = |b: Bounds, explicit: bool| {
+        let (lo, hi) = b.get();
+        if explicit {
+            return (lo, hi);
+        }
+        let s = (hi - lo) * 0.04;
+        (lo - s, hi + s)
+    };
+    let heat_only = plot.lines.is_empty() && plot.markers.is_empty() && plot.heatmap.is_some();
+    (pad(bx, heat_only), pad(by, heat_only))
+}
+
+#[derive(Clone, Copy)]
+struct Bounds(f64, f64);
+impl Default for Bounds {
+    fn default() -> Self {
+        Self(f64::INFINITY, f64::NEG_INFINITY)
+    }
+}
+impl Bounds {
+    fn add(&mut self, v: f64) {
+        if v.is_finite() {
+            self.0 = self.0.min(v);
+            self.1 = self.1.max(v);
+        }
+    }
+    fn get(self) -> (f64, f64) {
+        if self.0 > self.1 {
+            (0.0, 1.0)
+        } else if self.1 - self.0 < 1e-12 * self.0.abs().max(1.0) {
+            (self.0 - 0.5, self.1 + 0.5)
+        } else {
+            (self.0, self.1)
+        }
+    }
+}
+
+/// Lays out `plot` in `panel` (`[x0,y0,x1,y1]` in points). `view` overrides the
+/// ranges (pan/zoom of the explorer).
+pub fn layout_plot(
+    plot: &Plot2D,
+    panel: [f32; 4],
+    view: Option<((f64, f64), (f64, f64))>,
+) -> PlotLayout {
+    use metrics::*;
+    let (auto_x, auto_y) = data_ranges(plot);
+    let (mut xr, mut yr) = view.unwrap_or((
+        plot.x_axis.range.unwrap_or(auto_x),
+        plot.y_axis.range.unwrap_or(auto_y),
+    ));
+    if xr.1 <= xr.0 || !xr.0.is_finite() || !xr.1.is_finite() {
+        xr = auto_x;
+    }
+    if yr.1 <= yr.0 || !yr.0.is_finite() || !yr.1.is_finite() {
+        yr = auto_y;
+    }
+
+    let [px0, py0, px1, py1] = panel;
+    let top = py0
+        + if plot.title.is_empty() {
+            8.0
+        } else {
+            TITLE_FONT + 12.0
+        };
+    let bottom = py1 - (TICK_FONT + LABEL_FONT + 16.0);
+
+    // Reserve the y tick label width from the first guess of ticks.
+    let y_ticks_guess = nice_ticks(yr, ((bottom - top) / 45.0).max(2.0) as usize);
+    let y_label_w = y_ticks_guess
+        .iter()
+        .map(|t| text_width(&format_tick(*t, &y_ticks_guess), TICK_FONT))
+        .fold(0.0f32, f32::max);
+    let left = px0 + LABEL_FONT + 10.0 + y_label_w + TICK_LEN + 4.0;
+
+    let legend_entries = plot.legend_entries();
+    let legend_w = legend_entries
+        .iter()
+        .map(|e| text_width(&e.label, LEGEND_FONT))
+        .fold(0.0f32, f32::max);
+    let legend_w = if legend_entries.is_empty() {
+        0.0
+    } else {
+        legend_w + LEGEND_SWATCH + 14.0
+    };
+    let colorbar_w = plot.colorbar.as_ref().map_or(0.0, |cb| {
+        let ticks = nice_ticks(cb.range, 5);
+        let w = ticks
+            .iter()
+            .map(|t| text_width(&format_tick(*t, &ticks), TICK_FONT))
+            .fold(0.0f32, f32::max);
+        COLORBAR_WIDTH + 6.0 + w + LABEL_FONT + 14.0
+    });
+    let mut right = px1 - 10.0 - legend_w - colorbar_w;
+    if right - left < 40.0 {
+        right = left + 40.0;
+    }
+    let mut rect = [left, top, right, bottom.max(top + 30.0)];
+
+    if plot.equal_aspect {
+        // Same data units per point on both axes: widen the tighter range.
+        let w = f64::from(rect[2] - rect[0]);
+        let h = f64::from(rect[3] - rect[1]);
+        let sx = (xr.1 - xr.0) / w;
+        let sy = (yr.1 - yr.0) / h;
+        if sx > sy {
+            let c = 0.5 * (yr.0 + yr.1);
+            let half = 0.5 * sx * h;
+            yr = (c - half, c + half);
+        } else {
+            let c = 0.5 * (xr.0 + xr.1);
+            let half = 0.5 * sy * w;
+            xr = (c - half, c + half);
+        }
+    }
+    rect = rect.map(|v| v.round());
+
+    let x_ticks = nice_ticks(xr, ((rect[2] - rect[0]) / 80.0).max(2.0) as usize);
+    let y_ticks = nice_ticks(yr, ((rect[3] - rect[1]) / 45.0).max(2.0) as usize);
+
+    let mut legend = Vec::new();
+    let legend_rect = if legend_entries.is_empty() {
+        None
+    } else {
+        let lx = rect[2] + 8.0;
+        let h = legend_entries.len() as f32 * LEGEND_ROW + 8.0;
+        for (i, e) in legend_entries.into_iter().enumerate() {
+            legend.push((e, [lx + 6.0, rect[1] + 4.0 + LEGEND_ROW * (i as f32 + 0.5)]));
+        }
+        Some([lx, rect[1], lx + legend_w - 4.0, rect[1] + h])
+    };
+    let colorbar_rect = plot.colorbar.as_ref().map(|_| {
+        let cx = rect[2] + legend_w + 12.0;
+        [cx, rect[1], cx + COLORBAR_WIDTH, rect[3]]
+    });
+    PlotLayout {
+        transform: PlotTransform {
+            x_range: xr,
+            y_range: yr,
+            rect,
+        },
+        x_ticks,
+        y_ticks,
+        legend_rect,
+        legend,
+        colorbar_rect,
+        title_pos: [0.5 * (px0 + px1), py0 + 4.0],
+    }
+}
+
+/// Whether a series is coloured by a colormap (used to pick the legend swatch).
+pub fn is_mapped(c: &LineColor) -> bool {
+    matches!(c, LineColor::Mapped { .. })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn ticks_are_1_2_5() {
+        assert_eq!(
+            nice_ticks((0.0, 10.0), 5),
+            vec![0.0, 2.0, 4.0, 6.0, 8.0, 10.0]
+        );
+        assert_eq!(nice_step(0.3), 0.5);
+        assert_eq!(nice_step(0.07), 0.1);
+        assert!(nice_ticks((f64::NAN, 1.0), 5).is_empty());
+    }
+
+    #[test]
+    fn tick_format_has_no_negative_zero() {
+        let t = nice_ticks((-1.0, 1.0), 4);
+        let s: Vec<String> = t.iter().map(|v| format_tick(*v, &t)).collect();
+        assert!(
+            s.contains(&"0.0".to_string()) || s.contains(&"0".to_string()),
+            "{s:?}"
+        );
+        assert!(!s.iter().any(|x| x == "-0" || x == "-0.0"));
+    }
+
+    #[test]
+    fn transform_round_trips() {
+        let t = PlotTransform {
+            x_range: (-2.0, 3.0),
+            y_range: (10.0, 20.0),
+            rect: [100.0, 50.0, 600.0, 450.0],
+        };
+        let s = t.to_screen([-2.0, 10.0]);
+        assert_eq!(s, [100.0, 450.0]);
+        let d = t.to_data(t.to_screen([1.25, 17.5]));
+        assert!((d[0] - 1.25).abs() < 1e-12 && (d[1] - 17.5).abs() < 1e-12);
+    }
+}
