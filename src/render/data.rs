@@ -423,8 +423,8 @@ impl Default for OrbitCamera {
         Self {
             yaw: -2.25,
             pitch: 0.5,
-            distance: 5.6,
-            target: [0.0, 0.0, -0.05],
+            distance: 4.9,
+            target: [0.0, 0.0, -0.2],
             fov_y: 0.6,
         }
     }

@@ -75,7 +75,7 @@ pub fn paint_figure(
     let painter = ui.painter_at(rect);
     let ppp = ui.ctx().pixels_per_point();
     painter.rect_filled(rect, 0.0, BACKGROUND);
-    let mut area = rect;
+    let area = panels_area(rect, figure);
     if let Some(title) = &figure.title {
         painter.text(
             Pos2::new(rect.center().x, rect.min.y + 6.0),
@@ -84,7 +84,6 @@ pub fn paint_figure(
             FontId::proportional(metrics::TITLE_FONT + 2.0),
             TEXT,
         );
-        area.min.y += metrics::TITLE_FONT + 14.0;
     }
     view.panels
         .resize(figure.panels.len(), PanelView::default());
@@ -123,6 +122,33 @@ pub fn paint_figure(
         }
     }
     response
+}
+
+/// The part of the figure rect the panels share (below the figure title).
+fn panels_area(rect: Rect, figure: &Figure) -> Rect {
+    let mut area = rect;
+    if figure.title.is_some() {
+        area.min.y += metrics::TITLE_FONT + 14.0;
+    }
+    area
+}
+
+/// Layout of 2D panel `index` when `figure` is painted into `rect` with `view`:
+/// exactly what [`paint_figure`] uses, for hit-testing (screen → data) in the
+/// explorer and for geometry tests. `None` for a 3D panel or a bad index.
+pub fn panel_layout(
+    rect: Rect,
+    figure: &Figure,
+    index: usize,
+    view: &FigureView,
+) -> Option<PlotLayout> {
+    let panel = figure.panels.get(index)?;
+    let PanelContent::Plot2D(plot) = &panel.content else {
+        return None;
+    };
+    let prect = panel_rect(panels_area(rect, figure), panel.rect);
+    let range = view.panels.get(index).and_then(|v| v.range);
+    Some(layout_plot(plot, to_arr(prect), range))
 }
 
 fn to_arr(r: Rect) -> [f32; 4] {
@@ -866,22 +892,22 @@ fn paint_surface(painter: &egui::Painter, s: &Surface3D, panel: Rect, cam: &Orbi
         ));
     // Labels of 3D curves at their last point.
     for l in &s.lines_3d {
-        if let (Some(label), Some(p)) = (
-            &l.label,
-            l.points
-                .iter()
-                .rev()
-                .find(|p| p.iter().all(|v| v.is_finite())),
-        ) {
-            if let Some(q) = project(to_box(s, zr, *p)) {
-                painter.text(
-                    q + Vec2::new(6.0, -6.0),
-                    Align2::LEFT_BOTTOM,
-                    label,
-                    font.clone(),
-                    c32(l.color),
-                );
-            }
+        let last = l
+            .points
+            .iter()
+            .rev()
+            .find(|p| p.iter().all(|v| v.is_finite()));
+        let (Some(label), Some(p)) = (&l.label, last) else {
+            continue;
+        };
+        if let Some(q) = project(to_box(s, zr, *p)) {
+            painter.text(
+                q + Vec2::new(6.0, -6.0),
+                Align2::LEFT_BOTTOM,
+                label,
+                font.clone(),
+                c32(l.color),
+            );
         }
     }
     if s.colorbar {

@@ -165,7 +165,19 @@ impl HeadlessRenderer {
     /// [`RenderError::NoAdapter`] (with installation help) when there is no
     /// adapter; [`RenderError::RequestDevice`] when the adapter refuses a device.
     pub fn new(pref: AdapterPreference) -> Result<Self, RenderError> {
-        let desc = wgpu::InstanceDescriptor::new_without_display_handle_from_env();
+        Self::with_backends(None, pref)
+    }
+
+    /// As [`Self::new`], with the backends given explicitly (`None`: from
+    /// `WGPU_BACKEND`, default all).
+    pub fn with_backends(
+        backends: Option<wgpu::Backends>,
+        pref: AdapterPreference,
+    ) -> Result<Self, RenderError> {
+        let mut desc = wgpu::InstanceDescriptor::new_without_display_handle_from_env();
+        if let Some(b) = backends {
+            desc.backends = b;
+        }
         let backends = desc.backends;
         let instance = wgpu::Instance::new(desc);
         let mut adapters = pollster::block_on(instance.enumerate_adapters(backends));

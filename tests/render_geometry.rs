@@ -1,0 +1,290 @@
+//! Geometry: what is drawn at data coordinates lands where the view transform
+//! says; legends list every labelled item; blank images are caught; bad input
+//! gives errors, not panics.
+
+use vtol_transition::render::figure::panel_layout;
+use vtol_transition::render::layout::layout_plot;
+use vtol_transition::render::snapshot::{check_not_blank, test_renderer};
+use vtol_transition::render::*;
+
+const W: u32 = 480;
+const H: u32 = 360;
+
+fn one_panel(plot: Plot2D) -> Figure {
+    Figure {
+        title: None,
+        panels: vec![Panel {
+            rect: [0.0, 0.0, 1.0, 1.0],
+            content: PanelContent::Plot2D(Box::new(plot)),
+        }],
+    }
+}
+
+fn probe_plot() -> Plot2D {
+    let red = Color::rgb(220, 0, 0);
+    let blue = Color::rgb(0, 0, 220);
+    let mut m = Marker::new([7.5, 2.5], MarkerShape::Square, blue);
+    m.filled = true;
+    m.size_px = 16.0;
+    Plot2D {
+        x_axis: Axis::new("x", "m").with_range(0.0, 10.0),
+        y_axis: Axis::new("y", "m").with_range(0.0, 10.0),
+        lines: vec![
+            LineSeries::new(vec![[1.0, 5.0], [9.0, 5.0]], red).width(6.0),
+            // Blows up: must be clipped, not crush the fixed range.
+            LineSeries::new(
+                vec![
+                    [1.0, 8.0],
+                    [2.0, 1e30],
+                    [3.0, f64::NAN],
+                    [4.0, 8.0],
+                    [5.0, 8.0],
+                ],
+                Color::BLACK,
+            ),
+        ],
+        markers: vec![m],
+        ..Default::default()
+    }
+}
+
+fn px(img: &RgbaImage, p: [f64; 2]) -> [u8; 4] {
+    // Pixel (i, j) covers [i, i+1) × [j, j+1): the pixel containing the point.
+    img.get(p[0].floor() as u32, p[1].floor() as u32)
+        .unwrap_or([0; 4])
+}
+
+#[test]
+fn line_and_marker_land_at_their_data_coordinates() {
+    let Some(mut r) = test_renderer() else { return };
+    let fig = one_panel(probe_plot());
+    let img = r
+        .render(
+            &fig,
+            &ImageOptions {
+                width: W,
+                height: H,
+                pixels_per_point: 1.0,
+                sample_count: 1,
+            },
+        )
+        .unwrap_or_else(|e| panic!("{e}"));
+    let rect = egui::Rect::from_min_size(egui::Pos2::ZERO, egui::vec2(W as f32, H as f32));
+    let lay = panel_layout(rect, &fig, 0, &FigureView::default()).expect("2D panel");
+    let t = lay.transform;
+    // On the red line (6 px wide) at x = 2.5 and x = 6.
+    for x in [2.5, 6.0] {
+        let c = px(&img, t.to_screen([x, 5.0]));
+        assert!(
+            c[0] > 200 && c[1] < 40 && c[2] < 40,
+            "expected red at x={x}, got {c:?}"
+        );
+    }
+    // 6 px above the line: background.
+    let s = t.to_screen([6.0, 5.0]);
+    let c = px(&img, [s[0], s[1] - 6.0]);
+    assert!(
+        c.iter().take(3).all(|v| *v > 200),
+        "expected background above the line, got {c:?}"
+    );
+    // Marker centre: blue.
+    let c = px(&img, t.to_screen([7.5, 2.5]));
+    assert!(c[2] > 200 && c[0] < 40, "expected blue marker, got {c:?}");
+    // Black line at y = 8 between x = 4 and 5 survives the blow-up before it.
+    let c = px(&img, t.to_screen([4.5, 8.0]));
+    assert!(c[0] < 80, "expected black line, got {c:?}");
+    // The fixed range holds: y = 10 maps to the top of the plot rect.
+    assert!((t.to_screen([0.0, 10.0])[1] - f64::from(t.rect[1])).abs() < 1e-9);
+}
+
+#[test]
+fn hidpi_uses_the_same_transform() {
+    let Some(mut r) = test_renderer() else { return };
+    let fig = one_panel(probe_plot());
+    let ppp = 2.0;
+    let img = r
+        .render(
+            &fig,
+            &ImageOptions {
+                width: W * 2,
+                height: H * 2,
+                pixels_per_point: ppp,
+                sample_count: 1,
+            },
+        )
+        .unwrap_or_else(|e| panic!("{e}"));
+    let rect = egui::Rect::from_min_size(egui::Pos2::ZERO, egui::vec2(W as f32, H as f32));
+    let t = panel_layout(rect, &fig, 0, &FigureView::default())
+        .expect("2D panel")
+        .transform;
+    let s = t.to_screen([6.0, 5.0]);
+    let c = px(&img, [s[0] * 2.0, s[1] * 2.0]);
+    assert!(c[0] > 200 && c[1] < 40, "expected red at 2x, got {c:?}");
+}
+
+#[test]
+fn legend_has_one_entry_per_labelled_item_outside_the_data() {
+    let plot = demo::demo_responses();
+    let lay = layout_plot(&plot, [0.0, 0.0, 800.0, 500.0], None);
+    let labelled_lines = plot.lines.iter().filter(|l| l.label.is_some()).count();
+    let labelled_bands = plot.bands.iter().filter(|b| b.label.is_some()).count();
+    assert_eq!(lay.legend.len(), labelled_lines + labelled_bands);
+    for l in plot.lines.iter().filter_map(|l| l.label.as_ref()) {
+        assert!(
+            lay.legend.iter().any(|(e, _)| &e.label == l),
+            "no legend entry for {l}"
+        );
+    }
+    let lr = lay.legend_rect.expect("legend");
+    let pr = lay.transform.rect;
+    assert!(lr[0] >= pr[2], "legend {lr:?} overlaps plot area {pr:?}");
+    for (_, p) in &lay.legend {
+        assert!(p[1] > lr[1] && p[1] < lr[3]);
+    }
+    // An unlabelled plot has no legend.
+    let mut bare = plot.clone();
+    bare.lines.iter_mut().for_each(|l| l.label = None);
+    bare.bands.clear();
+    assert!(
+        layout_plot(&bare, [0.0, 0.0, 800.0, 500.0], None)
+            .legend_rect
+            .is_none()
+    );
+}
+
+#[test]
+fn blank_images_are_detected() {
+    let blank = RgbaImage {
+        width: 64,
+        height: 64,
+        data: vec![255; 64 * 64 * 4],
+    };
+    assert!(check_not_blank(&blank, 0.01).is_err());
+    let mut dotted = blank.clone();
+    dotted.data[0..4].copy_from_slice(&[0, 0, 0, 255]);
+    assert!(
+        check_not_blank(&dotted, 0.01).is_err(),
+        "one pixel is still nearly uniform"
+    );
+    let Some(mut r) = test_renderer() else { return };
+    let img = r
+        .render(
+            &one_panel(probe_plot()),
+            &ImageOptions {
+                width: W,
+                height: H,
+                pixels_per_point: 1.0,
+                sample_count: 1,
+            },
+        )
+        .unwrap_or_else(|e| panic!("{e}"));
+    check_not_blank(&img, 0.01).unwrap_or_else(|e| panic!("{e}"));
+}
+
+#[test]
+fn bad_input_gives_errors_not_panics() {
+    let Some(mut r) = test_renderer() else { return };
+    let fig = one_panel(probe_plot());
+    let zero = r.render(
+        &fig,
+        &ImageOptions {
+            width: 0,
+            height: 10,
+            pixels_per_point: 1.0,
+            sample_count: 1,
+        },
+    );
+    assert!(
+        matches!(zero, Err(RenderError::InvalidSize { .. })),
+        "{zero:?}"
+    );
+    let nan = r.render(
+        &fig,
+        &ImageOptions {
+            width: 10,
+            height: 10,
+            pixels_per_point: f32::NAN,
+            sample_count: 1,
+        },
+    );
+    assert!(matches!(nan, Err(RenderError::InvalidScale(_))));
+    let three = r.render(
+        &fig,
+        &ImageOptions {
+            width: 10,
+            height: 10,
+            pixels_per_point: 1.0,
+            sample_count: 3,
+        },
+    );
+    assert!(matches!(
+        three,
+        Err(RenderError::UnsupportedSampleCount { .. })
+    ));
+    // Degenerate draw data renders.
+    let mut plot = probe_plot();
+    plot.lines
+        .push(LineSeries::new(vec![[f64::NAN, f64::NAN]; 3], Color::BLACK).label("all NaN"));
+    plot.heatmap = Some(Heatmap {
+        nx: 3,
+        ny: 3,
+        values: vec![1.0; 4],
+        x_range: (0.0, 1.0),
+        y_range: (0.0, 1.0),
+        colormap: Colormap::Viridis,
+        value_range: None,
+    });
+    plot.x_axis.range = Some((5.0, 5.0));
+    let surface = Surface3D {
+        nx: 0,
+        heights: vec![],
+        ..demo::demo_surface()
+    };
+    let fig = Figure {
+        title: Some("degenerate".into()),
+        panels: vec![
+            Panel {
+                rect: [0.0, 0.0, 0.5, 1.0],
+                content: PanelContent::Plot2D(Box::new(plot)),
+            },
+            Panel {
+                rect: [0.5, 0.0, 1.0, 1.0],
+                content: PanelContent::Surface3D(Box::new(surface)),
+            },
+            Panel {
+                rect: [0.9, 0.9, 0.9, 0.9],
+                content: PanelContent::Plot2D(Box::default()),
+            },
+        ],
+    };
+    r.render(
+        &fig,
+        &ImageOptions {
+            width: W,
+            height: H,
+            pixels_per_point: 1.0,
+            sample_count: 1,
+        },
+    )
+    .unwrap_or_else(|e| panic!("{e}"));
+}
+
+#[test]
+fn missing_backend_reports_what_to_install() {
+    // No Metal on Linux (and no DX12 off Windows): must be an error, not a panic.
+    #[cfg(target_os = "linux")]
+    {
+        let e = HeadlessRenderer::with_backends(
+            Some(wgpu::Backends::METAL),
+            AdapterPreference::Software,
+        )
+        .err()
+        .expect("no Metal adapter on Linux");
+        let msg = e.to_string();
+        assert!(matches!(e, RenderError::NoAdapter { .. }));
+        assert!(
+            msg.contains("mesa-vulkan-drivers") && msg.contains("WGPU_BACKEND"),
+            "{msg}"
+        );
+    }
+}
