@@ -3,7 +3,36 @@
 //! `AdapterPreference::Software` picks (llvmpipe/lavapipe without a GPU).
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use vtol_transition::render::{AdapterPreference, HeadlessRenderer, ImageOptions, demo};
+use vtol_transition::render::figure::plot_draw_data;
+use vtol_transition::render::layout::layout_plot;
+use vtol_transition::render::{
+    AdapterPreference, Color, HeadlessRenderer, ImageOptions, LineSeries, Plot2D, demo,
+};
+
+/// CPU side of one interactive frame: five 200 000-sample curves mapped,
+/// clipped and decimated into segment instances (what `prepare` uploads).
+fn bench_draw_data(c: &mut Criterion) {
+    let n = 200_000;
+    let lines = (0..5)
+        .map(|k| {
+            let pts = (0..n)
+                .map(|i| {
+                    let t = 30.0 * i as f64 / n as f64;
+                    [t, (-0.05 * t).exp() * (1.3 * t + k as f64).cos()]
+                })
+                .collect();
+            LineSeries::new(pts, Color::palette(k)).dash(&[6.0, 3.0])
+        })
+        .collect();
+    let plot = Plot2D {
+        lines,
+        ..Default::default()
+    };
+    let lay = layout_plot(&plot, [0.0, 0.0, 800.0, 500.0], None);
+    c.bench_function("draw_data_5x200k_samples", |b| {
+        b.iter(|| plot_draw_data(&plot, &lay, 1.0).lines.segments.len())
+    });
+}
 
 fn bench_render(c: &mut Criterion) {
     let mut r = match HeadlessRenderer::new(AdapterPreference::Software) {
@@ -29,5 +58,5 @@ fn bench_render(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, bench_render);
+criterion_group!(benches, bench_draw_data, bench_render);
 criterion_main!(benches);

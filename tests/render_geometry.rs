@@ -153,6 +153,36 @@ fn legend_has_one_entry_per_labelled_item_outside_the_data() {
 }
 
 #[test]
+fn narrow_panel_puts_the_legend_in_the_emptiest_corner() {
+    let mut plot = Plot2D {
+        x_axis: Axis::new("t", "s").with_range(0.0, 10.0),
+        y_axis: Axis::new("y", "").with_range(0.0, 10.0),
+        ..Default::default()
+    };
+    // Data fills the top half and the bottom right; bottom left is empty.
+    let mut pts = Vec::new();
+    for i in 0..=100 {
+        let x = i as f64 / 10.0;
+        pts.push([x, 8.0 + (x * 2.0).sin()]);
+    }
+    plot.lines
+        .push(LineSeries::new(pts, Color::BLACK).label("a rather long legend label"));
+    plot.lines
+        .push(LineSeries::new(vec![[6.0, 1.0], [10.0, 2.0]], Color::palette(0)).label("second"));
+    let lay = layout_plot(&plot, [0.0, 0.0, 300.0, 300.0], None);
+    let lr = lay.legend_rect.expect("legend");
+    let pr = lay.transform.rect;
+    assert!(
+        lr[0] >= pr[0] && lr[2] <= pr[2] && lr[1] >= pr[1] && lr[3] <= pr[3],
+        "legend {lr:?} not inside {pr:?}"
+    );
+    assert!(
+        lr[0] < 0.5 * (pr[0] + pr[2]) && lr[1] > 0.5 * (pr[1] + pr[3]),
+        "legend {lr:?} not bottom left of {pr:?}"
+    );
+}
+
+#[test]
 fn blank_images_are_detected() {
     let blank = RgbaImage {
         width: 64,

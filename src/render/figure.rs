@@ -362,7 +362,8 @@ fn paint_plot(painter: &egui::Painter, plot: &Plot2D, lay: &PlotLayout, ppp: f32
     // Legend.
     if let Some(lr) = lay.legend_rect {
         let lr = Rect::from_min_max(Pos2::new(lr[0], lr[1]), Pos2::new(lr[2], lr[3]));
-        painter.rect_filled(lr, 3.0, Color32::from_rgb(250, 250, 250));
+        // Translucent, so a legend inside a narrow plot still shows the data.
+        painter.rect_filled(lr, 3.0, Color32::from_rgba_unmultiplied(250, 250, 250, 215));
         painter.rect_stroke(
             lr,
             3.0,

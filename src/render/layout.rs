@@ -250,7 +250,11 @@ pub fn layout_plot(
             .fold(0.0f32, f32::max);
         COLORBAR_WIDTH + 6.0 + w + LABEL_FONT + 14.0
     });
-    let mut right = px1 - 10.0 - legend_w - colorbar_w;
+    // A legend column wider than this share of the panel would squeeze the data;
+    // then the legend goes inside the plot, in the corner with the least data.
+    let legend_inside = legend_w > 0.35 * (px1 - px0);
+    let column_w = if legend_inside { 0.0 } else { legend_w };
+    let mut right = px1 - 10.0 - column_w - colorbar_w;
     if right - left < 40.0 {
         right = left + 40.0;
     }
@@ -281,15 +285,25 @@ pub fn layout_plot(
     let legend_rect = if legend_entries.is_empty() {
         None
     } else {
-        let lx = rect[2] + 8.0;
         let h = legend_entries.len() as f32 * LEGEND_ROW + 8.0;
+        let w = legend_w - 4.0;
+        let (lx, ly) = if legend_inside {
+            let t = PlotTransform {
+                x_range: xr,
+                y_range: yr,
+                rect,
+            };
+            emptiest_corner(plot, &t, w, h)
+        } else {
+            (rect[2] + 8.0, rect[1])
+        };
         for (i, e) in legend_entries.into_iter().enumerate() {
-            legend.push((e, [lx + 6.0, rect[1] + 4.0 + LEGEND_ROW * (i as f32 + 0.5)]));
+            legend.push((e, [lx + 6.0, ly + 4.0 + LEGEND_ROW * (i as f32 + 0.5)]));
         }
-        Some([lx, rect[1], lx + legend_w - 4.0, rect[1] + h])
+        Some([lx, ly, lx + w, ly + h])
     };
     let colorbar_rect = plot.colorbar.as_ref().map(|_| {
-        let cx = rect[2] + legend_w + 12.0;
+        let cx = rect[2] + column_w + 12.0;
         [cx, rect[1], cx + COLORBAR_WIDTH, rect[3]]
     });
     PlotLayout {
@@ -307,9 +321,42 @@ pub fn layout_plot(
     }
 }
 
-/// Whether a series is coloured by a colormap (used to pick the legend swatch).
-pub fn is_mapped(c: &LineColor) -> bool {
-    matches!(c, LineColor::Mapped { .. })
+/// Top-left corner of a `w`×`h` legend box inside the plot, in the corner that
+/// covers the fewest data points (ties: top right, top left, bottom right,
+/// bottom left).
+fn emptiest_corner(plot: &Plot2D, t: &PlotTransform, w: f32, h: f32) -> (f32, f32) {
+    let [x0, y0, x1, y1] = t.rect;
+    let inset = 6.0;
+    let corners = [
+        (x1 - inset - w, y0 + inset),
+        (x0 + inset, y0 + inset),
+        (x1 - inset - w, y1 - inset - h),
+        (x0 + inset, y1 - inset - h),
+    ];
+    let mut counts = [0usize; 4];
+    let mut count = |p: [f64; 2]| {
+        let s = t.to_screen(p);
+        for (k, (cx, cy)) in corners.iter().enumerate() {
+            let (cx, cy) = (f64::from(*cx), f64::from(*cy));
+            if s[0] >= cx && s[0] <= cx + f64::from(w) && s[1] >= cy && s[1] <= cy + f64::from(h) {
+                counts[k] += 1;
+            }
+        }
+    };
+    for l in &plot.lines {
+        // About 2000 probes per curve are plenty to rank four corners.
+        let stride = (l.points.len() / 2000).max(1);
+        for p in l.points.iter().step_by(stride) {
+            if p[0].is_finite() && p[1].is_finite() {
+                count(*p);
+            }
+        }
+    }
+    for m in &plot.markers {
+        count(m.pos);
+    }
+    let best = (0..4).min_by_key(|k| counts[*k]).unwrap_or(0);
+    corners[best]
 }
 
 #[cfg(test)]
