@@ -2,7 +2,7 @@
 //! where the legend and colour bar go. No GPU, no egui: the same numbers drive the
 //! egui text, the GPU geometry and the geometry tests.
 
-use crate::render::data::{LegendEntry, LineColor, Plot2D};
+use crate::render::data::{LegendEntry, Plot2D};
 
 /// Affine map from data coordinates to screen points (y down) inside `rect`.
 ///
