@@ -242,6 +242,11 @@ pub enum RefLineKind {
         origin: [f64; 2],
         toward: [f64; 2],
     },
+    /// Circle (e.g. constant natural frequency |λ| = ωn in the complex plane).
+    Circle {
+        center: [f64; 2],
+        radius: f64,
+    },
 }
 
 #[derive(Clone, Debug)]

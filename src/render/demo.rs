@@ -82,6 +82,16 @@ pub fn demo_locus() -> Plot2D {
             },
             ray(1.0),
             ray(-1.0),
+            RefLine {
+                dash: Some(vec![1.5, 3.0]),
+                ..RefLine::new(
+                    RefLineKind::Circle {
+                        center: [0.0, 0.0],
+                        radius: 1.0,
+                    },
+                    Color::GRAY,
+                )
+            },
         ],
         colorbar: Some(ColorBar {
             colormap: Colormap::Viridis,
@@ -89,12 +99,20 @@ pub fn demo_locus() -> Plot2D {
             label: "time".into(),
             unit: "s".into(),
         }),
-        extra_legend: vec![LegendEntry {
-            label: "ζ = 0.5".into(),
-            color: Color::GRAY,
-            dash: Some(vec![4.0, 4.0]),
-            kind: LegendKind::Line,
-        }],
+        extra_legend: vec![
+            LegendEntry {
+                label: "ζ = 0.5".into(),
+                color: Color::GRAY,
+                dash: Some(vec![4.0, 4.0]),
+                kind: LegendKind::Line,
+            },
+            LegendEntry {
+                label: "ωn = 1 rad/s".into(),
+                color: Color::GRAY,
+                dash: Some(vec![1.5, 3.0]),
+                kind: LegendKind::Line,
+            },
+        ],
         equal_aspect: true,
         ..Default::default()
     }

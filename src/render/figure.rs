@@ -577,9 +577,30 @@ pub fn plot_draw_data(plot: &Plot2D, lay: &PlotLayout, ppp: f32) -> PanelDrawDat
     let (xr, yr) = (t.x_range, t.y_range);
     let far = 4.0 * ((xr.1 - xr.0).abs() + (yr.1 - yr.0).abs());
     for r in &plot.ref_lines {
+        let style = LineStyle {
+            width_px: r.width_px * ppp,
+            dash_px: dash_px(&r.dash),
+            arrow_spacing_px: None,
+        };
+        let color = r.color.to_linear_premultiplied();
+        let vertex = |p: [f64; 2]| {
+            Some(LineVertex {
+                pos: to_px(p),
+                color,
+            })
+        };
         let (a, b) = match r.kind {
             RefLineKind::Vertical(x) => ([x, yr.0 - far], [x, yr.1 + far]),
             RefLineKind::Horizontal(y) => ([xr.0 - far, y], [xr.1 + far, y]),
+            RefLineKind::Circle { center, radius } => {
+                // 256 chords: under 0.1 px error for radii up to ~400 px.
+                let verts = (0..=256).map(|k| {
+                    let a = std::f64::consts::TAU * f64::from(k) / 256.0;
+                    vertex([center[0] + radius * a.cos(), center[1] + radius * a.sin()])
+                });
+                lines.add_polyline(verts, style, clip, &mut markers.markers);
+                continue;
+            }
             RefLineKind::Through { from, to }
             | RefLineKind::Ray {
                 origin: from,
@@ -599,23 +620,7 @@ pub fn plot_draw_data(plot: &Plot2D, lay: &PlotLayout, ppp: f32) -> PanelDrawDat
                 (start, [from[0] + e[0], from[1] + e[1]])
             }
         };
-        let color = r.color.to_linear_premultiplied();
-        let verts = [a, b].map(|p| {
-            Some(LineVertex {
-                pos: to_px(p),
-                color,
-            })
-        });
-        lines.add_polyline(
-            verts,
-            LineStyle {
-                width_px: r.width_px * ppp,
-                dash_px: dash_px(&r.dash),
-                arrow_spacing_px: None,
-            },
-            clip,
-            &mut markers.markers,
-        );
+        lines.add_polyline([vertex(a), vertex(b)], style, clip, &mut markers.markers);
     }
     for s in &plot.lines {
         let style = LineStyle {

@@ -110,6 +110,17 @@ impl LineDrawData {
             let Some(a) = prev.replace(v) else {
                 continue;
             };
+            // Fast path for dense curves: both ends inside, so no clipping, and
+            // the new point is within DECIMATE_PX of the last kept one.
+            if let Some(k) = last_kept {
+                let inside = |p: [f64; 2]| {
+                    p[0] >= clip[0] && p[0] <= clip[2] && p[1] >= clip[1] && p[1] <= clip[3]
+                };
+                if inside(a.pos) && inside(v.pos) && dist2(k.pos, v.pos) < DECIMATE_PX * DECIMATE_PX
+                {
+                    continue;
+                }
+            }
             let Some((ca, cb)) = clip_segment(a, v, clip) else {
                 last_kept = None;
                 continue;
@@ -146,8 +157,12 @@ impl LineDrawData {
     }
 }
 
+fn dist2(a: [f64; 2], b: [f64; 2]) -> f64 {
+    (a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2)
+}
+
 fn dist(a: [f64; 2], b: [f64; 2]) -> f64 {
-    (a[0] - b[0]).hypot(a[1] - b[1])
+    dist2(a, b).sqrt()
 }
 
 fn lerp_vertex(a: LineVertex, b: LineVertex, t: f64) -> LineVertex {

@@ -12,6 +12,34 @@
 //!
 //! Colour: draw data is sRGB with straight alpha; shaders work in linear light with
 //! premultiplied alpha and render into an `*Srgb` target.
+//!
+//! # Using the widget in a window (egui-winit + egui-wgpu)
+//!
+//! ```text
+//! // once, after creating the surface/device:
+//! let target = TargetFormat { color: surface_format /* an *Srgb format */,
+//!                             depth: Some(DEPTH_FORMAT), sample_count: 1 };
+//! let mut renderer = egui_wgpu::Renderer::new(&device, target.color,
+//!     egui_wgpu::RendererOptions { msaa_samples: target.sample_count,
+//!                                  depth_stencil_format: target.depth, ..Default::default() });
+//! render::install(&mut renderer, &device, target);
+//! // every frame, inside the egui pass:
+//! let rect = ui.available_rect_before_wrap();
+//! let response = render::paint_figure(ui, rect, &figure, &mut figure_view);
+//! // then the usual update_texture / update_buffers / render into a pass whose
+//! // depth attachment is a DEPTH_FORMAT texture cleared to 1.0.
+//! ```
+//!
+//! [`figure::panel_layout`] gives the same data↔screen transform the widget used,
+//! for hover read-outs; [`FigureView`] holds pan/zoom/orbit between frames.
+//!
+//! # Performance
+//!
+//! Curves are mapped to pixels, clipped and decimated on the CPU each frame
+//! (points closer than half a pixel to the previous kept one are dropped, see
+//! [`lines`]), so the GPU sees at most a few segments per pixel of curve length
+//! however many samples there are. Heatmap grids and surface meshes are uploaded
+//! each frame; cache them by content if that ever shows in a profile.
 
 pub mod callback;
 pub mod colormap;
