@@ -648,11 +648,24 @@ pub fn plot_draw_data(plot: &Plot2D, lay: &PlotLayout, ppp: f32) -> PanelDrawDat
                 colormap,
                 range,
             } => {
+                // 256-entry linear lookup instead of the polynomial per vertex:
+                // indistinguishable on screen, several times cheaper for 200k points.
+                let lut: Vec<[f32; 4]> = colormap
+                    .lut(256)
+                    .into_iter()
+                    .map(|c| Color(c).to_linear_premultiplied())
+                    .collect();
                 let verts = s.points.iter().enumerate().map(|(i, p)| {
                     let v = values.get(i).copied().unwrap_or(f64::NAN);
+                    let t = normalize(v, *range);
+                    let k = if t.is_nan() {
+                        0
+                    } else {
+                        (t.clamp(0.0, 1.0) * 255.0).round() as usize
+                    };
                     Some(LineVertex {
                         pos: to_px(*p),
-                        color: colormap.sample_color(v, *range).to_linear_premultiplied(),
+                        color: lut.get(k).copied().unwrap_or([0.0, 0.0, 0.0, 1.0]),
                     })
                 });
                 lines.add_polyline(verts, style, clip, &mut markers.markers);

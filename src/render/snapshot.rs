@@ -212,7 +212,13 @@ pub fn test_renderer() -> Option<HeadlessRenderer> {
             panic!("CI is set and no adapter is available: {e}")
         }
         Err(e) => {
-            eprintln!("\n!!!!!!!! SKIPPING GPU TEST: {e} !!!!!!!!\n");
+            // Written to the real stderr, not through `eprintln!`, which the test
+            // harness captures and hides for passing tests.
+            use std::io::Write as _;
+            let _ = writeln!(
+                std::io::stderr(),
+                "\n!!!!!!!! SKIPPING GPU TEST (set CI=1 to make this a failure): {e} !!!!!!!!\n"
+            );
             None
         }
     }
