@@ -6,6 +6,7 @@ use vtol_transition::render::figure::panel_layout;
 use vtol_transition::render::layout::layout_plot;
 use vtol_transition::render::snapshot::{check_not_blank, test_renderer};
 use vtol_transition::render::*;
+use vtol_transition::render::{figure, surface};
 
 const W: u32 = 480;
 const H: u32 = 360;
@@ -317,4 +318,123 @@ fn missing_backend_reports_what_to_install() {
             "{msg}"
         );
     }
+}
+
+#[test]
+fn surface_is_drawn_where_the_camera_projects_it() {
+    let Some(mut r) = test_renderer() else { return };
+    let s = demo::demo_surface();
+    let fig = Figure {
+        title: None,
+        panels: vec![Panel {
+            rect: [0.0, 0.0, 1.0, 1.0],
+            content: PanelContent::Surface3D(Box::new(s.clone())),
+        }],
+    };
+    let img = r
+        .render(
+            &fig,
+            &ImageOptions {
+                width: W,
+                height: H,
+                pixels_per_point: 1.0,
+                sample_count: 1,
+            },
+        )
+        .unwrap_or_else(|e| panic!("{e}"));
+    let area = egui::Rect::from_min_size(egui::Pos2::ZERO, egui::vec2(W as f32, H as f32));
+    let vr = figure::surface_viewport(&s, area);
+    let vp = s.camera.view_proj(vr.width() / vr.height());
+    // The middle of the surface (box centre column at the surface height).
+    let zr = surface::height_range(&s);
+    let mid = surface::to_box(
+        &s,
+        zr,
+        [
+            5.0,
+            std::f64::consts::PI,
+            f64::from(s.heights[20 * s.nx + 30]),
+        ],
+    );
+    let c = vp * mid.extend(1.0);
+    let n = c.truncate() / c.w;
+    let p = [
+        f64::from(vr.min.x + (n.x + 1.0) * 0.5 * vr.width()),
+        f64::from(vr.min.y + (1.0 - n.y) * 0.5 * vr.height()),
+    ];
+    let px_mid = px(&img, p);
+    assert!(
+        px_mid[..3].iter().any(|v| *v < 200),
+        "expected shaded surface at {p:?}, got {px_mid:?}"
+    );
+    // Far above the surface: background.
+    let top = px(&img, [f64::from(vr.center().x), f64::from(vr.min.y) + 3.0]);
+    assert!(
+        top[..3].iter().all(|v| *v > 240),
+        "expected background, got {top:?}"
+    );
+}
+
+/// Drives the widget with synthetic pointer input (no GPU needed): a drag pans
+/// the 2D panel, a double click resets it. This is the contract the explorer
+/// relies on.
+#[test]
+fn drag_pans_and_double_click_resets() {
+    use egui::{Event, PointerButton, Pos2, RawInput, Rect};
+    let fig = one_panel(probe_plot());
+    let mut view = FigureView::default();
+    let ctx = egui::Context::default();
+    let screen = Rect::from_min_size(Pos2::ZERO, egui::vec2(W as f32, H as f32));
+    let mut frame = |events: Vec<Event>, view: &mut FigureView, time: f64| {
+        let input = RawInput {
+            screen_rect: Some(screen),
+            events,
+            time: Some(time),
+            ..Default::default()
+        };
+        let out = ctx.run_ui(input, |ui| {
+            paint_figure(ui, screen, &fig, view);
+        });
+        let mut out = out;
+        out.textures_delta.clear();
+        drop(ctx.tessellate(out.shapes, out.pixels_per_point));
+    };
+    let p0 = Pos2::new(200.0, 150.0);
+    let button = |pos, pressed| Event::PointerButton {
+        pos,
+        button: PointerButton::Primary,
+        pressed,
+        modifiers: Default::default(),
+    };
+    frame(vec![Event::PointerMoved(p0)], &mut view, 0.0);
+    frame(vec![button(p0, true)], &mut view, 0.1);
+    frame(
+        vec![Event::PointerMoved(p0 + egui::vec2(40.0, 0.0))],
+        &mut view,
+        0.2,
+    );
+    frame(
+        vec![Event::PointerMoved(p0 + egui::vec2(80.0, 0.0))],
+        &mut view,
+        0.3,
+    );
+    frame(
+        vec![button(p0 + egui::vec2(80.0, 0.0), false)],
+        &mut view,
+        0.4,
+    );
+    let (xr, yr) = view.panels[0].range.expect("drag sets a view range");
+    assert!(
+        xr.0 < 0.0 && xr.1 < 10.0,
+        "dragging right moves the x range left: {xr:?}"
+    );
+    assert!(
+        (yr.0 - 0.0).abs() < 1e-9 && (yr.1 - 10.0).abs() < 1e-9,
+        "no vertical drag: {yr:?}"
+    );
+    // Double click resets.
+    let p = p0 + egui::vec2(80.0, 0.0);
+    frame(vec![button(p, true), button(p, false)], &mut view, 1.0);
+    frame(vec![button(p, true), button(p, false)], &mut view, 1.1);
+    assert_eq!(view.panels[0].range, None);
 }
