@@ -385,7 +385,7 @@ fn drag_pans_and_double_click_resets() {
     let mut view = FigureView::default();
     let ctx = egui::Context::default();
     let screen = Rect::from_min_size(Pos2::ZERO, egui::vec2(W as f32, H as f32));
-    let mut frame = |events: Vec<Event>, view: &mut FigureView, time: f64| {
+    let frame = |events: Vec<Event>, view: &mut FigureView, time: f64| {
         let input = RawInput {
             screen_rect: Some(screen),
             events,
