@@ -202,6 +202,9 @@ pub struct Marker {
     pub filled: bool,
     /// Text drawn beside the marker (e.g. "t = 12.3 s").
     pub label: Option<String>,
+    /// Legend row for this kind of marker (e.g. "frozen root, hover"); markers
+    /// with the same legend text share one row.
+    pub legend: Option<String>,
 }
 
 impl Marker {
@@ -213,6 +216,7 @@ impl Marker {
             color,
             filled: false,
             label: None,
+            legend: None,
         }
     }
 }
@@ -291,7 +295,7 @@ pub struct LegendEntry {
 #[derive(Clone, Debug, PartialEq)]
 pub enum LegendKind {
     Line,
-    Marker(MarkerShape),
+    Marker { shape: MarkerShape, filled: bool },
     Band,
 }
 
@@ -341,8 +345,9 @@ pub struct Plot2D {
 }
 
 impl Plot2D {
-    /// Legend rows: one per labelled line, then labelled markers (deduplicated by
-    /// label), labelled bands and the extra entries, in drawing order.
+    /// Legend rows: one per labelled line, then markers with a `legend` text,
+    /// labelled bands and the extra entries, in drawing order; rows with the same
+    /// text are merged.
     pub fn legend_entries(&self) -> Vec<LegendEntry> {
         let mut out: Vec<LegendEntry> = Vec::new();
         let mut push = |e: LegendEntry| {
@@ -367,17 +372,16 @@ impl Plot2D {
             }
         }
         for m in &self.markers {
-            if let Some(label) = &m.label {
-                // Marker labels are drawn beside the marker; only shape-level
-                // names (no digits, e.g. "hover root") go to the legend.
-                if !label.chars().any(|c| c.is_ascii_digit()) {
-                    push(LegendEntry {
-                        label: label.clone(),
-                        color: m.color,
-                        dash: None,
-                        kind: LegendKind::Marker(m.shape),
-                    });
-                }
+            if let Some(label) = &m.legend {
+                push(LegendEntry {
+                    label: label.clone(),
+                    color: m.color,
+                    dash: None,
+                    kind: LegendKind::Marker {
+                        shape: m.shape,
+                        filled: m.filled,
+                    },
+                });
             }
         }
         for b in &self.bands {
@@ -436,7 +440,7 @@ impl Default for OrbitCamera {
 }
 
 /// A lit height-field surface with grid and contour lines and 3D axes.
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, Default)]
 pub struct Surface3D {
     pub title: String,
     pub nx: usize,

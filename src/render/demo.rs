@@ -41,18 +41,19 @@ pub fn demo_locus() -> Plot2D {
     let mut markers = Vec::new();
     for p in [branch(1.0)[0], branch(-1.0)[0], real[0]] {
         let mut m = Marker::new(p, MarkerShape::Cross, Color::BLACK);
-        m.label = Some("hover (frozen)".into());
+        m.legend = Some("frozen root, hover".into());
         markers.push(m);
     }
     for p in [branch(1.0)[n], branch(-1.0)[n], real[n]] {
         let mut m = Marker::new(p, MarkerShape::Circle, Color::BLACK);
-        m.label = Some("cruise (frozen)".into());
+        m.legend = Some("frozen root, cruise".into());
         markers.push(m);
     }
     let tp = branch(1.0)[160];
     let mut d = Marker::new(tp, MarkerShape::Diamond, Color::palette(1));
     d.filled = true;
     d.label = Some("t = 12.0 s".into());
+    d.legend = Some("transition point".into());
     markers.push(d);
     let zeta = 0.5f64;
     let ray = |s: f64| RefLine {

@@ -393,8 +393,8 @@ fn paint_plot(painter: &egui::Painter, plot: &Plot2D, lay: &PlotLayout, ppp: f32
                         }
                     }
                 }
-                LegendKind::Marker(shape) => {
-                    legend_marker(painter, Pos2::new(0.5 * (x0 + x1), y), *shape, col)
+                LegendKind::Marker { shape, filled } => {
+                    legend_marker(painter, Pos2::new(0.5 * (x0 + x1), y), *shape, *filled, col)
                 }
                 LegendKind::Band => {
                     painter.rect_filled(
@@ -430,41 +430,42 @@ fn paint_plot(painter: &egui::Painter, plot: &Plot2D, lay: &PlotLayout, ppp: f32
     }
 }
 
-fn legend_marker(painter: &egui::Painter, c: Pos2, shape: MarkerShape, col: Color32) {
+fn legend_marker(painter: &egui::Painter, c: Pos2, shape: MarkerShape, filled: bool, col: Color32) {
     let s = Stroke::new(1.8, col);
     let r = 4.5;
+    let fill = if filled { col } else { Color32::TRANSPARENT };
+    let poly = |pts: Vec<Pos2>| Shape::convex_polygon(pts, fill, s);
     match shape {
         MarkerShape::Cross => {
             painter.line_segment([c + Vec2::new(-r, -r), c + Vec2::new(r, r)], s);
             painter.line_segment([c + Vec2::new(-r, r), c + Vec2::new(r, -r)], s);
         }
         MarkerShape::Circle => {
-            painter.circle_stroke(c, r, s);
+            painter.circle(c, r, fill, s);
         }
         MarkerShape::Square => {
-            painter.rect_stroke(
-                Rect::from_center_size(c, Vec2::splat(2.0 * r * 0.82)),
-                0.0,
-                s,
-                StrokeKind::Middle,
-            );
+            let h = r * 0.82;
+            painter.add(poly(vec![
+                c + Vec2::new(-h, -h),
+                c + Vec2::new(h, -h),
+                c + Vec2::new(h, h),
+                c + Vec2::new(-h, h),
+            ]));
         }
         MarkerShape::Diamond => {
-            let pts = vec![
+            painter.add(poly(vec![
                 c + Vec2::new(0.0, -r),
                 c + Vec2::new(r, 0.0),
                 c + Vec2::new(0.0, r),
                 c + Vec2::new(-r, 0.0),
-            ];
-            painter.add(Shape::closed_line(pts, s));
+            ]));
         }
         MarkerShape::Triangle => {
-            let pts = vec![
+            painter.add(poly(vec![
                 c + Vec2::new(0.0, -r),
                 c + Vec2::new(r * 0.87, r * 0.5),
                 c + Vec2::new(-r * 0.87, r * 0.5),
-            ];
-            painter.add(Shape::convex_polygon(pts, col, Stroke::NONE));
+            ]));
         }
     }
 }
