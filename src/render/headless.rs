@@ -153,7 +153,7 @@ pub struct HeadlessRenderer {
     ctx: egui::Context,
     renderers: Vec<(u32, egui_wgpu::Renderer)>,
     errors: ErrorLog,
-    lost: ErrorLog,
+    lost: Arc<Mutex<Vec<(String, String)>>>,
 }
 
 impl HeadlessRenderer {
@@ -221,7 +221,7 @@ impl HeadlessRenderer {
             source,
         })?;
         let errors: ErrorLog = Arc::default();
-        let lost: ErrorLog = Arc::default();
+        let lost: Arc<Mutex<Vec<(String, String)>>> = Arc::default();
         {
             let errors = errors.clone();
             device.on_uncaptured_error(Arc::new(move |e: wgpu::Error| {
@@ -232,7 +232,7 @@ impl HeadlessRenderer {
             let lost = lost.clone();
             device.set_device_lost_callback(move |reason, message| {
                 if let Ok(mut v) = lost.lock() {
-                    v.push(format!("{reason:?}: {message}"));
+                    v.push((format!("{reason:?}"), message));
                 }
             });
         }
@@ -260,11 +260,8 @@ impl HeadlessRenderer {
     }
 
     fn check(&self, stage: &'static str) -> Result<(), RenderError> {
-        if let Some(l) = self.lost.lock().ok().and_then(|v| v.first().cloned()) {
-            return Err(RenderError::DeviceLost {
-                reason: "lost".into(),
-                message: l,
-            });
+        if let Some((reason, message)) = self.lost.lock().ok().and_then(|v| v.first().cloned()) {
+            return Err(RenderError::DeviceLost { reason, message });
         }
         let errs = self
             .errors
