@@ -174,17 +174,15 @@ impl HeadlessRenderer {
         backends: Option<wgpu::Backends>,
         pref: AdapterPreference,
     ) -> Result<Self, RenderError> {
-        let mut desc = wgpu::InstanceDescriptor::new_without_display_handle_from_env();
-        if let Some(b) = backends {
-            desc.backends = b;
-        }
-        let backends = desc.backends;
-        let instance = wgpu::Instance::new(desc);
-        let mut adapters = pollster::block_on(instance.enumerate_adapters(backends));
-        if let Ok(name) = std::env::var("WGPU_ADAPTER_NAME") {
-            let name = name.to_lowercase();
-            adapters.retain(|a| a.get_info().name.to_lowercase().contains(&name));
-        }
+        // Without an explicit choice, try the primary backends (Vulkan, Metal,
+        // DX12) first and OpenGL only if they offer no adapter of the preferred
+        // kind: initialising EGL is slow and prints Wayland warnings on headless
+        // machines.
+        let explicit = backends.or_else(wgpu::Backends::from_env);
+        let rounds = match explicit {
+            Some(b) => vec![b],
+            None => vec![wgpu::Backends::PRIMARY, wgpu::Backends::SECONDARY],
+        };
         let rank = |a: &wgpu::Adapter| {
             let i = a.get_info();
             let cpu = i.device_type == wgpu::DeviceType::Cpu;
@@ -199,14 +197,31 @@ impl HeadlessRenderer {
             // Vulkan before GL: fuller feature set, same rasterizer on Mesa.
             (kind, u8::from(i.backend != wgpu::Backend::Vulkan))
         };
-        adapters.sort_by_key(rank);
-        let adapter = adapters
-            .into_iter()
-            .next()
-            .ok_or_else(|| RenderError::NoAdapter {
-                backends: format!("{backends:?}"),
-                help: ADAPTER_HELP,
-            })?;
+        let name_filter = std::env::var("WGPU_ADAPTER_NAME")
+            .ok()
+            .map(|n| n.to_lowercase());
+        let mut best: Option<wgpu::Adapter> = None;
+        let mut tried = wgpu::Backends::empty();
+        for round in rounds {
+            tried |= round;
+            let mut desc = wgpu::InstanceDescriptor::new_without_display_handle_from_env();
+            desc.backends = round;
+            let instance = wgpu::Instance::new(desc);
+            let mut adapters = pollster::block_on(instance.enumerate_adapters(round));
+            if let Some(name) = &name_filter {
+                adapters.retain(|a| a.get_info().name.to_lowercase().contains(name));
+            }
+            adapters.extend(best.take());
+            adapters.sort_by_key(rank);
+            best = adapters.into_iter().next();
+            if best.as_ref().is_some_and(|a| rank(a).0 == 0) {
+                break;
+            }
+        }
+        let adapter = best.ok_or_else(|| RenderError::NoAdapter {
+            backends: format!("{tried:?}"),
+            help: ADAPTER_HELP,
+        })?;
         let info = adapter.get_info();
         let (device, queue) = pollster::block_on(adapter.request_device(&wgpu::DeviceDescriptor {
             label: Some("vtol headless"),
