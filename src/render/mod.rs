@@ -1,1 +1,69 @@
-//! The wgpu renderers (see the renderer issue).
+//! The rendering engine: wgpu renderers fed with prepared draw data, and an egui
+//! widget that lays plots out. It knows nothing of the equations; a view maps a
+//! solved scenario onto [`Figure`] and this module draws it.
+//!
+//! - [`data`]: the draw-data types ([`Figure`], [`Plot2D`], [`Surface3D`], …).
+//! - [`paint_figure`]: the egui widget (window and headless share it).
+//! - [`LineRenderer`], [`MarkerRenderer`], [`HeatmapRenderer`], [`SurfaceRenderer`]:
+//!   long-lived pipelines (one WGSL file each in `shaders/`), installed once with
+//!   [`install`] into egui-wgpu's callback resources.
+//! - [`headless`]: offscreen rendering to images and PNG.
+//! - [`snapshot`]: image comparison for tests.
+//!
+//! Colour: draw data is sRGB with straight alpha; shaders work in linear light with
+//! premultiplied alpha and render into an `*Srgb` target.
+//!
+//! # Using the widget in a window (egui-winit + egui-wgpu)
+//!
+//! ```text
+//! // once, after creating the surface/device:
+//! let target = TargetFormat { color: surface_format /* an *Srgb format */,
+//!                             depth: Some(DEPTH_FORMAT), sample_count: 1 };
+//! let mut renderer = egui_wgpu::Renderer::new(&device, target.color,
+//!     egui_wgpu::RendererOptions { msaa_samples: target.sample_count,
+//!                                  depth_stencil_format: target.depth, ..Default::default() });
+//! render::install(&mut renderer, &device, target);
+//! // every frame, inside the egui pass:
+//! let rect = ui.available_rect_before_wrap();
+//! let response = render::paint_figure(ui, rect, &figure, &mut figure_view);
+//! // then the usual update_texture / update_buffers / render into a pass whose
+//! // depth attachment is a DEPTH_FORMAT texture cleared to 1.0.
+//! ```
+//!
+//! [`figure::panel_layout`] gives the same data↔screen transform the widget used,
+//! for hover read-outs; [`FigureView`] holds pan/zoom/orbit between frames.
+//!
+//! # Performance
+//!
+//! Curves are mapped to pixels, clipped and decimated on the CPU each frame
+//! (points closer than half a pixel to the previous kept one are dropped, see
+//! [`lines`]), so the GPU sees at most a few segments per pixel of curve length
+//! however many samples there are. Heatmap grids and surface meshes are uploaded
+//! each frame; cache them by content if that ever shows in a profile.
+
+pub mod callback;
+pub mod colormap;
+pub mod data;
+pub mod demo;
+pub mod error;
+pub mod figure;
+pub mod gpu;
+pub mod headless;
+pub mod heatmap;
+pub mod layout;
+pub mod lines;
+pub mod markers;
+pub mod snapshot;
+pub mod surface;
+
+pub use callback::{RenderResources, install};
+pub use colormap::Colormap;
+pub use data::*;
+pub use error::RenderError;
+pub use figure::{FigureView, PanelView, paint_figure};
+pub use gpu::{DEPTH_FORMAT, TargetFormat};
+pub use headless::{AdapterPreference, HeadlessRenderer, ImageOptions, RgbaImage, render_to_png};
+pub use heatmap::HeatmapRenderer;
+pub use lines::LineRenderer;
+pub use markers::MarkerRenderer;
+pub use surface::SurfaceRenderer;
