@@ -82,6 +82,15 @@ pub fn to_json(sol: &Solution) -> Value {
                 .collect(),
         ),
     );
+    m.insert(
+        "amplitudes".into(),
+        Value::Array(
+            sol.amplitudes
+                .iter()
+                .map(|r| Value::Array(r.iter().map(|&z| opt_cpx(z)).collect()))
+                .collect(),
+        ),
+    );
     let resp = &sol.responses;
     let series = |v: &Vec<Option<f64>>| Value::Array(v.iter().map(|&x| opt(x)).collect());
     m.insert(

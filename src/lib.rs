@@ -18,3 +18,4 @@ pub mod export;
 pub mod model;
 pub mod render;
 pub mod scenario;
+pub mod views;

@@ -6,7 +6,9 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use vtol_transition::analysis::{self, AnalysisError};
 use vtol_transition::export;
+use vtol_transition::render::{self, ImageOptions};
 use vtol_transition::scenario::{Scenario, ScenarioError};
+use vtol_transition::views::{self, View, ViewOptions};
 
 #[derive(Parser)]
 #[command(
@@ -28,6 +30,24 @@ enum Command {
         scenario: PathBuf,
         #[arg(long)]
         out: Option<PathBuf>,
+    },
+    /// Render one view headless to PNG.
+    Render {
+        scenario: PathBuf,
+        /// locus, response, surface, impulse or all
+        #[arg(long)]
+        view: String,
+        #[arg(long)]
+        out: PathBuf,
+        /// Image size WxH in pixels (default: a size that suits the view).
+        #[arg(long)]
+        size: Option<String>,
+        /// Pixels per point (text and line scale), e.g. 2 for a high-DPI image.
+        #[arg(long, default_value_t = 1.0)]
+        scale: f32,
+        /// Time cursor to mark, in seconds.
+        #[arg(long)]
+        cursor: Option<f64>,
     },
     /// Time the full recompute.
     Bench {
@@ -87,6 +107,45 @@ fn run(cli: Cli) -> Result<(), Failure> {
             }
             Ok(())
         }
+        Some(Command::Render {
+            scenario,
+            view,
+            out,
+            size,
+            scale,
+            cursor,
+        }) => {
+            let v = View::from_name(&view).ok_or_else(|| {
+                Failure::BadInput(format!(
+                    "--view {view}: must be one of locus, response, surface, impulse, all"
+                ))
+            })?;
+            let (w, h) = match size {
+                Some(s) => parse_size(&s)?,
+                None => v.default_size(),
+            };
+            if !(scale.is_finite() && (0.25..=8.0).contains(&scale)) {
+                return Err(Failure::BadInput(format!(
+                    "--scale {scale}: must be in 0.25 … 8"
+                )));
+            }
+            let s = load(&scenario)?;
+            let sol = analysis::solve(&s).map_err(|e| analysis_failure(&scenario, e))?;
+            let opts = ViewOptions {
+                cursor_t: cursor,
+                ..Default::default()
+            };
+            let fig = views::figure(&sol, v, &opts);
+            let image = ImageOptions {
+                width: w,
+                height: h,
+                pixels_per_point: scale,
+                sample_count: 4,
+            };
+            render::render_to_png(&fig, &image, &out)
+                .map_err(|e| Failure::Other(anyhow::anyhow!("{e}")))?;
+            Ok(())
+        }
         Some(Command::Bench { scenario, repeat }) => {
             let s = load(&scenario)?;
             let repeat = repeat.max(1);
@@ -113,6 +172,21 @@ fn run(cli: Cli) -> Result<(), Failure> {
             "the interactive explorer is not built yet; use `vtol export` or `vtol bench`"
         ))),
     }
+}
+
+fn parse_size(s: &str) -> Result<(u32, u32), Failure> {
+    let bad = || {
+        Failure::BadInput(format!(
+            "--size {s}: expected WxH, e.g. 1600x1000 (each 16 … 8192)"
+        ))
+    };
+    let (w, h) = s.split_once(['x', 'X']).ok_or_else(bad)?;
+    let w: u32 = w.trim().parse().map_err(|_| bad())?;
+    let h: u32 = h.trim().parse().map_err(|_| bad())?;
+    if !(16..=8192).contains(&w) || !(16..=8192).contains(&h) {
+        return Err(bad());
+    }
+    Ok((w, h))
 }
 
 fn main() -> ExitCode {

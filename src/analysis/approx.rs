@@ -131,9 +131,7 @@ pub fn fill(
                 _ => yc = None,
             }
             match (&c_comp, ig.ln_fk[j][i]) {
-                (Some(c), Some(lf)) => {
-                    yg = yg.map(|y| y + w * (c[i] * (tau - 0.5 * lf).exp()).re)
-                }
+                (Some(c), Some(lf)) => yg = yg.map(|y| y + w * (c[i] * (tau - 0.5 * lf).exp()).re),
                 _ => yg = None,
             }
         }

@@ -63,7 +63,13 @@ pub enum EventRef {
 
 /// A root of f in [a, b] (f(a), f(b) of opposite signs) by the Illinois variant of
 /// regula falsi: superlinear on smooth f, and the bracket always holds the root.
-fn illinois(mut a: f64, mut fa: f64, mut b: f64, mut fb: f64, mut f: impl FnMut(f64) -> f64) -> f64 {
+fn illinois(
+    mut a: f64,
+    mut fa: f64,
+    mut b: f64,
+    mut fb: f64,
+    mut f: impl FnMut(f64) -> f64,
+) -> f64 {
     let mut side = 0;
     for _ in 0..100 {
         if (b - a).abs() <= 1e-14 * a.abs().max(b.abs()).max(1.0) {

@@ -117,36 +117,53 @@ impl Solution {
     }
 
     /// The approximate variable impulse response of Eq. 4.27 (with the composite
-    /// amplitude of Eq. 2.12): ỹ(t, t_i), the response at t to a unit impulse at
-    /// sample `i` (y = … = y^(n−2) = 0, y^(n−1) = 1 just after it). `None` before
-    /// the impulse, where it does not exist, or where the c_i cannot be fixed.
+    /// amplitude of Eq. 2.12): ỹ(t, t_i), the response at sample `observe` to a unit
+    /// impulse at sample `impulse` (y = … = y^(n−2) = 0, y^(n−1) = 1 just after it).
+    /// `None` before the impulse, where it does not exist, or where the c_i cannot
+    /// be fixed.
     pub fn impulse_response(&self, impulse: usize, observe: usize) -> Option<f64> {
+        let c = self.impulse_coefficients(impulse)?;
+        self.impulse_eval(&c, impulse, observe)
+    }
+
+    /// The c_j of an impulse at sample `impulse`: Σ c_j A_j(t_i) k_j^m = δ_{m, n−1}.
+    pub fn impulse_coefficients(&self, impulse: usize) -> Option<Vec<C64>> {
         let n = self.order;
-        if observe < impulse || n == 0 {
+        if n == 0 {
             return None;
         }
         let roots = self.roots.get(impulse)?.as_ref()?;
-        let amp_i = &self.amplitudes[impulse];
-        let amp_t = &self.amplitudes[observe];
-        let tau_i = &self.clocks[impulse];
-        let tau_t = &self.clocks[observe];
-        // Solve Σ c_j A_j(t_i) k_j^m = δ_{m, n−1}.
+        let amp = self.amplitudes.get(impulse)?;
         let mut m = nalgebra::DMatrix::<C64>::zeros(n, n);
-        let mut rhs = nalgebra::DVector::<C64>::zeros(n);
         for j in 0..n {
-            let a = amp_i[j]?;
+            let a = amp[j]?;
             let mut p = C64::new(1.0, 0.0);
             for r in 0..n {
                 m[(r, j)] = a * p;
                 p *= roots[j];
             }
         }
+        let mut rhs = nalgebra::DVector::<C64>::zeros(n);
         rhs[n - 1] = C64::new(1.0, 0.0);
         let c = m.lu().solve(&rhs)?;
+        c.iter()
+            .all(|z| z.re.is_finite() && z.im.is_finite())
+            .then(|| c.iter().copied().collect())
+    }
+
+    /// ỹ(t_observe, t_impulse) from [`Self::impulse_coefficients`].
+    pub fn impulse_eval(&self, c: &[C64], impulse: usize, observe: usize) -> Option<f64> {
+        if observe < impulse || observe >= self.t.len() {
+            return None;
+        }
+        let (tau_i, tau_t, amp_t) = (
+            &self.clocks[impulse],
+            &self.clocks[observe],
+            &self.amplitudes[observe],
+        );
         let mut y = C64::new(0.0, 0.0);
-        for j in 0..n {
-            let dtau = tau_t[j]? - tau_i[j]?;
-            y += c[j] * amp_t[j]? * dtau.exp();
+        for j in 0..self.order {
+            y += c[j] * amp_t[j]? * (tau_t[j]? - tau_i[j]?).exp();
         }
         y.re.is_finite().then_some(y.re)
     }

@@ -1,0 +1,81 @@
+//! The variable impulse response of paper Fig. 11 (Eq. 4.27): ỹ(t, t_i) over the
+//! plane of impulse time and observation time, as a colour map.
+
+use super::ViewOptions;
+use super::locus::output_name;
+use crate::analysis::Solution;
+use crate::render::{Axis, Color, ColorBar, Colormap, Heatmap, Plot2D, RefLine, RefLineKind};
+
+pub fn impulse_plot(sol: &Solution, opts: &ViewOptions) -> Plot2D {
+    let len = sol.t.len();
+    let g = opts.impulse_grid.clamp(8, 600).min(len.max(2));
+    let idx = |a: usize| ((a as f64 / (g - 1) as f64) * (len - 1) as f64).round() as usize;
+    let mut values = vec![f32::NAN; g * g];
+    for a in 0..g {
+        let i = idx(a);
+        let Some(c) = sol.impulse_coefficients(i) else {
+            continue;
+        };
+        for b in a..g {
+            if let Some(y) = sol.impulse_eval(&c, i, idx(b)) {
+                values[b * g + a] = y as f32;
+            }
+        }
+    }
+    // symmetric colour range from the 98th percentile of |ỹ|: growth at hover would
+    // otherwise leave everything else white
+    let mut mags: Vec<f32> = values
+        .iter()
+        .filter(|v| v.is_finite())
+        .map(|v| v.abs())
+        .collect();
+    mags.sort_by(f32::total_cmp);
+    let vmax = mags
+        .get(((mags.len() as f64) * 0.98) as usize)
+        .or(mags.last())
+        .copied()
+        .unwrap_or(1.0)
+        .max(1e-12) as f64;
+    let t0 = sol.t.first().copied().unwrap_or(0.0);
+    let t1 = sol.t.last().copied().unwrap_or(1.0).max(t0 + 1e-9);
+    let name = output_name(sol);
+    let mut plot = Plot2D {
+        title: format!("Variable impulse response y(t, t_i) of {name} (Eq. 4.27)"),
+        x_axis: Axis::new("impulse time t_i", "s").with_range(t0, t1),
+        y_axis: Axis::new("observation time t", "s").with_range(t0, t1),
+        heatmap: Some(Heatmap {
+            nx: g,
+            ny: g,
+            values,
+            x_range: (t0, t1),
+            y_range: (t0, t1),
+            colormap: Colormap::Diverging,
+            value_range: Some((-vmax, vmax)),
+        }),
+        colorbar: Some(ColorBar {
+            colormap: Colormap::Diverging,
+            range: (-vmax, vmax),
+            label: format!("y(t, t_i), unit impulse in d^(n-1){name}/dt^(n-1)"),
+            unit: String::new(),
+        }),
+        ..Default::default()
+    };
+    plot.ref_lines.push(RefLine {
+        label: Some("t = t_i".into()),
+        ..RefLine::new(
+            RefLineKind::Through {
+                from: [t0, t0],
+                to: [t1, t1],
+            },
+            Color::rgb(90, 90, 90),
+        )
+    });
+    for tp in &sol.transition_points {
+        plot.ref_lines.push(RefLine {
+            dash: Some(vec![4.0, 4.0]),
+            label: Some("transition point".into()),
+            ..RefLine::new(RefLineKind::Vertical(tp.t), Color::rgb(213, 94, 0))
+        });
+    }
+    plot
+}

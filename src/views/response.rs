@@ -1,0 +1,224 @@
+//! The responses (paper Figs. 5, 6, 8, 10): the output with its approximations, their
+//! errors, and the exact state u, w, θ and V(t) on a shared time axis.
+
+use super::locus::output_name;
+use super::{Style, ViewOptions};
+use crate::analysis::{Solution, relative_rms_error};
+use crate::render::{
+    Axis, Color, LineSeries, Panel, PanelContent, Plot2D, RefLine, RefLineKind, VBand,
+};
+
+fn series(t: &[f64], y: impl Iterator<Item = Option<f64>>) -> Vec<[f64; 2]> {
+    t.iter()
+        .zip(y)
+        .map(|(&t, v)| [t, v.unwrap_or(f64::NAN)])
+        .collect()
+}
+
+fn time_axis(sol: &Solution) -> Axis {
+    let t0 = sol.t.first().copied().unwrap_or(0.0);
+    let t1 = sol.t.last().copied().unwrap_or(1.0);
+    Axis::new("t", "s").with_range(t0, t1.max(t0 + 1e-9))
+}
+
+/// Transition and singular points as bands (1 % of the window wide, so that they
+/// show at any zoom), the cursor, and the zero line.
+fn decorate(plot: &mut Plot2D, sol: &Solution, opts: &ViewOptions) {
+    let t0 = sol.t.first().copied().unwrap_or(0.0);
+    let t1 = sol.t.last().copied().unwrap_or(1.0);
+    let w = 0.005 * (t1 - t0);
+    for tp in &sol.transition_points {
+        plot.bands.push(VBand {
+            x0: tp.t - w,
+            x1: tp.t + w,
+            color: Style::TRANSITION.with_alpha(70),
+            label: Some("transition point".into()),
+        });
+    }
+    for sp in &sol.singular_points {
+        plot.bands.push(VBand {
+            x0: sp.t - w,
+            x1: sp.t + w,
+            color: Style::SINGULAR.with_alpha(90),
+            label: Some("singular point".into()),
+        });
+    }
+    plot.ref_lines.push(RefLine::new(
+        RefLineKind::Horizontal(0.0),
+        Color::rgb(170, 170, 170),
+    ));
+    plot.cursor_x = opts.cursor_t;
+}
+
+fn max_abs(v: &[f64]) -> f64 {
+    v.iter().fold(
+        0.0f64,
+        |m, x| if x.is_finite() { m.max(x.abs()) } else { m },
+    )
+}
+
+/// The response strips inside `area` (normalized figure rect). `full` adds the
+/// state and V(t) strips beneath.
+pub fn response_panels(
+    sol: &Solution,
+    opts: &ViewOptions,
+    area: [f32; 4],
+    full: bool,
+) -> Vec<Panel> {
+    let t = &sol.t;
+    let r = &sol.responses;
+    let name = output_name(sol);
+    let unit = sol.output.map(|o| o.unit()).unwrap_or("");
+    let ymax = max_abs(&r.exact).max(1e-12);
+    let err_label = |n: &str, a: &[Option<f64>]| match relative_rms_error(a, &r.exact) {
+        Some(e) => format!("{n} (RMS error {})", super::locus::fmt(e)),
+        None => n.to_string(),
+    };
+
+    let mut out = Plot2D {
+        title: format!("Response {name}(t): exact and approximations"),
+        x_axis: time_axis(sol),
+        y_axis: Axis::new(name, unit).with_range(-1.3 * ymax, 1.3 * ymax),
+        ..Default::default()
+    };
+    decorate(&mut out, sol, opts);
+    out.lines.push(
+        LineSeries::new(series(t, r.frozen.iter().copied()), Style::FROZEN)
+            .dash(&Style::FROZEN_DASH)
+            .width(1.6)
+            .label(err_label("frozen", &r.frozen)),
+    );
+    out.lines.push(
+        LineSeries::new(series(t, r.fast.iter().copied()), Style::FAST)
+            .dash(&Style::FAST_DASH)
+            .width(1.8)
+            .label(err_label("fast clock only", &r.fast)),
+    );
+    out.lines.push(
+        LineSeries::new(series(t, r.composite_gamma1.iter().copied()), Style::GAMMA1)
+            .dash(&Style::GAMMA1_DASH)
+            .width(1.6)
+            .label(err_label("composite, γ = 1", &r.composite_gamma1)),
+    );
+    out.lines.push(
+        LineSeries::new(series(t, r.exact.iter().map(|&v| Some(v))), Style::EXACT)
+            .width(2.2)
+            .label("exact (numerical integral)"),
+    );
+    out.lines.push(
+        LineSeries::new(series(t, r.composite.iter().copied()), Style::COMPOSITE)
+            .dash(&Style::COMPOSITE_DASH)
+            .width(2.2)
+            .label(err_label("composite, Eq. 2.12", &r.composite)),
+    );
+
+    let mut err = Plot2D {
+        title: "Error of each approximation (approximation − exact)".into(),
+        x_axis: time_axis(sol),
+        y_axis: Axis::new(format!("Δ{name}"), unit).with_range(-0.6 * ymax, 0.6 * ymax),
+        ..Default::default()
+    };
+    decorate(&mut err, sol, opts);
+    let diff = |a: &[Option<f64>]| series(t, a.iter().zip(&r.exact).map(|(a, e)| a.map(|a| a - e)));
+    err.lines.push(
+        LineSeries::new(diff(&r.frozen), Style::FROZEN)
+            .dash(&Style::FROZEN_DASH)
+            .width(1.4)
+            .label("frozen"),
+    );
+    err.lines.push(
+        LineSeries::new(diff(&r.fast), Style::FAST)
+            .dash(&Style::FAST_DASH)
+            .width(1.6)
+            .label("fast"),
+    );
+    err.lines.push(
+        LineSeries::new(diff(&r.composite_gamma1), Style::GAMMA1)
+            .dash(&Style::GAMMA1_DASH)
+            .width(1.4)
+            .label("composite, γ = 1"),
+    );
+    err.lines.push(
+        LineSeries::new(diff(&r.composite), Style::COMPOSITE)
+            .width(2.0)
+            .label("composite"),
+    );
+
+    let [x0, y0, x1, y1] = area;
+    let h = y1 - y0;
+    let mut panels = Vec::new();
+    let plot = |p: Plot2D| PanelContent::Plot2D(Box::new(p));
+    if !full {
+        panels.push(Panel {
+            rect: [x0, y0, x1, y0 + 0.66 * h],
+            content: plot(out),
+        });
+        panels.push(Panel {
+            rect: [x0, y0 + 0.66 * h, x1, y1],
+            content: plot(err),
+        });
+        return panels;
+    }
+    let mut uw = Plot2D {
+        title: "Exact state: surge u and plunge w".into(),
+        x_axis: time_axis(sol),
+        y_axis: Axis::new("u, w", "ft/s"),
+        ..Default::default()
+    };
+    decorate(&mut uw, sol, opts);
+    uw.lines.push(
+        LineSeries::new(
+            series(t, sol.state[0].iter().map(|&v| Some(v))),
+            Color::PALETTE[0],
+        )
+        .width(1.8)
+        .label("u"),
+    );
+    uw.lines.push(
+        LineSeries::new(
+            series(t, sol.state[1].iter().map(|&v| Some(v))),
+            Color::PALETTE[1],
+        )
+        .width(1.8)
+        .dash(&[6.0, 3.0])
+        .label("w"),
+    );
+    let mut th = Plot2D {
+        title: "Exact state: pitch θ".into(),
+        x_axis: time_axis(sol),
+        y_axis: Axis::new("θ", "rad"),
+        ..Default::default()
+    };
+    decorate(&mut th, sol, opts);
+    th.lines.push(
+        LineSeries::new(
+            series(t, sol.state[2].iter().map(|&v| Some(v))),
+            Color::PALETTE[2],
+        )
+        .width(1.8)
+        .label("θ"),
+    );
+    let mut v = Plot2D {
+        title: "Trim velocity schedule V(t)".into(),
+        x_axis: time_axis(sol),
+        y_axis: Axis::new("V", "ft/s"),
+        ..Default::default()
+    };
+    decorate(&mut v, sol, opts);
+    v.lines.push(
+        LineSeries::new(
+            series(t, sol.velocity.iter().map(|&x| Some(x))),
+            Color::PALETTE[5],
+        )
+        .width(2.0)
+        .label("V"),
+    );
+    let fr = [0.0, 0.33, 0.52, 0.70, 0.85, 1.0];
+    for (k, p) in [out, err, uw, th, v].into_iter().enumerate() {
+        panels.push(Panel {
+            rect: [x0, y0 + fr[k] * h, x1, y0 + fr[k + 1] * h],
+            content: plot(p),
+        });
+    }
+    panels
+}

@@ -1,0 +1,201 @@
+//! The extended space of paper Fig. 1: one mode's contribution drawn over the plane
+//! of the slow clock τ₀ = t and the fast clock, with the trajectory on it.
+//!
+//! For an oscillatory mode the fast coordinate is the phase φ = Im τ₁ᵢ and the
+//! surface is w Re[cᵢ Aᵢ(τ₀) e^{Re τ₁ᵢ(τ₀) + iφ}] (w = 2 when the conjugate branch is
+//! folded in); for a real mode it is Re τ₁ᵢ itself with w cᵢ Aᵢ(τ₀) e^{τ₁}, exactly
+//! as Fig. 1. Along the trajectory φ = Im τ₁ᵢ(τ₀) (or τ₁ = Re τ₁ᵢ(τ₀)) the height is
+//! the mode's contribution to the composite response.
+
+use super::ViewOptions;
+use crate::analysis::Solution;
+use crate::render::{Axis, Color, Colormap, Line3D, OrbitCamera, Surface3D};
+use num_complex::Complex64 as C64;
+
+const NX: usize = 160;
+const NY: usize = 120;
+
+/// The first branch that starts as the upper member of a conjugate pair.
+pub fn oscillatory_mode(sol: &Solution) -> Option<usize> {
+    let r = sol.roots.iter().flatten().next()?;
+    (0..r.len()).find(|&i| r[i].im > 0.0)
+}
+
+fn weight(sol: &Solution, i: usize) -> f64 {
+    match sol.roots.iter().flatten().next() {
+        Some(r) if r[i].im != 0.0 && r.iter().any(|k| *k == r[i].conj()) => 2.0,
+        _ => 1.0,
+    }
+}
+
+pub fn mode_surface(sol: &Solution, opts: &ViewOptions) -> Surface3D {
+    let n = sol.order;
+    let mode = opts
+        .surface_mode
+        .filter(|&m| m < n)
+        .or_else(|| oscillatory_mode(sol))
+        .unwrap_or(0);
+    let len = sol.t.len();
+    let c = sol
+        .c_composite
+        .get(mode)
+        .copied()
+        .unwrap_or(C64::new(0.0, 0.0));
+    let w = weight(sol, mode);
+    let oscillatory = sol
+        .roots
+        .iter()
+        .flatten()
+        .next()
+        .map(|r| r[mode].im != 0.0)
+        .unwrap_or(false);
+    // per sample: envelope E = w c A e^{Re τ} and the fast coordinate
+    let mut env = Vec::with_capacity(len);
+    let mut fast = Vec::with_capacity(len);
+    for j in 0..len {
+        let (a, tau) = (
+            sol.amplitudes.get(j).and_then(|r| r[mode]),
+            sol.clocks.get(j).and_then(|r| r[mode]),
+        );
+        match (a, tau) {
+            (Some(a), Some(tau)) => {
+                if oscillatory {
+                    env.push(Some(w * c * a * tau.re.exp()));
+                    fast.push(tau.im);
+                } else {
+                    env.push(Some(w * c * a));
+                    fast.push(tau.re);
+                }
+            }
+            _ => {
+                env.push(None);
+                fast.push(f64::NAN);
+            }
+        }
+    }
+    let t0 = sol.t.first().copied().unwrap_or(0.0);
+    let t1 = sol.t.last().copied().unwrap_or(1.0).max(t0 + 1e-9);
+    let (mut y0, mut y1) = fast
+        .iter()
+        .filter(|x| x.is_finite())
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| {
+            (a.min(x), b.max(x))
+        });
+    if !(y0.is_finite() && y1 > y0) {
+        y0 = 0.0;
+        y1 = 1.0;
+    }
+    let mut heights = vec![f32::NAN; NX * NY];
+    for ix in 0..NX {
+        let j = ((ix as f64 / (NX - 1) as f64) * (len.max(1) - 1) as f64).round() as usize;
+        let Some(e) = env.get(j).copied().flatten() else {
+            continue;
+        };
+        for iy in 0..NY {
+            let y = y0 + (y1 - y0) * iy as f64 / (NY - 1) as f64;
+            let z = if oscillatory {
+                (e * C64::from_polar(1.0, y)).re
+            } else {
+                e.re * y.exp()
+            };
+            heights[iy * NX + ix] = z as f32;
+        }
+    }
+    let mut traj = Vec::with_capacity(len);
+    for j in 0..len {
+        let z = match env[j] {
+            Some(e) if oscillatory => (e * C64::from_polar(1.0, fast[j])).re,
+            Some(e) => e.re * fast[j].exp(),
+            None => f64::NAN,
+        };
+        traj.push([sol.t[j], fast[j], z]);
+    }
+    let k0 = sol.roots.iter().flatten().next().map(|r| r[mode]);
+    let mode_name = match k0 {
+        Some(k) if oscillatory => format!(
+            "oscillatory mode {mode} (k = {:.3} ± {:.3}i at start)",
+            k.re,
+            k.im.abs()
+        ),
+        Some(k) => format!("real mode {mode} (k = {:.3} at start)", k.re),
+        None => format!("mode {mode}"),
+    };
+    Surface3D {
+        title: format!("Extended space (Fig. 1): {mode_name}"),
+        nx: NX,
+        ny: NY,
+        heights,
+        x_range: (t0, t1),
+        y_range: (y0, y1),
+        z_range: None,
+        colormap: Colormap::Viridis,
+        x_axis: Axis::new("slow clock τ₀ = t", "s"),
+        y_axis: if oscillatory {
+            Axis::new("fast clock phase φ = Im τ₁", "rad")
+        } else {
+            Axis::new("fast clock τ₁ = ∫k dt", "")
+        },
+        z_axis: Axis::new(
+            "mode contribution",
+            sol.output.map(|o| o.unit()).unwrap_or(""),
+        ),
+        lines_3d: vec![Line3D {
+            points: traj,
+            color: Color::rgb(213, 94, 0),
+            width_px: 3.0,
+            label: Some("trajectory τ₁(τ₀)".into()),
+        }],
+        // from higher up than Fig. 1's default, so the ridges in front do not hide
+        // the trajectory on the surface
+        camera: OrbitCamera {
+            pitch: 0.8,
+            distance: 5.2,
+            ..OrbitCamera::default()
+        },
+        colorbar: true,
+    }
+}
+
+/// The literal Fig. 1: f = exp(−τ₁) over (τ₀, τ₁), constant along τ₀, with the
+/// trajectory τ₁ = ε τ₀.
+pub fn fig1_example(eps: f64) -> Surface3D {
+    let (tx, ty) = (10.0, 10.0 * eps);
+    let mut heights = vec![0.0f32; NX * NY];
+    for iy in 0..NY {
+        let tau1 = ty * iy as f64 / (NY - 1) as f64;
+        for ix in 0..NX {
+            heights[iy * NX + ix] = (-tau1).exp() as f32;
+        }
+    }
+    let traj = (0..=200)
+        .map(|k| {
+            let t = tx * k as f64 / 200.0;
+            [t, eps * t, (-eps * t).exp()]
+        })
+        .collect();
+    Surface3D {
+        title: format!("Fig. 1: f = exp(−τ₁), τ₁ = εt, ε = {eps}"),
+        nx: NX,
+        ny: NY,
+        heights,
+        x_range: (0.0, tx),
+        y_range: (0.0, ty),
+        z_range: Some((0.0, 1.0)),
+        colormap: Colormap::Viridis,
+        x_axis: Axis::new("τ₀ = t", ""),
+        y_axis: Axis::new("τ₁ = εt", ""),
+        z_axis: Axis::new("f", ""),
+        lines_3d: vec![Line3D {
+            points: traj,
+            color: Color::rgb(213, 94, 0),
+            width_px: 3.0,
+            label: Some("trajectory τ₁ = ετ₀".into()),
+        }],
+        // a narrower panel: step back so the whole box stays in view
+        camera: OrbitCamera {
+            distance: 6.4,
+            ..OrbitCamera::default()
+        },
+        colorbar: false,
+    }
+}

@@ -1,0 +1,112 @@
+use super::*;
+use crate::analysis::solve;
+use crate::render::{LineColor, PanelContent};
+use crate::scenario::Scenario;
+
+fn sol(name: &str) -> Solution {
+    let p = format!(
+        "{}/assets/scenarios/{name}.toml",
+        env!("CARGO_MANIFEST_DIR")
+    );
+    solve(&Scenario::from_file(std::path::Path::new(&p)).unwrap()).unwrap()
+}
+
+#[test]
+fn locus_has_one_time_coloured_branch_per_root_and_marks_events() {
+    let s = sol("table1-3dof-u-mw1");
+    let p = locus_plot(&s, &ViewOptions::default());
+    let branches: Vec<_> = p
+        .lines
+        .iter()
+        .filter(|l| matches!(l.color, LineColor::Mapped { .. }))
+        .collect();
+    assert_eq!(branches.len(), 4);
+    assert!(branches.iter().all(|l| l.arrows));
+    // the pole branch breaks at the singular point
+    assert!(
+        branches
+            .iter()
+            .any(|l| l.points.iter().any(|p| p[0].is_nan()))
+    );
+    let legend = p.legend_entries();
+    for want in [
+        "transition point (double root)",
+        "root branch (colour: time)",
+    ] {
+        assert!(
+            legend.iter().any(|e| e.label == want),
+            "legend lacks {want}"
+        );
+    }
+    // ranges include the stability boundary
+    let (x0, x1) = p.x_axis.range.unwrap();
+    assert!(x0 < 0.0 && x1 > 0.0);
+}
+
+#[test]
+fn response_view_has_a_legend_entry_for_every_curve_and_exact_range() {
+    let s = sol("table1-2dof-u");
+    let panels = response_panels(&s, &ViewOptions::default(), [0.0, 0.0, 1.0, 1.0], true);
+    assert_eq!(panels.len(), 5);
+    let PanelContent::Plot2D(p) = &panels[0].content else {
+        panic!()
+    };
+    let legend = p.legend_entries();
+    assert_eq!(p.lines.len(), 5);
+    for l in &p.lines {
+        let label = l.label.as_ref().unwrap();
+        assert!(legend.iter().any(|e| &e.label == label));
+    }
+    // the vertical range comes from the exact response, not the frozen blow-up
+    let (lo, hi) = p.y_axis.range.unwrap();
+    let m = s.responses.exact.iter().fold(0.0f64, |a, b| a.max(b.abs()));
+    assert!((hi - 1.3 * m).abs() < 1e-12 && (lo + 1.3 * m).abs() < 1e-12);
+}
+
+#[test]
+fn surface_trajectory_height_is_the_mode_contribution() {
+    let s = sol("table1-2dof-u");
+    let surf = mode_surface(&s, &ViewOptions::default());
+    let mode = oscillatory_mode(&s).unwrap();
+    let c = s.c_composite[mode];
+    let traj = &surf.lines_3d[0].points;
+    for j in [0, 500, 1500] {
+        let want = 2.0 * (c * s.amplitudes[j][mode].unwrap() * s.clocks[j][mode].unwrap().exp()).re;
+        assert!((traj[j][2] - want).abs() < 1e-9 * want.abs().max(1.0));
+    }
+    assert_eq!(surf.heights.len(), surf.nx * surf.ny);
+}
+
+#[test]
+fn impulse_map_is_empty_before_the_impulse() {
+    let s = sol("table1-2dof-u");
+    let p = impulse_plot(
+        &s,
+        &ViewOptions {
+            impulse_grid: 40,
+            ..Default::default()
+        },
+    );
+    let h = p.heatmap.unwrap();
+    assert!(h.values[h.nx - 1].is_nan(), "t < t_i has no response");
+    assert!(h.values[(h.ny - 1) * h.nx].is_finite());
+}
+
+#[test]
+fn every_view_builds_for_every_shipped_scenario() {
+    for name in [
+        "table1-2dof-u",
+        "table1-2dof-theta",
+        "table1-2dof-w",
+        "table1-3dof-u-mw1",
+        "table1-3dof-u-mw2",
+        "table1-3dof-theta-mw1",
+        "table1-3dof-u-mw1-caption20",
+    ] {
+        let s = sol(name);
+        for v in View::ALL {
+            let f = figure(&s, v, &ViewOptions::default());
+            assert!(!f.panels.is_empty(), "{name} {v:?}");
+        }
+    }
+}
