@@ -136,9 +136,11 @@ mod tests {
     #[test]
     fn round_trip() {
         let p = temp("rt");
-        let mut s = Settings::default();
-        s.window_size = [1000.0, 700.0];
-        s.last_scenario = Some("/tmp/x.toml".into());
+        let mut s = Settings {
+            window_size: [1000.0, 700.0],
+            last_scenario: Some("/tmp/x.toml".into()),
+            ..Default::default()
+        };
         s.layout.show_locus_3d = false;
         s.layout.editor_width = 400.0;
         s.save(&p);

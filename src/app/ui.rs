@@ -409,15 +409,15 @@ impl Explorer {
             if self.dialogs.is_open() {
                 ui.label("(file dialog open)");
             }
-            if let Some((text, error, at)) = &self.note {
-                if at.elapsed() < Duration::from_secs(6) {
-                    let c = if *error {
-                        Color32::from_rgb(255, 120, 80)
-                    } else {
-                        Color32::LIGHT_GREEN
-                    };
-                    ui.colored_label(c, text);
-                }
+            if let Some((text, error, at)) = &self.note
+                && at.elapsed() < Duration::from_secs(6)
+            {
+                let c = if *error {
+                    Color32::from_rgb(255, 120, 80)
+                } else {
+                    Color32::LIGHT_GREEN
+                };
+                ui.colored_label(c, text);
             }
         });
         if let Some(e) = self.invalid.as_ref().or(self.results.error.as_ref()) {

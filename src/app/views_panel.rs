@@ -46,7 +46,7 @@ impl Bounds {
         }
     }
 
-    fn to_screen(&self, rect: Rect, x: f64, y: f64) -> Pos2 {
+    fn screen_of(&self, rect: Rect, x: f64, y: f64) -> Pos2 {
         let fx = (x - self.x.0) / (self.x.1 - self.x.0);
         let fy = (y - self.y.0) / (self.y.1 - self.y.0);
         // Far off-screen points are pulled in so huge values (a blow-up) still tessellate.
@@ -58,7 +58,7 @@ impl Bounds {
         pos2(sx as f32, sy as f32)
     }
 
-    fn from_screen(&self, rect: Rect, p: Pos2) -> (f64, f64) {
+    fn data_at(&self, rect: Rect, p: Pos2) -> (f64, f64) {
         let fx = ((p.x - rect.left()) / rect.width()) as f64;
         let fy = ((rect.bottom() - p.y) / rect.height()) as f64;
         (
@@ -118,7 +118,7 @@ impl PlotView {
             let (scroll, zoom) = ui.input(|i| (i.smooth_scroll_delta.y, i.zoom_delta()));
             let factor = (zoom as f64) * (scroll as f64 * 0.003).exp();
             if (factor - 1.0).abs() > 1e-6 {
-                let (cx, cy) = b.from_screen(rect, p);
+                let (cx, cy) = b.data_at(rect, p);
                 let z = 1.0 / factor;
                 b.x = (cx + (b.x.0 - cx) * z, cx + (b.x.1 - cx) * z);
                 b.y = (cy + (b.y.0 - cy) * z, cy + (b.y.1 - cy) * z);
@@ -201,7 +201,7 @@ fn axes(ui: &Ui, rect: Rect, b: &Bounds, x_label: &str, y_label: &str) {
     let sx = nice_step(b.x.1 - b.x.0, 6.0);
     let mut x = (b.x.0 / sx).ceil() * sx;
     while x <= b.x.1 {
-        let s = b.to_screen(rect, x, b.y.0);
+        let s = b.screen_of(rect, x, b.y.0);
         let zero = x.abs() < sx * 1e-6;
         p.line_segment(
             [pos2(s.x, rect.top()), pos2(s.x, rect.bottom())],
@@ -219,7 +219,7 @@ fn axes(ui: &Ui, rect: Rect, b: &Bounds, x_label: &str, y_label: &str) {
     let sy = nice_step(b.y.1 - b.y.0, 5.0);
     let mut y = (b.y.0 / sy).ceil() * sy;
     while y <= b.y.1 {
-        let s = b.to_screen(rect, b.x.0, y);
+        let s = b.screen_of(rect, b.x.0, y);
         let zero = y.abs() < sy * 1e-6;
         p.line_segment(
             [pos2(rect.left(), s.y), pos2(rect.right(), s.y)],
@@ -332,7 +332,7 @@ pub fn locus_view(ui: &mut Ui, view: &mut PlotView, f: &Frame) {
             for pt in &branch.points {
                 match pt {
                     Some((t, k)) if k.re.is_finite() && k.im.is_finite() => {
-                        let s = b.to_screen(rect, k.re, k.im);
+                        let s = b.screen_of(rect, k.re, k.im);
                         if !pinned {
                             hover.offer(s, || {
                                 format!("branch {i}, t = {t:.3} s\n{}", describe_root(*k))
@@ -351,7 +351,7 @@ pub fn locus_view(ui: &mut Ui, view: &mut PlotView, f: &Frame) {
     }
     draw(f.sol, false, &mut hover);
     for tp in &f.sol.transition_points {
-        let s = b.to_screen(rect, tp.root.re, tp.root.im);
+        let s = b.screen_of(rect, tp.root.re, tp.root.im);
         p.circle_stroke(s, 6.0, Stroke::new(1.5, TRANSITION_COLOUR));
         hover.offer(s, || {
             format!(
@@ -369,7 +369,7 @@ pub fn locus_view(ui: &mut Ui, view: &mut PlotView, f: &Frame) {
     if let Some(Some(roots)) = f.sol.roots.get(f.idx) {
         for (i, k) in roots.iter().enumerate() {
             if k.re.is_finite() && k.im.is_finite() {
-                let s = b.to_screen(rect, k.re, k.im);
+                let s = b.screen_of(rect, k.re, k.im);
                 p.circle_filled(s, 5.0, BRANCH_COLOURS[i % BRANCH_COLOURS.len()]);
                 p.circle_stroke(s, 5.0, Stroke::new(1.5, CURSOR_COLOUR));
                 hover.offer(s, || {
@@ -501,7 +501,7 @@ pub fn response_view(ui: &mut Ui, view: &mut PlotView, f: &Frame) {
         draw_trace(&p, rect, &b, &sol.t, &tr, tr.colour, Some(&mut hover));
     }
     for tp in &sol.transition_points {
-        let s = b.to_screen(rect, tp.t, b.y.0);
+        let s = b.screen_of(rect, tp.t, b.y.0);
         p.line_segment(
             [pos2(s.x, rect.top()), pos2(s.x, rect.bottom())],
             Stroke::new(1.0, TRANSITION_COLOUR.gamma_multiply(0.4)),
@@ -541,7 +541,7 @@ fn draw_trace(
     for (j, &tj) in t.iter().enumerate() {
         match tr.values.get(j) {
             Some(v) => {
-                let s = b.to_screen(rect, tj, v);
+                let s = b.screen_of(rect, tj, v);
                 if let Some(h) = hover.as_deref_mut() {
                     h.offer(s, || format!("{}: {v:.5} at t = {tj:.3} s", tr.name));
                 }
@@ -554,7 +554,7 @@ fn draw_trace(
 }
 
 fn cursor_line(p: &egui::Painter, rect: Rect, b: &Bounds, t: f64) {
-    let s = b.to_screen(rect, t, b.y.0);
+    let s = b.screen_of(rect, t, b.y.0);
     p.line_segment(
         [pos2(s.x, rect.top()), pos2(s.x, rect.bottom())],
         Stroke::new(1.5, CURSOR_COLOUR),
@@ -821,9 +821,9 @@ mod tests {
             y: (0.0, 10.0),
         };
         let r = Rect::from_min_size(pos2(10.0, 20.0), Vec2::new(100.0, 50.0));
-        let s = b.to_screen(r, 0.0, 5.0);
+        let s = b.screen_of(r, 0.0, 5.0);
         assert_eq!(s, pos2(60.0, 45.0));
-        let (x, y) = b.from_screen(r, s);
+        let (x, y) = b.data_at(r, s);
         assert!((x - 0.0).abs() < 1e-9 && (y - 5.0).abs() < 1e-9);
     }
 
