@@ -342,6 +342,9 @@ pub struct Plot2D {
     pub equal_aspect: bool,
     /// Vertical time cursor.
     pub cursor_x: Option<f64>,
+    /// Smallest legend column width in points: stacked plots that share a time
+    /// axis give the same value so their plot areas line up.
+    pub legend_width: Option<f32>,
 }
 
 impl Plot2D {

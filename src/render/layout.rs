@@ -47,7 +47,14 @@ pub fn nice_ticks(range: (f64, f64), target: usize) -> Vec<f64> {
     if !(lo.is_finite() && hi.is_finite()) || hi <= lo {
         return Vec::new();
     }
-    let step = nice_step((hi - lo) / target.max(1) as f64);
+    let mut step = nice_step((hi - lo) / target.max(1) as f64);
+    // at least three labelled ticks, also on a short strip
+    for _ in 0..8 {
+        if (hi / step).floor() - (lo / step).ceil() >= 2.0 {
+            break;
+        }
+        step = smaller_step(step);
+    }
     let first = (lo / step).ceil() as i64;
     let last = (hi / step).floor() as i64;
     (first..=last.min(first + 100))
@@ -56,6 +63,19 @@ pub fn nice_ticks(range: (f64, f64), target: usize) -> Vec<f64> {
             if v.abs() < step * 1e-9 { 0.0 } else { v }
         })
         .collect()
+}
+
+/// The next 1-2-5 step below `step` (itself a 1-2-5 step): 5 → 2 → 1 → 0.5.
+fn smaller_step(step: f64) -> f64 {
+    let mag = 10f64.powf(step.log10().floor());
+    let m = (step / mag).round();
+    if m >= 5.0 {
+        2.0 * mag
+    } else if m >= 2.0 {
+        mag
+    } else {
+        0.5 * mag
+    }
 }
 
 /// The 1-2-5 step not smaller than `raw`.
@@ -240,7 +260,7 @@ pub fn layout_plot(
     let legend_w = if legend_entries.is_empty() {
         0.0
     } else {
-        legend_w + LEGEND_SWATCH + 14.0
+        (legend_w + LEGEND_SWATCH + 14.0).max(plot.legend_width.unwrap_or(0.0))
     };
     let colorbar_w = plot.colorbar.as_ref().map_or(0.0, |cb| {
         let ticks = nice_ticks(cb.range, 5);
@@ -362,6 +382,20 @@ fn emptiest_corner(plot: &Plot2D, t: &PlotTransform, w: f32, h: f32) -> (f32, f3
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn short_strips_get_three_ticks_and_the_search_ends() {
+        for (lo, hi) in [
+            (-60.0, 60.0),
+            (-1.3, 1.3),
+            (0.0, 5.0),
+            (-21.7, 21.7),
+            (3.0, 3.0 + 1e-9),
+        ] {
+            let t = nice_ticks((lo, hi), 2);
+            assert!(t.len() >= 3 || hi - lo < 1e-6, "{lo}..{hi}: {t:?}");
+        }
+    }
 
     #[test]
     fn ticks_are_1_2_5() {

@@ -214,7 +214,9 @@ pub fn response_panels(
         .label("V"),
     );
     let fr = [0.0, 0.33, 0.52, 0.70, 0.85, 1.0];
-    for (k, p) in [out, err, uw, th, v].into_iter().enumerate() {
+    for (k, mut p) in [out, err, uw, th, v].into_iter().enumerate() {
+        // one legend column width for the stacked strips: their time axes align
+        p.legend_width = Some(300.0);
         panels.push(Panel {
             rect: [x0, y0 + fr[k] * h, x1, y0 + fr[k + 1] * h],
             content: plot(p),
