@@ -90,13 +90,14 @@ pub fn fill(
     };
     let mut weight = [1.0f64; MAX_ORDER];
     for i in 0..n {
-        if k_start[i].im > 0.0 && !in_transition(i) {
-            if let Some(j) = (0..n).find(|&j| {
+        if k_start[i].im > 0.0
+            && !in_transition(i)
+            && let Some(j) = (0..n).find(|&j| {
                 j != i && k_start[j] == k_start[i].conj() && weight[j] == 1.0 && !in_transition(j)
-            }) {
-                weight[i] = 2.0;
-                weight[j] = 0.0;
-            }
+            })
+        {
+            weight[i] = 2.0;
+            weight[j] = 0.0;
         }
     }
     let mut fast = Vec::with_capacity(len);

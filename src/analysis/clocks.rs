@@ -127,10 +127,8 @@ pub fn integrate(dec: &Decoupler, s: &Samples, ev: &Events, t: &[f64]) -> Integr
     // ln γ for a coalescing branch inside a transition window
     let mut ln_g: [Option<C64>; MAX_ORDER] = [None; MAX_ORDER];
     let _ = first;
-    for i in 0..n {
-        out.tau[0][i] = tau[i];
-        out.ln_a[0][i] = ln_a[i];
-    }
+    out.tau[0][..n].copy_from_slice(&tau[..n]);
+    out.ln_a[0][..n].copy_from_slice(&ln_a[..n]);
     // d ln A/dt at every sample, once (the four-point stencil reads each four times)
     let g_grid: Vec<[Option<C64>; MAX_ORDER]> = (0..len)
         .map(|j| {

@@ -149,10 +149,10 @@ pub fn find(dec: &Decoupler, s: &Samples, t: &[f64]) -> Events {
         let changed: Vec<usize> = (0..n)
             .filter(|&i| is_real(ra[i]) != is_real(rb[i]))
             .collect();
-        if changed.len() == 2 {
-            if let Some(tp) = refine_transition(dec, s, t, j, (changed[0], changed[1])) {
-                trans.push(tp);
-            }
+        if changed.len() == 2
+            && let Some(tp) = refine_transition(dec, s, t, j, (changed[0], changed[1]))
+        {
+            trans.push(tp);
         }
         j += 1;
     }

@@ -1,3 +1,4 @@
+#![allow(clippy::excessive_precision)] // the tableau is kept digit for digit as published
 //! Dormand–Prince 8(5,3) with its 7th-order dense output (Hairer, Nørsett & Wanner,
 //! *Solving ODEs I*, §II.10; coefficient values as published with DOP853).
 //!

@@ -227,9 +227,7 @@ fn scalar_equation_integrated_alone_reproduces_the_state_space_output() {
             |t, z: &[f64; 4]| {
                 let e = dec.at(t).expect("regular");
                 let mut dz = [0.0; 4];
-                for k in 0..n - 1 {
-                    dz[k] = z[k + 1];
-                }
+                dz[..n - 1].copy_from_slice(&z[1..n]);
                 dz[n - 1] = -(0..n).map(|j| e.a[j] * z[j]).sum::<f64>();
                 dz
             },

@@ -360,7 +360,8 @@ fn parse_law(v: &Spanned<RawVelocity>) -> Result<VelocityLaw, Problem> {
         ("accel", &rv.accel),
         ("t_scale", &rv.t_scale),
     ];
-    let (law_keys, build): (&[&str], fn(&[f64]) -> VelocityLaw) = match rv.law.get_ref().as_str() {
+    type Build = fn(&[f64]) -> VelocityLaw;
+    let (law_keys, build): (&[&str], Build) = match rv.law.get_ref().as_str() {
         "hyperbolic" => (&["v0", "v1", "t_half"], |x| VelocityLaw::Hyperbolic {
             v0: x[0],
             v1: x[1],
