@@ -35,6 +35,17 @@ impl TargetFormat {
         })
     }
 
+    /// The fragment shaders' override constants: `SRGB_ENCODE` = 1 when the target
+    /// does not encode sRGB itself.
+    pub(crate) fn compilation_options(&self) -> wgpu::PipelineCompilationOptions<'static> {
+        const ENCODE: [(&str, f64); 1] = [("SRGB_ENCODE", 1.0)];
+        const LINEAR: [(&str, f64); 1] = [("SRGB_ENCODE", 0.0)];
+        wgpu::PipelineCompilationOptions {
+            constants: if self.color.is_srgb() { &LINEAR } else { &ENCODE },
+            ..Default::default()
+        }
+    }
+
     pub(crate) fn multisample(&self) -> wgpu::MultisampleState {
         wgpu::MultisampleState {
             count: self.sample_count.max(1),

@@ -300,7 +300,7 @@ impl LineRenderer {
             fragment: Some(wgpu::FragmentState {
                 module: &shader,
                 entry_point: Some("fs_main"),
-                compilation_options: Default::default(),
+                compilation_options: target.compilation_options(),
                 targets: &target.color_target(),
             }),
             multiview_mask: None,

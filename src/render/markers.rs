@@ -98,7 +98,7 @@ impl MarkerRenderer {
             fragment: Some(wgpu::FragmentState {
                 module: &shader,
                 entry_point: Some("fs_main"),
-                compilation_options: Default::default(),
+                compilation_options: target.compilation_options(),
                 targets: &target.color_target(),
             }),
             multiview_mask: None,
