@@ -101,6 +101,7 @@ pub fn to_json(sol: &Solution) -> Value {
             "fast": series(&resp.fast),
             "composite": series(&resp.composite),
             "composite_gamma1": series(&resp.composite_gamma1),
+            "bridged": series(&resp.bridged),
         }),
     );
     let st = |v: &Vec<f64>| Value::Array(v.iter().map(|&x| num(x)).collect());
@@ -141,6 +142,32 @@ pub fn to_json(sol: &Solution) -> Value {
                 .collect(),
         ),
     );
+    m.insert(
+        "complex_turning_points".into(),
+        Value::Array(
+            sol.complex_turning_points
+                .iter()
+                .map(|p| {
+                    json!({
+                        "t": cpx(p.t),
+                        "root": cpx(p.root),
+                        "eta": num(p.eta),
+                        "branches": [p.branches.0, p.branches.1],
+                    })
+                })
+                .collect(),
+        ),
+    );
+    m.insert(
+        "bridge_windows".into(),
+        Value::Array(
+            sol.bridge_windows
+                .iter()
+                .map(|&(a, b)| json!([num(a), num(b)]))
+                .collect(),
+        ),
+    );
+    m.insert("bridged_fraction".into(), num(sol.bridged_fraction));
     m.insert("warnings".into(), json!(sol.warnings));
     Value::Object(m)
 }

@@ -3,9 +3,11 @@
 //! Pipeline ([`solve`]): decoupling at every sample ([`decouple`]), root branches
 //! ([`roots`]), singular and transition points ([`events`]), clocks and amplitudes
 //! ([`clocks`]), the approximations ([`approx`]) and the exact integral ([`exact`],
-//! on the DOP853 integrator of [`ode`]).
+//! on the DOP853 integrator of [`ode`]), the complex turning points ([`turning`]) and
+//! the bridged approximation across them ([`bridge`]).
 
 pub mod approx;
+pub mod bridge;
 pub mod clocks;
 pub mod decouple;
 pub mod events;
@@ -14,10 +16,12 @@ pub mod ode;
 pub mod roots;
 pub mod samples;
 pub mod solution;
+pub mod turning;
 
 pub use decouple::{Decoupler, EquationPoint, Singular};
 pub use solution::{
-    Responses, RootBranch, SingularPoint, Solution, TransitionPoint, relative_rms_error,
+    ComplexTurningPoint, Responses, RootBranch, SingularPoint, Solution, TransitionPoint,
+    relative_rms_error,
 };
 
 use crate::scenario::Scenario;
@@ -66,6 +70,8 @@ pub fn solve(scenario: &Scenario) -> Result<Solution, AnalysisError> {
     sol.responses.exact = ex[out_idx].clone();
     sol.state = ex;
     approx::fill(&mut sol, &samples, &integrals, &ev, &init.y0, &dec);
+    sol.complex_turning_points = turning::find(&dec, &samples, &ev, &sol.t);
+    bridge::fill(&mut sol, &samples, &ev, &init, &scenario.model, &dec);
 
     sol.coefficients = samples
         .eq
@@ -85,3 +91,6 @@ pub fn solve(scenario: &Scenario) -> Result<Solution, AnalysisError> {
 
 #[cfg(test)]
 mod tests;
+
+#[cfg(test)]
+mod bridge_tests;

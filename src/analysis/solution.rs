@@ -17,6 +17,19 @@ pub struct TransitionPoint {
     pub real_to_complex: bool,
 }
 
+/// A zero t* of the discriminant of F(k, t) off the real axis (0 < Im t* ≤ 3 s): two
+/// branches, continued from the real axis up the vertical segment, coalesce there.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ComplexTurningPoint {
+    pub t: C64,
+    /// The double root k* at t*.
+    pub root: C64,
+    /// η = |Im ∫_{Re t*}^{t*} (k_a − k_b)/2 dt|: small means strong mode mixing.
+    pub eta: f64,
+    /// The two branch columns (as on the real axis at Re t*) that meet.
+    pub branches: (usize, usize),
+}
+
 /// A regular singular point of the scalar equation (det O = 0): one branch has a
 /// simple pole k ≈ r/(t − t_s).
 #[derive(Clone, Debug, PartialEq)]
@@ -45,6 +58,9 @@ pub struct Responses {
     pub fast: Vec<Option<f64>>,
     pub composite: Vec<Option<f64>>,
     pub composite_gamma1: Vec<Option<f64>>,
+    /// The composite, with the state equations integrated across the bridge windows
+    /// and the c_i re-fixed at each window's far edge.
+    pub bridged: Vec<Option<f64>>,
 }
 
 impl Responses {
@@ -101,6 +117,12 @@ pub struct Solution {
     pub state: [Vec<f64>; 4],
     pub transition_points: Vec<TransitionPoint>,
     pub singular_points: Vec<SingularPoint>,
+    /// Zeros of the discriminant in complex t (0 < Im t* ≤ 3 s), by Re t*.
+    pub complex_turning_points: Vec<ComplexTurningPoint>,
+    /// [t_a, t_b] where `bridged` integrates the state equations.
+    pub bridge_windows: Vec<(f64, f64)>,
+    /// Σ (t_b − t_a) over the window length.
+    pub bridged_fraction: f64,
     pub locus: Vec<RootBranch>,
     /// Things the user should know that are not errors.
     pub warnings: Vec<String>,

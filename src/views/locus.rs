@@ -7,6 +7,9 @@ use crate::render::{
     RefLineKind,
 };
 
+/// Marker colour of the complex turning points' near-coalescences.
+pub(super) const COMPLEX_TP: Color = Color::rgb(204, 121, 167);
+
 /// Damping ratios and natural frequencies of the optional grid.
 const ZETAS: [f64; 3] = [0.2, 0.5, 0.8];
 
@@ -101,6 +104,26 @@ pub fn locus_plot(sol: &Solution, opts: &ViewOptions) -> Plot2D {
                 Style::TRANSITION,
             )
         });
+    }
+    // complex turning points: the two branches' closest approach at Re t*
+    for ct in &sol.complex_turning_points {
+        let Some(j) = sample_at(sol, ct.t.re) else {
+            continue;
+        };
+        let Some(r) = &sol.roots[j] else { continue };
+        let (a, b) = ct.branches;
+        let (Some(ka), Some(kb)) = (r.get(a), r.get(b)) else {
+            continue;
+        };
+        for (m, k) in [ka, kb].into_iter().enumerate() {
+            plot.markers.push(Marker {
+                size_px: 11.0,
+                filled: false,
+                label: (m == 0).then(|| format!("η = {}", fmt(ct.eta))),
+                legend: Some("complex turning point (closest approach at Re t*)".into()),
+                ..Marker::new([k.re, k.im], MarkerShape::Triangle, COMPLEX_TP)
+            });
+        }
     }
     if let Some(tc) = opts.cursor_t
         && let Some(j) = sample_at(sol, tc)

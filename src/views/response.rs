@@ -8,6 +8,11 @@ use crate::render::{
     Axis, Color, LineSeries, Panel, PanelContent, Plot2D, RefLine, RefLineKind, VBand,
 };
 
+/// The bridged approximation's line and its windows' shading.
+const BRIDGED: Color = Color::rgb(204, 121, 167);
+const BRIDGED_DASH: [f32; 4] = [3.0, 2.0, 3.0, 6.0];
+const BRIDGE_BAND: Color = BRIDGED.with_alpha(28);
+
 fn series(t: &[f64], y: impl Iterator<Item = Option<f64>>) -> Vec<[f64; 2]> {
     t.iter()
         .zip(y)
@@ -41,6 +46,14 @@ fn decorate(plot: &mut Plot2D, sol: &Solution, opts: &ViewOptions) {
             x1: sp.t + w,
             color: Style::SINGULAR.with_alpha(90),
             label: Some("singular point".into()),
+        });
+    }
+    for &(a, b) in &sol.bridge_windows {
+        plot.bands.push(VBand {
+            x0: a,
+            x1: b,
+            color: BRIDGE_BAND,
+            label: Some("bridge window (state equations integrated)".into()),
         });
     }
     plot.ref_lines.push(RefLine::new(
@@ -111,6 +124,14 @@ pub fn response_panels(
             .width(2.2)
             .label(err_label("composite, Eq. 2.12", &r.composite)),
     );
+    if !sol.responses.bridged.is_empty() {
+        out.lines.push(
+            LineSeries::new(series(t, r.bridged.iter().copied()), BRIDGED)
+                .dash(&BRIDGED_DASH)
+                .width(2.0)
+                .label(err_label("bridged", &r.bridged)),
+        );
+    }
 
     let mut err = Plot2D {
         title: "Error of each approximation (approximation − exact)".into(),
@@ -143,6 +164,14 @@ pub fn response_panels(
             .width(2.0)
             .label("composite"),
     );
+    if !r.bridged.is_empty() {
+        err.lines.push(
+            LineSeries::new(diff(&r.bridged), BRIDGED)
+                .dash(&BRIDGED_DASH)
+                .width(1.8)
+                .label("bridged"),
+        );
+    }
 
     let [x0, y0, x1, y1] = area;
     let h = y1 - y0;

@@ -52,7 +52,7 @@ fn response_view_has_a_legend_entry_for_every_curve_and_exact_range() {
         panic!()
     };
     let legend = p.legend_entries();
-    assert_eq!(p.lines.len(), 5);
+    assert_eq!(p.lines.len(), 6, "five responses and bridged");
     for l in &p.lines {
         let label = l.label.as_ref().unwrap();
         assert!(legend.iter().any(|e| &e.label == label));

@@ -1,0 +1,318 @@
+//! The bridged approximation: the composite of Eq. 2.12 away from turning points,
+//! the state equations integrated across them.
+//!
+//! The composite fails where two branches mix: at a real transition point
+//! ((∂F/∂k)^{−1/2} blows up) and near a complex turning point close to the real axis
+//! (η small: the mode the composite assigns the energy to is not the one the
+//! solution follows). Away from them it is accurate; so:
+//!
+//! - **Windows.** Around every real transition point and every complex turning point
+//!   with η ≤ [`ETA_BRIDGE`], at Re t*: each side extends along the real axis until
+//!   ∫ |k_a − k_b|/2 dt = [`REACH`] (the pair's phase separation, the same measure as
+//!   η, so a window is as wide as the mixing zone in the fast clock, not in seconds).
+//!   Overlapping windows are merged; an edge within [`SINGULAR_MARGIN`] of a singular
+//!   point is pushed past it (O(t) is nearly singular there, so neither the map from
+//!   the output's derivatives to the state nor the re-fit of the c_i is well
+//!   conditioned). Edges are snapped outward to grid samples.
+//! - **Into a window** (t_a): the approximation's output derivatives
+//!   y^(m) = Re Σ c_i A_i e^{τ_i} B_{m,i} with B_m = k^m + m k^{m−1} L + ½m(m−1) k^{m−2} k'
+//!   (L = d ln A_i/dt, k' = −F_t/F_k: the composite's own derivatives to first order
+//!   in the slow scale, one order better than the plain Vandermonde k^m), mapped to the
+//!   state with O(t_a)⁻¹. A window starting at time.start takes the initial state.
+//! - **Across it**: x' = A(t) x with DOP853 at the exact response's tolerance, y = c₀x.
+//! - **Out of it** (t_b): Y = O(t_b) x(t_b), and the c_i re-fixed from
+//!   Σ c_i A_i(t_b) B_{m,i}(t_b) = Y_m; then y = Re Σ c_i A_i(t) e^{τ_i(t) − τ_i(t_b)}
+//!   (clocks referred to t_b, so no e^{τ(t_b)} overflows). The same B is used both
+//!   ways, so leaving and re-entering the composite at one instant is the identity.
+
+use super::approx::SINGULAR_NULL_STEPS;
+use super::clocks::g_amp;
+use super::decouple::{Decoupler, MAX_ORDER, solve_small};
+use super::events::Events;
+use super::exact::{Initial, TOLERANCE};
+use super::ode;
+use super::samples::Samples;
+use super::solution::{ComplexTurningPoint, Solution};
+use crate::model::LinearModel;
+use nalgebra::{DMatrix, DVector};
+use num_complex::Complex64 as C64;
+
+/// Complex turning points with η at most this are bridged (η ≳ 1: the composite is
+/// safe there).
+pub const ETA_BRIDGE: f64 = 0.5;
+/// Each side of a window: ∫ |k_a − k_b|/2 dt along the real axis.
+pub const REACH: f64 = 2.0;
+/// A window edge closer than this (s) to a singular point is pushed past it.
+pub const SINGULAR_MARGIN: f64 = 1.0;
+
+/// A point to bridge: its time on the real axis and the two branches that mix.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Centre {
+    pub t: f64,
+    pub branches: (usize, usize),
+}
+
+/// The centres of the windows: real transition points and strong complex ones.
+pub fn centres(ev: &Events, ctp: &[ComplexTurningPoint]) -> Vec<Centre> {
+    let mut c: Vec<Centre> = ev
+        .transitions
+        .iter()
+        .map(|tr| Centre {
+            t: tr.point.t,
+            branches: tr.point.branches,
+        })
+        .chain(ctp.iter().filter(|p| p.eta <= ETA_BRIDGE).map(|p| Centre {
+            t: p.t.re,
+            branches: p.branches,
+        }))
+        .collect();
+    c.sort_by(|a, b| a.t.total_cmp(&b.t));
+    c
+}
+
+/// Grid index windows [ja, jb] (merged, sorted).
+pub fn windows(
+    s: &Samples,
+    t: &[f64],
+    centres: &[Centre],
+    singular: &[f64],
+) -> Vec<(usize, usize)> {
+    let len = t.len();
+    if len < 2 {
+        return Vec::new();
+    }
+    let h = t[1] - t[0];
+    let idx = |x: f64| (((x - t[0]) / h).round().max(0.0) as usize).min(len - 1);
+    let mut w: Vec<(usize, usize)> = Vec::new();
+    for c in centres {
+        let (a, b) = c.branches;
+        let f = |j: usize| -> f64 {
+            s.roots[j]
+                .map(|r| 0.5 * super::roots::abs(r[a] - r[b]))
+                .filter(|v| v.is_finite())
+                .unwrap_or(0.0)
+        };
+        let jc = idx(c.t);
+        let (mut lo, mut acc) = (jc, 0.0);
+        while lo > 0 && acc < REACH {
+            acc += 0.5 * h * (f(lo) + f(lo - 1));
+            lo -= 1;
+        }
+        let (mut hi, mut acc) = (jc, 0.0);
+        while hi + 1 < len && acc < REACH {
+            acc += 0.5 * h * (f(hi) + f(hi + 1));
+            hi += 1;
+        }
+        w.push((lo, hi));
+    }
+    // push edges past singular points and merge, until nothing changes
+    for _ in 0..8 {
+        let before = w.clone();
+        for win in w.iter_mut() {
+            for &ts in singular {
+                if (t[win.0] - ts).abs() < SINGULAR_MARGIN {
+                    let x = ((ts - SINGULAR_MARGIN - t[0]) / h).floor().max(0.0) as usize;
+                    win.0 = win.0.min(x);
+                }
+                if (t[win.1] - ts).abs() < SINGULAR_MARGIN {
+                    let x =
+                        (((ts + SINGULAR_MARGIN - t[0]) / h).ceil().max(0.0) as usize).min(len - 1);
+                    win.1 = win.1.max(x);
+                }
+            }
+        }
+        w.sort();
+        let mut merged: Vec<(usize, usize)> = Vec::new();
+        for win in w {
+            match merged.last_mut() {
+                Some(last) if win.0 <= last.1 => last.1 = last.1.max(win.1),
+                _ => merged.push(win),
+            }
+        }
+        w = merged;
+        if w == before {
+            break;
+        }
+    }
+    w
+}
+
+/// B_m of branch i at sample j (see the module doc); `None` where not finite.
+pub(super) fn basis(s: &Samples, j: usize, i: usize, n: usize) -> Option<[C64; MAX_ORDER]> {
+    let p = s.point(j)?;
+    let k = p.roots[i];
+    let l = g_amp(&p, i);
+    let kd = p.dk(i);
+    let mut b = [C64::new(0.0, 0.0); MAX_ORDER];
+    let mut pw = [C64::new(1.0, 0.0); MAX_ORDER + 1];
+    for m in 1..=n {
+        pw[m] = pw[m - 1] * k;
+    }
+    for (m, bm) in b.iter_mut().enumerate().take(n) {
+        let mf = m as f64;
+        let mut v = pw[m];
+        if m >= 1 {
+            v += mf * pw[m - 1] * l;
+        }
+        if m >= 2 {
+            v += 0.5 * mf * (mf - 1.0) * pw[m - 2] * kd;
+        }
+        *bm = v;
+    }
+    b.iter()
+        .take(n)
+        .all(|z| z.re.is_finite() && z.im.is_finite())
+        .then_some(b)
+}
+
+/// The composite's terms c_i A_i(t_j) e^{τ_i(t_j) − τ_i(t_ref)}.
+pub(super) fn terms(sol: &Solution, c: &[C64], j: usize, jr: usize) -> Option<[C64; MAX_ORDER]> {
+    let mut e = [C64::new(0.0, 0.0); MAX_ORDER];
+    for i in 0..sol.order {
+        let a = sol.amplitudes.get(j)?.get(i).copied().flatten()?;
+        let tau = sol.clocks.get(j)?.get(i).copied().flatten()?;
+        let tr = sol.clocks.get(jr)?.get(i).copied().flatten()?;
+        e[i] = c.get(i)? * a * (tau - tr).exp();
+    }
+    e.iter()
+        .take(sol.order)
+        .all(|z| z.re.is_finite() && z.im.is_finite())
+        .then_some(e)
+}
+
+/// The c_i at sample j from the output's derivatives there.
+pub(super) fn refit(sol: &Solution, s: &Samples, j: usize, y: &[f64]) -> Option<Vec<C64>> {
+    let n = sol.order;
+    let mut m = DMatrix::<C64>::zeros(n, n);
+    for i in 0..n {
+        let a = sol.amplitudes.get(j)?.get(i).copied().flatten()?;
+        let b = basis(s, j, i, n)?;
+        for r in 0..n {
+            m[(r, i)] = a * b[r];
+        }
+    }
+    let rhs = DVector::from_iterator(n, y[..n].iter().map(|&v| C64::new(v, 0.0)));
+    let c = m.clone().lu().solve(&rhs)?;
+    let resid = (&m * &c - &rhs).norm();
+    let ok = c.iter().all(|z| z.re.is_finite() && z.im.is_finite())
+        && resid <= 1e-8 * (1.0 + rhs.norm());
+    ok.then(|| c.iter().copied().collect())
+}
+
+/// Fills `responses.bridged`, `bridge_windows` and `bridged_fraction`.
+pub fn fill(
+    sol: &mut Solution,
+    s: &Samples,
+    ev: &Events,
+    init: &Initial,
+    model: &LinearModel,
+    dec: &Decoupler,
+) {
+    let len = sol.t.len();
+    let n = sol.order;
+    let t = sol.t.clone();
+    sol.bridged_fraction = 0.0;
+    if len < 2 || n == 0 {
+        sol.responses.bridged = sol.responses.composite.clone();
+        return;
+    }
+    let h = t[1] - t[0];
+    let sing: Vec<f64> = ev.singulars.iter().map(|e| e.point.t).collect();
+    let cs = centres(ev, &sol.complex_turning_points);
+    let wins = windows(s, &t, &cs, &sing);
+    sol.bridge_windows = wins.iter().map(|&(a, b)| (t[a], t[b])).collect();
+    let span = t[len - 1] - t[0];
+    sol.bridged_fraction = if span > 0.0 {
+        wins.iter().fold(0.0, |acc, &(a, b)| acc + (t[b] - t[a])) / span
+    } else {
+        0.0
+    };
+    let near_singular = |tj: f64| {
+        sing.iter()
+            .any(|&ts| (tj - ts).abs() < SINGULAR_NULL_STEPS * h)
+    };
+    let idx = dec.subsystem();
+    let out_idx = sol.output.map(|o| o.state_index()).unwrap_or(idx[0]);
+
+    let mut out: Vec<Option<f64>> = vec![None; len];
+    let first = wins.first().map(|w| w.0).unwrap_or(len);
+    out[..first].copy_from_slice(&sol.responses.composite[..first]);
+    // the composite's constants and the sample its clocks are referred to
+    let mut seg: Option<(Vec<C64>, usize)> =
+        (!sol.c_composite.is_empty()).then(|| (sol.c_composite.clone(), 0));
+    for (w, &(ja, jb)) in wins.iter().enumerate() {
+        // the state at the near edge
+        let x0: Option<[f64; 4]> = if ja == 0 {
+            Some(init.x0)
+        } else {
+            seg.as_ref().and_then(|(c, jr)| {
+                let e = terms(sol, c, ja, *jr)?;
+                let mut y = [0.0; MAX_ORDER];
+                for i in 0..n {
+                    let b = basis(s, ja, i, n)?;
+                    for m in 0..n {
+                        y[m] += (e[i] * b[m]).re;
+                    }
+                }
+                let xs = solve_small(dec.observability(t[ja]), y, n)?;
+                let mut x = [0.0; 4];
+                for (k, &i) in idx.iter().enumerate() {
+                    x[i] = xs[k];
+                }
+                Some(x)
+            })
+        };
+        seg = None;
+        if let Some(x0) = x0 {
+            let mut xb = None;
+            let res = ode::integrate(
+                |tt, x: &[f64; 4]| {
+                    let a = model.a_value(tt);
+                    let mut dx = [0.0; 4];
+                    for i in 0..4 {
+                        dx[i] = a[i][0] * x[0] + a[i][1] * x[1] + a[i][2] * x[2] + a[i][3] * x[3];
+                    }
+                    dx
+                },
+                t[ja],
+                x0,
+                &t[ja..=jb],
+                TOLERANCE,
+                |k, x| {
+                    out[ja + k] = Some(x[out_idx]).filter(|v| v.is_finite());
+                    if ja + k == jb {
+                        xb = Some(*x);
+                    }
+                },
+            );
+            if res.is_err() {
+                for v in out[ja..=jb].iter_mut() {
+                    *v = None;
+                }
+                xb = None;
+            }
+            // re-fix the c_i at the far edge
+            if let Some(xb) = xb {
+                let o = dec.observability(t[jb]);
+                let mut y = [0.0; MAX_ORDER];
+                for m in 0..n {
+                    y[m] = (0..n).map(|k| o[m][k] * xb[idx[k]]).sum();
+                }
+                seg = refit(sol, s, jb, &y).map(|c| (c, jb));
+            }
+        }
+        // the composite up to the next window
+        let next = wins.get(w + 1).map(|x| x.0).unwrap_or(len);
+        for j in jb + 1..next {
+            out[j] = seg.as_ref().and_then(|(c, jr)| {
+                if near_singular(t[j]) {
+                    return None;
+                }
+                let e = terms(sol, c, j, *jr)?;
+                let y: f64 = e[..n].iter().map(|z| z.re).sum();
+                y.is_finite().then_some(y)
+            });
+        }
+    }
+    sol.responses.bridged = out;
+}

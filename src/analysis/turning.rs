@@ -1,0 +1,462 @@
+//! Complex turning points: the zeros t* of the discriminant of F(k, t) off the real
+//! axis, where two root branches continued into complex time coalesce. Close to the
+//! real axis (small η) they mix the two modes as strongly as a real transition point
+//! does, and the composite (which knows nothing of them) loses accuracy there.
+//!
+//! Technique:
+//!
+//! - **The discriminant from the coefficients.** disc_k F = (−1)^{n(n−1)/2} Res(F, F_k)
+//!   is the determinant of the (2n−1)×(2n−1) Sylvester matrix of F and F_k. It is a
+//!   polynomial in the coefficients a_j(t), so it is analytic in t wherever the
+//!   decoupling is (no branch choice is needed, unlike Π (k_i − k_j)² of continued
+//!   roots), and its zeros are simple generically. Its t-derivative comes from the
+//!   coefficient jets of [`Decoupler::at`] at complex t: the determinant is taken in
+//!   dual numbers (value, d/dt) over ℂ, seeded with (a_j, a_j').
+//! - **Newton in complex t**, damped to at most [`MAX_STEP`] per iteration, from
+//!   seeds at every local minimum t_m of a gap |k_a − k_b| along the real axis: the
+//!   zeros of a quadratic fitted to (k_a − k_b)² around t_m (exact for a pair that
+//!   just misses coalescing), plus t_m + i·{0.3, 1, 2.5} s. Converged zeros are
+//!   deduplicated; those on the real axis (the transition points) are dropped.
+//! - **Which branches, and η.** The roots are followed from the real axis at Re t*
+//!   up the vertical segment to t*; the two that meet there name the pair (a, b).
+//!   η = |Im ∫_{Re t*}^{t*} (k_a − k_b)/2 dt|. With t = Re t* + i(Im t* − σ²) the
+//!   integrand σ (k_a − k_b) is smooth in σ (k_a − k_b ~ √(t* − t)), so composite
+//!   5-point Gauss–Legendre in σ converges fast; the sign of k_a − k_b (the two may
+//!   swap labels where they are close) is kept continuous through (k_a − k_b)/σ.
+
+use super::decouple::{Decoupler, MAX_ORDER};
+use super::events::Events;
+use super::roots::{self, Roots};
+use super::samples::{Samples, point_at};
+use super::solution::ComplexTurningPoint;
+use num_complex::Complex64 as C64;
+
+/// The largest Im t* reported (the 3 s).
+pub const MAX_IM: f64 = 3.0;
+/// Zeros with |Im t*| below this are real transition points, not reported here.
+pub const MIN_IM: f64 = 1e-6;
+/// Newton's step limit (s): keeps an iterate from jumping to a far zero or a pole.
+pub const MAX_STEP: f64 = 0.5;
+/// Gauss–Legendre panels in σ for η: 32 × 5 nodes give η to ~1e-10 on the test cases
+/// (measured against 64 panels).
+pub const ETA_PANELS: usize = 32;
+
+const GL_X: [f64; 5] = [
+    -0.906_179_845_938_664,
+    -0.538_469_310_105_683_1,
+    0.0,
+    0.538_469_310_105_683_1,
+    0.906_179_845_938_664,
+];
+const GL_W: [f64; 5] = [
+    0.236_926_885_056_189_1,
+    0.478_628_670_499_366_5,
+    0.568_888_888_888_888_9,
+    0.478_628_670_499_366_5,
+    0.236_926_885_056_189_1,
+];
+
+/// A dual number over ℂ: a value and its t-derivative.
+#[derive(Clone, Copy, Debug)]
+struct Dual {
+    v: C64,
+    d: C64,
+}
+
+impl Dual {
+    fn new(v: C64, d: C64) -> Self {
+        Self { v, d }
+    }
+    fn c(x: f64) -> Self {
+        Self::new(C64::new(x, 0.0), C64::new(0.0, 0.0))
+    }
+    fn sub(self, o: Self) -> Self {
+        Self::new(self.v - o.v, self.d - o.d)
+    }
+    fn mul(self, o: Self) -> Self {
+        Self::new(self.v * o.v, self.d * o.v + self.v * o.d)
+    }
+    fn div(self, o: Self) -> Self {
+        Self::new(self.v / o.v, (self.d * o.v - self.v * o.d) / (o.v * o.v))
+    }
+    fn scale(self, s: f64) -> Self {
+        Self::new(self.v * s, self.d * s)
+    }
+}
+
+/// disc_k F and its t-derivative for the monic F of degree n with coefficients
+/// a₀ … a_{n−1} and their derivatives. `None` for n < 2 (no discriminant zeros).
+pub fn discriminant(a: &[C64], da: &[C64], n: usize) -> Option<(C64, C64)> {
+    if !(2..=MAX_ORDER).contains(&n) {
+        return None;
+    }
+    // F: coefficients of k^n … k^0; F_k: of k^{n−1} … k^0.
+    let mut f = [Dual::c(0.0); MAX_ORDER + 1];
+    f[0] = Dual::c(1.0);
+    for p in 0..n {
+        f[n - p] = Dual::new(a[p], da[p]);
+    }
+    let mut fk = [Dual::c(0.0); MAX_ORDER];
+    for (i, slot) in fk.iter_mut().enumerate().take(n) {
+        // coefficient of k^{n−1−i} in F_k: (n − i) × coefficient of k^{n−i} in F
+        *slot = f[i].scale((n - i) as f64);
+    }
+    let size = 2 * n - 1;
+    let mut m = [[Dual::c(0.0); 2 * MAX_ORDER - 1]; 2 * MAX_ORDER - 1];
+    for r in 0..n - 1 {
+        for (i, fi) in f.iter().enumerate().take(n + 1) {
+            m[r][r + i] = *fi;
+        }
+    }
+    for r in 0..n {
+        for (i, gi) in fk.iter().enumerate().take(n) {
+            m[n - 1 + r][r + i] = *gi;
+        }
+    }
+    // det by Gaussian elimination with partial pivoting on the values
+    let mut det = Dual::c(1.0);
+    for k in 0..size {
+        let mut p = k;
+        for i in k + 1..size {
+            if m[i][k].v.norm() > m[p][k].v.norm() {
+                p = i;
+            }
+        }
+        if m[p][k].v == C64::new(0.0, 0.0) {
+            return Some((C64::new(0.0, 0.0), C64::new(0.0, 0.0)));
+        }
+        if p != k {
+            m.swap(p, k);
+            det = det.scale(-1.0);
+        }
+        let piv = m[k][k];
+        det = det.mul(piv);
+        for i in k + 1..size {
+            let fct = m[i][k].div(piv);
+            for j in k..size {
+                m[i][j] = m[i][j].sub(fct.mul(m[k][j]));
+            }
+        }
+    }
+    let sign = if (n * (n - 1) / 2) % 2 == 0 {
+        1.0
+    } else {
+        -1.0
+    };
+    let det = det.scale(sign);
+    (det.v.re.is_finite() && det.v.im.is_finite() && det.d.re.is_finite() && det.d.im.is_finite())
+        .then_some((det.v, det.d))
+}
+
+/// disc_k F(·, t) and d/dt at complex t.
+pub fn disc_at(dec: &Decoupler, t: C64) -> Option<(C64, C64)> {
+    let eq = dec.at::<C64>(t).ok()?;
+    discriminant(&eq.a, &eq.da, eq.n)
+}
+
+/// Newton on the discriminant from `t0`; `Some` only when converged.
+pub fn newton(dec: &Decoupler, t0: C64) -> Option<C64> {
+    let mut t = t0;
+    for _ in 0..80 {
+        let (d, dd) = disc_at(dec, t)?;
+        if d == C64::new(0.0, 0.0) {
+            return Some(t);
+        }
+        let mut step = d / dd;
+        if !(step.re.is_finite() && step.im.is_finite()) {
+            return None;
+        }
+        let s = step.norm();
+        if s > MAX_STEP {
+            step *= MAX_STEP / s;
+        }
+        t -= step;
+        if s <= 1e-13 * (1.0 + t.norm()) {
+            return Some(t);
+        }
+        if t.im.abs() > 3.0 * MAX_IM {
+            return None;
+        }
+    }
+    None
+}
+
+/// All roots of F(·, t) at complex t, matched to `pred`.
+pub fn roots_at(dec: &Decoupler, t: C64, pred: &Roots) -> Option<Roots> {
+    let eq = dec.at::<C64>(t).ok()?;
+    let n = eq.n;
+    let mut z = *pred;
+    if !roots::aberth(&eq.a, n, &mut z) {
+        z = roots::initial_guess(&eq.a, n);
+        if !roots::aberth(&eq.a, n, &mut z) {
+            return None;
+        }
+    }
+    Some(roots::match_to(pred, &z, n))
+}
+
+/// The roots followed from `from` (at t0) to t1 along the segment, sub-stepping where
+/// a root would move more than a third of the way to its nearest neighbour.
+fn follow(dec: &Decoupler, n: usize, t0: C64, from: &Roots, t1: C64, depth: u32) -> Option<Roots> {
+    let r = roots_at(dec, t1, from)?;
+    let mut ok = true;
+    for i in 0..n {
+        let mut sep = f64::INFINITY;
+        for j in 0..n {
+            if j != i {
+                sep = sep.min(roots::abs(from[i] - from[j]));
+            }
+        }
+        if roots::abs(r[i] - from[i]) > sep / 3.0 {
+            ok = false;
+        }
+    }
+    if ok || depth == 0 {
+        return Some(r);
+    }
+    let mid = 0.5 * (t0 + t1);
+    let rm = follow(dec, n, t0, from, mid, depth - 1)?;
+    follow(dec, n, mid, &rm, t1, depth - 1)
+}
+
+/// Roots on the real axis at x, in the grid's branch order.
+fn real_roots_at(dec: &Decoupler, s: &Samples, t: &[f64], x: f64) -> Option<Roots> {
+    let len = t.len();
+    if len == 0 {
+        return None;
+    }
+    let h = if len > 1 { t[1] - t[0] } else { 1.0 };
+    let j = (((x - t[0]) / h).round().max(0.0) as usize).min(len - 1);
+    let pred = s.roots[j]?;
+    if (x - t[j]).abs() < 1e-12 {
+        return Some(pred);
+    }
+    point_at(dec, x, &pred).map(|p| p.roots)
+}
+
+/// η and the pair for a zero t*: follows the roots up the vertical segment from the
+/// real axis. Returns (η, (a, b), double root).
+pub fn strength(
+    dec: &Decoupler,
+    s: &Samples,
+    t: &[f64],
+    tstar: C64,
+    panels: usize,
+) -> Option<(f64, (usize, usize), C64)> {
+    let n = s.n;
+    let x = tstar.re;
+    let y = tstar.im;
+    if !(y > 0.0) || n < 2 {
+        return None;
+    }
+    let r0 = real_roots_at(dec, s, t, x)?;
+    let smax = y.sqrt();
+    // nodes in σ, from √y (real axis) down to 0 (t*)
+    let mut nodes: Vec<(f64, f64)> = Vec::with_capacity(panels * 5);
+    let pw = smax / panels as f64;
+    for p in (0..panels).rev() {
+        let (lo, hi) = (p as f64 * pw, (p + 1) as f64 * pw);
+        for q in (0..5).rev() {
+            let sig = 0.5 * (lo + hi) + 0.5 * (hi - lo) * GL_X[q];
+            nodes.push((sig, 0.5 * (hi - lo) * GL_W[q]));
+        }
+    }
+    let at = |sig: f64| C64::new(x, y - sig * sig);
+    let mut path: Vec<Roots> = Vec::with_capacity(nodes.len());
+    let mut prev_t = C64::new(x, 0.0);
+    let mut prev = r0;
+    for &(sig, _) in &nodes {
+        let tt = at(sig);
+        let r = follow(dec, n, prev_t, &prev, tt, 12)?;
+        path.push(r);
+        prev = r;
+        prev_t = tt;
+    }
+    // at t* itself: the closest pair names the branches
+    let rstar = roots_at(dec, tstar, &prev)?;
+    let mut best = (0, 1);
+    let mut bd = f64::INFINITY;
+    for i in 0..n {
+        for j in i + 1..n {
+            let d = roots::abs(rstar[i] - rstar[j]);
+            if d < bd {
+                bd = d;
+                best = (i, j);
+            }
+        }
+    }
+    let (a, b) = best;
+    let kstar = 0.5 * (rstar[a] + rstar[b]);
+    // the sign of k_a − k_b: continuous in (k_a − k_b)/σ, starting from the real axis
+    let mut q_prev: Option<C64> = None;
+    let mut integral = C64::new(0.0, 0.0);
+    for (r, &(sig, w)) in path.iter().zip(&nodes) {
+        let mut d = r[a] - r[b];
+        let q = d / sig;
+        if let Some(qp) = q_prev
+            && (q - qp).norm() > (q + qp).norm()
+        {
+            d = -d;
+        }
+        q_prev = Some(d / sig);
+        integral += w * sig * d;
+    }
+    // ∫ (k_a − k_b)/2 dt with dt = −2iσ dσ from σ = √y to 0: i ∫₀^√y σ (k_a − k_b) dσ
+    let eta = (C64::new(0.0, 1.0) * integral).im.abs();
+    eta.is_finite().then_some((eta, (a, b), kstar))
+}
+
+/// Seeds for Newton from the local minima of the gaps along the real axis.
+fn seeds(s: &Samples, t: &[f64]) -> Vec<C64> {
+    let n = s.n;
+    let len = t.len();
+    let mut out = Vec::new();
+    for a in 0..n {
+        for b in a + 1..n {
+            let gap: Vec<Option<f64>> = s
+                .roots
+                .iter()
+                .map(|r| r.map(|r| roots::abs(r[a] - r[b])).filter(|g| g.is_finite()))
+                .collect();
+            for j in 1..len.saturating_sub(1) {
+                let (Some(g0), Some(g1), Some(g2)) = (gap[j - 1], gap[j], gap[j + 1]) else {
+                    continue;
+                };
+                if !(g1 < g0 && g1 <= g2) {
+                    continue;
+                }
+                let tm = t[j];
+                out.extend([0.3, 1.0, 2.5].map(|im| C64::new(tm, im)));
+                // quadratic through (k_a − k_b)² at j − m, j, j + m
+                for m in [1usize, 8, 32] {
+                    if j < m || j + m >= len {
+                        continue;
+                    }
+                    let sq = |jj: usize| s.roots[jj].map(|r| (r[a] - r[b]) * (r[a] - r[b]));
+                    let (Some(gm), Some(g0), Some(gp)) = (sq(j - m), sq(j), sq(j + m)) else {
+                        continue;
+                    };
+                    let hm = t[j + m] - t[j];
+                    // g(τ) ≈ g0 + c1 τ + c2 τ², τ = t − t_m
+                    let c1 = (gp - gm) / (2.0 * hm);
+                    let c2 = (gp - 2.0 * g0 + gm) / (2.0 * hm * hm);
+                    if c2.norm() == 0.0 {
+                        continue;
+                    }
+                    let disc = (c1 * c1 - 4.0 * c2 * g0).sqrt();
+                    for z in [(-c1 + disc) / (2.0 * c2), (-c1 - disc) / (2.0 * c2)] {
+                        let seed = C64::new(tm, 0.0) + z;
+                        if seed.re.is_finite()
+                            && seed.im.is_finite()
+                            && seed.im.abs() <= 2.0 * MAX_IM
+                        {
+                            out.push(C64::new(seed.re, seed.im.abs().max(1e-3)));
+                        }
+                    }
+                }
+            }
+        }
+    }
+    out
+}
+
+/// The complex turning points of a solved grid, sorted by Re t*.
+pub fn find(dec: &Decoupler, s: &Samples, ev: &Events, t: &[f64]) -> Vec<ComplexTurningPoint> {
+    let n = s.n;
+    let len = t.len();
+    if n < 2 || len < 3 {
+        return Vec::new();
+    }
+    let (t0, t1) = (t[0], t[len - 1]);
+    let mut found: Vec<C64> = Vec::new();
+    for seed in seeds(s, t) {
+        let Some(z) = newton(dec, seed) else { continue };
+        // a real polynomial's zeros come in conjugate pairs: report Im t* > 0
+        let z = if z.im < 0.0 { z.conj() } else { z };
+        if !(z.re >= t0 && z.re <= t1 && z.im > MIN_IM && z.im <= MAX_IM) {
+            continue;
+        }
+        if ev
+            .transitions
+            .iter()
+            .any(|tr| (C64::new(tr.point.t, 0.0) - z).norm() < 1e-6)
+        {
+            continue;
+        }
+        if found
+            .iter()
+            .any(|w| (w - z).norm() <= 1e-6 * (1.0 + z.norm()))
+        {
+            continue;
+        }
+        found.push(z);
+    }
+    found.sort_by(|a, b| a.re.total_cmp(&b.re));
+    found
+        .into_iter()
+        .filter_map(|z| {
+            let (eta, branches, root) = strength(dec, s, t, z, ETA_PANELS)?;
+            Some(ComplexTurningPoint {
+                t: z,
+                root,
+                eta,
+                branches,
+            })
+        })
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn sylvester_discriminant_equals_the_product_of_root_differences() {
+        // F = (k − r₀)(k − r₁)(k − r₂)(k − r₃) with complex roots
+        let r = [
+            C64::new(-0.3, 0.2),
+            C64::new(0.7, -0.1),
+            C64::new(-1.2, 0.5),
+            C64::new(0.1, 1.1),
+        ];
+        for n in 2..=4 {
+            // coefficients of the monic polynomial, ascending
+            let mut c = vec![C64::new(1.0, 0.0)];
+            for &ri in &r[..n] {
+                let mut next = vec![C64::new(0.0, 0.0); c.len() + 1];
+                for (p, &cp) in c.iter().enumerate() {
+                    next[p + 1] += cp;
+                    next[p] -= ri * cp;
+                }
+                c = next;
+            }
+            let a: Vec<C64> = c[..n].to_vec();
+            let zero = vec![C64::new(0.0, 0.0); n];
+            let (d, _) = discriminant(&a, &zero, n).unwrap();
+            let mut want = C64::new(1.0, 0.0);
+            for i in 0..n {
+                for j in i + 1..n {
+                    want *= (r[i] - r[j]) * (r[i] - r[j]);
+                }
+            }
+            assert!(
+                (d - want).norm() < 1e-12 * want.norm().max(1.0),
+                "n={n}: {d} vs {want}"
+            );
+        }
+    }
+
+    #[test]
+    fn discriminant_derivative_matches_a_difference_quotient() {
+        let a = [C64::new(0.3, 0.1), C64::new(-0.2, 0.4), C64::new(0.5, -0.3)];
+        let da = [C64::new(0.7, -0.2), C64::new(0.1, 0.3), C64::new(-0.4, 0.6)];
+        let (_, dd) = discriminant(&a, &da, 3).unwrap();
+        let h = 1e-6;
+        let shift = |s: f64| -> C64 {
+            let b: Vec<C64> = a.iter().zip(&da).map(|(x, y)| x + y * s).collect();
+            discriminant(&b, &[C64::new(0.0, 0.0); 3], 3).unwrap().0
+        };
+        let fd = (shift(h) - shift(-h)) / (2.0 * h);
+        assert!((dd - fd).norm() < 1e-8, "{dd} vs {fd}");
+    }
+}
