@@ -168,16 +168,36 @@ pub(super) fn basis(s: &Samples, j: usize, i: usize, n: usize) -> Option<[C64; M
 /// The composite's terms c_i A_i(t_j) e^{τ_i(t_j) − τ_i(t_ref)}.
 pub(super) fn terms(sol: &Solution, c: &[C64], j: usize, jr: usize) -> Option<[C64; MAX_ORDER]> {
     let mut e = [C64::new(0.0, 0.0); MAX_ORDER];
-    for i in 0..sol.order {
+    for (i, ei) in e.iter_mut().enumerate().take(sol.order) {
         let a = sol.amplitudes.get(j)?.get(i).copied().flatten()?;
         let tau = sol.clocks.get(j)?.get(i).copied().flatten()?;
         let tr = sol.clocks.get(jr)?.get(i).copied().flatten()?;
-        e[i] = c.get(i)? * a * (tau - tr).exp();
+        *ei = c.get(i)? * a * (tau - tr).exp();
     }
     e.iter()
         .take(sol.order)
         .all(|z| z.re.is_finite() && z.im.is_finite())
         .then_some(e)
+}
+
+/// The approximation's y, y', … at sample j: Re Σ c_i A_i e^{τ_i − τ_i(t_ref)} B_{m,i}.
+pub(super) fn output_derivatives(
+    sol: &Solution,
+    s: &Samples,
+    c: &[C64],
+    j: usize,
+    jr: usize,
+) -> Option<[f64; MAX_ORDER]> {
+    let n = sol.order;
+    let e = terms(sol, c, j, jr)?;
+    let mut y = [0.0; MAX_ORDER];
+    for (i, ei) in e.iter().enumerate().take(n) {
+        let b = basis(s, j, i, n)?;
+        for (ym, bm) in y.iter_mut().zip(&b).take(n) {
+            *ym += (ei * bm).re;
+        }
+    }
+    y.iter().all(|v| v.is_finite()).then_some(y)
 }
 
 /// The c_i at sample j from the output's derivatives there.
@@ -246,14 +266,7 @@ pub fn fill(
             Some(init.x0)
         } else {
             seg.as_ref().and_then(|(c, jr)| {
-                let e = terms(sol, c, ja, *jr)?;
-                let mut y = [0.0; MAX_ORDER];
-                for i in 0..n {
-                    let b = basis(s, ja, i, n)?;
-                    for m in 0..n {
-                        y[m] += (e[i] * b[m]).re;
-                    }
-                }
+                let y = output_derivatives(sol, s, c, ja, *jr)?;
                 let xs = solve_small(dec.observability(t[ja]), y, n)?;
                 let mut x = [0.0; 4];
                 for (k, &i) in idx.iter().enumerate() {

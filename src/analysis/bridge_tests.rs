@@ -289,14 +289,7 @@ fn leaving_and_reentering_the_composite_at_one_instant_is_the_identity() {
     let smp = samples::Samples::compute(&dec, &sol.t).unwrap();
     let n = sol.order;
     for j in [150usize, 700, 1400] {
-        let e = bridge::terms(&sol, &sol.c_composite, j, 0).unwrap();
-        let mut y = [0.0; 4];
-        for i in 0..n {
-            let b = bridge::basis(&smp, j, i, n).unwrap();
-            for m in 0..n {
-                y[m] += (e[i] * b[m]).re;
-            }
-        }
+        let y = bridge::output_derivatives(&sol, &smp, &sol.c_composite, j, 0).unwrap();
         let c = bridge::refit(&sol, &smp, j, &y).unwrap();
         for jj in [j, j + 37, j + 300] {
             let old: f64 = bridge::terms(&sol, &sol.c_composite, jj, 0).unwrap()[..n]

@@ -131,14 +131,15 @@ pub fn discriminant(a: &[C64], da: &[C64], n: usize) -> Option<(C64, C64)> {
         }
         let piv = m[k][k];
         det = det.mul(piv);
-        for i in k + 1..size {
-            let fct = m[i][k].div(piv);
-            for j in k..size {
-                m[i][j] = m[i][j].sub(fct.mul(m[k][j]));
+        let pivot_row = m[k];
+        for row in m[k + 1..size].iter_mut() {
+            let fct = row[k].div(piv);
+            for (x, &pk) in row[k..size].iter_mut().zip(&pivot_row[k..size]) {
+                *x = x.sub(fct.mul(pk));
             }
         }
     }
-    let sign = if (n * (n - 1) / 2) % 2 == 0 {
+    let sign = if (n * (n - 1) / 2).is_multiple_of(2) {
         1.0
     } else {
         -1.0
@@ -246,7 +247,7 @@ pub fn strength(
     let n = s.n;
     let x = tstar.re;
     let y = tstar.im;
-    if !(y > 0.0) || n < 2 {
+    if y.is_nan() || y <= 0.0 || n < 2 {
         return None;
     }
     let r0 = real_roots_at(dec, s, t, x)?;
