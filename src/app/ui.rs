@@ -7,8 +7,11 @@ use super::settings::Settings;
 use super::solver::{SolverHandle, WakeFn};
 use super::state::{Cursor, Document, Results, index_at};
 use super::views_panel::{self, Frame, Views};
+use crate::analysis::Solution;
 use crate::model::{Derivative, Dof, Output, Rational, VelocityLaw};
+use crate::render::{Figure, FigureView};
 use crate::scenario::{InitialCondition, Scenario};
+use crate::views::{self, View, ViewOptions};
 use egui::{Color32, Key, KeyboardShortcut, Modifiers, RichText, Slider, SliderClamping, Ui};
 use std::path::PathBuf;
 use std::sync::Arc;
@@ -43,6 +46,8 @@ pub struct Explorer {
     pub solver: SolverHandle,
     pub settings: Settings,
     pub views: Views,
+    /// Pan/zoom/orbit of the wgpu-rendered views.
+    pub figures: FigureViews,
     pub help_open: bool,
     dialogs: Dialogs,
     /// The scenario last handed to the solver (edits are detected against it).
@@ -68,6 +73,7 @@ impl Explorer {
             solver: SolverHandle::spawn(wake.clone()),
             settings,
             views: Views::default(),
+            figures: FigureViews::default(),
             help_open: false,
             dialogs: Dialogs::new(wake),
             sent: None,
@@ -201,9 +207,71 @@ impl Explorer {
             },
             DialogPurpose::SaveAs => self.save_to(path),
             DialogPurpose::ExportJson | DialogPurpose::ExportCsv => self.export_to(purpose, &path),
-            DialogPurpose::ExportPng => {
-                self.set_note("PNG export needs the wgpu renderer (not built yet)", true)
-            }
+            DialogPurpose::ExportPng => self.export_png(&path),
+        }
+    }
+
+    /// The figure of one view of `sol` with the explorer's cursor, the pinned result
+    /// overlaid dimmed.
+    fn figure_of(&self, sol: &Solution, pinned: Option<&Solution>, view: View) -> Figure {
+        let opts = ViewOptions {
+            cursor_t: Some(self.cursor.t),
+            impulse_grid: 100,
+            ..Default::default()
+        };
+        // Compact forms for the window's panels: no figure title (the window title
+        // names the scenario), output and error strips only (V(t) has its own panel),
+        // the mode surface without the literal Fig. 1 beside it.
+        let mut fig = match view {
+            View::Response => Figure {
+                panels: views::response_panels(sol, &opts, [0.0, 0.0, 1.0, 1.0], false),
+                title: None,
+            },
+            View::Surface => Figure {
+                panels: vec![crate::render::Panel {
+                    rect: [0.0, 0.0, 1.0, 1.0],
+                    content: crate::render::PanelContent::Surface3D(Box::new(views::mode_surface(
+                        sol, &opts,
+                    ))),
+                }],
+                title: None,
+            },
+            View::All => views::figure(sol, view, &opts),
+            _ => Figure {
+                title: None,
+                ..views::figure(sol, view, &opts)
+            },
+        };
+        if let Some(p) = pinned {
+            views::overlay_pinned(&mut fig, p, view);
+        }
+        fig
+    }
+
+    /// Renders the four views (`vtol render --view all`) of the current result to a
+    /// PNG on a thread of its own, with its own headless device.
+    fn export_png(&mut self, path: &std::path::Path) {
+        let Some(sol) = self.results.current.clone() else {
+            self.set_note("nothing to export yet", true);
+            return;
+        };
+        let fig = self.figure_of(&sol, None, View::All);
+        let path = path.to_path_buf();
+        let spawned = std::thread::Builder::new()
+            .name("vtol-png-export".into())
+            .spawn(move || {
+                let opts = crate::render::ImageOptions {
+                    sample_count: 4,
+                    ..Default::default()
+                };
+                match crate::render::render_to_png(&fig, &opts, &path) {
+                    Ok(()) => log::info!("wrote {}", path.display()),
+                    Err(e) => log::error!("PNG export to {} failed: {e}", path.display()),
+                }
+            });
+        match spawned {
+            Ok(_) => self.set_note("exporting PNG in the background…", false),
+            Err(e) => self.set_note(format!("cannot start the PNG export: {e}"), true),
         }
     }
 
@@ -375,7 +443,7 @@ impl Explorer {
                     self.export_dialog(DialogPurpose::ExportCsv);
                     ui.close();
                 }
-                ui.add_enabled(false, egui::Button::new("Export PNG…"))
+                ui.add_enabled(true, egui::Button::new("Export PNG…"))
                     .on_disabled_hover_text("needs the wgpu renderer, which is not merged yet");
             });
             ui.menu_button("View", |ui| {
@@ -383,6 +451,8 @@ impl Explorer {
                 ui.checkbox(&mut l.show_locus, "Root locus");
                 ui.checkbox(&mut l.show_response, "Response");
                 ui.checkbox(&mut l.show_velocity, "Velocity V(t)");
+                ui.checkbox(&mut l.show_surface, "Extended space (Fig. 1)");
+                ui.checkbox(&mut l.show_impulse, "Variable impulse response (Fig. 11)");
                 ui.checkbox(&mut l.show_locus_3d, "Locus in (σ, ω, t)");
                 ui.checkbox(&mut l.show_aircraft, "Aircraft");
                 ui.separator();
@@ -883,6 +953,8 @@ impl Explorer {
         enum V {
             Locus,
             Response,
+            Surface,
+            Impulse,
             Velocity,
             Locus3d,
             Aircraft,
@@ -898,6 +970,12 @@ impl Explorer {
                 l.show_response,
                 V::Response,
                 "Response — exact and approximations",
+            ),
+            (l.show_surface, V::Surface, "Extended space (Fig. 1)"),
+            (
+                l.show_impulse,
+                V::Impulse,
+                "Variable impulse response (Fig. 11)",
             ),
             (l.show_locus_3d, V::Locus3d, "Locus in (σ, ω, t)"),
             (l.show_aircraft, V::Aircraft, "Aircraft (side view)"),
@@ -930,9 +1008,21 @@ impl Explorer {
                 ui.new_child(egui::UiBuilder::new().max_rect(rect).id_salt(("view", n)));
             child.label(RichText::new(title).small().strong());
             match v {
-                V::Locus => views_panel::locus_view(&mut child, &mut self.views.locus, &frame),
+                V::Locus => {
+                    let fig = self.figure_of(&sol, pinned.as_deref(), View::Locus);
+                    figure_widget(&mut child, &fig, &mut self.figures.locus, &sol, true);
+                }
                 V::Response => {
-                    views_panel::response_view(&mut child, &mut self.views.response, &frame)
+                    let fig = self.figure_of(&sol, pinned.as_deref(), View::Response);
+                    figure_widget(&mut child, &fig, &mut self.figures.response, &sol, false);
+                }
+                V::Surface => {
+                    let fig = self.figure_of(&sol, pinned.as_deref(), View::Surface);
+                    figure_widget(&mut child, &fig, &mut self.figures.surface, &sol, false);
+                }
+                V::Impulse => {
+                    let fig = self.figure_of(&sol, pinned.as_deref(), View::Impulse);
+                    figure_widget(&mut child, &fig, &mut self.figures.impulse, &sol, false);
                 }
                 V::Velocity => {
                     views_panel::velocity_view(&mut child, &mut self.views.velocity, &frame)
@@ -1254,5 +1344,62 @@ mod tests {
                 .starts_with("t,velocity")
         );
         std::fs::remove_dir_all(&dir).unwrap();
+    }
+}
+
+/// View state of each wgpu-rendered figure.
+#[derive(Clone, Debug, Default)]
+pub struct FigureViews {
+    pub locus: FigureView,
+    pub response: FigureView,
+    pub surface: FigureView,
+    pub impulse: FigureView,
+}
+
+/// Paints a figure with the renderer's widget (the same code path as
+/// `vtol render`), and for the locus a hover read-out of the nearest root:
+/// t, σ, ω, ζ and ωn = |k|.
+fn figure_widget(ui: &mut Ui, fig: &Figure, view: &mut FigureView, sol: &Solution, locus: bool) {
+    let rect = ui.available_rect_before_wrap();
+    let response = crate::render::paint_figure(ui, rect, fig, view);
+    if !locus {
+        return;
+    }
+    let Some(pos) = response.hover_pos() else {
+        return;
+    };
+    let Some(lay) = crate::render::figure::panel_layout(rect, fig, 0, view) else {
+        return;
+    };
+    let tr = &lay.transform;
+    let mut best: Option<(f64, usize, usize)> = None;
+    for (j, r) in sol.roots.iter().enumerate() {
+        let Some(r) = r else { continue };
+        for (i, k) in r.iter().enumerate() {
+            let s = tr.to_screen([k.re, k.im]);
+            let d = (s[0] - f64::from(pos.x)).powi(2) + (s[1] - f64::from(pos.y)).powi(2);
+            if best.is_none_or(|b| d < b.0) {
+                best = Some((d, j, i));
+            }
+        }
+    }
+    if let Some((d, j, i)) = best
+        && d < 64.0
+        && let Some(r) = &sol.roots[j]
+    {
+        let k = r[i];
+        let wn = k.norm();
+        let zeta = if wn > 0.0 { -k.re / wn } else { 0.0 };
+        let text = format!(
+            "branch {i}, t = {:.3} s\nσ = {:.4} 1/s, ω = {:.4} rad/s\nζ = {:.3}, ωn = {:.4} rad/s",
+            sol.t[j], k.re, k.im, zeta, wn
+        );
+        egui::Tooltip::always_open(
+            ui.ctx().clone(),
+            ui.layer_id(),
+            ui.scope_id().with("locus-hover"),
+            egui::PopupAnchor::Pointer,
+        )
+        .show(|ui| ui.label(text));
     }
 }

@@ -137,11 +137,25 @@ impl App {
             self.ctx.clone(),
             config,
             false,
-            RendererOptions::default(),
+            // the surface pipeline of the extended-space view needs a depth buffer
+            RendererOptions {
+                depth_stencil_format: Some(crate::render::DEPTH_FORMAT),
+                ..RendererOptions::default()
+            },
         ));
         pollster::block_on(painter.set_window(ViewportId::ROOT, Some(window.clone())))
             .map_err(|e| WindowError::NoAdapter(e.to_string()))?;
         if let Some(rs) = painter.render_state() {
+            // the wgpu renderers of the views, once, into egui-wgpu's callback resources
+            crate::render::install(
+                &mut rs.renderer.write(),
+                &rs.device,
+                crate::render::TargetFormat {
+                    color: rs.target_format,
+                    depth: Some(crate::render::DEPTH_FORMAT),
+                    sample_count: 1,
+                },
+            );
             let info = rs.adapter.get_info();
             log::info!("GPU adapter: {} ({:?})", info.name, info.backend);
             // wgpu panics on uncaptured errors by default; log them instead.

@@ -41,7 +41,11 @@ impl TargetFormat {
         const ENCODE: [(&str, f64); 1] = [("SRGB_ENCODE", 1.0)];
         const LINEAR: [(&str, f64); 1] = [("SRGB_ENCODE", 0.0)];
         wgpu::PipelineCompilationOptions {
-            constants: if self.color.is_srgb() { &LINEAR } else { &ENCODE },
+            constants: if self.color.is_srgb() {
+                &LINEAR
+            } else {
+                &ENCODE
+            },
             ..Default::default()
         }
     }

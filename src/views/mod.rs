@@ -154,6 +154,51 @@ pub fn figure(sol: &Solution, view: View, opts: &ViewOptions) -> Figure {
     Figure { panels, title }
 }
 
+/// Overlays a pinned result, dimmed, on a view of the live one: its root branches
+/// on the locus, its exact response on the response strip.
+pub fn overlay_pinned(fig: &mut Figure, pinned: &Solution, view: View) {
+    use crate::render::{LineSeries, PanelContent};
+    let grey = Color::rgb(150, 150, 150).with_alpha(170);
+    let Some(first) = fig.panels.first_mut() else {
+        return;
+    };
+    let PanelContent::Plot2D(plot) = &mut first.content else {
+        return;
+    };
+    match view {
+        View::Locus | View::All => {
+            for (i, b) in pinned.locus.iter().enumerate() {
+                let pts = b
+                    .points
+                    .iter()
+                    .map(|p| p.map_or([f64::NAN, f64::NAN], |(_, k)| [k.re, k.im]))
+                    .collect();
+                let mut l = LineSeries::new(pts, grey).width(1.5);
+                if i == 0 {
+                    l.label = Some("pinned result".into());
+                }
+                plot.lines.insert(0, l);
+            }
+        }
+        View::Response => {
+            let pts = pinned
+                .t
+                .iter()
+                .zip(&pinned.responses.exact)
+                .map(|(&t, &y)| [t, y])
+                .collect();
+            plot.lines.insert(
+                0,
+                LineSeries::new(pts, grey)
+                    .width(2.0)
+                    .dash(&[6.0, 4.0])
+                    .label("pinned result (exact)"),
+            );
+        }
+        _ => {}
+    }
+}
+
 /// The sample index nearest to t.
 pub fn sample_at(sol: &Solution, t: f64) -> Option<usize> {
     if sol.t.is_empty() {
