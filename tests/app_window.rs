@@ -142,24 +142,28 @@ fn explorer_window_shows_the_views() {
         "only {differing} of {total} sampled pixels are not background"
     );
 
-    // The root-locus panel (top left of the view area, right of the editor) has
-    // branch colours: the orange and blue of views_panel::BRANCH_COLOURS.
-    let near = |p: [u8; 3], q: [u8; 3]| {
-        p.iter()
-            .zip(q)
-            .all(|(a, b)| (*a as i32 - b as i32).abs() <= 40)
-    };
-    let (mut orange, mut blue) = (0, 0);
-    for y in (h / 12)..(h / 2) {
-        for x in (w / 4)..(w * 5 / 8) {
+    // The root-locus panel (top left of the view area, right of the editor) is
+    // drawn by the wgpu renderer: a white plot with time-coloured (viridis) branches.
+    let (mut white, mut coloured, mut region) = (0usize, 0usize, 0usize);
+    for y in (h / 12)..(h / 3) {
+        for x in (w / 3)..(w * 5 / 8) {
             let p = at(x, y);
-            orange += near(p, [255, 140, 0]) as usize;
-            blue += near(p, [60, 170, 255]) as usize;
+            region += 1;
+            if p.iter().all(|&c| c >= 245) {
+                white += 1;
+            }
+            let (mx, mn) = (
+                *p.iter().max().unwrap() as i32,
+                *p.iter().min().unwrap() as i32,
+            );
+            if mx - mn > 60 {
+                coloured += 1;
+            }
         }
     }
     assert!(
-        orange > 100 && blue > 100,
-        "locus colours in the locus panel: orange {orange}, blue {blue}"
+        white * 5 > region && coloured > 300,
+        "locus panel: {white} white and {coloured} coloured of {region} pixels"
     );
     let _ = std::fs::remove_dir_all(&dir);
 }

@@ -272,7 +272,13 @@ pub fn layout_plot(
     });
     // A legend column wider than this share of the panel would squeeze the data;
     // then the legend goes inside the plot, in the corner with the least data.
-    let legend_inside = legend_w > 0.35 * (px1 - px0);
+    // (stacked strips with a shared legend column keep it outside a little longer)
+    let share = if plot.legend_width.is_some() {
+        0.45
+    } else {
+        0.35
+    };
+    let legend_inside = legend_w > share * (px1 - px0);
     let column_w = if legend_inside { 0.0 } else { legend_w };
     let mut right = px1 - 10.0 - column_w - colorbar_w;
     if right - left < 40.0 {
