@@ -127,33 +127,11 @@ impl LinearModel {
         a
     }
 
-    /// A(t) values only, for the integrator's right-hand side.
+    /// A(t) values only, for the integrator's right-hand side: the same
+    /// construction on one-term jets.
     pub fn a_value(&self, t: f64) -> [[f64; 4]; 4] {
-        let v = self.law.eval_f64(t);
-        let d = |k: D| self.derivatives.get(k).eval_f64(v);
-        let mut a = [[0.0; 4]; 4];
-        a[U][U] = d(D::Xu);
-        a[U][THETA] = -self.g;
-        a[THETA][Q] = 1.0;
-        a[W][W] = d(D::Zw);
-        match self.dof {
-            Dof::Two => {
-                a[Q][U] = d(D::Mu);
-                a[Q][Q] = d(D::Mq);
-            }
-            Dof::Three => {
-                let zu = d(D::Zu);
-                let zw = a[W][W];
-                let mwd = d(D::Mwdot);
-                a[U][W] = d(D::Xw);
-                a[W][U] = zu;
-                a[W][Q] = v;
-                a[Q][U] = d(D::Mu) + mwd * zu;
-                a[Q][W] = d(D::Mw) + mwd * zw;
-                a[Q][Q] = d(D::Mq) + mwd * v;
-            }
-        }
-        a
+        let a = self.a_jet::<f64, 1>(t);
+        std::array::from_fn(|i| std::array::from_fn(|j| a[i][j].value()))
     }
 }
 
@@ -185,13 +163,27 @@ mod tests {
             },
             derivatives,
         };
-        let aj = m.a_jet::<f64, 3>(4.0);
+        // entries against the equations in the module doc, by hand at t = 4 s
         let av = m.a_value(4.0);
-        for i in 0..4 {
-            for j in 0..4 {
-                assert!((aj[i][j].value() - av[i][j]).abs() < 1e-14, "{i},{j}");
-            }
-        }
+        let v = 600.0 / 14.0;
+        let zu = -0.25 * v / (10.0 + v);
+        let zw = -0.1 - 0.004 * v;
+        assert!((av[U][U] + 0.2).abs() < 1e-15);
+        assert!((av[U][W] - 0.0).abs() < 1e-15, "X_w left out is zero");
+        assert!((av[W][U] - zu).abs() < 1e-14);
+        assert!(
+            (av[Q][U] - (-0.001 * zu)).abs() < 1e-15,
+            "M_u = 0 plus M_ẇ Z_u"
+        );
+        assert!((av[Q][W] - (-0.001 * zw)).abs() < 1e-15);
+        assert!(
+            (av[Q][Q] - (-0.001 * v)).abs() < 1e-14,
+            "M_q = 0 plus M_ẇ V"
+        );
+        // the jet's first derivative of Z_u: −0.25·10 V'/(10+V)², V' = 1500/(10+t)²
+        let aj = m.a_jet::<f64, 3>(4.0);
+        let v1 = 1500.0 / 196.0;
+        assert!((aj[W][U].derivative(1) - (-2.5 * v1 / (10.0 + v).powi(2))).abs() < 1e-14);
         // w' = … + V q with V = 150·4/14
         assert!((av[W][Q] - 600.0 / 14.0).abs() < 1e-12);
     }
