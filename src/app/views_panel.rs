@@ -23,10 +23,6 @@ pub const BRANCH_COLOURS: [Color32; 4] = [
 pub const EXACT_COLOUR: Color32 = Color32::from_rgb(250, 250, 250);
 pub const CURSOR_COLOUR: Color32 = Color32::from_rgb(255, 220, 60);
 const FROZEN_COLOUR: Color32 = Color32::from_rgb(120, 200, 255);
-const FAST_COLOUR: Color32 = Color32::from_rgb(170, 170, 170);
-const COMPOSITE_COLOUR: Color32 = Color32::from_rgb(255, 90, 90);
-const GAMMA1_COLOUR: Color32 = Color32::from_rgb(200, 120, 255);
-const TRANSITION_COLOUR: Color32 = Color32::from_rgb(255, 255, 255);
 const PIN_ALPHA: f32 = 0.3;
 
 /// Axis-aligned data bounds.
@@ -301,86 +297,6 @@ fn view_rect(ui: &mut Ui) -> (Rect, Response) {
     (rect, resp)
 }
 
-/// Root locus in the complex plane: branches, transition points, roots at t.
-pub fn locus_view(ui: &mut Ui, view: &mut PlotView, f: &Frame) {
-    let (rect, resp) = view_rect(ui);
-    let all: Vec<Complex64> = f
-        .sol
-        .locus
-        .iter()
-        .flat_map(|b| b.points.iter().flatten().map(|p| p.1))
-        .collect();
-    let auto = match (
-        robust_range(all.iter().map(|k| k.re).collect()),
-        robust_range(all.iter().map(|k| k.im).collect()),
-    ) {
-        (Some(x), Some(y)) => Bounds { x, y }.padded(0.08),
-        _ => Bounds {
-            x: (-1.0, 1.0),
-            y: (-1.0, 1.0),
-        },
-    };
-    let b = view.interact(ui, &resp, rect, auto);
-    axes(ui, rect, &b, "σ (1/s)", "ω (rad/s)");
-    let p = ui.painter_at(rect);
-    let mut hover = Hover::new(&resp);
-    let draw = |sol: &Solution, pinned: bool, hover: &mut Hover| {
-        for (i, branch) in sol.locus.iter().enumerate() {
-            let c = BRANCH_COLOURS[i % BRANCH_COLOURS.len()];
-            let c = if pinned { dim(c) } else { c };
-            let mut seg: Vec<Pos2> = Vec::new();
-            for pt in &branch.points {
-                match pt {
-                    Some((t, k)) if k.re.is_finite() && k.im.is_finite() => {
-                        let s = b.screen_of(rect, k.re, k.im);
-                        if !pinned {
-                            hover.offer(s, || {
-                                format!("branch {i}, t = {t:.3} s\n{}", describe_root(*k))
-                            });
-                        }
-                        seg.push(s);
-                    }
-                    _ => flush(&p, &mut seg, c, 2.0),
-                }
-            }
-            flush(&p, &mut seg, c, 2.0);
-        }
-    };
-    if let Some(pin) = f.pinned {
-        draw(pin, true, &mut hover);
-    }
-    draw(f.sol, false, &mut hover);
-    for tp in &f.sol.transition_points {
-        let s = b.screen_of(rect, tp.root.re, tp.root.im);
-        p.circle_stroke(s, 6.0, Stroke::new(1.5, TRANSITION_COLOUR));
-        hover.offer(s, || {
-            format!(
-                "transition point, t = {:.3} s ({})\n{}",
-                tp.t,
-                if tp.real_to_complex {
-                    "real pair → complex pair"
-                } else {
-                    "complex pair → real pair"
-                },
-                describe_root(tp.root)
-            )
-        });
-    }
-    if let Some(Some(roots)) = f.sol.roots.get(f.idx) {
-        for (i, k) in roots.iter().enumerate() {
-            if k.re.is_finite() && k.im.is_finite() {
-                let s = b.screen_of(rect, k.re, k.im);
-                p.circle_filled(s, 5.0, BRANCH_COLOURS[i % BRANCH_COLOURS.len()]);
-                p.circle_stroke(s, 5.0, Stroke::new(1.5, CURSOR_COLOUR));
-                hover.offer(s, || {
-                    format!("root {i} at t = {:.3} s\n{}", f.t, describe_root(*k))
-                });
-            }
-        }
-    }
-    hover.show(resp);
-}
-
 fn flush(p: &egui::Painter, seg: &mut Vec<Pos2>, c: Color32, w: f32) {
     if seg.len() >= 2 {
         p.add(Shape::line(std::mem::take(seg), Stroke::new(w, c)));
@@ -392,140 +308,20 @@ fn flush(p: &egui::Painter, seg: &mut Vec<Pos2>, c: Color32, w: f32) {
 /// A time series with gaps.
 struct Trace<'a> {
     name: &'static str,
-    colour: Color32,
     values: TraceValues<'a>,
 }
 
 enum TraceValues<'a> {
     Plain(&'a [f64]),
-    Gappy(&'a [Option<f64>]),
 }
 
 impl TraceValues<'_> {
     fn get(&self, j: usize) -> Option<f64> {
         match self {
             TraceValues::Plain(v) => v.get(j).copied(),
-            TraceValues::Gappy(v) => v.get(j).copied().flatten(),
         }
         .filter(|x| x.is_finite())
     }
-}
-
-fn traces<'a>(sol: &'a Solution, l: &Layout) -> Vec<Trace<'a>> {
-    let r = &sol.responses;
-    let mut v = vec![Trace {
-        name: "exact",
-        colour: EXACT_COLOUR,
-        values: TraceValues::Plain(&r.exact),
-    }];
-    for (on, name, colour, values) in [
-        (l.show_frozen, "frozen", FROZEN_COLOUR, &r.frozen),
-        (l.show_fast, "fast", FAST_COLOUR, &r.fast),
-        (
-            l.show_composite,
-            "composite",
-            COMPOSITE_COLOUR,
-            &r.composite,
-        ),
-        (
-            l.show_composite_gamma1,
-            "composite γ=1",
-            GAMMA1_COLOUR,
-            &r.composite_gamma1,
-        ),
-    ] {
-        if on {
-            v.push(Trace {
-                name,
-                colour,
-                values: TraceValues::Gappy(values),
-            });
-        }
-    }
-    v
-}
-
-/// The output's responses against t, with the time cursor.
-pub fn response_view(ui: &mut Ui, view: &mut PlotView, f: &Frame) {
-    let (rect, resp) = view_rect(ui);
-    let sol = f.sol;
-    let x = match f.demo {
-        Some(d) => d.window,
-        None => (
-            *sol.t.first().unwrap_or(&0.0),
-            *sol.t.last().unwrap_or(&1.0),
-        ),
-    };
-    let in_x: Vec<f64> = sol
-        .t
-        .iter()
-        .zip(&sol.responses.exact)
-        .filter(|(t, _)| **t >= x.0 && **t <= x.1)
-        .map(|(_, y)| *y)
-        .collect();
-    let (lo, hi) = in_x
-        .iter()
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), y| {
-            (a.min(*y), b.max(*y))
-        });
-    let y = if lo.is_finite() && hi > lo {
-        (lo, hi)
-    } else {
-        (lo.min(0.0) - 1.0, hi.max(0.0) + 1.0)
-    };
-    let mut auto = Bounds { x, y }.padded(0.05);
-    auto.x = x;
-    if f.demo.is_some() {
-        // Room for the composite's blow-up beside the exact response.
-        auto = Bounds { x, y }.padded(1.0);
-        auto.x = x;
-    }
-    // A demo overrides the view until it ends.
-    let b = if f.demo.is_some() {
-        view.bounds = None;
-        auto
-    } else {
-        view.interact(ui, &resp, rect, auto)
-    };
-    let unit = sol.output.map(|o| o.unit()).unwrap_or("");
-    let name = sol.output.map(|o| o.name()).unwrap_or("y");
-    axes(ui, rect, &b, "t (s)", &format!("{name} ({unit})"));
-    let p = ui.painter_at(rect);
-    let mut hover = Hover::new(&resp);
-    if let Some(pin) = f.pinned {
-        for tr in traces(pin, f.layout) {
-            draw_trace(&p, rect, &b, &pin.t, &tr, dim(tr.colour), None);
-        }
-    }
-    for tr in traces(sol, f.layout) {
-        draw_trace(&p, rect, &b, &sol.t, &tr, tr.colour, Some(&mut hover));
-    }
-    for tp in &sol.transition_points {
-        let s = b.screen_of(rect, tp.t, b.y.0);
-        p.line_segment(
-            [pos2(s.x, rect.top()), pos2(s.x, rect.bottom())],
-            Stroke::new(1.0, TRANSITION_COLOUR.gamma_multiply(0.4)),
-        );
-    }
-    cursor_line(&p, rect, &b, f.t);
-    // Legend with the values at the cursor.
-    let mut y0 = rect.top() + 18.0;
-    for tr in traces(sol, f.layout) {
-        let v = tr
-            .values
-            .get(f.idx)
-            .map(|v| format!("{v:.4}"))
-            .unwrap_or_else(|| "—".into());
-        p.text(
-            pos2(rect.right() - 6.0, y0),
-            Align2::RIGHT_TOP,
-            format!("{} {v}", tr.name),
-            FontId::proportional(11.0),
-            tr.colour,
-        );
-        y0 += 14.0;
-    }
-    hover.show(resp);
 }
 
 fn draw_trace(
@@ -578,13 +374,11 @@ pub fn velocity_view(ui: &mut Ui, view: &mut PlotView, f: &Frame) {
     let mut hover = Hover::new(&resp);
     let tr = Trace {
         name: "V",
-        colour: FROZEN_COLOUR,
         values: TraceValues::Plain(&sol.velocity),
     };
     if let Some(pin) = f.pinned {
         let ptr = Trace {
             name: "V",
-            colour: FROZEN_COLOUR,
             values: TraceValues::Plain(&pin.velocity),
         };
         draw_trace(&p, rect, &b, &pin.t, &ptr, dim(FROZEN_COLOUR), None);
