@@ -297,54 +297,128 @@ pub fn initial_guess(a: &[C64], n: usize) -> Roots {
     z
 }
 
-/// Newton from each prediction (one root of each conjugate pair, the other by
-/// symmetry). Accepted only if every root converged, stayed within a third of the
-/// distance to the nearest other prediction, and the roots are distinct — otherwise
-/// the caller falls back to Aberth's simultaneous iteration.
-fn newton_from(a: &[C64], n: usize, pred: &Roots) -> Option<Roots> {
-    let mut z = *pred;
-    let mut sep = [f64::INFINITY; MAX_ORDER];
+/// p(x) and p'(x) of the real monic polynomial at real x.
+#[inline]
+fn eval_real(a: &[f64], n: usize, x: f64) -> (f64, f64) {
+    let mut p = 1.0;
+    let mut dp = 0.0;
+    for j in (0..n).rev() {
+        dp = dp * x + p;
+        p = p * x + a[j];
+    }
+    (p, dp)
+}
+
+/// p(z) and p'(z) of the real monic polynomial at complex z (real coefficients:
+/// half the multiplications of [`eval_monic`]).
+#[inline]
+fn eval_real_at(a: &[f64], n: usize, z: C64) -> (C64, C64) {
+    let mut p = C64::new(1.0, 0.0);
+    let mut dp = C64::new(0.0, 0.0);
+    for j in (0..n).rev() {
+        dp = dp * z + p;
+        p = p * z;
+        p.re += a[j];
+    }
+    (p, dp)
+}
+
+/// Newton from several predictions at once (the iterations are independent, so
+/// running them in lockstep lets their dependency chains overlap). A root is done
+/// once its step is at the rounding level, or one step after a step below 1e-7
+/// relative (quadratic convergence leaves an error ~1e-14 after it, and the final
+/// step takes that to rounding), which saves the iteration that would only confirm
+/// convergence. A real start is iterated in real arithmetic, so its root is exactly
+/// real. `None` if any does not converge in 8 steps.
+#[inline]
+fn polish_all(
+    a: &[f64],
+    n: usize,
+    z: &mut [C64; MAX_ORDER],
+    which: &[bool; MAX_ORDER],
+) -> Option<()> {
+    const TOL2: f64 = 16.0 * f64::EPSILON * f64::EPSILON;
+    const CLOSE2: f64 = 1e-14;
+    // 0: not iterated, 1: running, 2: last step, 3: done
+    let mut state = [0u8; MAX_ORDER];
     for i in 0..n {
-        for j in 0..n {
-            if j != i {
-                sep[i] = sep[i].min(abs(pred[i] - pred[j]));
-            }
+        if which[i] {
+            state[i] = 1;
         }
     }
+    for _ in 0..8 {
+        let mut running = false;
+        for i in 0..n {
+            if state[i] == 0 || state[i] == 3 {
+                continue;
+            }
+            let (step2, size2) = if z[i].im == 0.0 {
+                let (p, dp) = eval_real(a, n, z[i].re);
+                let step = p / dp;
+                z[i].re -= step;
+                (step * step, z[i].re * z[i].re)
+            } else {
+                let (p, dp) = eval_real_at(a, n, z[i]);
+                let step = p / dp;
+                z[i] -= step;
+                (step.norm_sqr(), z[i].norm_sqr())
+            };
+            if !step2.is_finite() {
+                return None;
+            }
+            if state[i] == 2 || step2 <= TOL2 * size2 {
+                state[i] = 3;
+            } else {
+                if step2 <= CLOSE2 * size2 {
+                    state[i] = 2;
+                }
+                running = true;
+            }
+        }
+        if !running {
+            return Some(());
+        }
+    }
+    None
+}
+
+/// Newton from each prediction (one root of each conjugate pair, the other by
+/// symmetry; a real prediction in real arithmetic, so its root is exactly real).
+/// Accepted only if every root converged, stayed within a third of the distance to
+/// the nearest other prediction, and the roots are distinct — otherwise the caller
+/// falls back to Aberth's simultaneous iteration (which is also what finds a real
+/// pair that has just turned complex, or the reverse).
+fn newton_from(a: &[f64], n: usize, pred: &Roots) -> Option<Roots> {
+    let mut z = *pred;
+    // squared distance to the nearest other prediction
+    let mut sep2 = [f64::INFINITY; MAX_ORDER];
     for i in 0..n {
-        // the partner of an exact conjugate pair is filled in afterwards
-        if pred[i].im < 0.0 && (0..n).any(|j| j != i && pred[j] == pred[i].conj()) {
-            continue;
+        for j in i + 1..n {
+            let d = (pred[i] - pred[j]).norm_sqr();
+            sep2[i] = sep2[i].min(d);
+            sep2[j] = sep2[j].min(d);
         }
-        let mut x = pred[i];
-        let mut ok = false;
-        for _ in 0..8 {
-            let (p, dp) = eval_monic(a, n, x);
-            let step = p / dp;
-            if !(step.re.is_finite() && step.im.is_finite()) {
-                break;
-            }
-            x -= step;
-            if abs(step) <= 4.0 * f64::EPSILON * abs(x).max(1e-300) {
-                ok = true;
-                break;
-            }
-        }
-        if !ok || !(abs(x - pred[i]) < sep[i] / 3.0) {
+    }
+    let partner = |i: usize| (0..n).find(|&j| j != i && pred[j] == pred[i].conj());
+    // the partner of an exact conjugate pair is filled in afterwards
+    let lead: [bool; MAX_ORDER] =
+        std::array::from_fn(|i| i < n && !(pred[i].im < 0.0 && partner(i).is_some()));
+    polish_all(a, n, &mut z, &lead)?;
+    for i in 0..n {
+        if lead[i] && !((z[i] - pred[i]).norm_sqr() < sep2[i] / 9.0) {
             return None;
         }
-        z[i] = x;
     }
     for i in 0..n {
         if pred[i].im < 0.0
-            && let Some(j) = (0..n).find(|&j| j != i && pred[j] == pred[i].conj())
+            && let Some(j) = partner(i)
         {
             z[i] = z[j].conj();
         }
     }
     for i in 0..n {
         for j in 0..i {
-            if abs(z[i] - z[j]) <= 1e-9 * (1.0 + abs(z[i])) {
+            if (z[i] - z[j]).norm_sqr() <= 1e-18 * (1.0 + z[i].norm_sqr()) {
                 return None;
             }
         }
@@ -352,17 +426,28 @@ fn newton_from(a: &[C64], n: usize, pred: &Roots) -> Option<Roots> {
     Some(z)
 }
 
+/// True when every root is exactly real or has an exact conjugate among the others
+/// (nothing for [`realify`] to do).
+fn already_real(z: &[C64], n: usize) -> bool {
+    (0..n).all(|i| {
+        let tol = 1e-9 * (1.0 + abs(z[i]));
+        z[i].im == 0.0 || (z[i].im.abs() > tol && (0..n).any(|j| j != i && z[j] == z[i].conj()))
+    })
+}
+
 /// All roots of the real monic polynomial, in the order of the predictions.
 pub fn solve_matched(a_real: &[f64], n: usize, pred: &Roots) -> Option<Roots> {
+    let finite_pred = pred[..n]
+        .iter()
+        .all(|x| x.re.is_finite() && x.im.is_finite());
     let mut a = [C64::new(0.0, 0.0); MAX_ORDER];
     for j in 0..n {
         a[j] = C64::new(a_real[j], 0.0);
     }
-    let finite_pred = pred[..n]
-        .iter()
-        .all(|x| x.re.is_finite() && x.im.is_finite());
-    if finite_pred && let Some(mut z) = newton_from(&a, n, pred) {
-        realify(&mut z, n, &a);
+    if finite_pred && let Some(mut z) = newton_from(a_real, n, pred) {
+        if !already_real(&z, n) {
+            realify(&mut z, n, &a);
+        }
         return Some(z);
     }
     let mut z = *pred;

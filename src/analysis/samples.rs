@@ -38,7 +38,16 @@ pub fn partials_all(eq: &EquationPoint<f64>, r: &Roots) -> [Partials; MAX_ORDER]
         fkt: zero,
     }; MAX_ORDER];
     for i in 0..eq.n {
-        p[i] = roots::partials(&eq.a, &eq.da, eq.n, r[i]);
+        // real coefficients: the partials at a conjugate root are the conjugates
+        p[i] = match (0..i).find(|&j| r[i].im != 0.0 && r[j] == r[i].conj()) {
+            Some(j) => Partials {
+                fk: p[j].fk.conj(),
+                fkk: p[j].fkk.conj(),
+                ft: p[j].ft.conj(),
+                fkt: p[j].fkt.conj(),
+            },
+            None => roots::partials(&eq.a, &eq.da, eq.n, r[i]),
+        };
     }
     p
 }
@@ -113,13 +122,13 @@ pub fn predict(r: &Roots, dk: &Roots, n: usize, h: f64) -> Roots {
     let mut p = *r;
     for i in 0..n {
         let step = dk[i] * h;
-        let mut nearest = f64::INFINITY;
+        let mut nearest2 = f64::INFINITY;
         for j in 0..n {
             if j != i {
-                nearest = nearest.min(super::roots::abs(r[i] - r[j]));
+                nearest2 = nearest2.min((r[i] - r[j]).norm_sqr());
             }
         }
-        if step.re.is_finite() && step.im.is_finite() && super::roots::abs(step) < 0.25 * nearest {
+        if step.re.is_finite() && step.im.is_finite() && step.norm_sqr() < 0.0625 * nearest2 {
             p[i] = r[i] + step;
         }
     }

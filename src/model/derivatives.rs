@@ -34,13 +34,22 @@ impl Rational {
         self.den.len() == 1 && self.den[0] == 1.0
     }
 
+    /// Horner's rule on jets, starting from the two leading coefficients with a
+    /// scaling (a constant times V costs N operations, not a full convolution).
     fn horner<T: Field, const N: usize>(coeffs: &[f64], v: &Jet<T, N>) -> Jet<T, N> {
-        let mut acc = Jet::constant(T::zero());
-        for &c in coeffs.iter().rev() {
-            acc = acc * *v;
-            acc.c[0] += T::from_f64(c);
+        match coeffs {
+            [] => Jet::zero(),
+            [c0] => Jet::constant(T::from_f64(*c0)),
+            [low @ .., c1, c2] => {
+                let mut acc = v.scale(T::from_f64(*c2));
+                acc.c[0] += T::from_f64(*c1);
+                for &c in low.iter().rev() {
+                    acc = acc.mul_jet(v);
+                    acc.c[0] += T::from_f64(c);
+                }
+                acc
+            }
         }
-        acc
     }
 
     /// The function of V(t) as a jet in t.

@@ -39,6 +39,8 @@ pub trait Field:
     fn tanh(self) -> Self;
     /// A size for pivoting and tolerance tests.
     fn magnitude(self) -> f64;
+    /// |x|², without a square root.
+    fn norm_sqr(self) -> f64;
     fn is_finite(self) -> bool;
     /// The real part (the value itself on the real axis).
     fn re(self) -> f64;
@@ -64,6 +66,10 @@ impl Field for f64 {
     #[inline]
     fn magnitude(self) -> f64 {
         self.abs()
+    }
+    #[inline]
+    fn norm_sqr(self) -> f64 {
+        self * self
     }
     #[inline]
     fn is_finite(self) -> bool {
@@ -92,9 +98,15 @@ impl Field for Complex64 {
     fn tanh(self) -> Self {
         Complex64::tanh(self)
     }
+    /// √(re² + im²): `norm()` calls `hypot`, several times slower, and guards
+    /// against an overflow these magnitudes never reach.
     #[inline]
     fn magnitude(self) -> f64 {
-        self.norm()
+        Complex64::norm_sqr(&self).sqrt()
+    }
+    #[inline]
+    fn norm_sqr(self) -> f64 {
+        Complex64::norm_sqr(&self)
     }
     #[inline]
     fn is_finite(self) -> bool {

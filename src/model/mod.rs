@@ -6,9 +6,11 @@
 pub mod derivatives;
 pub mod jet;
 pub mod schedule;
+pub mod shape;
 pub mod system;
 
 pub use derivatives::{Derivative, Derivatives, Rational};
 pub use jet::{Field, Jet};
 pub use schedule::VelocityLaw;
+pub use shape::{Shape, Sparsity};
 pub use system::{Dof, LinearModel, Output, STATE_NAMES};

@@ -98,11 +98,19 @@ impl LinearModel {
 
     /// The full 4×4 A(t) as jets (orders 0 … N − 1 exact).
     pub fn a_jet<T: Field, const N: usize>(&self, t: T) -> JetMatrix<T, N> {
+        let mut a = [[Jet::zero(); 4]; 4];
+        self.a_jet_into(t, &mut a);
+        a
+    }
+
+    /// [`Self::a_jet`] into a caller's matrix, which must be zero on entry (the
+    /// structurally zero entries are not written): the hot path of the decoupling,
+    /// which would otherwise zero and copy the matrix twice.
+    #[inline]
+    pub fn a_jet_into<T: Field, const N: usize>(&self, t: T, a: &mut JetMatrix<T, N>) {
         let tj = Jet::<T, N>::variable(t);
         let v = self.law.eval(&tj);
         let d = |k: D| self.derivatives.get(k).eval(&v);
-        let zero = Jet::zero();
-        let mut a = [[zero; 4]; 4];
         a[U][U] = d(D::Xu);
         a[U][THETA] = Jet::constant(T::from_f64(-self.g));
         a[THETA][Q] = Jet::constant(T::one());
@@ -113,18 +121,22 @@ impl LinearModel {
                 a[Q][Q] = d(D::Mq);
             }
             Dof::Three => {
-                let zu = d(D::Zu);
-                let zw = a[W][W];
-                let mwd = d(D::Mwdot);
                 a[U][W] = d(D::Xw);
-                a[W][U] = zu;
+                a[W][U] = d(D::Zu);
                 a[W][Q] = v;
-                a[Q][U] = d(D::Mu) + mwd * zu;
-                a[Q][W] = d(D::Mw) + mwd * zw;
-                a[Q][Q] = d(D::Mq) + mwd * v;
+                a[Q][U] = d(D::Mu);
+                a[Q][W] = d(D::Mw);
+                a[Q][Q] = d(D::Mq);
+                // the ẇ terms: skipped when M_ẇ is identically zero (most scenarios)
+                if !self.derivatives.get(D::Mwdot).is_zero() {
+                    let mwd = d(D::Mwdot);
+                    let (zu, zw) = (a[W][U], a[W][W]);
+                    a[Q][U] += mwd * zu;
+                    a[Q][W] += mwd * zw;
+                    a[Q][Q] += mwd * v;
+                }
             }
         }
-        a
     }
 
     /// A(t) values only, for the integrator's right-hand side: the same

@@ -11,10 +11,8 @@
 //! coefficients do not exist there, and [`Decoupler::at`] says so instead of
 //! returning infinities.
 
-use crate::model::{Field, Jet, LinearModel, Output};
+use crate::model::{Field, Jet, LinearModel, Output, Shape};
 
-/// Jet length: A(t) to order 4 gives c₄ to first order, enough for a and a' at n = 4.
-pub const JET: usize = 5;
 /// The largest order of a scalar equation (3-DOF: four states).
 pub const MAX_ORDER: usize = 4;
 
@@ -42,12 +40,24 @@ pub struct Singular {
     pub det_rel: f64,
 }
 
+/// The products c_k[i] A[i][j] the rows recursion needs, per k: only entries of A
+/// that can be nonzero ([`LinearModel::sparsity`]) times entries of c_k that can be
+/// nonzero (the same recursion run once on [`Shape`]). In the 3-DOF u equation this
+/// cuts the work of c₂ and c₃ by half or more; the result is identical.
+#[derive(Clone, Copy, Debug)]
+struct Plan {
+    /// (i, j, A[i][j] varies in t), for k = 1 … n − 1.
+    terms: [[(usize, usize, bool); MAX_ORDER * MAX_ORDER]; MAX_ORDER],
+    len: [usize; MAX_ORDER],
+}
+
 /// Builds the scalar equation of one output of a model, at any t (real or complex).
 #[derive(Clone, Debug)]
 pub struct Decoupler<'m> {
     model: &'m LinearModel,
     idx: &'static [usize],
     out_row: usize,
+    plan: Plan,
 }
 
 impl<'m> Decoupler<'m> {
@@ -55,11 +65,59 @@ impl<'m> Decoupler<'m> {
         let idx = model.subsystem(output);
         let out = output.state_index();
         let out_row = idx.iter().position(|&i| i == out).unwrap_or(0);
-        Self {
+        let sp = model.sparsity();
+        let mut dense = Plan {
+            terms: [[(0, 0, false); MAX_ORDER * MAX_ORDER]; MAX_ORDER],
+            len: [0; MAX_ORDER],
+        };
+        for (i, &si) in idx.iter().enumerate() {
+            for (j, &sj) in idx.iter().enumerate() {
+                if sp.nonzero[si][sj] {
+                    for k in 0..MAX_ORDER {
+                        dense.terms[k][dense.len[k]] = (i, j, sp.varying[si][sj]);
+                        dense.len[k] += 1;
+                    }
+                }
+            }
+        }
+        let mut d = Self {
             model,
             idx,
             out_row,
+            plan: dense,
+        };
+        let live = match d.order() {
+            1 => d.live_rows::<1, 2>(),
+            2 => d.live_rows::<2, 3>(),
+            3 => d.live_rows::<3, 4>(),
+            _ => d.live_rows::<4, 5>(),
+        };
+        let mut plan = dense;
+        for k in 0..MAX_ORDER {
+            plan.len[k] = 0;
+            for q in 0..dense.len[k] {
+                let term = dense.terms[k][q];
+                if live[k][term.0] {
+                    plan.terms[k][plan.len[k]] = term;
+                    plan.len[k] += 1;
+                }
+            }
         }
+        d.plan = plan;
+        d
+    }
+
+    /// Which entries of c_k can be nonzero: the rows recursion on [`Shape`].
+    fn live_rows<const NO: usize, const J: usize>(&self) -> [[bool; MAX_ORDER]; MAX_ORDER] {
+        let mut c = [[Jet::<Shape, J>::zero(); NO]; J];
+        self.rows_into(Shape::Nonzero, &mut c);
+        let mut live = [[false; MAX_ORDER]; MAX_ORDER];
+        for k in 0..NO {
+            for i in 0..NO {
+                live[k][i] = c[k][i].c[..J - k].contains(&Shape::Nonzero);
+            }
+        }
+        live
     }
 
     pub fn order(&self) -> usize {
@@ -71,93 +129,138 @@ impl<'m> Decoupler<'m> {
         self.idx
     }
 
-    /// Rows c₀ … c_n as jets (c_k valid to order JET − k).
-    fn rows<T: Field>(&self, t: T) -> [[Jet<T, JET>; MAX_ORDER]; MAX_ORDER + 1] {
-        let n = self.order();
-        let full = self.model.a_jet::<T, JET>(t);
-        let zero = Jet::<T, JET>::zero();
-        let mut a = [[zero; MAX_ORDER]; MAX_ORDER];
-        let mut nonzero = [[false; MAX_ORDER]; MAX_ORDER];
-        let mut constant = [[false; MAX_ORDER]; MAX_ORDER];
-        for i in 0..n {
-            for j in 0..n {
-                a[i][j] = full[self.idx[i]][self.idx[j]];
-                nonzero[i][j] = a[i][j].c.iter().any(|&x| x != T::zero());
-                constant[i][j] = a[i][j].c[1..].iter().all(|&x| x == T::zero());
-            }
-        }
-        let mut c = [[zero; MAX_ORDER]; MAX_ORDER + 1];
+    /// Rows c₀ … c_n as jets of length J = n + 1: A(t) to order n, so c_k is valid
+    /// to order n + 1 − k and c_n to first order (a and a'). The order is a const
+    /// parameter so every loop below unrolls ([`Self::at`] dispatches on it).
+    fn rows<T: Field, const NO: usize, const J: usize>(&self, t: T) -> [[Jet<T, J>; NO]; J] {
+        let mut c = [[Jet::<T, J>::zero(); NO]; J];
+        self.rows_into(t, &mut c);
+        c
+    }
+
+    /// [`Self::rows`] into the caller's array (which must be zero on entry).
+    #[inline]
+    fn rows_into<T: Field, const NO: usize, const J: usize>(
+        &self,
+        t: T,
+        c: &mut [[Jet<T, J>; NO]; J],
+    ) {
+        let mut full = [[Jet::<T, J>::zero(); 4]; 4];
+        self.model.a_jet_into(t, &mut full);
+        let idx: [usize; NO] = std::array::from_fn(|i| self.idx[i]);
         c[0][self.out_row] = Jet::constant(T::one());
         // c₁ = c₀ A is the output's row of A.
-        c[1][..n].copy_from_slice(&a[self.out_row][..n]);
-        // c_{k+1} = c_k' + c_k A, valid to order JET − 1 − k: only those orders.
-        for k in 1..n {
-            let valid = JET - k;
-            let mut next = [zero; MAX_ORDER];
-            for j in 0..n {
-                next[j] = c[k][j].diff();
-            }
-            for i in 0..n {
-                let ci = c[k][i];
-                if ci.c.iter().all(|&x| x == T::zero()) {
-                    continue;
-                }
-                for j in 0..n {
-                    if nonzero[i][j] {
-                        let (aij, cst, acc) = (&a[i][j], constant[i][j], &mut next[j]);
-                        match valid {
-                            1 => ci.mul_add_trunc::<1>(aij, cst, acc),
-                            2 => ci.mul_add_trunc::<2>(aij, cst, acc),
-                            3 => ci.mul_add_trunc::<3>(aij, cst, acc),
-                            4 => ci.mul_add_trunc::<4>(aij, cst, acc),
-                            _ => ci.mul_add_trunc::<JET>(aij, cst, acc),
-                        }
-                    }
-                }
-            }
-            c[k + 1] = next;
+        for j in 0..NO {
+            c[1][j] = full[idx[self.out_row]][idx[j]];
         }
-        c
+        // c_{k+1} = c_k' + c_k A, valid to order J − 1 − k: only those orders.
+        for k in 1..NO {
+            let (lo, hi) = c.split_at_mut(k + 1);
+            let (ck, next) = (&lo[k], &mut hi[0]);
+            for j in 0..NO {
+                next[j] = ck[j].diff();
+            }
+            let terms = &self.plan.terms[k][..self.plan.len[k]];
+            match J - k {
+                1 => Self::accumulate::<T, NO, J, 1>(terms, &idx, &full, ck, next),
+                2 => Self::accumulate::<T, NO, J, 2>(terms, &idx, &full, ck, next),
+                3 => Self::accumulate::<T, NO, J, 3>(terms, &idx, &full, ck, next),
+                _ => Self::accumulate::<T, NO, J, 4>(terms, &idx, &full, ck, next),
+            }
+        }
+    }
+
+    /// next += c_k A over the structurally nonzero entries, orders below M only.
+    #[inline(always)]
+    fn accumulate<T: Field, const NO: usize, const J: usize, const M: usize>(
+        terms: &[(usize, usize, bool)],
+        idx: &[usize; NO],
+        full: &[[Jet<T, J>; 4]; 4],
+        ck: &[Jet<T, J>; NO],
+        next: &mut [Jet<T, J>; NO],
+    ) {
+        for &(i, j, varying) in terms {
+            ck[i].mul_add_trunc::<M>(&full[idx[i]][idx[j]], !varying, &mut next[j]);
+        }
+    }
+
+    /// O(t)ᵀ (values) and its Hadamard bound Π ‖c_k‖.
+    fn observability_t<const NO: usize, const J: usize>(
+        c: &[[Jet<f64, J>; NO]; J],
+    ) -> ([[f64; NO]; NO], f64) {
+        let mut m = [[0.0; NO]; NO];
+        let mut hadamard = 1.0;
+        for k in 0..NO {
+            let mut norm2 = 0.0;
+            for j in 0..NO {
+                m[j][k] = c[k][j].c[0];
+                norm2 += m[j][k] * m[j][k];
+            }
+            hadamard *= norm2.sqrt();
+        }
+        (m, hadamard)
     }
 
     /// The observability matrix O(t) (rows c₀ … c_{n−1}), values only.
     pub fn observability(&self, t: f64) -> [[f64; MAX_ORDER]; MAX_ORDER] {
-        let c = self.rows::<f64>(t);
-        let mut o = [[0.0; MAX_ORDER]; MAX_ORDER];
-        for k in 0..self.order() {
-            for j in 0..self.order() {
-                o[k][j] = c[k][j].value();
+        fn go<const NO: usize, const J: usize>(
+            d: &Decoupler,
+            t: f64,
+        ) -> [[f64; MAX_ORDER]; MAX_ORDER] {
+            let c = d.rows::<f64, NO, J>(t);
+            let mut o = [[0.0; MAX_ORDER]; MAX_ORDER];
+            for k in 0..NO {
+                for j in 0..NO {
+                    o[k][j] = c[k][j].value();
+                }
             }
+            o
         }
-        o
+        match self.order() {
+            1 => go::<1, 2>(self, t),
+            2 => go::<2, 3>(self, t),
+            3 => go::<3, 4>(self, t),
+            _ => go::<4, 5>(self, t),
+        }
     }
 
     /// The scalar equation at t, or [`Singular`] where det O vanishes.
     pub fn at<T: Field>(&self, t: T) -> Result<EquationPoint<T>, Singular> {
-        let n = self.order();
-        let c = self.rows(t);
+        match self.order() {
+            1 => self.at_n::<T, 1, 2>(t),
+            2 => self.at_n::<T, 2, 3>(t),
+            3 => self.at_n::<T, 3, 4>(t),
+            _ => self.at_n::<T, 4, 5>(t),
+        }
+    }
+
+    fn at_n<T: Field, const NO: usize, const J: usize>(
+        &self,
+        t: T,
+    ) -> Result<EquationPoint<T>, Singular> {
+        let mut c = [[Jet::<T, J>::zero(); NO]; J];
+        self.rows_into(t, &mut c);
         // Solve a O = −c_n, i.e. Oᵀ aᵀ = −c_nᵀ, for the jet of a to first order:
         // O₀ a₀ = −b₀,  O₀ a₁ = −b₁ − O₁ a₀  (subscripts: Taylor order).
-        let mut m = [[T::zero(); MAX_ORDER]; MAX_ORDER]; // m = O₀ᵀ
-        let mut m1 = [[T::zero(); MAX_ORDER]; MAX_ORDER]; // O₁ᵀ
+        let mut m = [[T::zero(); NO]; NO]; // m = O₀ᵀ
+        let mut m1 = [[T::zero(); NO]; NO]; // O₁ᵀ
         let mut hadamard = 1.0;
-        for k in 0..n {
+        for k in 0..NO {
             let mut norm2 = 0.0;
-            for j in 0..n {
+            for j in 0..NO {
                 m[j][k] = c[k][j].c[0];
                 m1[j][k] = c[k][j].c[1];
-                let mag = c[k][j].c[0].magnitude();
-                norm2 += mag * mag;
+                norm2 += c[k][j].c[0].norm_sqr();
             }
             hadamard *= norm2.sqrt();
         }
-        let mut r0 = [T::zero(); MAX_ORDER];
-        let mut r1 = [T::zero(); MAX_ORDER];
-        for j in 0..n {
-            r0[j] = -c[n][j].c[0];
-            r1[j] = -c[n][j].c[1];
+        let mut r0 = [T::zero(); NO];
+        let mut r1 = [T::zero(); NO];
+        for j in 0..NO {
+            r0[j] = -c[NO][j].c[0];
+            r1[j] = -c[NO][j].c[1];
         }
-        let lu = Lu::factor(m, n);
+        let lu = Lu::factor(m);
         let det_rel = lu.det() * T::from_f64(1.0 / hadamard);
         let t_re = t.re();
         if !(hadamard > 0.0) || !det_rel.is_finite() || det_rel.magnitude() < SINGULAR_REL_DET {
@@ -169,23 +272,26 @@ impl<'m> Decoupler<'m> {
         let a0 = lu.solve(r0);
         // r1 − O₁ᵀ a₀
         let mut rhs = r1;
-        for j in 0..n {
-            for k in 0..n {
+        for j in 0..NO {
+            for k in 0..NO {
                 rhs[j] -= m1[j][k] * a0[k];
             }
         }
         let a1 = lu.solve(rhs);
-        let ok = a0[..n].iter().chain(&a1[..n]).all(|x| x.is_finite());
-        if !ok {
+        if !a0.iter().chain(&a1).all(|x| x.is_finite()) {
             return Err(Singular {
                 t: t_re,
                 det_rel: det_rel.magnitude(),
             });
         }
+        let mut a = [T::zero(); MAX_ORDER];
+        let mut da = [T::zero(); MAX_ORDER];
+        a[..NO].copy_from_slice(&a0);
+        da[..NO].copy_from_slice(&a1);
         Ok(EquationPoint {
-            n,
-            a: a0,
-            da: a1,
+            n: NO,
+            a,
+            da,
             det_rel,
         })
     }
@@ -193,41 +299,38 @@ impl<'m> Decoupler<'m> {
     /// det O / Hadamard bound at real t, defined also where [`Self::at`] refuses:
     /// its sign changes bracket the singular points.
     pub fn det_rel(&self, t: f64) -> f64 {
-        let n = self.order();
-        let c = self.rows::<f64>(t);
-        let mut m = [[0.0; MAX_ORDER]; MAX_ORDER];
-        let mut hadamard = 1.0;
-        for k in 0..n {
-            let mut norm2 = 0.0;
-            for j in 0..n {
-                m[j][k] = c[k][j].value();
-                norm2 += m[j][k] * m[j][k];
+        fn go<const NO: usize, const J: usize>(d: &Decoupler, t: f64) -> f64 {
+            let (m, hadamard) = Decoupler::observability_t::<NO, J>(&d.rows::<f64, NO, J>(t));
+            if hadamard == 0.0 {
+                return 0.0;
             }
-            hadamard *= norm2.sqrt();
+            Lu::factor(m).det() / hadamard
         }
-        if hadamard == 0.0 {
-            return 0.0;
+        match self.order() {
+            1 => go::<1, 2>(self, t),
+            2 => go::<2, 3>(self, t),
+            3 => go::<3, 4>(self, t),
+            _ => go::<4, 5>(self, t),
         }
-        Lu::factor(m, n).det() / hadamard
     }
 }
 
-/// LU with partial pivoting of a small dense matrix.
-struct Lu<T: Field> {
-    lu: [[T; MAX_ORDER]; MAX_ORDER],
-    perm: [usize; MAX_ORDER],
+/// LU with partial pivoting of a small dense matrix (the order is a const parameter,
+/// so the loops unroll).
+struct Lu<T: Field, const NO: usize> {
+    lu: [[T; NO]; NO],
+    perm: [usize; NO],
     sign: f64,
-    n: usize,
 }
 
-impl<T: Field> Lu<T> {
-    fn factor(mut a: [[T; MAX_ORDER]; MAX_ORDER], n: usize) -> Self {
-        let mut perm = [0, 1, 2, 3];
+impl<T: Field, const NO: usize> Lu<T, NO> {
+    fn factor(mut a: [[T; NO]; NO]) -> Self {
+        let mut perm: [usize; NO] = std::array::from_fn(|i| i);
         let mut sign = 1.0;
-        for k in 0..n {
+        for k in 0..NO {
             let mut p = k;
             let mut best = a[k][k].magnitude();
-            for (i, row) in a.iter().enumerate().take(n).skip(k + 1) {
+            for (i, row) in a.iter().enumerate().skip(k + 1) {
                 let m = row[k].magnitude();
                 if m > best {
                     best = m;
@@ -243,44 +346,39 @@ impl<T: Field> Lu<T> {
             if piv == T::zero() {
                 continue;
             }
-            for i in k + 1..n {
-                let f = a[i][k] / piv;
+            let inv = T::one() / piv;
+            for i in k + 1..NO {
+                let f = a[i][k] * inv;
                 a[i][k] = f;
-                for j in k + 1..n {
+                for j in k + 1..NO {
                     let akj = a[k][j];
                     a[i][j] -= f * akj;
                 }
             }
         }
-        Self {
-            lu: a,
-            perm,
-            sign,
-            n,
-        }
+        Self { lu: a, perm, sign }
     }
 
     fn det(&self) -> T {
         let mut d = T::from_f64(self.sign);
-        for k in 0..self.n {
+        for k in 0..NO {
             d *= self.lu[k][k];
         }
         d
     }
 
-    fn solve(&self, b: [T; MAX_ORDER]) -> [T; MAX_ORDER] {
-        let n = self.n;
-        let mut x = [T::zero(); MAX_ORDER];
-        for i in 0..n {
+    fn solve(&self, b: [T; NO]) -> [T; NO] {
+        let mut x = [T::zero(); NO];
+        for i in 0..NO {
             let mut s = b[self.perm[i]];
             for j in 0..i {
                 s -= self.lu[i][j] * x[j];
             }
             x[i] = s;
         }
-        for i in (0..n).rev() {
+        for i in (0..NO).rev() {
             let mut s = x[i];
-            for j in i + 1..n {
+            for j in i + 1..NO {
                 s -= self.lu[i][j] * x[j];
             }
             x[i] = s / self.lu[i][i];
@@ -295,22 +393,29 @@ pub fn solve_small(
     b: [f64; MAX_ORDER],
     n: usize,
 ) -> Option<[f64; MAX_ORDER]> {
-    let lu = Lu::factor(m, n);
-    let mut scale = 0.0f64;
-    for row in m.iter().take(n) {
-        for x in row.iter().take(n) {
-            scale = scale.max(x.abs());
+    fn go<const NO: usize>(
+        m: [[f64; MAX_ORDER]; MAX_ORDER],
+        b: [f64; MAX_ORDER],
+    ) -> Option<[f64; MAX_ORDER]> {
+        let mm: [[f64; NO]; NO] = std::array::from_fn(|i| std::array::from_fn(|j| m[i][j]));
+        let lu = Lu::factor(mm);
+        let scale = mm.iter().flatten().fold(0.0f64, |s, x| s.max(x.abs()));
+        let min_piv = (0..NO).fold(f64::INFINITY, |s, k| s.min(lu.lu[k][k].abs()));
+        if !(min_piv > 1e-14 * scale) {
+            return None;
         }
+        let x = lu.solve(std::array::from_fn(|i| b[i]));
+        let mut out = [0.0; MAX_ORDER];
+        out[..NO].copy_from_slice(&x);
+        x.iter().all(|v| v.is_finite()).then_some(out)
     }
-    let mut min_piv = f64::INFINITY;
-    for k in 0..n {
-        min_piv = min_piv.min(lu.lu[k][k].abs());
+    match n {
+        0 => Some([0.0; MAX_ORDER]),
+        1 => go::<1>(m, b),
+        2 => go::<2>(m, b),
+        3 => go::<3>(m, b),
+        _ => go::<4>(m, b),
     }
-    if !(min_piv > 1e-14 * scale) {
-        return None;
-    }
-    let x = lu.solve(b);
-    x[..n].iter().all(|v| v.is_finite()).then_some(x)
 }
 
 #[cfg(test)]
