@@ -22,7 +22,7 @@
 
 use super::decouple::{Decoupler, MAX_ORDER};
 use super::events::{EventRef, Events, SingularEvent, Transition};
-use super::roots::Roots;
+use super::roots::{Partials, Roots};
 use super::samples::{Point, Samples, point_at};
 use num_complex::Complex64 as C64;
 use std::f64::consts::PI;
@@ -55,7 +55,11 @@ const GL_W: [f64; 5] = [
 /// ½ F_kk F_t / F_k²: d ln A_i / dt.
 #[inline]
 pub fn g_amp(p: &Point, i: usize) -> C64 {
-    let q = p.partials[i];
+    g_amp_of(&p.partials[i])
+}
+
+#[inline]
+fn g_amp_of(q: &Partials) -> C64 {
     0.5 * q.fkk * q.ft / (q.fk * q.fk)
 }
 
@@ -71,6 +75,9 @@ fn finite(z: C64) -> bool {
 }
 
 fn nearest_branch(raw: f64, target: f64) -> f64 {
+    if (target - raw).abs() < PI {
+        return raw; // the common case, without the rounding
+    }
     raw + 2.0 * PI * ((target - raw) / (2.0 * PI)).round()
 }
 
@@ -91,13 +98,27 @@ pub fn integrate(dec: &Decoupler, s: &Samples, ev: &Events, t: &[f64]) -> Integr
     // --- Ln F_k, unwrapped sample to sample ------------------------------------
     let mut prev: [Option<(f64, C64)>; MAX_ORDER] = [None; MAX_ORDER];
     for j in 0..len {
-        let Some(p) = s.partials[j] else { continue };
+        let (Some(p), Some(r)) = (&s.partials[j], &s.roots[j]) else {
+            continue;
+        };
+        let mut raws = [C64::new(0.0, 0.0); MAX_ORDER];
         for i in 0..n {
             let fk = p[i].fk;
             if !(finite(fk) && fk.norm_sqr() > 0.0) {
                 continue;
             }
-            let raw = C64::new(0.5 * fk.norm_sqr().ln(), fk.im.atan2(fk.re));
+            // principal Ln F_k: by conjugation for the second root of an exact pair
+            // (its F_k is the exact conjugate), without atan2 where F_k is real (a
+            // real root), else in full — the same values either way
+            let raw = match (0..i).find(|&m| r[i].im != 0.0 && r[m] == r[i].conj()) {
+                Some(m) => raws[m].conj(),
+                None if fk.im == 0.0 => C64::new(
+                    0.5 * fk.norm_sqr().ln(),
+                    if fk.re > 0.0 { fk.im } else { PI.copysign(fk.im) },
+                ),
+                None => C64::new(0.5 * fk.norm_sqr().ln(), fk.im.atan2(fk.re)),
+            };
+            raws[i] = raw;
             let im = match prev[i] {
                 None => raw.im,
                 Some((tp, lp)) => {
@@ -130,12 +151,14 @@ pub fn integrate(dec: &Decoupler, s: &Samples, ev: &Events, t: &[f64]) -> Integr
     out.tau[0][..n].copy_from_slice(&tau[..n]);
     out.ln_a[0][..n].copy_from_slice(&ln_a[..n]);
     // d ln A/dt at every sample, once (the four-point stencil reads each four times)
-    let g_grid: Vec<[Option<C64>; MAX_ORDER]> = (0..len)
-        .map(|j| {
+    let g_grid: Vec<[Option<C64>; MAX_ORDER]> = s
+        .partials
+        .iter()
+        .map(|p| {
             let mut row = [None; MAX_ORDER];
-            if let Some(p) = s.point(j) {
-                for (i, r) in row.iter_mut().enumerate().take(n) {
-                    let g = g_amp(&p, i);
+            if let Some(p) = p {
+                for (r, q) in row.iter_mut().zip(p).take(n) {
+                    let g = g_amp_of(q);
                     *r = finite(g).then_some(g);
                 }
             }
@@ -146,7 +169,12 @@ pub fn integrate(dec: &Decoupler, s: &Samples, ev: &Events, t: &[f64]) -> Integr
     for j in 0..len - 1 {
         match ev.window_of(j) {
             None => {
-                let (Some(p0), Some(p1)) = (s.point(j), s.point(j + 1)) else {
+                let (Some(r0), Some(r1), Some(q0), Some(q1)) = (
+                    s.roots[j].as_ref(),
+                    s.roots[j + 1].as_ref(),
+                    s.partials[j].as_ref(),
+                    s.partials[j + 1].as_ref(),
+                ) else {
                     // a sample with no equation: bridge it with Gauss–Legendre
                     let d = gl_interval(dec, s, t, j, None);
                     for i in 0..n {
@@ -158,8 +186,8 @@ pub fn integrate(dec: &Decoupler, s: &Samples, ev: &Events, t: &[f64]) -> Integr
                     continue;
                 };
                 for i in 0..n {
-                    let dk = 0.5 * h * (p0.roots[i] + p1.roots[i])
-                        + h * h / 12.0 * (p0.dk(i) - p1.dk(i));
+                    let dk = 0.5 * h * (r0[i] + r1[i])
+                        + h * h / 12.0 * (q1[i].ft / q1[i].fk - q0[i].ft / q0[i].fk);
                     tau[i] = tau[i].map(|x| x + dk).filter(|x| finite(*x));
                     let da = four_point(&g_at, j, i, len, h);
                     ln_a[i] = ln_a[i].zip(da).map(|(a, b)| a + b).filter(|x| finite(*x));

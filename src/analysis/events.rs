@@ -146,10 +146,15 @@ pub fn find(dec: &Decoupler, s: &Samples, t: &[f64]) -> Events {
             j += 1;
             continue;
         }
-        let changed: Vec<usize> = (0..n)
-            .filter(|&i| is_real(ra[i]) != is_real(rb[i]))
-            .collect();
-        if changed.len() == 2
+        let mut changed = [0usize; MAX_ORDER];
+        let mut count = 0;
+        for i in 0..n {
+            if is_real(ra[i]) != is_real(rb[i]) {
+                changed[count] = i;
+                count += 1;
+            }
+        }
+        if count == 2
             && let Some(tp) = refine_transition(dec, s, t, j, (changed[0], changed[1]))
         {
             trans.push(tp);
@@ -348,28 +353,29 @@ pub fn locus_branches(dec: &Decoupler, s: &Samples, ev: &Events, t: &[f64]) -> V
             }
         }
     }
-    for (x, r) in extra {
-        for (i, b) in pts.iter_mut().enumerate() {
-            b.push(Some((x, r[i])));
-        }
-    }
+    // the extra points and the breaks, sorted once, merged into the (sorted) samples
+    extra.sort_by(|a, b| a.0.total_cmp(&b.0));
     let mut out = Vec::with_capacity(n);
     for (i, b) in pts.into_iter().enumerate() {
-        // sort by time, keeping breaks at singular points
-        let mut with_t: Vec<(f64, Option<C64>)> = Vec::with_capacity(b.len());
-        for p in b.iter().flatten() {
-            with_t.push((p.0, Some(p.1)));
-        }
+        let mut side: Vec<(f64, Option<C64>)> = extra.iter().map(|(x, r)| (*x, Some(r[i]))).collect();
         for sp in &ev.singulars {
             if sp.point.branch == i {
-                with_t.push((sp.point.t, None));
+                side.push((sp.point.t, None));
             }
         }
-        with_t.sort_by(|a, b| a.0.total_cmp(&b.0));
-        let points = with_t
-            .into_iter()
-            .map(|(tt, k)| k.map(|k| (tt, k)))
-            .collect();
+        side.sort_by(|a, b| a.0.total_cmp(&b.0));
+        let mut points = Vec::with_capacity(b.len() + side.len());
+        let mut q = side.into_iter().peekable();
+        for (tt, k) in b.into_iter().flatten() {
+            while let Some(&(x, e)) = q.peek()
+                && x < tt
+            {
+                points.push(e.map(|e| (x, e)));
+                q.next();
+            }
+            points.push(Some((tt, k)));
+        }
+        points.extend(q.map(|(x, e)| e.map(|e| (x, e))));
         out.push(RootBranch { points });
     }
     out

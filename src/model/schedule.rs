@@ -47,6 +47,30 @@ impl VelocityLaw {
         }
     }
 
+    /// V as a jet in the independent variable itself, at t: the same as
+    /// `eval(&Jet::variable(t))`, with the hyperbolic law's Taylor coefficients in
+    /// closed form (V = v1 − (v1 − v0) t_half / (t + t_half), and 1/x has the
+    /// coefficients (−1)^k / x^{k+1}) instead of a jet division — it runs at every
+    /// sample and quadrature node.
+    #[inline]
+    pub fn eval_time<T: Field, const N: usize>(&self, t: T) -> Jet<T, N> {
+        match *self {
+            VelocityLaw::Hyperbolic { v0, v1, t_half } => {
+                let s = T::one() / (t + T::from_f64(t_half));
+                let mut c = [T::zero(); N];
+                // −(v1 − v0) t_half (−s)^k s
+                let mut term = s * T::from_f64(-(v1 - v0) * t_half);
+                for ck in c.iter_mut() {
+                    *ck = term;
+                    term *= -s;
+                }
+                c[0] += T::from_f64(v1);
+                Jet { c }
+            }
+            _ => self.eval(&Jet::variable(t)),
+        }
+    }
+
     pub fn eval_f64(&self, t: f64) -> f64 {
         match *self {
             VelocityLaw::Hyperbolic { v0, v1, t_half } => v0 + (v1 - v0) * t / (t_half + t),
@@ -80,6 +104,31 @@ mod tests {
         assert!((v.value() - 50.0).abs() < 1e-13);
         assert!((v.derivative(1) - 1500.0 / 225.0).abs() < 1e-12);
         assert!((v.derivative(2) + 3000.0 / 3375.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn closed_form_in_time_equals_the_jet_construction() {
+        for law in [
+            VelocityLaw::Hyperbolic {
+                v0: 12.0,
+                v1: 150.0,
+                t_half: 10.0,
+            },
+            VelocityLaw::Linear { v0: 5.0, accel: 2.5 },
+        ] {
+            for t in [0.0, 3.7, 41.0] {
+                let a = law.eval_time::<f64, 6>(t);
+                let b = law.eval(&Jet::<f64, 6>::variable(t));
+                for k in 0..6 {
+                    assert!(
+                        (a.c[k] - b.c[k]).abs() <= 1e-14 * b.c[k].abs().max(1e-3),
+                        "{law:?} t={t} k={k}: {} vs {}",
+                        a.c[k],
+                        b.c[k]
+                    );
+                }
+            }
+        }
     }
 
     #[test]

@@ -108,8 +108,7 @@ impl LinearModel {
     /// which would otherwise zero and copy the matrix twice.
     #[inline]
     pub fn a_jet_into<T: Field, const N: usize>(&self, t: T, a: &mut JetMatrix<T, N>) {
-        let tj = Jet::<T, N>::variable(t);
-        let v = self.law.eval(&tj);
+        let v = self.law.eval_time::<T, N>(t);
         let d = |k: D| self.derivatives.get(k).eval(&v);
         a[U][U] = d(D::Xu);
         a[U][THETA] = Jet::constant(T::from_f64(-self.g));

@@ -244,7 +244,7 @@ impl<'m> Decoupler<'m> {
         // O₀ a₀ = −b₀,  O₀ a₁ = −b₁ − O₁ a₀  (subscripts: Taylor order).
         let mut m = [[T::zero(); NO]; NO]; // m = O₀ᵀ
         let mut m1 = [[T::zero(); NO]; NO]; // O₁ᵀ
-        let mut hadamard = 1.0;
+        let mut hadamard2 = 1.0;
         for k in 0..NO {
             let mut norm2 = 0.0;
             for j in 0..NO {
@@ -252,8 +252,9 @@ impl<'m> Decoupler<'m> {
                 m1[j][k] = c[k][j].c[1];
                 norm2 += c[k][j].c[0].norm_sqr();
             }
-            hadamard *= norm2.sqrt();
+            hadamard2 *= norm2;
         }
+        let hadamard = hadamard2.sqrt();
         let mut r0 = [T::zero(); NO];
         let mut r1 = [T::zero(); NO];
         for j in 0..NO {
