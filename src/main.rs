@@ -156,16 +156,30 @@ fn run(cli: Cli) -> Result<(), Failure> {
             let s = load(&scenario)?;
             let repeat = repeat.max(1);
             let mut ms = Vec::with_capacity(repeat);
+            let mut stages: Vec<Vec<f64>> =
+                vec![Vec::with_capacity(repeat); analysis::STAGES.len()];
             // one warm-up run
             analysis::solve(&s).map_err(|e| analysis_failure(&scenario, e))?;
             for _ in 0..repeat {
                 let t0 = std::time::Instant::now();
-                let sol = analysis::solve(&s).map_err(|e| analysis_failure(&scenario, e))?;
+                let (sol, times) =
+                    analysis::solve_timed(&s).map_err(|e| analysis_failure(&scenario, e))?;
                 ms.push(t0.elapsed().as_secs_f64() * 1e3);
                 std::hint::black_box(sol);
+                for (v, x) in stages.iter_mut().zip(times) {
+                    v.push(x * 1e3);
+                }
             }
-            ms.sort_by(f64::total_cmp);
-            let median = ms[ms.len() / 2];
+            let median_of = |v: &mut Vec<f64>| {
+                v.sort_by(f64::total_cmp);
+                v[v.len() / 2]
+            };
+            // what dominates: the median of each stage (they need not sum to the
+            // median of the whole)
+            for (name, v) in analysis::STAGES.iter().zip(&mut stages) {
+                println!("stage {name:<18} median={:.4} ms", median_of(v));
+            }
+            let median = median_of(&mut ms);
             println!(
                 "recompute_ms median={median:.4} min={:.4} max={:.4} samples={}",
                 ms[0],

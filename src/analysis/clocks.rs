@@ -114,7 +114,11 @@ pub fn integrate(dec: &Decoupler, s: &Samples, ev: &Events, t: &[f64]) -> Integr
                 Some(m) => raws[m].conj(),
                 None if fk.im == 0.0 => C64::new(
                     0.5 * fk.norm_sqr().ln(),
-                    if fk.re > 0.0 { fk.im } else { PI.copysign(fk.im) },
+                    if fk.re > 0.0 {
+                        fk.im
+                    } else {
+                        PI.copysign(fk.im)
+                    },
                 ),
                 None => C64::new(0.5 * fk.norm_sqr().ln(), fk.im.atan2(fk.re)),
             };

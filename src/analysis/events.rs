@@ -357,7 +357,8 @@ pub fn locus_branches(dec: &Decoupler, s: &Samples, ev: &Events, t: &[f64]) -> V
     extra.sort_by(|a, b| a.0.total_cmp(&b.0));
     let mut out = Vec::with_capacity(n);
     for (i, b) in pts.into_iter().enumerate() {
-        let mut side: Vec<(f64, Option<C64>)> = extra.iter().map(|(x, r)| (*x, Some(r[i]))).collect();
+        let mut side: Vec<(f64, Option<C64>)> =
+            extra.iter().map(|(x, r)| (*x, Some(r[i]))).collect();
         for sp in &ev.singulars {
             if sp.point.branch == i {
                 side.push((sp.point.t, None));

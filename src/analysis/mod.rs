@@ -42,8 +42,35 @@ pub enum AnalysisError {
     Invalid(String),
 }
 
+/// The pipeline's stages, in order, with the names `vtol bench` prints.
+pub const STAGES: [&str; 8] = [
+    "decoupling+roots",
+    "events",
+    "clocks",
+    "exact",
+    "approximations",
+    "turning points",
+    "bridged",
+    "locus+assembly",
+];
+
+/// Wall time of each of [`STAGES`] in one [`solve_timed`], in seconds.
+pub type StageTimes = [f64; STAGES.len()];
+
 /// Computes everything for a scenario.
 pub fn solve(scenario: &Scenario) -> Result<Solution, AnalysisError> {
+    solve_timed(scenario).map(|(sol, _)| sol)
+}
+
+/// [`solve`], timing each stage (a clock read per stage: tens of nanoseconds).
+pub fn solve_timed(scenario: &Scenario) -> Result<(Solution, StageTimes), AnalysisError> {
+    let mut times: StageTimes = [0.0; STAGES.len()];
+    let mut clock = std::time::Instant::now();
+    let mut lap = |stage: usize| {
+        let now = std::time::Instant::now();
+        times[stage] = (now - clock).as_secs_f64();
+        clock = now;
+    };
     scenario
         .validate()
         .map_err(|e| AnalysisError::Invalid(format!("key `{}`: {}", e.key, e.message)))?;
@@ -62,16 +89,23 @@ pub fn solve(scenario: &Scenario) -> Result<Solution, AnalysisError> {
     sol.warnings = scenario.warnings();
 
     let samples = samples::Samples::compute(&dec, &sol.t)?;
+    lap(0);
     let ev = events::find(&dec, &samples, &sol.t);
+    lap(1);
     let integrals = clocks::integrate(&dec, &samples, &ev, &sol.t);
+    lap(2);
     let init = exact::initial_state(scenario, &dec)?;
     let ex = exact::integrate_state(&scenario.model, &init.x0, &sol.t, grid.start)?;
     let out_idx = scenario.output.state_index();
     sol.responses.exact = ex[out_idx].clone();
     sol.state = ex;
+    lap(3);
     approx::fill(&mut sol, &samples, &integrals, &ev, &init.y0, &dec);
+    lap(4);
     sol.complex_turning_points = turning::find(&dec, &samples, &ev, &sol.t);
+    lap(5);
     bridge::fill(&mut sol, &samples, &ev, &init, &scenario.model, &dec);
+    lap(6);
 
     sol.coefficients = samples
         .eq
@@ -86,7 +120,8 @@ pub fn solve(scenario: &Scenario) -> Result<Solution, AnalysisError> {
     sol.locus = events::locus_branches(&dec, &samples, &ev, &sol.t);
     sol.transition_points = ev.transitions.iter().map(|e| e.point.clone()).collect();
     sol.singular_points = ev.singulars.iter().map(|e| e.point.clone()).collect();
-    Ok(sol)
+    lap(7);
+    Ok((sol, times))
 }
 
 #[cfg(test)]

@@ -71,6 +71,8 @@ impl Samples {
         let mut rts: Vec<Option<Roots>> = Vec::with_capacity(len);
         let mut parts = Vec::with_capacity(len);
         let mut prev: Option<(Roots, Roots)> = None; // roots, dk
+        // (t, dk) one valid sample further back, for the second-order predictor
+        let mut prev_dk: Option<(f64, Roots)> = None;
         let mut prev_t = t.first().copied().unwrap_or(0.0);
         for &tj in t {
             let eq = dec.at(tj).ok();
@@ -82,7 +84,19 @@ impl Samples {
             };
             let a_c: [C64; MAX_ORDER] = std::array::from_fn(|j| C64::new(e.a[j], 0.0));
             let pred = match &prev {
-                Some((r, dk)) => predict(r, dk, n, tj - prev_t),
+                Some((r, dk)) => {
+                    // Adams–Bashforth 2 on dk/dt: an O(h³) prediction, so Newton
+                    // usually needs one step fewer than from the O(h²) tangent
+                    // (on equal steps only: not across a sample with no equation)
+                    let h = tj - prev_t;
+                    let slope = match &prev_dk {
+                        Some((t0, d0)) if ((prev_t - t0) - h).abs() <= 1e-9 * h.abs() => {
+                            std::array::from_fn(|i| 1.5 * dk[i] - 0.5 * d0[i])
+                        }
+                        _ => *dk,
+                    };
+                    predict(r, &slope, n, tj - prev_t)
+                }
                 None => roots::initial_guess(&a_c, n),
             };
             let r =
@@ -92,6 +106,7 @@ impl Samples {
             for i in 0..n {
                 dk[i] = -p[i].ft / p[i].fk;
             }
+            prev_dk = prev.map(|(_, d)| (prev_t, d));
             prev = Some((r, dk));
             prev_t = tj;
             eqs.push(Some(e));

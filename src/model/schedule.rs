@@ -114,7 +114,10 @@ mod tests {
                 v1: 150.0,
                 t_half: 10.0,
             },
-            VelocityLaw::Linear { v0: 5.0, accel: 2.5 },
+            VelocityLaw::Linear {
+                v0: 5.0,
+                accel: 2.5,
+            },
         ] {
             for t in [0.0, 3.7, 41.0] {
                 let a = law.eval_time::<f64, 6>(t);
