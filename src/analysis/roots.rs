@@ -299,10 +299,10 @@ pub fn initial_guess(a: &[C64], n: usize) -> Roots {
 
 /// p(x) and p'(x) of the real monic polynomial at real x.
 #[inline]
-fn eval_real(a: &[f64], n: usize, x: f64) -> (f64, f64) {
+fn eval_real<const N: usize>(a: &[f64], x: f64) -> (f64, f64) {
     let mut p = 1.0;
     let mut dp = 0.0;
-    for j in (0..n).rev() {
+    for j in (0..N).rev() {
         dp = dp * x + p;
         p = p * x + a[j];
     }
@@ -312,10 +312,10 @@ fn eval_real(a: &[f64], n: usize, x: f64) -> (f64, f64) {
 /// p(z) and p'(z) of the real monic polynomial at complex z (real coefficients:
 /// half the multiplications of [`eval_monic`]).
 #[inline]
-fn eval_real_at(a: &[f64], n: usize, z: C64) -> (C64, C64) {
+fn eval_real_at<const N: usize>(a: &[f64], z: C64) -> (C64, C64) {
     let mut p = C64::new(1.0, 0.0);
     let mut dp = C64::new(0.0, 0.0);
-    for j in (0..n).rev() {
+    for j in (0..N).rev() {
         dp = dp * z + p;
         p = p * z;
         p.re += a[j];
@@ -331,9 +331,8 @@ fn eval_real_at(a: &[f64], n: usize, z: C64) -> (C64, C64) {
 /// convergence. A real start is iterated in real arithmetic, so its root is exactly
 /// real. `None` if any does not converge in 8 steps.
 #[inline]
-fn polish_all(
+fn polish_all<const N: usize>(
     a: &[f64],
-    n: usize,
     z: &mut [C64; MAX_ORDER],
     which: &[bool; MAX_ORDER],
 ) -> Option<()> {
@@ -341,24 +340,24 @@ fn polish_all(
     const CLOSE2: f64 = 1e-14;
     // 0: not iterated, 1: running, 2: last step, 3: done
     let mut state = [0u8; MAX_ORDER];
-    for i in 0..n {
+    for i in 0..N {
         if which[i] {
             state[i] = 1;
         }
     }
     for _ in 0..8 {
         let mut running = false;
-        for i in 0..n {
+        for i in 0..N {
             if state[i] == 0 || state[i] == 3 {
                 continue;
             }
             let (step2, size2) = if z[i].im == 0.0 {
-                let (p, dp) = eval_real(a, n, z[i].re);
+                let (p, dp) = eval_real::<N>(a, z[i].re);
                 let step = p / dp;
                 z[i].re -= step;
                 (step * step, z[i].re * z[i].re)
             } else {
-                let (p, dp) = eval_real_at(a, n, z[i]);
+                let (p, dp) = eval_real_at::<N>(a, z[i]);
                 let step = p / dp;
                 z[i] -= step;
                 (step.norm_sqr(), z[i].norm_sqr())
@@ -388,35 +387,35 @@ fn polish_all(
 /// the nearest other prediction, and the roots are distinct — otherwise the caller
 /// falls back to Aberth's simultaneous iteration (which is also what finds a real
 /// pair that has just turned complex, or the reverse).
-fn newton_from(a: &[f64], n: usize, pred: &Roots) -> Option<Roots> {
+fn newton_from<const N: usize>(a: &[f64], pred: &Roots) -> Option<Roots> {
     let mut z = *pred;
     // squared distance to the nearest other prediction
     let mut sep2 = [f64::INFINITY; MAX_ORDER];
-    for i in 0..n {
-        for j in i + 1..n {
+    for i in 0..N {
+        for j in i + 1..N {
             let d = (pred[i] - pred[j]).norm_sqr();
             sep2[i] = sep2[i].min(d);
             sep2[j] = sep2[j].min(d);
         }
     }
-    let partner = |i: usize| (0..n).find(|&j| j != i && pred[j] == pred[i].conj());
+    let partner = |i: usize| (0..N).find(|&j| j != i && pred[j] == pred[i].conj());
     // the partner of an exact conjugate pair is filled in afterwards
     let lead: [bool; MAX_ORDER] =
-        std::array::from_fn(|i| i < n && !(pred[i].im < 0.0 && partner(i).is_some()));
-    polish_all(a, n, &mut z, &lead)?;
-    for i in 0..n {
+        std::array::from_fn(|i| i < N && !(pred[i].im < 0.0 && partner(i).is_some()));
+    polish_all::<N>(a, &mut z, &lead)?;
+    for i in 0..N {
         if lead[i] && !((z[i] - pred[i]).norm_sqr() < sep2[i] / 9.0) {
             return None;
         }
     }
-    for i in 0..n {
+    for i in 0..N {
         if pred[i].im < 0.0
             && let Some(j) = partner(i)
         {
             z[i] = z[j].conj();
         }
     }
-    for i in 0..n {
+    for i in 0..N {
         for j in 0..i {
             if (z[i] - z[j]).norm_sqr() <= 1e-18 * (1.0 + z[i].norm_sqr()) {
                 return None;
@@ -444,7 +443,14 @@ pub fn solve_matched(a_real: &[f64], n: usize, pred: &Roots) -> Option<Roots> {
     for j in 0..n {
         a[j] = C64::new(a_real[j], 0.0);
     }
-    if finite_pred && let Some(mut z) = newton_from(a_real, n, pred) {
+    let newton = match n {
+        _ if !finite_pred => None,
+        1 => newton_from::<1>(a_real, pred),
+        2 => newton_from::<2>(a_real, pred),
+        3 => newton_from::<3>(a_real, pred),
+        _ => newton_from::<4>(a_real, pred),
+    };
+    if let Some(mut z) = newton {
         if !already_real(&z, n) {
             realify(&mut z, n, &a);
         }
@@ -476,33 +482,35 @@ pub struct Partials {
 
 #[inline]
 pub fn partials(a: &[f64], da: &[f64], n: usize, k: C64) -> Partials {
-    // Horner for the k-derivatives of F and of F_t.
-    let nf = n as f64;
-    let mut fk = C64::new(nf, 0.0);
-    let mut fkk = C64::new(nf * (nf - 1.0), 0.0);
-    let mut ft = C64::new(0.0, 0.0);
-    let mut fkt = C64::new(0.0, 0.0);
-    // fk = n k^{n−1} + Σ j a_j k^{j−1}; evaluate by explicit powers (n ≤ 4).
-    let mut pw = [C64::new(1.0, 0.0); MAX_ORDER + 1];
-    for j in 1..=n {
-        pw[j] = pw[j - 1] * k;
+    match n {
+        1 => partials_n::<1>(a, da, k),
+        2 => partials_n::<2>(a, da, k),
+        3 => partials_n::<3>(a, da, k),
+        _ => partials_n::<4>(a, da, k),
     }
-    fk *= pw[n - 1];
-    fkk = if n >= 2 {
-        fkk * pw[n - 2]
-    } else {
-        C64::new(0.0, 0.0)
-    };
-    for j in 0..n {
+}
+
+/// [`partials`] for a const degree (the Horner loops unroll).
+#[inline]
+fn partials_n<const N: usize>(a: &[f64], da: &[f64], k: C64) -> Partials {
+    // Horner in k for F_k = N k^{N−1} + Σ j a_j k^{j−1}, F_kk, F_t = Σ a_j' k^j and
+    // F_kt = Σ j a_j' k^{j−1}.
+    let nf = N as f64;
+    let zero = C64::new(0.0, 0.0);
+    let (mut fk, mut fkk, mut ft, mut fkt) = (C64::new(nf, 0.0), zero, zero, zero);
+    if N >= 2 {
+        fkk = C64::new(nf * (nf - 1.0), 0.0);
+    }
+    for j in (1..N).rev() {
         let jf = j as f64;
-        ft += da[j] * pw[j];
-        if j >= 1 {
-            fk += jf * a[j] * pw[j - 1];
-            fkt += jf * da[j] * pw[j - 1];
-        }
+        fk = fk * k + jf * a[j];
         if j >= 2 {
-            fkk += jf * (jf - 1.0) * a[j] * pw[j - 2];
+            fkk = fkk * k + jf * (jf - 1.0) * a[j];
         }
+        fkt = fkt * k + jf * da[j];
+    }
+    for j in (0..N).rev() {
+        ft = ft * k + da[j];
     }
     Partials { fk, fkk, ft, fkt }
 }
