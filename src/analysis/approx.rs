@@ -6,6 +6,13 @@
 //! - fast: Σ c_i e^{τ_i};
 //! - composite: Σ c_i A_i e^{τ_i}, A_i = (∂F/∂k)^{−1/2} γ_i (Eq. 2.12, γ of Eq. 2.13);
 //! - composite_gamma1: Σ c_i (∂F/∂k)^{−1/2} e^{τ_i}.
+//!
+//! Cost: per sample and branch one e^{τ_i}, shared by the three sums, and one
+//! amplitude e^{ln A_i} (stored); the conjugate partner of a pair (weight 0 in the
+//! sums) takes the conjugate amplitude instead of a second exponential. The γ = 1
+//! factor e^{−½ Ln F_k} needs no exponential: it is (−1)^m / √F_k with m the winding
+//! count of the continued logarithm ([`inv_sqrt_fk`]). The exponentials use an
+//! inlined sine/cosine ([`exp_c`]).
 
 use super::clocks::Integrals;
 use super::decouple::{Decoupler, MAX_ORDER};
@@ -47,23 +54,70 @@ pub fn fill(
 ) {
     let n = s.n;
     let len = sol.t.len();
-    sol.clocks = ig.tau.iter().map(|r| r[..n].to_vec()).collect();
-    sol.amplitudes = ig
-        .ln_a
-        .iter()
-        .map(|r| r[..n].iter().map(|x| x.map(|z| z.exp())).collect())
-        .collect();
     sol.responses.frozen = frozen(s, y0, &sol.t);
-    let none = vec![None; len];
-    let (Some(k0), Some(a0)) = (s.roots.first().copied().flatten(), sol.amplitudes.first()) else {
+    let k0 = s.roots.first().copied().flatten();
+    // Branches that are an exact conjugate pair from the start (and never meet another
+    // branch) carry conjugate clocks, amplitudes and c_i: their sum is 2 Re of one.
+    let in_transition = |i: usize| {
+        ev.transitions
+            .iter()
+            .any(|tr| tr.point.branches.0 == i || tr.point.branches.1 == i)
+    };
+    let mut weight = [1.0f64; MAX_ORDER];
+    // partner[i]: the conjugate branch whose amplitude is conj(A_i) where the
+    // logarithms are exactly conjugate
+    let mut partner = [usize::MAX; MAX_ORDER];
+    if let Some(k0) = &k0 {
+        let k_start = &k0[..n];
+        for i in 0..n {
+            if k_start[i].im > 0.0
+                && !in_transition(i)
+                && let Some(j) = (0..n).find(|&j| {
+                    j != i
+                        && k_start[j] == k_start[i].conj()
+                        && weight[j] == 1.0
+                        && !in_transition(j)
+                })
+            {
+                weight[i] = 2.0;
+                weight[j] = 0.0;
+                partner[j] = i;
+            }
+        }
+    }
+
+    let mut clocks = Vec::with_capacity(len);
+    let mut amplitudes = Vec::with_capacity(len);
+    for j in 0..len {
+        clocks.push(ig.tau[j][..n].to_vec());
+        let la = &ig.ln_a[j];
+        let mut row = Vec::with_capacity(n);
+        for i in 0..n {
+            let p = partner[i];
+            let a = match la[i] {
+                None => None,
+                // the weight-0 partner of a conjugate pair: exp commutes with conj
+                Some(z) if p < i && la[p] == Some(z.conj()) => {
+                    row.get(p).copied().flatten().map(|a: C64| a.conj())
+                }
+                Some(z) => Some(exp_c(z)),
+            };
+            row.push(a);
+        }
+        amplitudes.push(row);
+    }
+    sol.clocks = clocks;
+    sol.amplitudes = amplitudes;
+
+    let (Some(k0), Some(a0)) = (k0, sol.amplitudes.first()) else {
         sol.warnings
             .push("no roots at time.start: approximations unavailable".into());
-        sol.responses.fast = none.clone();
-        sol.responses.composite = none.clone();
-        sol.responses.composite_gamma1 = none;
+        sol.responses.fast = vec![None; len];
+        sol.responses.composite = vec![None; len];
+        sol.responses.composite_gamma1 = vec![None; len];
         return;
     };
-    let ones = vec![C64::new(1.0, 0.0); n];
+    let ones = [C64::new(1.0, 0.0); MAX_ORDER];
     let a0: Option<Vec<C64>> = a0.iter().copied().collect();
     let c_fast = vandermonde(&k0[..n], &ones, y0, n);
     let c_comp = a0.and_then(|a| vandermonde(&k0[..n], &a, y0, n));
@@ -75,79 +129,58 @@ pub fn fill(
         );
     }
     let h = if len > 1 { sol.t[1] - sol.t[0] } else { 1.0 };
-    let near_singular = |tj: f64| {
-        ev.singulars
-            .iter()
-            .any(|e| (tj - e.point.t).abs() < SINGULAR_NULL_STEPS * h)
-    };
-    // Branches that are an exact conjugate pair from the start (and never meet another
-    // branch) carry conjugate clocks, amplitudes and c_i: their sum is 2 Re of one.
-    let k_start = &k0[..n];
-    let in_transition = |i: usize| {
-        ev.transitions
-            .iter()
-            .any(|tr| tr.point.branches.0 == i || tr.point.branches.1 == i)
-    };
-    let mut weight = [1.0f64; MAX_ORDER];
-    for i in 0..n {
-        if k_start[i].im > 0.0
-            && !in_transition(i)
-            && let Some(j) = (0..n).find(|&j| {
-                j != i && k_start[j] == k_start[i].conj() && weight[j] == 1.0 && !in_transition(j)
-            })
-        {
-            weight[i] = 2.0;
-            weight[j] = 0.0;
-        }
-    }
+    let singular: Vec<f64> = ev.singulars.iter().map(|e| e.point.t).collect();
+    let zero = C64::new(0.0, 0.0);
+    let cf: [C64; MAX_ORDER] =
+        std::array::from_fn(|i| c_fast.as_ref().and_then(|c| c.get(i)).map_or(zero, |z| *z));
+    let cc: [C64; MAX_ORDER] =
+        std::array::from_fn(|i| c_comp.as_ref().and_then(|c| c.get(i)).map_or(zero, |z| *z));
+    let (has_f, has_c) = (c_fast.is_some(), c_comp.is_some());
     let mut fast = Vec::with_capacity(len);
     let mut comp = Vec::with_capacity(len);
     let mut g1 = Vec::with_capacity(len);
-    let zero = C64::new(0.0, 0.0);
+    let fin = |ok: bool, y: f64| (ok && y.is_finite()).then_some(y);
     for j in 0..len {
-        if near_singular(sol.t[j]) {
+        let tj = sol.t[j];
+        if singular
+            .iter()
+            .any(|&ts| (tj - ts).abs() < SINGULAR_NULL_STEPS * h)
+        {
             fast.push(None);
             comp.push(None);
             g1.push(None);
             continue;
         }
-        let (mut yf, mut yc, mut yg) = (Some(0.0), Some(0.0), Some(0.0));
+        let (mut yf, mut yc, mut yg) = (0.0, 0.0, 0.0);
+        let (mut okf, mut okc, mut okg) = (has_f, has_c, has_c);
+        let tau_row = &ig.tau[j];
+        let lf_row = &ig.ln_fk[j];
+        let amp_row = &sol.amplitudes[j];
+        let fk_row = s.partials[j].as_ref();
         for i in 0..n {
-            if weight[i] == 0.0 {
+            let w = weight[i];
+            if w == 0.0 {
                 continue;
             }
-            let w = weight[i];
-            let Some(tau) = ig.tau[j][i] else {
-                yf = None;
-                yc = None;
-                yg = None;
+            let Some(tau) = tau_row[i] else {
+                (okf, okc, okg) = (false, false, false);
                 continue;
             };
-            let e_tau = tau.exp();
-            if let Some(c) = &c_fast {
-                yf = yf.map(|y| y + w * (c[i] * e_tau).re);
+            // e^τ once, for all three: composite = c A e^τ, γ = 1: c e^τ e^{−½ Ln F_k}
+            let e_tau = exp_c(tau);
+            yf += w * (cf[i] * e_tau).re;
+            match amp_row[i] {
+                Some(a) => yc += w * (cc[i] * a * e_tau).re,
+                None => okc = false,
             }
-            match (&c_comp, sol.amplitudes[j][i]) {
-                (Some(c), Some(a)) => yc = yc.map(|y| y + w * (c[i] * a * e_tau).re),
-                _ => yc = None,
-            }
-            match (&c_comp, ig.ln_fk[j][i]) {
-                (Some(c), Some(lf)) => yg = yg.map(|y| y + w * (c[i] * (tau - 0.5 * lf).exp()).re),
-                _ => yg = None,
+            match (lf_row[i], fk_row) {
+                (Some(lf), Some(p)) => yg += w * (cc[i] * e_tau * inv_sqrt_fk(p[i].fk, lf)).re,
+                _ => okg = false,
             }
         }
-        if c_fast.is_none() {
-            yf = None;
-        }
-        if c_comp.is_none() {
-            yc = None;
-            yg = None;
-        }
-        let _ = zero;
-        let fin = |y: Option<f64>| y.filter(|v| v.is_finite());
-        fast.push(fin(yf));
-        comp.push(fin(yc));
-        g1.push(fin(yg));
+        fast.push(fin(okf, yf));
+        comp.push(fin(okc, yc));
+        g1.push(fin(okg, yg));
     }
     sol.c_fast = c_fast.unwrap_or_default();
     sol.c_composite = c_comp.unwrap_or_default();
@@ -156,7 +189,43 @@ pub fn fill(
     sol.responses.composite_gamma1 = g1;
 }
 
-/// e₁ᵀ exp(C (t_j − t₀)) Y₀, stepping with exp(C h) on the uniform grid.
+/// e^{−½ Ln F_k} for the continued logarithm `ln_fk` of `fk`, without exp or trig:
+/// Ln F_k = ln|F_k| + i(arg F_k + 2πm), so e^{−½ Ln F_k} = (−1)^m / √F_k with the
+/// principal square root. m is read off Im Ln F_k: arg F_k lies in [0, π] when
+/// Im F_k is +0 or positive and in [−π, 0] otherwise (atan2's convention), so
+/// (Im Ln F_k ∓ π/2)/2π is within ¼ of m. Outside the range where |F_k|² neither
+/// overflows nor underflows the exponential is taken.
+#[inline]
+fn inv_sqrt_fk(fk: C64, ln_fk: C64) -> C64 {
+    use std::f64::consts::{FRAC_PI_2, TAU};
+    let (a, b) = (fk.re, fk.im);
+    let big = a.abs().max(b.abs());
+    if !(1e-150..1e150).contains(&big) {
+        return exp_c(-0.5 * ln_fk);
+    }
+    let r = (a * a + b * b).sqrt();
+    // principal √F_k = u + iv, computed without cancellation
+    let (u, v) = if a >= 0.0 {
+        let u = (0.5 * (r + a)).sqrt();
+        (u, b / (2.0 * u))
+    } else {
+        let v = (0.5 * (r - a)).sqrt();
+        (b.abs() / (2.0 * v), v.copysign(b))
+    };
+    let off = if b.is_sign_negative() {
+        FRAC_PI_2
+    } else {
+        -FRAC_PI_2
+    };
+    let m = ((ln_fk.im + off) / TAU).round() as i64;
+    // 1/√F_k = conj(√F_k)/|F_k|
+    let sign = if m & 1 == 0 { 1.0 } else { -1.0 };
+    let f = sign / r;
+    C64::new(u * f, -v * f)
+}
+
+/// e₁ᵀ exp(C (t_j − t₀)) Y₀, stepping with exp(C h) on the uniform grid (the
+/// exponential once, then a fixed-size matrix–vector product per sample).
 fn frozen(s: &Samples, y0: &[f64; MAX_ORDER], t: &[f64]) -> Vec<Option<f64>> {
     let n = s.n;
     let len = t.len();
@@ -171,12 +240,151 @@ fn frozen(s: &Samples, y0: &[f64; MAX_ORDER], t: &[f64]) -> Vec<Option<f64>> {
         c[(n - 1, j)] = -eq.a[j];
     }
     let h = if len > 1 { t[1] - t[0] } else { 0.0 };
-    let step = (c * h).exp();
-    let mut y = DVector::from_iterator(n, y0[..n].iter().copied());
+    let e = (c * h).exp();
+    let mut step = [[0.0; MAX_ORDER]; MAX_ORDER];
+    for (r, row) in step.iter_mut().enumerate().take(n) {
+        for (col, x) in row.iter_mut().enumerate().take(n) {
+            *x = e[(r, col)];
+        }
+    }
+    let mut y = *y0;
     let mut out = Vec::with_capacity(len);
     for _ in 0..len {
         out.push(Some(y[0]).filter(|v| v.is_finite()));
-        y = &step * y;
+        let mut next = [0.0; MAX_ORDER];
+        for (col, &yc) in y.iter().enumerate().take(n) {
+            for (r, nr) in next.iter_mut().enumerate().take(n) {
+                *nr += step[r][col] * yc;
+            }
+        }
+        y = next;
     }
     out
+}
+
+/// e^z = e^{Re z} (cos Im z + i sin Im z) with an inlined sine/cosine.
+///
+/// The approximations take two complex exponentials per branch and sample (the
+/// amplitude and e^τ), and the libm sine and cosine were most of their cost. Here
+/// Im z is reduced by the nearest multiple of π/2 (Cody–Waite, π/2 split in a 33-bit
+/// head and a tail, exact products for |Im z| < 2^19 π/2) and the fdlibm/musl
+/// kernels (degree 13 sine, degree 14 cosine, error < 1 ulp on [−π/4, π/4]) are
+/// evaluated there; the reduction's tail is dropped, an absolute error below
+/// 2^−53 — no larger than the rounding of Im z itself. Larger or non-finite Im z
+/// falls back to the library.
+#[inline]
+pub(super) fn exp_c(z: C64) -> C64 {
+    let r = z.re.exp();
+    let (s, c) = sin_cos(z.im);
+    C64::new(r * c, r * s)
+}
+
+/// sin x and cos x; see [`exp_c`].
+#[inline]
+#[allow(clippy::excessive_precision)] // the kernel coefficients as published
+pub(super) fn sin_cos(x: f64) -> (f64, f64) {
+    use std::f64::consts::FRAC_2_PI;
+    const PIO2_1: f64 = 1.570_796_326_734_125_614_17; // first 33 bits of π/2
+    const PIO2_1T: f64 = 6.077_100_506_506_192_249_30e-11; // π/2 − PIO2_1
+    const TOINT: f64 = 6_755_399_441_055_744.0; // 1.5 · 2^52: adding rounds to an integer
+    if !(x.abs() < 8.0e5) {
+        return x.sin_cos();
+    }
+    let k = x * FRAC_2_PI + TOINT - TOINT;
+    let r = (x - k * PIO2_1) - k * PIO2_1T;
+    let z = r * r;
+    // musl __sin (with y = 0)
+    const S1: f64 = -1.666_666_666_666_663_243_48e-1;
+    const S2: f64 = 8.333_333_333_322_489_461_24e-3;
+    const S3: f64 = -1.984_126_982_985_794_931_34e-4;
+    const S4: f64 = 2.755_731_370_707_006_767_89e-6;
+    const S5: f64 = -2.505_076_025_340_686_341_95e-8;
+    const S6: f64 = 1.589_690_995_211_550_102_21e-10;
+    let w = z * z;
+    let sr = S2 + z * (S3 + z * S4) + z * w * (S5 + z * S6);
+    let v = z * r;
+    let sn = r + v * (S1 + z * sr);
+    // musl __cos (with y = 0)
+    const C1: f64 = 4.166_666_666_666_660_190_37e-2;
+    const C2: f64 = -1.388_888_888_887_410_957_49e-3;
+    const C3: f64 = 2.480_158_728_947_672_941_78e-5;
+    const C4: f64 = -2.755_731_435_139_066_330_35e-7;
+    const C5: f64 = 2.087_572_321_298_174_827_90e-9;
+    const C6: f64 = -1.135_964_755_778_819_482_65e-11;
+    let cr = z * (C1 + z * (C2 + z * C3)) + w * w * (C4 + z * (C5 + z * C6));
+    let hz = 0.5 * z;
+    let wc = 1.0 - hz;
+    let cs = wc + (((1.0 - wc) - hz) + z * cr);
+    match (k as i64) & 3 {
+        0 => (sn, cs),
+        1 => (cs, -sn),
+        2 => (-sn, -cs),
+        _ => (-cs, sn),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn sin_cos_agrees_with_the_library_to_rounding() {
+        // absolute error of a few ulp of 1, across quadrants, signs and the
+        // fallback range
+        let mut x = -2.0e6;
+        while x < 2.0e6 {
+            for y in [x, x * 1e-6, x * 1e-3, x + std::f64::consts::FRAC_PI_4] {
+                let (s, c) = sin_cos(y);
+                let (s0, c0) = y.sin_cos();
+                assert!((s - s0).abs() <= 4e-16, "sin {y}: {s} vs {s0}");
+                assert!((c - c0).abs() <= 4e-16, "cos {y}: {c} vs {c0}");
+            }
+            x += 1_234.567_891;
+        }
+        assert_eq!(sin_cos(0.0), (0.0, 1.0));
+        assert!(sin_cos(f64::NAN).0.is_nan());
+    }
+
+    #[test]
+    fn exp_c_is_the_complex_exponential() {
+        for (re, im) in [(0.0, 0.0), (1.5, -2.0), (-30.0, 400.0), (5.0, -1e5)] {
+            let z = C64::new(re, im);
+            let (a, b) = (exp_c(z), z.exp());
+            assert!((a - b).norm() <= 1e-15 * b.norm(), "{z}: {a} vs {b}");
+        }
+        // conjugate arguments give exactly conjugate values (the pairs rely on it)
+        let z = C64::new(0.3, 17.25);
+        assert_eq!(exp_c(z.conj()), exp_c(z).conj());
+    }
+
+    #[test]
+    fn inv_sqrt_fk_is_exp_of_minus_half_the_continued_log() {
+        // every quadrant, the negative real axis from both sides, several windings
+        let fks = [
+            C64::new(2.0, 0.5),
+            C64::new(-3.0, 0.25),
+            C64::new(-3.0, -0.25),
+            C64::new(0.5, -4.0),
+            C64::new(-2.0, 0.0),
+            C64::new(-2.0, -0.0),
+            C64::new(1e-3, 0.0),
+        ];
+        for fk in fks {
+            let arg = fk.im.atan2(fk.re);
+            for m in -3..=3 {
+                let lf = C64::new(fk.norm().ln(), arg + std::f64::consts::TAU * m as f64);
+                let want = (-0.5 * lf).exp();
+                let got = inv_sqrt_fk(fk, lf);
+                assert!(
+                    (got - want).norm() <= 1e-14 * want.norm(),
+                    "F_k {fk}, m {m}: {got} vs {want}"
+                );
+            }
+        }
+        // out of the squaring range it takes the exponential
+        let fk = C64::new(1e200, -1e199);
+        let lf = C64::new(fk.norm().ln(), fk.im.atan2(fk.re) - std::f64::consts::TAU);
+        let want = (-0.5 * lf).exp();
+        assert!((inv_sqrt_fk(fk, lf) - want).norm() <= 1e-14 * want.norm());
+    }
 }
