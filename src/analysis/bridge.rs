@@ -29,7 +29,7 @@ use super::approx::SINGULAR_NULL_STEPS;
 use super::clocks::g_amp;
 use super::decouple::{Decoupler, MAX_ORDER, solve_small};
 use super::events::Events;
-use super::exact::{Initial, TOLERANCE};
+use super::exact::{Initial, TOLERANCE, state_rhs};
 use super::ode;
 use super::samples::Samples;
 use super::solution::{ComplexTurningPoint, Solution};
@@ -167,17 +167,46 @@ pub(super) fn basis(s: &Samples, j: usize, i: usize, n: usize) -> Option<[C64; M
 
 /// The composite's terms c_i A_i(t_j) e^{τ_i(t_j) − τ_i(t_ref)}.
 pub(super) fn terms(sol: &Solution, c: &[C64], j: usize, jr: usize) -> Option<[C64; MAX_ORDER]> {
-    let mut e = [C64::new(0.0, 0.0); MAX_ORDER];
-    for (i, ei) in e.iter_mut().enumerate().take(sol.order) {
-        let a = sol.amplitudes.get(j)?.get(i).copied().flatten()?;
-        let tau = sol.clocks.get(j)?.get(i).copied().flatten()?;
-        let tr = sol.clocks.get(jr)?.get(i).copied().flatten()?;
-        *ei = c.get(i)? * a * (tau - tr).exp();
+    let n = sol.order;
+    let mut tr = [C64::new(0.0, 0.0); MAX_ORDER];
+    for (i, x) in tr.iter_mut().enumerate().take(n) {
+        *x = sol.clocks.get(jr)?.get(i).copied().flatten()?;
     }
-    e.iter()
-        .take(sol.order)
-        .all(|z| z.re.is_finite() && z.im.is_finite())
-        .then_some(e)
+    terms_from(sol, c.get(..n)?, j, &tr)
+}
+
+/// [`terms`] with the reference clocks `tr` already read. Branches whose amplitude
+/// and referred clock are exactly conjugate to an earlier branch's (a conjugate
+/// pair) reuse that branch's A e^{τ − τ_ref}, conjugated: one exponential per pair.
+fn terms_from(
+    sol: &Solution,
+    c: &[C64],
+    j: usize,
+    tr: &[C64; MAX_ORDER],
+) -> Option<[C64; MAX_ORDER]> {
+    let n = c.len();
+    let amp = sol.amplitudes.get(j)?;
+    let clk = sol.clocks.get(j)?;
+    let mut ae = [C64::new(0.0, 0.0); MAX_ORDER];
+    let mut arg = [C64::new(0.0, 0.0); MAX_ORDER];
+    let mut a_of = [C64::new(0.0, 0.0); MAX_ORDER];
+    let mut e = [C64::new(0.0, 0.0); MAX_ORDER];
+    for i in 0..n {
+        let a = amp.get(i).copied().flatten()?;
+        let d = clk.get(i).copied().flatten()? - tr[i];
+        let conj_of = (0..i).find(|&p| arg[p] == d.conj() && a_of[p] == a.conj());
+        ae[i] = match conj_of {
+            Some(p) => ae[p].conj(),
+            None => a * super::approx::exp_c(d),
+        };
+        arg[i] = d;
+        a_of[i] = a;
+        e[i] = c[i] * ae[i];
+        if !(e[i].re.is_finite() && e[i].im.is_finite()) {
+            return None;
+        }
+    }
+    Some(e)
 }
 
 /// The approximation's y, y', … at sample j: Re Σ c_i A_i e^{τ_i − τ_i(t_ref)} B_{m,i}.
@@ -279,14 +308,7 @@ pub fn fill(
         if let Some(x0) = x0 {
             let mut xb = None;
             let res = ode::integrate(
-                |tt, x: &[f64; 4]| {
-                    let a = model.a_value(tt);
-                    let mut dx = [0.0; 4];
-                    for i in 0..4 {
-                        dx[i] = a[i][0] * x[0] + a[i][1] * x[1] + a[i][2] * x[2] + a[i][3] * x[3];
-                    }
-                    dx
-                },
+                state_rhs(model),
                 t[ja],
                 x0,
                 &t[ja..=jb],
@@ -316,12 +338,25 @@ pub fn fill(
         }
         // the composite up to the next window
         let next = wins.get(w + 1).map(|x| x.0).unwrap_or(len);
+        let Some((c, jr)) = &seg else {
+            continue; // `out` is None there already
+        };
+        let mut tr = [C64::new(0.0, 0.0); MAX_ORDER];
+        let mut tr_ok = c.len() == n;
+        for (i, x) in tr.iter_mut().enumerate().take(n) {
+            match sol.clocks[*jr][i] {
+                Some(z) => *x = z,
+                None => tr_ok = false,
+            }
+        }
+        if !tr_ok {
+            continue;
+        }
         for j in jb + 1..next {
-            out[j] = seg.as_ref().and_then(|(c, jr)| {
-                if near_singular(t[j]) {
-                    return None;
-                }
-                let e = terms(sol, c, j, *jr)?;
+            if near_singular(t[j]) {
+                continue;
+            }
+            out[j] = terms_from(sol, c, j, &tr).and_then(|e| {
                 let y: f64 = e[..n].iter().map(|z| z.re).sum();
                 y.is_finite().then_some(y)
             });

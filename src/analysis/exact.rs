@@ -60,24 +60,32 @@ pub fn integrate_state(
     t0: f64,
 ) -> Result<[Vec<f64>; 4], AnalysisError> {
     let mut out: [Vec<f64>; 4] = std::array::from_fn(|_| vec![0.0; t.len()]);
-    ode::integrate(
-        |tt, x: &[f64; 4]| {
-            let a = model.a_value(tt);
-            let mut dx = [0.0; 4];
-            for i in 0..4 {
-                dx[i] = a[i][0] * x[0] + a[i][1] * x[1] + a[i][2] * x[2] + a[i][3] * x[3];
-            }
-            dx
-        },
-        t0,
-        *x0,
-        t,
-        TOLERANCE,
-        |j, x| {
-            for i in 0..4 {
-                out[i][j] = x[i];
-            }
-        },
-    )?;
+    ode::integrate(state_rhs(model), t0, *x0, t, TOLERANCE, |j, x| {
+        for i in 0..4 {
+            out[i][j] = x[i];
+        }
+    })?;
     Ok(out)
+}
+
+/// x' = A(t) x. A(t) of the last call is kept: DOP853 evaluates the right-hand side
+/// twice at the end of every step (its last stage, c = 1, and the FSAL derivative at
+/// the new point), so one model evaluation per step is saved.
+pub(super) fn state_rhs(model: &LinearModel) -> impl FnMut(f64, &[f64; 4]) -> [f64; 4] + '_ {
+    let mut last: Option<(f64, [[f64; 4]; 4])> = None;
+    move |tt, x| {
+        let a = match last {
+            Some((tl, a)) if tl == tt => a,
+            _ => {
+                let a = model.a_value(tt);
+                last = Some((tt, a));
+                a
+            }
+        };
+        let mut dx = [0.0; 4];
+        for i in 0..4 {
+            dx[i] = a[i][0] * x[0] + a[i][1] * x[1] + a[i][2] * x[2] + a[i][3] * x[3];
+        }
+        dx
+    }
 }
