@@ -68,20 +68,14 @@ pub fn integrate_state(
     Ok(out)
 }
 
-/// x' = A(t) x. A(t) of the last call is kept: DOP853 evaluates the right-hand side
-/// twice at the end of every step (its last stage, c = 1, and the FSAL derivative at
-/// the new point), so one model evaluation per step is saved.
+/// x' = A(t) x, the right-hand side of the exact and the bridged integrations.
+///
+/// (Keeping A(t) of the previous call for the FSAL evaluation, at the same t as the
+/// last stage, saves one model evaluation in 15 but cost as much in copying: measured,
+/// and left out.)
 pub(super) fn state_rhs(model: &LinearModel) -> impl FnMut(f64, &[f64; 4]) -> [f64; 4] + '_ {
-    let mut last: Option<(f64, [[f64; 4]; 4])> = None;
     move |tt, x| {
-        let a = match last {
-            Some((tl, a)) if tl == tt => a,
-            _ => {
-                let a = model.a_value(tt);
-                last = Some((tt, a));
-                a
-            }
-        };
+        let a = model.a_value(tt);
         let mut dx = [0.0; 4];
         for i in 0..4 {
             dx[i] = a[i][0] * x[0] + a[i][1] * x[1] + a[i][2] * x[2] + a[i][3] * x[3];
