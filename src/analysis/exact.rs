@@ -60,24 +60,26 @@ pub fn integrate_state(
     t0: f64,
 ) -> Result<[Vec<f64>; 4], AnalysisError> {
     let mut out: [Vec<f64>; 4] = std::array::from_fn(|_| vec![0.0; t.len()]);
-    ode::integrate(
-        |tt, x: &[f64; 4]| {
-            let a = model.a_value(tt);
-            let mut dx = [0.0; 4];
-            for i in 0..4 {
-                dx[i] = a[i][0] * x[0] + a[i][1] * x[1] + a[i][2] * x[2] + a[i][3] * x[3];
-            }
-            dx
-        },
-        t0,
-        *x0,
-        t,
-        TOLERANCE,
-        |j, x| {
-            for i in 0..4 {
-                out[i][j] = x[i];
-            }
-        },
-    )?;
+    ode::integrate(state_rhs(model), t0, *x0, t, TOLERANCE, |j, x| {
+        for i in 0..4 {
+            out[i][j] = x[i];
+        }
+    })?;
     Ok(out)
+}
+
+/// x' = A(t) x, the right-hand side of the exact and the bridged integrations.
+///
+/// (Keeping A(t) of the previous call for the FSAL evaluation, at the same t as the
+/// last stage, saves one model evaluation in 15 but cost as much in copying: measured,
+/// and left out.)
+pub(super) fn state_rhs(model: &LinearModel) -> impl FnMut(f64, &[f64; 4]) -> [f64; 4] + '_ {
+    move |tt, x| {
+        let a = model.a_value(tt);
+        let mut dx = [0.0; 4];
+        for i in 0..4 {
+            dx[i] = a[i][0] * x[0] + a[i][1] * x[1] + a[i][2] * x[2] + a[i][3] * x[3];
+        }
+        dx
+    }
 }
