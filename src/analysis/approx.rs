@@ -18,7 +18,7 @@ use super::clocks::Integrals;
 use super::decouple::{Decoupler, MAX_ORDER};
 use super::events::Events;
 use super::samples::Samples;
-use super::solution::Solution;
+use super::solution::{Row, Solution};
 use nalgebra::{DMatrix, DVector};
 use num_complex::Complex64 as C64;
 
@@ -89,22 +89,20 @@ pub fn fill(
     let mut clocks = Vec::with_capacity(len);
     let mut amplitudes = Vec::with_capacity(len);
     for j in 0..len {
-        clocks.push(ig.tau[j][..n].to_vec());
+        clocks.push(Row::new(ig.tau[j], n));
         let la = &ig.ln_a[j];
-        let mut row = Vec::with_capacity(n);
+        let mut row = [None; MAX_ORDER];
         for i in 0..n {
             let p = partner[i];
             let a = match la[i] {
                 None => None,
                 // the weight-0 partner of a conjugate pair: exp commutes with conj
-                Some(z) if p < i && la[p] == Some(z.conj()) => {
-                    row.get(p).copied().flatten().map(|a: C64| a.conj())
-                }
+                Some(z) if p < i && la[p] == Some(z.conj()) => row[p].map(|a: C64| a.conj()),
                 Some(z) => Some(exp_c(z)),
             };
-            row.push(a);
+            row[i] = a;
         }
-        amplitudes.push(row);
+        amplitudes.push(Row::new(row, n));
     }
     sol.clocks = clocks;
     sol.amplitudes = amplitudes;

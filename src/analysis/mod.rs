@@ -20,7 +20,7 @@ pub mod turning;
 
 pub use decouple::{Decoupler, EquationPoint, Singular};
 pub use solution::{
-    ComplexTurningPoint, Responses, RootBranch, SingularPoint, Solution, TransitionPoint,
+    ComplexTurningPoint, Responses, RootBranch, Row, SingularPoint, Solution, TransitionPoint,
     relative_rms_error,
 };
 
@@ -110,12 +110,12 @@ pub fn solve_timed(scenario: &Scenario) -> Result<(Solution, StageTimes), Analys
     sol.coefficients = samples
         .eq
         .iter()
-        .map(|e| e.as_ref().map(|e| e.a[..e.n].to_vec()))
+        .map(|e| e.as_ref().map(|e| Row::new(e.a, e.n)))
         .collect();
     sol.roots = samples
         .roots
         .iter()
-        .map(|r| r.as_ref().map(|r| r[..sol.order].to_vec()))
+        .map(|r| r.map(|r| Row::new(r, sol.order)))
         .collect();
     sol.locus = events::locus_branches(&dec, &samples, &ev, &sol.t);
     sol.transition_points = ev.transitions.iter().map(|e| e.point.clone()).collect();

@@ -1,8 +1,50 @@
 //! The solved scenario: the one thing the exporter, the renderer's views and the
 //! explorer all read.
 
+use super::decouple::MAX_ORDER;
 use crate::model::{Dof, Output};
 use num_complex::Complex64 as C64;
+
+/// One value per root branch at one sample: a fixed array (no allocation per
+/// sample — a solve stores four such tables of ~2000 rows) that reads as a slice of
+/// the equation's order.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Row<T: Copy> {
+    n: usize,
+    v: [T; MAX_ORDER],
+}
+
+impl<T: Copy> Row<T> {
+    /// The first `n` values of `v` (n ≤ 4).
+    pub fn new(v: [T; MAX_ORDER], n: usize) -> Self {
+        Self {
+            n: n.min(MAX_ORDER),
+            v,
+        }
+    }
+
+    pub fn from_slice(s: &[T], fill: T) -> Self {
+        let n = s.len().min(MAX_ORDER);
+        let mut v = [fill; MAX_ORDER];
+        v[..n].copy_from_slice(&s[..n]);
+        Self { n, v }
+    }
+}
+
+impl<T: Copy> std::ops::Deref for Row<T> {
+    type Target = [T];
+    fn deref(&self) -> &[T] {
+        &self.v[..self.n]
+    }
+}
+
+impl<'a, T: Copy> IntoIterator for &'a Row<T> {
+    type Item = &'a T;
+    type IntoIter = std::slice::Iter<'a, T>;
+    fn into_iter(self) -> Self::IntoIter {
+        self.iter()
+    }
+}
 
 /// A point where two root branches coalesce: a real pair turns into a conjugate pair
 /// (or back) and the multiple-scales amplitude (∂F/∂k)^{−1/2} blows up.
@@ -102,13 +144,13 @@ pub struct Solution {
     pub t: Vec<f64>,
     pub velocity: Vec<f64>,
     /// a₀ … a_{n−1} per sample; `None` where the decoupling is singular.
-    pub coefficients: Vec<Option<Vec<f64>>>,
+    pub coefficients: Vec<Option<Row<f64>>>,
     /// Branch-ordered roots per sample (column i is branch i).
-    pub roots: Vec<Option<Vec<C64>>>,
+    pub roots: Vec<Option<Row<C64>>>,
     /// τ_{1i}(t) = ∫ k_i dt per sample and branch.
-    pub clocks: Vec<Vec<Option<C64>>>,
+    pub clocks: Vec<Row<Option<C64>>>,
     /// The composite amplitude A_i = (∂F/∂k)^{−1/2} γ_i per sample and branch.
-    pub amplitudes: Vec<Vec<Option<C64>>>,
+    pub amplitudes: Vec<Row<Option<C64>>>,
     /// The constants c_i of the composite (with A_i) and of the fast solution.
     pub c_composite: Vec<C64>,
     pub c_fast: Vec<C64>,

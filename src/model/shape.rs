@@ -151,7 +151,6 @@ impl super::LinearModel {
 
 #[cfg(test)]
 mod tests {
-    use super::*;
     use crate::model::{Derivative as D, Derivatives, Dof, LinearModel, Rational, VelocityLaw};
 
     fn model(dof: Dof, law: VelocityLaw) -> LinearModel {
