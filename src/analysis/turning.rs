@@ -70,6 +70,9 @@ impl Dual {
     fn c(x: f64) -> Self {
         Self::new(C64::new(x, 0.0), C64::new(0.0, 0.0))
     }
+    fn add(self, o: Self) -> Self {
+        Self::new(self.v + o.v, self.d + o.d)
+    }
     fn sub(self, o: Self) -> Self {
         Self::new(self.v - o.v, self.d - o.d)
     }
@@ -86,7 +89,79 @@ impl Dual {
 
 /// disc_k F and its t-derivative for the monic F of degree n with coefficients
 /// a₀ … a_{n−1} and their derivatives. `None` for n < 2 (no discriminant zeros).
+///
+/// The closed forms for n = 2, 3, 4 (the only orders a decoupling produces), in dual
+/// numbers so the t-derivative comes with the value: about a tenth of the work of the
+/// Sylvester elimination ([`sylvester_discriminant`]), which they equal.
 pub fn discriminant(a: &[C64], da: &[C64], n: usize) -> Option<(C64, C64)> {
+    let c = |j: usize| Dual::new(a[j], da[j]);
+    let det = match n {
+        2 => {
+            // k² + b k + c: b² − 4c
+            let (b, c0) = (c(1), c(0));
+            b.mul(b).sub(c0.scale(4.0))
+        }
+        3 => {
+            // k³ + b k² + c k + d: b²c² − 4c³ − 4b³d − 27d² + 18bcd
+            let (b, cc, d) = (c(2), c(1), c(0));
+            let bb = b.mul(b);
+            let cc2 = cc.mul(cc);
+            let t1 = bb.mul(cc2);
+            let t2 = cc2.mul(cc).scale(4.0);
+            let t3 = bb.mul(b).mul(d).scale(4.0);
+            let t4 = d.mul(d).scale(27.0);
+            let t5 = b.mul(cc).mul(d).scale(18.0);
+            t1.sub(t2).sub(t3).sub(t4).add(t5)
+        }
+        4 => {
+            // k⁴ + b k³ + c k² + d k + e, grouped in powers of e
+            let (b, cc, d, e) = (c(3), c(2), c(1), c(0));
+            let b2 = b.mul(b);
+            let c2 = cc.mul(cc);
+            let d2 = d.mul(d);
+            let bd = b.mul(d);
+            let bc = b.mul(cc);
+            // e²: −27b⁴ + 144b²c − 128c² − 192bd
+            let e2 = b2
+                .mul(b2)
+                .scale(-27.0)
+                .add(b2.mul(cc).scale(144.0))
+                .sub(c2.scale(128.0))
+                .sub(bd.scale(192.0));
+            // e¹: 16c⁴ − 4b²c³ + 18b³cd − 80bc²d + 144cd² − 6b²d²
+            let e1 = c2
+                .mul(c2)
+                .scale(16.0)
+                .sub(b2.mul(c2).mul(cc).scale(4.0))
+                .add(b2.mul(bc).mul(d).scale(18.0))
+                .sub(bc.mul(cc).mul(d).scale(80.0))
+                .add(cc.mul(d2).scale(144.0))
+                .sub(b2.mul(d2).scale(6.0));
+            // e⁰: d²(b²c² − 4c³ − 4b³d − 27d² + 18bcd), the cubic's discriminant
+            let e0 = d2.mul(
+                b2.mul(c2)
+                    .sub(c2.mul(cc).scale(4.0))
+                    .sub(b2.mul(bd).scale(4.0))
+                    .sub(d2.scale(27.0))
+                    .add(bc.mul(d).scale(18.0)),
+            );
+            e.mul(e)
+                .mul(e)
+                .scale(256.0)
+                .add(e2.mul(e).mul(e))
+                .add(e1.mul(e))
+                .add(e0)
+        }
+        _ => return sylvester_discriminant(a, da, n),
+    };
+    (det.v.re.is_finite() && det.v.im.is_finite() && det.d.re.is_finite() && det.d.im.is_finite())
+        .then_some((det.v, det.d))
+}
+
+/// disc_k F and its t-derivative as (−1)^{n(n−1)/2} × the Sylvester determinant of F
+/// and F_k, by elimination in dual numbers: the general construction, kept as the
+/// oracle the closed forms of [`discriminant`] are tested against.
+pub fn sylvester_discriminant(a: &[C64], da: &[C64], n: usize) -> Option<(C64, C64)> {
     if !(2..=MAX_ORDER).contains(&n) {
         return None;
     }
@@ -118,7 +193,7 @@ pub fn discriminant(a: &[C64], da: &[C64], n: usize) -> Option<(C64, C64)> {
     for k in 0..size {
         let mut p = k;
         for i in k + 1..size {
-            if m[i][k].v.norm() > m[p][k].v.norm() {
+            if m[i][k].v.l1_norm() > m[p][k].v.l1_norm() {
                 p = i;
             }
         }
@@ -157,30 +232,62 @@ pub fn disc_at(dec: &Decoupler, t: C64) -> Option<(C64, C64)> {
 
 /// Newton on the discriminant from `t0`; `Some` only when converged.
 pub fn newton(dec: &Decoupler, t0: C64) -> Option<C64> {
+    match newton_avoiding(dec, t0, &[]) {
+        Newton::Converged(z) => Some(z),
+        _ => None,
+    }
+}
+
+/// How a Newton run ended.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Newton {
+    Converged(C64),
+    /// Heading for one of the zeros it was told are known: the rest of the run would
+    /// only find that zero again.
+    Known,
+    Failed,
+}
+
+/// Newton on the discriminant from `t0`, given up as soon as it is clearly converging
+/// to one of `known`: once the full Newton step s is below [`KNOWN_STEP`] and the new
+/// iterate lies within s/2 of a known zero (in the quadratic regime the iterate is
+/// within O(s²) of its limit, so that limit is within ~s of the known zero — another
+/// zero that close is a near-double zero the deduplication would merge anyway).
+fn newton_avoiding(dec: &Decoupler, t0: C64, known: &[C64]) -> Newton {
     let mut t = t0;
     for _ in 0..80 {
-        let (d, dd) = disc_at(dec, t)?;
+        let Some((d, dd)) = disc_at(dec, t) else {
+            return Newton::Failed;
+        };
         if d == C64::new(0.0, 0.0) {
-            return Some(t);
+            return Newton::Converged(t);
         }
         let mut step = d / dd;
         if !(step.re.is_finite() && step.im.is_finite()) {
-            return None;
+            return Newton::Failed;
         }
-        let s = step.norm();
+        let s = roots::abs(step);
         if s > MAX_STEP {
             step *= MAX_STEP / s;
         }
         t -= step;
-        if s <= 1e-13 * (1.0 + t.norm()) {
-            return Some(t);
+        // quadratic convergence: the error after this step is O(s²), far below 1e-9
+        if s <= 1e-10 * (1.0 + roots::abs(t)) {
+            return Newton::Converged(t);
         }
         if t.im.abs() > 3.0 * MAX_IM {
-            return None;
+            return Newton::Failed;
+        }
+        if s < KNOWN_STEP && known.iter().any(|&z| roots::abs(t - z) <= 0.5 * s) {
+            return Newton::Known;
         }
     }
-    None
+    Newton::Failed
 }
+
+/// Below this Newton step (s) an iterate next to a known zero is taken to be
+/// converging to it (see [`newton_avoiding`]).
+const KNOWN_STEP: f64 = 0.05;
 
 /// All roots of F(·, t) at complex t, matched to `pred`.
 pub fn roots_at(dec: &Decoupler, t: C64, pred: &Roots) -> Option<Roots> {
@@ -307,11 +414,23 @@ pub fn strength(
     eta.is_finite().then_some((eta, (a, b), kstar))
 }
 
-/// Seeds for Newton from the local minima of the gaps along the real axis.
-fn seeds(s: &Samples, t: &[f64]) -> Vec<C64> {
+/// Newton seeds from one local minimum t_m of one gap |k_a − k_b| on the real axis.
+#[derive(Clone, Debug, Default)]
+struct Seeds {
+    /// Zeros of quadratics fitted to (k_a − k_b)² around t_m, over ±1, ±8, ±32 samples.
+    fits: Vec<C64>,
+    /// t_m + i·{0.3, 1, 2.5}: for a pair whose quadratic fit misses.
+    blind: Vec<C64>,
+}
+
+/// Seeds for Newton from the local minima of the gaps along the real axis. Minima
+/// that repeat one already listed (a conjugate pair has equal gaps to a third root)
+/// are listed once.
+fn seeds(s: &Samples, t: &[f64]) -> Vec<Seeds> {
     let n = s.n;
     let len = t.len();
-    let mut out = Vec::new();
+    let mut out: Vec<Seeds> = Vec::new();
+    let same = |x: C64, y: C64| roots::abs(x - y) <= 1e-9 * (1.0 + roots::abs(x));
     for a in 0..n {
         for b in a + 1..n {
             let gap: Vec<Option<f64>> = s
@@ -327,7 +446,10 @@ fn seeds(s: &Samples, t: &[f64]) -> Vec<C64> {
                     continue;
                 }
                 let tm = t[j];
-                out.extend([0.3, 1.0, 2.5].map(|im| C64::new(tm, im)));
+                let mut group = Seeds {
+                    fits: Vec::new(),
+                    blind: [0.3, 1.0, 2.5].map(|im| C64::new(tm, im)).to_vec(),
+                };
                 // quadratic through (k_a − k_b)² at j − m, j, j + m
                 for m in [1usize, 8, 32] {
                     if j < m || j + m >= len {
@@ -351,9 +473,17 @@ fn seeds(s: &Samples, t: &[f64]) -> Vec<C64> {
                             && seed.im.is_finite()
                             && seed.im.abs() <= 2.0 * MAX_IM
                         {
-                            out.push(C64::new(seed.re, seed.im.abs().max(1e-3)));
+                            group.fits.push(C64::new(seed.re, seed.im.abs().max(1e-3)));
                         }
                     }
+                }
+                let repeat = out.iter().any(|g| {
+                    same(g.blind[0], group.blind[0])
+                        && g.fits.len() == group.fits.len()
+                        && g.fits.iter().zip(&group.fits).all(|(&x, &y)| same(x, y))
+                });
+                if !repeat {
+                    out.push(group);
                 }
             }
         }
@@ -362,6 +492,12 @@ fn seeds(s: &Samples, t: &[f64]) -> Vec<C64> {
 }
 
 /// The complex turning points of a solved grid, sorted by Re t*.
+///
+/// Newton runs from every minimum's fitted seeds first; a minimum's blind seeds run
+/// only where none of its fitted seeds converged (a pair that misses coalescing by
+/// much, where the quadratic is no guide). A seed next to a zero already found is not
+/// run, and a run heading for one is stopped ([`newton_avoiding`]): each zero costs
+/// about one Newton run. The transition points count as found from the start.
 pub fn find(dec: &Decoupler, s: &Samples, ev: &Events, t: &[f64]) -> Vec<ComplexTurningPoint> {
     let n = s.n;
     let len = t.len();
@@ -369,28 +505,58 @@ pub fn find(dec: &Decoupler, s: &Samples, ev: &Events, t: &[f64]) -> Vec<Complex
         return Vec::new();
     }
     let (t0, t1) = (t[0], t[len - 1]);
+    let groups = seeds(s, t);
+    // every zero found, real and complex, and the conjugates (Newton may approach either)
+    let mut known: Vec<C64> = ev
+        .transitions
+        .iter()
+        .map(|tr| C64::new(tr.point.t, 0.0))
+        .collect();
     let mut found: Vec<C64> = Vec::new();
-    for seed in seeds(s, t) {
-        let Some(z) = newton(dec, seed) else { continue };
+    let run = |seed: C64, known: &mut Vec<C64>, found: &mut Vec<C64>| -> bool {
+        if known.iter().any(|&z| roots::abs(seed - z) < SEED_SKIP) {
+            return true;
+        }
+        let z = match newton_avoiding(dec, seed, known) {
+            Newton::Converged(z) => z,
+            Newton::Known => return true,
+            Newton::Failed => return false,
+        };
         // a real polynomial's zeros come in conjugate pairs: report Im t* > 0
         let z = if z.im < 0.0 { z.conj() } else { z };
+        known.push(z);
+        known.push(z.conj());
         if !(z.re >= t0 && z.re <= t1 && z.im > MIN_IM && z.im <= MAX_IM) {
-            continue;
+            return true;
         }
         if ev
             .transitions
             .iter()
             .any(|tr| (C64::new(tr.point.t, 0.0) - z).norm() < 1e-6)
         {
-            continue;
+            return true;
         }
-        if found
+        if !found
             .iter()
             .any(|w| (w - z).norm() <= 1e-6 * (1.0 + z.norm()))
         {
-            continue;
+            found.push(z);
         }
-        found.push(z);
+        true
+    };
+    // fitted seeds, the ±1-sample fits of all minima first (the most accurate)
+    let mut resolved = vec![false; groups.len()];
+    for rank in 0..6 {
+        for (g, done) in groups.iter().zip(resolved.iter_mut()) {
+            if let Some(&seed) = g.fits.get(rank) {
+                *done |= run(seed, &mut known, &mut found);
+            }
+        }
+    }
+    for (g, _) in groups.iter().zip(&resolved).filter(|(_, done)| !**done) {
+        for &seed in &g.blind {
+            run(seed, &mut known, &mut found);
+        }
     }
     found.sort_by(|a, b| a.re.total_cmp(&b.re));
     found
@@ -406,6 +572,10 @@ pub fn find(dec: &Decoupler, s: &Samples, ev: &Events, t: &[f64]) -> Vec<Complex
         })
         .collect()
 }
+
+/// A seed closer than this (s) to a zero already found is not run: Newton from it
+/// would find that zero again.
+const SEED_SKIP: f64 = 0.05;
 
 #[cfg(test)]
 mod tests {
