@@ -37,23 +37,38 @@ pub const MAX_IM: f64 = 3.0;
 pub const MIN_IM: f64 = 1e-6;
 /// Newton's step limit (s): keeps an iterate from jumping to a far zero or a pole.
 pub const MAX_STEP: f64 = 0.5;
-/// Gauss–Legendre panels in σ for η: 32 × 5 nodes give η to ~1e-10 on the test cases
-/// (measured against 64 panels).
-pub const ETA_PANELS: usize = 32;
+/// Gauss–Legendre panels (8 nodes each) in σ for η before adaptive refinement. The
+/// integrand can have a near-singularity on the path (a third root passing close to
+/// one of the pair): one panel let the bisection test accept a wrong value there
+/// (2e-2 on table1-3dof-u-mw1 at t* ≈ 12.32 + 1.58i); from two, η agrees with 64
+/// refined panels to ≤ 3e-15 relative on all shipped cases (the former fixed 32 × 5
+/// nodes were off by 1.5e-4 at that point).
+pub const ETA_PANELS: usize = 2;
+/// A panel of η's quadrature is accepted when its two halves agree with it to this
+/// fraction of the whole integral (pro rata in σ).
+pub const ETA_TOL: f64 = 1e-10;
+/// The deepest bisection of a panel.
+const ETA_DEPTH: u32 = 12;
 
-const GL_X: [f64; 5] = [
-    -0.906_179_845_938_664,
-    -0.538_469_310_105_683_1,
-    0.0,
-    0.538_469_310_105_683_1,
-    0.906_179_845_938_664,
+const GL_X: [f64; 8] = [
+    -0.960_289_856_497_536_2,
+    -0.796_666_477_413_626_7,
+    -0.525_532_409_916_329,
+    -0.183_434_642_495_649_78,
+    0.183_434_642_495_649_78,
+    0.525_532_409_916_329,
+    0.796_666_477_413_626_7,
+    0.960_289_856_497_536_2,
 ];
-const GL_W: [f64; 5] = [
-    0.236_926_885_056_189_1,
-    0.478_628_670_499_366_5,
-    0.568_888_888_888_888_9,
-    0.478_628_670_499_366_5,
-    0.236_926_885_056_189_1,
+const GL_W: [f64; 8] = [
+    0.101_228_536_290_377_06,
+    0.222_381_034_453_374_43,
+    0.313_706_645_877_886_9,
+    0.362_683_783_378_361_66,
+    0.362_683_783_378_361_66,
+    0.313_706_645_877_886_9,
+    0.222_381_034_453_374_43,
+    0.101_228_536_290_377_06,
 ];
 
 /// A dual number over ℂ: a value and its t-derivative.
@@ -342,8 +357,83 @@ fn real_roots_at(dec: &Decoupler, s: &Samples, t: &[f64], x: f64) -> Option<Root
     point_at(dec, x, &pred).map(|p| p.roots)
 }
 
+/// The roots along the vertical path t(σ) = Re t* + i(Im t* − σ²), at the σ
+/// evaluated so far, each with the oriented k_a − k_b once the pair is known.
+struct Path<'d, 'm> {
+    dec: &'d Decoupler<'m>,
+    n: usize,
+    x: f64,
+    y: f64,
+    pts: Vec<(f64, Roots, C64)>,
+}
+
+impl Path<'_, '_> {
+    fn at(&self, sig: f64) -> C64 {
+        C64::new(self.x, self.y - sig * sig)
+    }
+
+    /// The roots at σ, followed from the nearest σ already evaluated (so the labels
+    /// stay those of the real axis), and that point's oriented difference.
+    fn roots(&self, sig: f64) -> Option<(Roots, C64)> {
+        let &(s0, r0, d0) = self
+            .pts
+            .iter()
+            .min_by(|p, q| (p.0 - sig).abs().total_cmp(&(q.0 - sig).abs()))?;
+        let r = follow(self.dec, self.n, self.at(s0), &r0, self.at(sig), 12)?;
+        Some((r, d0 / s0))
+    }
+
+    /// σ (k_a − k_b) at σ, with the sign of k_a − k_b continuous in (k_a − k_b)/σ
+    /// from the nearest evaluated point (the two may swap labels where they are close).
+    fn integrand(&mut self, sig: f64, (a, b): (usize, usize)) -> Option<C64> {
+        let (r, q_near) = self.roots(sig)?;
+        let mut d = r[a] - r[b];
+        let q = d / sig;
+        if (q - q_near).norm() > (q + q_near).norm() {
+            d = -d;
+        }
+        self.pts.push((sig, r, d));
+        Some(sig * d)
+    }
+
+    /// Σ w f over the Gauss–Legendre nodes of [lo, hi].
+    fn panel(&mut self, lo: f64, hi: f64, pair: (usize, usize)) -> Option<C64> {
+        let (c, h) = (0.5 * (lo + hi), 0.5 * (hi - lo));
+        let mut sum = C64::new(0.0, 0.0);
+        // from the top (nearest the points already evaluated) down
+        for q in (0..GL_X.len()).rev() {
+            sum += h * GL_W[q] * self.integrand(c + h * GL_X[q], pair)?;
+        }
+        Some(sum)
+    }
+
+    /// ∫ over [lo, hi], whose Gauss–Legendre value is `whole`: accepted when the two
+    /// halves agree with it to `tol` per unit σ, else each half refined.
+    fn adapt(
+        &mut self,
+        lo: f64,
+        hi: f64,
+        whole: C64,
+        pair: (usize, usize),
+        tol: f64,
+        depth: u32,
+    ) -> Option<C64> {
+        let mid = 0.5 * (lo + hi);
+        let upper = self.panel(mid, hi, pair)?;
+        let lower = self.panel(lo, mid, pair)?;
+        if (upper + lower - whole).norm() <= tol * (hi - lo) || depth == 0 {
+            return Some(upper + lower);
+        }
+        Some(
+            self.adapt(mid, hi, upper, pair, tol, depth - 1)?
+                + self.adapt(lo, mid, lower, pair, tol, depth - 1)?,
+        )
+    }
+}
+
 /// η and the pair for a zero t*: follows the roots up the vertical segment from the
-/// real axis. Returns (η, (a, b), double root).
+/// real axis over `panels` equal panels in σ, then refines each panel adaptively (see
+/// [`ETA_TOL`]). Returns (η, (a, b), double root).
 pub fn strength(
     dec: &Decoupler,
     s: &Samples,
@@ -354,29 +444,37 @@ pub fn strength(
     let n = s.n;
     let x = tstar.re;
     let y = tstar.im;
-    if y.is_nan() || y <= 0.0 || n < 2 {
+    if y.is_nan() || y <= 0.0 || n < 2 || panels == 0 {
         return None;
     }
     let r0 = real_roots_at(dec, s, t, x)?;
     let smax = y.sqrt();
-    // nodes in σ, from √y (real axis) down to 0 (t*)
-    let mut nodes: Vec<(f64, f64)> = Vec::with_capacity(panels * 5);
+    let mut path = Path {
+        dec,
+        n,
+        x,
+        y,
+        pts: vec![(smax, r0, C64::new(0.0, 0.0))],
+    };
+    // the nodes of the equal panels, from √y (real axis) down to 0 (t*)
     let pw = smax / panels as f64;
+    let mut nodes: Vec<(f64, f64)> = Vec::with_capacity(panels * GL_X.len());
     for p in (0..panels).rev() {
         let (lo, hi) = (p as f64 * pw, (p + 1) as f64 * pw);
-        for q in (0..5).rev() {
-            let sig = 0.5 * (lo + hi) + 0.5 * (hi - lo) * GL_X[q];
-            nodes.push((sig, 0.5 * (hi - lo) * GL_W[q]));
+        for q in (0..GL_X.len()).rev() {
+            nodes.push((
+                0.5 * (lo + hi) + 0.5 * (hi - lo) * GL_X[q],
+                0.5 * (hi - lo) * GL_W[q],
+            ));
         }
     }
-    let at = |sig: f64| C64::new(x, y - sig * sig);
-    let mut path: Vec<Roots> = Vec::with_capacity(nodes.len());
     let mut prev_t = C64::new(x, 0.0);
     let mut prev = r0;
+    let mut along: Vec<Roots> = Vec::with_capacity(nodes.len());
     for &(sig, _) in &nodes {
-        let tt = at(sig);
+        let tt = path.at(sig);
         let r = follow(dec, n, prev_t, &prev, tt, 12)?;
-        path.push(r);
+        along.push(r);
         prev = r;
         prev_t = tt;
     }
@@ -395,19 +493,25 @@ pub fn strength(
     }
     let (a, b) = best;
     let kstar = 0.5 * (rstar[a] + rstar[b]);
-    // the sign of k_a − k_b: continuous in (k_a − k_b)/σ, starting from the real axis
-    let mut q_prev: Option<C64> = None;
-    let mut integral = C64::new(0.0, 0.0);
-    for (r, &(sig, w)) in path.iter().zip(&nodes) {
+    // the oriented differences along the first pass, from the real axis down
+    path.pts[0].2 = r0[a] - r0[b];
+    let mut q_prev = (r0[a] - r0[b]) / smax;
+    let mut sums = vec![C64::new(0.0, 0.0); panels];
+    for (m, (r, &(sig, w))) in along.iter().zip(&nodes).enumerate() {
         let mut d = r[a] - r[b];
         let q = d / sig;
-        if let Some(qp) = q_prev
-            && (q - qp).norm() > (q + qp).norm()
-        {
+        if (q - q_prev).norm() > (q + q_prev).norm() {
             d = -d;
         }
-        q_prev = Some(d / sig);
-        integral += w * sig * d;
+        q_prev = d / sig;
+        path.pts.push((sig, *r, d));
+        sums[panels - 1 - m / GL_X.len()] += w * sig * d;
+    }
+    let tol = ETA_TOL * sums.iter().sum::<C64>().norm() / smax;
+    let mut integral = C64::new(0.0, 0.0);
+    for p in (0..panels).rev() {
+        let (lo, hi) = (p as f64 * pw, (p + 1) as f64 * pw);
+        integral += path.adapt(lo, hi, sums[p], (a, b), tol, ETA_DEPTH)?;
     }
     // ∫ (k_a − k_b)/2 dt with dt = −2iσ dσ from σ = √y to 0: i ∫₀^√y σ (k_a − k_b) dσ
     let eta = (C64::new(0.0, 1.0) * integral).im.abs();
