@@ -5,24 +5,30 @@
 //!
 //! Technique:
 //!
-//! - **The discriminant from the coefficients.** disc_k F = (−1)^{n(n−1)/2} Res(F, F_k)
-//!   is the determinant of the (2n−1)×(2n−1) Sylvester matrix of F and F_k. It is a
-//!   polynomial in the coefficients a_j(t), so it is analytic in t wherever the
+//! - **The discriminant from the coefficients.** disc_k F = (−1)^{n(n−1)/2} Res(F, F_k),
+//!   a polynomial in the coefficients a_j(t), so it is analytic in t wherever the
 //!   decoupling is (no branch choice is needed, unlike Π (k_i − k_j)² of continued
-//!   roots), and its zeros are simple generically. Its t-derivative comes from the
-//!   coefficient jets of [`Decoupler::at`] at complex t: the determinant is taken in
-//!   dual numbers (value, d/dt) over ℂ, seeded with (a_j, a_j').
+//!   roots), and its zeros are simple generically. It is evaluated by the closed forms
+//!   for n = 2, 3, 4; the (2n−1)×(2n−1) Sylvester determinant is kept as their test
+//!   oracle. Its t-derivative comes from the coefficient jets of [`Decoupler::at`] at
+//!   complex t: both are taken in dual numbers (value, d/dt) over ℂ, seeded with
+//!   (a_j, a_j').
 //! - **Newton in complex t**, damped to at most [`MAX_STEP`] per iteration, from
-//!   seeds at every local minimum t_m of a gap |k_a − k_b| along the real axis: the
-//!   zeros of a quadratic fitted to (k_a − k_b)² around t_m (exact for a pair that
-//!   just misses coalescing), plus t_m + i·{0.3, 1, 2.5} s. Converged zeros are
-//!   deduplicated; those on the real axis (the transition points) are dropped.
+//!   seeds at every local minimum t_m of a gap |k_a − k_b| along the real axis (each
+//!   minimum once): the zeros of quadratics fitted to (k_a − k_b)² around t_m (exact
+//!   for a pair that just misses coalescing), and, only for a minimum none of whose
+//!   fits converged, t_m + i·{0.3, 1, 2.5} s. The closest fits of all minima run
+//!   first; a seed next to a zero already found is skipped and a run heading for one
+//!   is stopped, so each zero costs about one run. Zeros are deduplicated; those on
+//!   the real axis (the transition points, known from the start) are dropped.
 //! - **Which branches, and η.** The roots are followed from the real axis at Re t*
 //!   up the vertical segment to t*; the two that meet there name the pair (a, b).
 //!   η = |Im ∫_{Re t*}^{t*} (k_a − k_b)/2 dt|. With t = Re t* + i(Im t* − σ²) the
-//!   integrand σ (k_a − k_b) is smooth in σ (k_a − k_b ~ √(t* − t)), so composite
-//!   5-point Gauss–Legendre in σ converges fast; the sign of k_a − k_b (the two may
-//!   swap labels where they are close) is kept continuous through (k_a − k_b)/σ.
+//!   integrand σ (k_a − k_b) is smooth in σ (k_a − k_b ~ √(t* − t)), so 8-point
+//!   Gauss–Legendre panels in σ converge fast; a panel is bisected where its halves
+//!   disagree with it (a third root passing near the pair makes the integrand nearly
+//!   singular). The sign of k_a − k_b (the two may swap labels where they are close)
+//!   is kept continuous through (k_a − k_b)/σ.
 
 use super::decouple::{Decoupler, MAX_ORDER};
 use super::events::Events;
@@ -41,12 +47,12 @@ pub const MAX_STEP: f64 = 0.5;
 /// integrand can have a near-singularity on the path (a third root passing close to
 /// one of the pair): one panel let the bisection test accept a wrong value there
 /// (2e-2 on table1-3dof-u-mw1 at t* ≈ 12.32 + 1.58i); from two, η agrees with 64
-/// refined panels to ≤ 3e-15 relative on all shipped cases (the former fixed 32 × 5
+/// refined panels to ≤ 3e-11 relative on all shipped cases (the former fixed 32 × 5
 /// nodes were off by 1.5e-4 at that point).
 pub const ETA_PANELS: usize = 2;
 /// A panel of η's quadrature is accepted when its two halves agree with it to this
 /// fraction of the whole integral (pro rata in σ).
-pub const ETA_TOL: f64 = 1e-10;
+pub const ETA_TOL: f64 = 1e-7;
 /// The deepest bisection of a panel.
 const ETA_DEPTH: u32 = 12;
 
@@ -69,6 +75,19 @@ const GL_W: [f64; 8] = [
     0.313_706_645_877_886_9,
     0.222_381_034_453_374_43,
     0.101_228_536_290_377_06,
+];
+
+const GL4_X: [f64; 4] = [
+    -0.861_136_311_594_052_6,
+    -0.339_981_043_584_856_3,
+    0.339_981_043_584_856_3,
+    0.861_136_311_594_052_6,
+];
+const GL4_W: [f64; 4] = [
+    0.347_854_845_137_453_8,
+    0.652_145_154_862_546_2,
+    0.652_145_154_862_546_2,
+    0.347_854_845_137_453_8,
 ];
 
 /// A dual number over ℂ: a value and its t-derivative.
@@ -511,7 +530,19 @@ pub fn strength(
     let mut integral = C64::new(0.0, 0.0);
     for p in (0..panels).rev() {
         let (lo, hi) = (p as f64 * pw, (p + 1) as f64 * pw);
-        integral += path.adapt(lo, hi, sums[p], (a, b), tol, ETA_DEPTH)?;
+        // 4-point Gauss–Legendre on the same panel: where it agrees with the 8-point
+        // value to `tol`, that value is good to ~tol² (its error is about the square
+        // of the 4-point one for an integrand analytic around the panel)
+        let (c, h) = (0.5 * (lo + hi), 0.5 * (hi - lo));
+        let mut coarse = C64::new(0.0, 0.0);
+        for q in (0..GL4_X.len()).rev() {
+            coarse += h * GL4_W[q] * path.integrand(c + h * GL4_X[q], (a, b))?;
+        }
+        integral += if (coarse - sums[p]).norm() <= tol * (hi - lo) {
+            sums[p]
+        } else {
+            path.adapt(lo, hi, sums[p], (a, b), tol, ETA_DEPTH)?
+        };
     }
     // ∫ (k_a − k_b)/2 dt with dt = −2iσ dσ from σ = √y to 0: i ∫₀^√y σ (k_a − k_b) dσ
     let eta = (C64::new(0.0, 1.0) * integral).im.abs();
@@ -648,17 +679,35 @@ pub fn find(dec: &Decoupler, s: &Samples, ev: &Events, t: &[f64]) -> Vec<Complex
         }
         true
     };
-    // fitted seeds, the ±1-sample fits of all minima first (the most accurate)
-    let mut resolved = vec![false; groups.len()];
-    for rank in 0..6 {
-        for (g, done) in groups.iter().zip(resolved.iter_mut()) {
-            if let Some(&seed) = g.fits.get(rank) {
-                *done |= run(seed, &mut known, &mut found);
-            }
+    // fitted seeds, nearest their minimum first; once a minimum has a converged seed
+    // its far ones (a fit's other, spurious root) are not run
+    let mut fits: Vec<(f64, usize, C64)> = Vec::new();
+    for (g, grp) in groups.iter().enumerate() {
+        for &seed in &grp.fits {
+            fits.push((roots::abs(seed - grp.blind[0].re), g, seed));
         }
+    }
+    fits.sort_by(|x, y| x.0.total_cmp(&y.0));
+    let mut tried: Vec<C64> = Vec::new();
+    let mut fresh = |seed: C64| {
+        let new = !tried
+            .iter()
+            .any(|&z| roots::abs(seed - z) <= 1e-9 * (1.0 + roots::abs(seed)));
+        tried.push(seed);
+        new
+    };
+    let mut resolved = vec![false; groups.len()];
+    for (dist, g, seed) in fits {
+        if (resolved[g] && dist > FIT_FAR) || !fresh(seed) {
+            continue;
+        }
+        resolved[g] |= run(seed, &mut known, &mut found);
     }
     for (g, _) in groups.iter().zip(&resolved).filter(|(_, done)| !**done) {
         for &seed in &g.blind {
+            if known.iter().any(|&z| roots::abs(seed - z) < BLIND_SKIP) || !fresh(seed) {
+                continue;
+            }
             run(seed, &mut known, &mut found);
         }
     }
@@ -676,6 +725,14 @@ pub fn find(dec: &Decoupler, s: &Samples, ev: &Events, t: &[f64]) -> Vec<Complex
         })
         .collect()
 }
+
+/// A fitted seed farther than this (s) from its minimum is not run once another seed
+/// of the minimum has converged: it is the fit's other root, which on the shipped
+/// cases only ever led (after 13–34 iterations) to a zero found from elsewhere.
+const FIT_FAR: f64 = 1.0;
+/// A blind seed closer than this (s) to a zero already found is not run: on the
+/// shipped cases every such run went to that zero or to another already found.
+const BLIND_SKIP: f64 = 2.0;
 
 /// A seed closer than this (s) to a zero already found is not run: Newton from it
 /// would find that zero again.
@@ -708,15 +765,47 @@ mod tests {
             let a: Vec<C64> = c[..n].to_vec();
             let zero = vec![C64::new(0.0, 0.0); n];
             let (d, _) = discriminant(&a, &zero, n).unwrap();
+            let (ds, _) = sylvester_discriminant(&a, &zero, n).unwrap();
             let mut want = C64::new(1.0, 0.0);
             for i in 0..n {
                 for j in i + 1..n {
                     want *= (r[i] - r[j]) * (r[i] - r[j]);
                 }
             }
+            for got in [d, ds] {
+                assert!(
+                    (got - want).norm() < 1e-12 * want.norm().max(1.0),
+                    "n={n}: {got} vs {want}"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn closed_form_discriminants_equal_sylvester_with_their_derivatives() {
+        // arbitrary complex coefficients and derivatives, every term of each form live
+        let a = [
+            C64::new(0.31, -0.12),
+            C64::new(-0.83, 0.44),
+            C64::new(1.7, 0.25),
+            C64::new(-0.52, -0.9),
+        ];
+        let da = [
+            C64::new(0.2, 0.61),
+            C64::new(-1.1, 0.05),
+            C64::new(0.37, -0.48),
+            C64::new(0.9, 0.3),
+        ];
+        for n in 2..=4 {
+            let (v, d) = discriminant(&a, &da, n).unwrap();
+            let (vs, ds) = sylvester_discriminant(&a, &da, n).unwrap();
             assert!(
-                (d - want).norm() < 1e-12 * want.norm().max(1.0),
-                "n={n}: {d} vs {want}"
+                (v - vs).norm() < 1e-12 * vs.norm().max(1.0),
+                "n={n}: {v} vs {vs}"
+            );
+            assert!(
+                (d - ds).norm() < 1e-12 * ds.norm().max(1.0),
+                "n={n}: {d} vs {ds}"
             );
         }
     }
