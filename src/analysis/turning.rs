@@ -5,24 +5,30 @@
 //!
 //! Technique:
 //!
-//! - **The discriminant from the coefficients.** disc_k F = (−1)^{n(n−1)/2} Res(F, F_k)
-//!   is the determinant of the (2n−1)×(2n−1) Sylvester matrix of F and F_k. It is a
-//!   polynomial in the coefficients a_j(t), so it is analytic in t wherever the
+//! - **The discriminant from the coefficients.** disc_k F = (−1)^{n(n−1)/2} Res(F, F_k),
+//!   a polynomial in the coefficients a_j(t), so it is analytic in t wherever the
 //!   decoupling is (no branch choice is needed, unlike Π (k_i − k_j)² of continued
-//!   roots), and its zeros are simple generically. Its t-derivative comes from the
-//!   coefficient jets of [`Decoupler::at`] at complex t: the determinant is taken in
-//!   dual numbers (value, d/dt) over ℂ, seeded with (a_j, a_j').
+//!   roots), and its zeros are simple generically. It is evaluated by the closed forms
+//!   for n = 2, 3, 4; the (2n−1)×(2n−1) Sylvester determinant is kept as their test
+//!   oracle. Its t-derivative comes from the coefficient jets of [`Decoupler::at`] at
+//!   complex t: both are taken in dual numbers (value, d/dt) over ℂ, seeded with
+//!   (a_j, a_j').
 //! - **Newton in complex t**, damped to at most [`MAX_STEP`] per iteration, from
-//!   seeds at every local minimum t_m of a gap |k_a − k_b| along the real axis: the
-//!   zeros of a quadratic fitted to (k_a − k_b)² around t_m (exact for a pair that
-//!   just misses coalescing), plus t_m + i·{0.3, 1, 2.5} s. Converged zeros are
-//!   deduplicated; those on the real axis (the transition points) are dropped.
+//!   seeds at every local minimum t_m of a gap |k_a − k_b| along the real axis (each
+//!   minimum once): the zeros of quadratics fitted to (k_a − k_b)² around t_m (exact
+//!   for a pair that just misses coalescing), and, only for a minimum none of whose
+//!   fits converged, t_m + i·{0.3, 1, 2.5} s. The closest fits of all minima run
+//!   first; a seed next to a zero already found is skipped and a run heading for one
+//!   is stopped, so each zero costs about one run. Zeros are deduplicated; those on
+//!   the real axis (the transition points, known from the start) are dropped.
 //! - **Which branches, and η.** The roots are followed from the real axis at Re t*
 //!   up the vertical segment to t*; the two that meet there name the pair (a, b).
 //!   η = |Im ∫_{Re t*}^{t*} (k_a − k_b)/2 dt|. With t = Re t* + i(Im t* − σ²) the
-//!   integrand σ (k_a − k_b) is smooth in σ (k_a − k_b ~ √(t* − t)), so composite
-//!   5-point Gauss–Legendre in σ converges fast; the sign of k_a − k_b (the two may
-//!   swap labels where they are close) is kept continuous through (k_a − k_b)/σ.
+//!   integrand σ (k_a − k_b) is smooth in σ (k_a − k_b ~ √(t* − t)), so 8-point
+//!   Gauss–Legendre panels in σ converge fast; a panel is bisected where its halves
+//!   disagree with it (a third root passing near the pair makes the integrand nearly
+//!   singular). The sign of k_a − k_b (the two may swap labels where they are close)
+//!   is kept continuous through (k_a − k_b)/σ.
 
 use super::decouple::{Decoupler, MAX_ORDER};
 use super::events::Events;
@@ -37,23 +43,51 @@ pub const MAX_IM: f64 = 3.0;
 pub const MIN_IM: f64 = 1e-6;
 /// Newton's step limit (s): keeps an iterate from jumping to a far zero or a pole.
 pub const MAX_STEP: f64 = 0.5;
-/// Gauss–Legendre panels in σ for η: 32 × 5 nodes give η to ~1e-10 on the test cases
-/// (measured against 64 panels).
-pub const ETA_PANELS: usize = 32;
+/// Gauss–Legendre panels (8 nodes each) in σ for η before adaptive refinement. The
+/// integrand can have a near-singularity on the path (a third root passing close to
+/// one of the pair): one panel let the bisection test accept a wrong value there
+/// (2e-2 on table1-3dof-u-mw1 at t* ≈ 12.32 + 1.58i); from two, η agrees with 64
+/// refined panels to ≤ 3e-11 relative on all shipped cases (the former fixed 32 × 5
+/// nodes were off by 1.5e-4 at that point).
+pub const ETA_PANELS: usize = 2;
+/// A panel of η's quadrature is accepted when its two halves agree with it to this
+/// fraction of the whole integral (pro rata in σ).
+pub const ETA_TOL: f64 = 1e-7;
+/// The deepest bisection of a panel.
+const ETA_DEPTH: u32 = 12;
 
-const GL_X: [f64; 5] = [
-    -0.906_179_845_938_664,
-    -0.538_469_310_105_683_1,
-    0.0,
-    0.538_469_310_105_683_1,
-    0.906_179_845_938_664,
+const GL_X: [f64; 8] = [
+    -0.960_289_856_497_536_2,
+    -0.796_666_477_413_626_7,
+    -0.525_532_409_916_329,
+    -0.183_434_642_495_649_78,
+    0.183_434_642_495_649_78,
+    0.525_532_409_916_329,
+    0.796_666_477_413_626_7,
+    0.960_289_856_497_536_2,
 ];
-const GL_W: [f64; 5] = [
-    0.236_926_885_056_189_1,
-    0.478_628_670_499_366_5,
-    0.568_888_888_888_888_9,
-    0.478_628_670_499_366_5,
-    0.236_926_885_056_189_1,
+const GL_W: [f64; 8] = [
+    0.101_228_536_290_377_06,
+    0.222_381_034_453_374_43,
+    0.313_706_645_877_886_9,
+    0.362_683_783_378_361_66,
+    0.362_683_783_378_361_66,
+    0.313_706_645_877_886_9,
+    0.222_381_034_453_374_43,
+    0.101_228_536_290_377_06,
+];
+
+const GL4_X: [f64; 4] = [
+    -0.861_136_311_594_052_6,
+    -0.339_981_043_584_856_3,
+    0.339_981_043_584_856_3,
+    0.861_136_311_594_052_6,
+];
+const GL4_W: [f64; 4] = [
+    0.347_854_845_137_453_8,
+    0.652_145_154_862_546_2,
+    0.652_145_154_862_546_2,
+    0.347_854_845_137_453_8,
 ];
 
 /// A dual number over ℂ: a value and its t-derivative.
@@ -69,6 +103,9 @@ impl Dual {
     }
     fn c(x: f64) -> Self {
         Self::new(C64::new(x, 0.0), C64::new(0.0, 0.0))
+    }
+    fn add(self, o: Self) -> Self {
+        Self::new(self.v + o.v, self.d + o.d)
     }
     fn sub(self, o: Self) -> Self {
         Self::new(self.v - o.v, self.d - o.d)
@@ -86,7 +123,79 @@ impl Dual {
 
 /// disc_k F and its t-derivative for the monic F of degree n with coefficients
 /// a₀ … a_{n−1} and their derivatives. `None` for n < 2 (no discriminant zeros).
+///
+/// The closed forms for n = 2, 3, 4 (the only orders a decoupling produces), in dual
+/// numbers so the t-derivative comes with the value: about a tenth of the work of the
+/// Sylvester elimination ([`sylvester_discriminant`]), which they equal.
 pub fn discriminant(a: &[C64], da: &[C64], n: usize) -> Option<(C64, C64)> {
+    let c = |j: usize| Dual::new(a[j], da[j]);
+    let det = match n {
+        2 => {
+            // k² + b k + c: b² − 4c
+            let (b, c0) = (c(1), c(0));
+            b.mul(b).sub(c0.scale(4.0))
+        }
+        3 => {
+            // k³ + b k² + c k + d: b²c² − 4c³ − 4b³d − 27d² + 18bcd
+            let (b, cc, d) = (c(2), c(1), c(0));
+            let bb = b.mul(b);
+            let cc2 = cc.mul(cc);
+            let t1 = bb.mul(cc2);
+            let t2 = cc2.mul(cc).scale(4.0);
+            let t3 = bb.mul(b).mul(d).scale(4.0);
+            let t4 = d.mul(d).scale(27.0);
+            let t5 = b.mul(cc).mul(d).scale(18.0);
+            t1.sub(t2).sub(t3).sub(t4).add(t5)
+        }
+        4 => {
+            // k⁴ + b k³ + c k² + d k + e, grouped in powers of e
+            let (b, cc, d, e) = (c(3), c(2), c(1), c(0));
+            let b2 = b.mul(b);
+            let c2 = cc.mul(cc);
+            let d2 = d.mul(d);
+            let bd = b.mul(d);
+            let bc = b.mul(cc);
+            // e²: −27b⁴ + 144b²c − 128c² − 192bd
+            let e2 = b2
+                .mul(b2)
+                .scale(-27.0)
+                .add(b2.mul(cc).scale(144.0))
+                .sub(c2.scale(128.0))
+                .sub(bd.scale(192.0));
+            // e¹: 16c⁴ − 4b²c³ + 18b³cd − 80bc²d + 144cd² − 6b²d²
+            let e1 = c2
+                .mul(c2)
+                .scale(16.0)
+                .sub(b2.mul(c2).mul(cc).scale(4.0))
+                .add(b2.mul(bc).mul(d).scale(18.0))
+                .sub(bc.mul(cc).mul(d).scale(80.0))
+                .add(cc.mul(d2).scale(144.0))
+                .sub(b2.mul(d2).scale(6.0));
+            // e⁰: d²(b²c² − 4c³ − 4b³d − 27d² + 18bcd), the cubic's discriminant
+            let e0 = d2.mul(
+                b2.mul(c2)
+                    .sub(c2.mul(cc).scale(4.0))
+                    .sub(b2.mul(bd).scale(4.0))
+                    .sub(d2.scale(27.0))
+                    .add(bc.mul(d).scale(18.0)),
+            );
+            e.mul(e)
+                .mul(e)
+                .scale(256.0)
+                .add(e2.mul(e).mul(e))
+                .add(e1.mul(e))
+                .add(e0)
+        }
+        _ => return sylvester_discriminant(a, da, n),
+    };
+    (det.v.re.is_finite() && det.v.im.is_finite() && det.d.re.is_finite() && det.d.im.is_finite())
+        .then_some((det.v, det.d))
+}
+
+/// disc_k F and its t-derivative as (−1)^{n(n−1)/2} × the Sylvester determinant of F
+/// and F_k, by elimination in dual numbers: the general construction, kept as the
+/// oracle the closed forms of [`discriminant`] are tested against.
+pub fn sylvester_discriminant(a: &[C64], da: &[C64], n: usize) -> Option<(C64, C64)> {
     if !(2..=MAX_ORDER).contains(&n) {
         return None;
     }
@@ -118,7 +227,7 @@ pub fn discriminant(a: &[C64], da: &[C64], n: usize) -> Option<(C64, C64)> {
     for k in 0..size {
         let mut p = k;
         for i in k + 1..size {
-            if m[i][k].v.norm() > m[p][k].v.norm() {
+            if m[i][k].v.l1_norm() > m[p][k].v.l1_norm() {
                 p = i;
             }
         }
@@ -157,30 +266,62 @@ pub fn disc_at(dec: &Decoupler, t: C64) -> Option<(C64, C64)> {
 
 /// Newton on the discriminant from `t0`; `Some` only when converged.
 pub fn newton(dec: &Decoupler, t0: C64) -> Option<C64> {
+    match newton_avoiding(dec, t0, &[]) {
+        Newton::Converged(z) => Some(z),
+        _ => None,
+    }
+}
+
+/// How a Newton run ended.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Newton {
+    Converged(C64),
+    /// Heading for one of the zeros it was told are known: the rest of the run would
+    /// only find that zero again.
+    Known,
+    Failed,
+}
+
+/// Newton on the discriminant from `t0`, given up as soon as it is clearly converging
+/// to one of `known`: once the full Newton step s is below [`KNOWN_STEP`] and the new
+/// iterate lies within s/2 of a known zero (in the quadratic regime the iterate is
+/// within O(s²) of its limit, so that limit is within ~s of the known zero — another
+/// zero that close is a near-double zero the deduplication would merge anyway).
+fn newton_avoiding(dec: &Decoupler, t0: C64, known: &[C64]) -> Newton {
     let mut t = t0;
     for _ in 0..80 {
-        let (d, dd) = disc_at(dec, t)?;
+        let Some((d, dd)) = disc_at(dec, t) else {
+            return Newton::Failed;
+        };
         if d == C64::new(0.0, 0.0) {
-            return Some(t);
+            return Newton::Converged(t);
         }
         let mut step = d / dd;
         if !(step.re.is_finite() && step.im.is_finite()) {
-            return None;
+            return Newton::Failed;
         }
-        let s = step.norm();
+        let s = roots::abs(step);
         if s > MAX_STEP {
             step *= MAX_STEP / s;
         }
         t -= step;
-        if s <= 1e-13 * (1.0 + t.norm()) {
-            return Some(t);
+        // quadratic convergence: the error after this step is O(s²), far below 1e-9
+        if s <= 1e-10 * (1.0 + roots::abs(t)) {
+            return Newton::Converged(t);
         }
         if t.im.abs() > 3.0 * MAX_IM {
-            return None;
+            return Newton::Failed;
+        }
+        if s < KNOWN_STEP && known.iter().any(|&z| roots::abs(t - z) <= 0.5 * s) {
+            return Newton::Known;
         }
     }
-    None
+    Newton::Failed
 }
+
+/// Below this Newton step (s) an iterate next to a known zero is taken to be
+/// converging to it (see [`newton_avoiding`]).
+const KNOWN_STEP: f64 = 0.05;
 
 /// All roots of F(·, t) at complex t, matched to `pred`.
 pub fn roots_at(dec: &Decoupler, t: C64, pred: &Roots) -> Option<Roots> {
@@ -235,8 +376,83 @@ fn real_roots_at(dec: &Decoupler, s: &Samples, t: &[f64], x: f64) -> Option<Root
     point_at(dec, x, &pred).map(|p| p.roots)
 }
 
+/// The roots along the vertical path t(σ) = Re t* + i(Im t* − σ²), at the σ
+/// evaluated so far, each with the oriented k_a − k_b once the pair is known.
+struct Path<'d, 'm> {
+    dec: &'d Decoupler<'m>,
+    n: usize,
+    x: f64,
+    y: f64,
+    pts: Vec<(f64, Roots, C64)>,
+}
+
+impl Path<'_, '_> {
+    fn at(&self, sig: f64) -> C64 {
+        C64::new(self.x, self.y - sig * sig)
+    }
+
+    /// The roots at σ, followed from the nearest σ already evaluated (so the labels
+    /// stay those of the real axis), and that point's oriented difference.
+    fn roots(&self, sig: f64) -> Option<(Roots, C64)> {
+        let &(s0, r0, d0) = self
+            .pts
+            .iter()
+            .min_by(|p, q| (p.0 - sig).abs().total_cmp(&(q.0 - sig).abs()))?;
+        let r = follow(self.dec, self.n, self.at(s0), &r0, self.at(sig), 12)?;
+        Some((r, d0 / s0))
+    }
+
+    /// σ (k_a − k_b) at σ, with the sign of k_a − k_b continuous in (k_a − k_b)/σ
+    /// from the nearest evaluated point (the two may swap labels where they are close).
+    fn integrand(&mut self, sig: f64, (a, b): (usize, usize)) -> Option<C64> {
+        let (r, q_near) = self.roots(sig)?;
+        let mut d = r[a] - r[b];
+        let q = d / sig;
+        if (q - q_near).norm() > (q + q_near).norm() {
+            d = -d;
+        }
+        self.pts.push((sig, r, d));
+        Some(sig * d)
+    }
+
+    /// Σ w f over the Gauss–Legendre nodes of [lo, hi].
+    fn panel(&mut self, lo: f64, hi: f64, pair: (usize, usize)) -> Option<C64> {
+        let (c, h) = (0.5 * (lo + hi), 0.5 * (hi - lo));
+        let mut sum = C64::new(0.0, 0.0);
+        // from the top (nearest the points already evaluated) down
+        for q in (0..GL_X.len()).rev() {
+            sum += h * GL_W[q] * self.integrand(c + h * GL_X[q], pair)?;
+        }
+        Some(sum)
+    }
+
+    /// ∫ over [lo, hi], whose Gauss–Legendre value is `whole`: accepted when the two
+    /// halves agree with it to `tol` per unit σ, else each half refined.
+    fn adapt(
+        &mut self,
+        lo: f64,
+        hi: f64,
+        whole: C64,
+        pair: (usize, usize),
+        tol: f64,
+        depth: u32,
+    ) -> Option<C64> {
+        let mid = 0.5 * (lo + hi);
+        let upper = self.panel(mid, hi, pair)?;
+        let lower = self.panel(lo, mid, pair)?;
+        if (upper + lower - whole).norm() <= tol * (hi - lo) || depth == 0 {
+            return Some(upper + lower);
+        }
+        Some(
+            self.adapt(mid, hi, upper, pair, tol, depth - 1)?
+                + self.adapt(lo, mid, lower, pair, tol, depth - 1)?,
+        )
+    }
+}
+
 /// η and the pair for a zero t*: follows the roots up the vertical segment from the
-/// real axis. Returns (η, (a, b), double root).
+/// real axis over `panels` equal panels in σ, then refines each panel adaptively (see
+/// [`ETA_TOL`]). Returns (η, (a, b), double root).
 pub fn strength(
     dec: &Decoupler,
     s: &Samples,
@@ -247,29 +463,37 @@ pub fn strength(
     let n = s.n;
     let x = tstar.re;
     let y = tstar.im;
-    if y.is_nan() || y <= 0.0 || n < 2 {
+    if y.is_nan() || y <= 0.0 || n < 2 || panels == 0 {
         return None;
     }
     let r0 = real_roots_at(dec, s, t, x)?;
     let smax = y.sqrt();
-    // nodes in σ, from √y (real axis) down to 0 (t*)
-    let mut nodes: Vec<(f64, f64)> = Vec::with_capacity(panels * 5);
+    let mut path = Path {
+        dec,
+        n,
+        x,
+        y,
+        pts: vec![(smax, r0, C64::new(0.0, 0.0))],
+    };
+    // the nodes of the equal panels, from √y (real axis) down to 0 (t*)
     let pw = smax / panels as f64;
+    let mut nodes: Vec<(f64, f64)> = Vec::with_capacity(panels * GL_X.len());
     for p in (0..panels).rev() {
         let (lo, hi) = (p as f64 * pw, (p + 1) as f64 * pw);
-        for q in (0..5).rev() {
-            let sig = 0.5 * (lo + hi) + 0.5 * (hi - lo) * GL_X[q];
-            nodes.push((sig, 0.5 * (hi - lo) * GL_W[q]));
+        for q in (0..GL_X.len()).rev() {
+            nodes.push((
+                0.5 * (lo + hi) + 0.5 * (hi - lo) * GL_X[q],
+                0.5 * (hi - lo) * GL_W[q],
+            ));
         }
     }
-    let at = |sig: f64| C64::new(x, y - sig * sig);
-    let mut path: Vec<Roots> = Vec::with_capacity(nodes.len());
     let mut prev_t = C64::new(x, 0.0);
     let mut prev = r0;
+    let mut along: Vec<Roots> = Vec::with_capacity(nodes.len());
     for &(sig, _) in &nodes {
-        let tt = at(sig);
+        let tt = path.at(sig);
         let r = follow(dec, n, prev_t, &prev, tt, 12)?;
-        path.push(r);
+        along.push(r);
         prev = r;
         prev_t = tt;
     }
@@ -288,30 +512,60 @@ pub fn strength(
     }
     let (a, b) = best;
     let kstar = 0.5 * (rstar[a] + rstar[b]);
-    // the sign of k_a − k_b: continuous in (k_a − k_b)/σ, starting from the real axis
-    let mut q_prev: Option<C64> = None;
-    let mut integral = C64::new(0.0, 0.0);
-    for (r, &(sig, w)) in path.iter().zip(&nodes) {
+    // the oriented differences along the first pass, from the real axis down
+    path.pts[0].2 = r0[a] - r0[b];
+    let mut q_prev = (r0[a] - r0[b]) / smax;
+    let mut sums = vec![C64::new(0.0, 0.0); panels];
+    for (m, (r, &(sig, w))) in along.iter().zip(&nodes).enumerate() {
         let mut d = r[a] - r[b];
         let q = d / sig;
-        if let Some(qp) = q_prev
-            && (q - qp).norm() > (q + qp).norm()
-        {
+        if (q - q_prev).norm() > (q + q_prev).norm() {
             d = -d;
         }
-        q_prev = Some(d / sig);
-        integral += w * sig * d;
+        q_prev = d / sig;
+        path.pts.push((sig, *r, d));
+        sums[panels - 1 - m / GL_X.len()] += w * sig * d;
+    }
+    let tol = ETA_TOL * sums.iter().sum::<C64>().norm() / smax;
+    let mut integral = C64::new(0.0, 0.0);
+    for p in (0..panels).rev() {
+        let (lo, hi) = (p as f64 * pw, (p + 1) as f64 * pw);
+        // 4-point Gauss–Legendre on the same panel: where it agrees with the 8-point
+        // value to `tol`, that value is good to ~tol² (its error is about the square
+        // of the 4-point one for an integrand analytic around the panel)
+        let (c, h) = (0.5 * (lo + hi), 0.5 * (hi - lo));
+        let mut coarse = C64::new(0.0, 0.0);
+        for q in (0..GL4_X.len()).rev() {
+            coarse += h * GL4_W[q] * path.integrand(c + h * GL4_X[q], (a, b))?;
+        }
+        integral += if (coarse - sums[p]).norm() <= tol * (hi - lo) {
+            sums[p]
+        } else {
+            path.adapt(lo, hi, sums[p], (a, b), tol, ETA_DEPTH)?
+        };
     }
     // ∫ (k_a − k_b)/2 dt with dt = −2iσ dσ from σ = √y to 0: i ∫₀^√y σ (k_a − k_b) dσ
     let eta = (C64::new(0.0, 1.0) * integral).im.abs();
     eta.is_finite().then_some((eta, (a, b), kstar))
 }
 
-/// Seeds for Newton from the local minima of the gaps along the real axis.
-fn seeds(s: &Samples, t: &[f64]) -> Vec<C64> {
+/// Newton seeds from one local minimum t_m of one gap |k_a − k_b| on the real axis.
+#[derive(Clone, Debug, Default)]
+struct Seeds {
+    /// Zeros of quadratics fitted to (k_a − k_b)² around t_m, over ±1, ±8, ±32 samples.
+    fits: Vec<C64>,
+    /// t_m + i·{0.3, 1, 2.5}: for a pair whose quadratic fit misses.
+    blind: Vec<C64>,
+}
+
+/// Seeds for Newton from the local minima of the gaps along the real axis. Minima
+/// that repeat one already listed (a conjugate pair has equal gaps to a third root)
+/// are listed once.
+fn seeds(s: &Samples, t: &[f64]) -> Vec<Seeds> {
     let n = s.n;
     let len = t.len();
-    let mut out = Vec::new();
+    let mut out: Vec<Seeds> = Vec::new();
+    let same = |x: C64, y: C64| roots::abs(x - y) <= 1e-9 * (1.0 + roots::abs(x));
     for a in 0..n {
         for b in a + 1..n {
             let gap: Vec<Option<f64>> = s
@@ -327,7 +581,10 @@ fn seeds(s: &Samples, t: &[f64]) -> Vec<C64> {
                     continue;
                 }
                 let tm = t[j];
-                out.extend([0.3, 1.0, 2.5].map(|im| C64::new(tm, im)));
+                let mut group = Seeds {
+                    fits: Vec::new(),
+                    blind: [0.3, 1.0, 2.5].map(|im| C64::new(tm, im)).to_vec(),
+                };
                 // quadratic through (k_a − k_b)² at j − m, j, j + m
                 for m in [1usize, 8, 32] {
                     if j < m || j + m >= len {
@@ -351,9 +608,17 @@ fn seeds(s: &Samples, t: &[f64]) -> Vec<C64> {
                             && seed.im.is_finite()
                             && seed.im.abs() <= 2.0 * MAX_IM
                         {
-                            out.push(C64::new(seed.re, seed.im.abs().max(1e-3)));
+                            group.fits.push(C64::new(seed.re, seed.im.abs().max(1e-3)));
                         }
                     }
+                }
+                let repeat = out.iter().any(|g| {
+                    same(g.blind[0], group.blind[0])
+                        && g.fits.len() == group.fits.len()
+                        && g.fits.iter().zip(&group.fits).all(|(&x, &y)| same(x, y))
+                });
+                if !repeat {
+                    out.push(group);
                 }
             }
         }
@@ -362,6 +627,12 @@ fn seeds(s: &Samples, t: &[f64]) -> Vec<C64> {
 }
 
 /// The complex turning points of a solved grid, sorted by Re t*.
+///
+/// Newton runs from every minimum's fitted seeds first; a minimum's blind seeds run
+/// only where none of its fitted seeds converged (a pair that misses coalescing by
+/// much, where the quadratic is no guide). A seed next to a zero already found is not
+/// run, and a run heading for one is stopped ([`newton_avoiding`]): each zero costs
+/// about one Newton run. The transition points count as found from the start.
 pub fn find(dec: &Decoupler, s: &Samples, ev: &Events, t: &[f64]) -> Vec<ComplexTurningPoint> {
     let n = s.n;
     let len = t.len();
@@ -369,28 +640,76 @@ pub fn find(dec: &Decoupler, s: &Samples, ev: &Events, t: &[f64]) -> Vec<Complex
         return Vec::new();
     }
     let (t0, t1) = (t[0], t[len - 1]);
+    let groups = seeds(s, t);
+    // every zero found, real and complex, and the conjugates (Newton may approach either)
+    let mut known: Vec<C64> = ev
+        .transitions
+        .iter()
+        .map(|tr| C64::new(tr.point.t, 0.0))
+        .collect();
     let mut found: Vec<C64> = Vec::new();
-    for seed in seeds(s, t) {
-        let Some(z) = newton(dec, seed) else { continue };
+    let run = |seed: C64, known: &mut Vec<C64>, found: &mut Vec<C64>| -> bool {
+        if known.iter().any(|&z| roots::abs(seed - z) < SEED_SKIP) {
+            return true;
+        }
+        let z = match newton_avoiding(dec, seed, known) {
+            Newton::Converged(z) => z,
+            Newton::Known => return true,
+            Newton::Failed => return false,
+        };
         // a real polynomial's zeros come in conjugate pairs: report Im t* > 0
         let z = if z.im < 0.0 { z.conj() } else { z };
+        known.push(z);
+        known.push(z.conj());
         if !(z.re >= t0 && z.re <= t1 && z.im > MIN_IM && z.im <= MAX_IM) {
-            continue;
+            return true;
         }
         if ev
             .transitions
             .iter()
             .any(|tr| (C64::new(tr.point.t, 0.0) - z).norm() < 1e-6)
         {
-            continue;
+            return true;
         }
-        if found
+        if !found
             .iter()
             .any(|w| (w - z).norm() <= 1e-6 * (1.0 + z.norm()))
         {
+            found.push(z);
+        }
+        true
+    };
+    // fitted seeds, nearest their minimum first; once a minimum has a converged seed
+    // its far ones (a fit's other, spurious root) are not run
+    let mut fits: Vec<(f64, usize, C64)> = Vec::new();
+    for (g, grp) in groups.iter().enumerate() {
+        for &seed in &grp.fits {
+            fits.push((roots::abs(seed - grp.blind[0].re), g, seed));
+        }
+    }
+    fits.sort_by(|x, y| x.0.total_cmp(&y.0));
+    let mut tried: Vec<C64> = Vec::new();
+    let mut fresh = |seed: C64| {
+        let new = !tried
+            .iter()
+            .any(|&z| roots::abs(seed - z) <= 1e-9 * (1.0 + roots::abs(seed)));
+        tried.push(seed);
+        new
+    };
+    let mut resolved = vec![false; groups.len()];
+    for (dist, g, seed) in fits {
+        if (resolved[g] && dist > FIT_FAR) || !fresh(seed) {
             continue;
         }
-        found.push(z);
+        resolved[g] |= run(seed, &mut known, &mut found);
+    }
+    for (g, _) in groups.iter().zip(&resolved).filter(|(_, done)| !**done) {
+        for &seed in &g.blind {
+            if known.iter().any(|&z| roots::abs(seed - z) < BLIND_SKIP) || !fresh(seed) {
+                continue;
+            }
+            run(seed, &mut known, &mut found);
+        }
     }
     found.sort_by(|a, b| a.re.total_cmp(&b.re));
     found
@@ -406,6 +725,18 @@ pub fn find(dec: &Decoupler, s: &Samples, ev: &Events, t: &[f64]) -> Vec<Complex
         })
         .collect()
 }
+
+/// A fitted seed farther than this (s) from its minimum is not run once another seed
+/// of the minimum has converged: it is the fit's other root, which on the shipped
+/// cases only ever led (after 13–34 iterations) to a zero found from elsewhere.
+const FIT_FAR: f64 = 1.0;
+/// A blind seed closer than this (s) to a zero already found is not run: on the
+/// shipped cases every such run went to that zero or to another already found.
+const BLIND_SKIP: f64 = 2.0;
+
+/// A seed closer than this (s) to a zero already found is not run: Newton from it
+/// would find that zero again.
+const SEED_SKIP: f64 = 0.05;
 
 #[cfg(test)]
 mod tests {
@@ -434,15 +765,47 @@ mod tests {
             let a: Vec<C64> = c[..n].to_vec();
             let zero = vec![C64::new(0.0, 0.0); n];
             let (d, _) = discriminant(&a, &zero, n).unwrap();
+            let (ds, _) = sylvester_discriminant(&a, &zero, n).unwrap();
             let mut want = C64::new(1.0, 0.0);
             for i in 0..n {
                 for j in i + 1..n {
                     want *= (r[i] - r[j]) * (r[i] - r[j]);
                 }
             }
+            for got in [d, ds] {
+                assert!(
+                    (got - want).norm() < 1e-12 * want.norm().max(1.0),
+                    "n={n}: {got} vs {want}"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn closed_form_discriminants_equal_sylvester_with_their_derivatives() {
+        // arbitrary complex coefficients and derivatives, every term of each form live
+        let a = [
+            C64::new(0.31, -0.12),
+            C64::new(-0.83, 0.44),
+            C64::new(1.7, 0.25),
+            C64::new(-0.52, -0.9),
+        ];
+        let da = [
+            C64::new(0.2, 0.61),
+            C64::new(-1.1, 0.05),
+            C64::new(0.37, -0.48),
+            C64::new(0.9, 0.3),
+        ];
+        for n in 2..=4 {
+            let (v, d) = discriminant(&a, &da, n).unwrap();
+            let (vs, ds) = sylvester_discriminant(&a, &da, n).unwrap();
             assert!(
-                (d - want).norm() < 1e-12 * want.norm().max(1.0),
-                "n={n}: {d} vs {want}"
+                (v - vs).norm() < 1e-12 * vs.norm().max(1.0),
+                "n={n}: {v} vs {vs}"
+            );
+            assert!(
+                (d - ds).norm() < 1e-12 * ds.norm().max(1.0),
+                "n={n}: {d} vs {ds}"
             );
         }
     }
