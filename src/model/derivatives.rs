@@ -36,6 +36,7 @@ impl Rational {
 
     /// Horner's rule on jets, starting from the two leading coefficients with a
     /// scaling (a constant times V costs N operations, not a full convolution).
+    #[inline(always)]
     fn horner<T: Field, const N: usize>(coeffs: &[f64], v: &Jet<T, N>) -> Jet<T, N> {
         match coeffs {
             [] => Jet::zero(),
@@ -52,7 +53,11 @@ impl Rational {
         }
     }
 
-    /// The function of V(t) as a jet in t.
+    /// The function of V(t) as a jet in t. Inlined into A(t)'s construction: as a
+    /// call, its jet came back through memory in 8-byte stores read as 16-byte
+    /// loads, a store-forwarding stall per entry that cost a third of the rows'
+    /// time (perf).
+    #[inline(always)]
     pub fn eval<T: Field, const N: usize>(&self, v: &Jet<T, N>) -> Jet<T, N> {
         if self.num.len() == 1 && self.has_unit_denominator() {
             return Jet::constant(T::from_f64(self.num[0]));

@@ -179,8 +179,16 @@ impl<'m> Decoupler<'m> {
         ck: &[Jet<T, J>; NO],
         next: &mut [Jet<T, J>; NO],
     ) {
+        // (the masks and remainders prove the indices in range: no bounds checks in
+        // the hot loop; a constant entry of A costs M products, a varying one a
+        // truncated convolution)
         for &(i, j, varying) in terms {
-            ck[i].mul_add_trunc::<M>(&full[idx[i]][idx[j]], !varying, &mut next[j]);
+            let aij = &full[idx[i % NO] & 3][idx[j % NO] & 3];
+            if varying {
+                ck[i % NO].mul_add_trunc::<M>(aij, false, &mut next[j % NO]);
+            } else {
+                ck[i % NO].mul_add_trunc::<M>(aij, true, &mut next[j % NO]);
+            }
         }
     }
 
