@@ -425,6 +425,72 @@ fn newton_from<const N: usize>(a: &[f64], pred: &Roots) -> Option<Roots> {
     Some(z)
 }
 
+/// All roots of a monic polynomial with complex coefficients (the characteristic
+/// polynomial at complex t), in the order of the predictions: Newton from each
+/// prediction when every root converges within a third of the distance to the
+/// nearest other prediction and the roots are distinct (then the order is the
+/// predictions' by construction), else Aberth's iteration and a chordal matching.
+pub fn solve_matched_complex(a: &[C64], n: usize, pred: &Roots) -> Option<Roots> {
+    if let Some(z) = newton_complex(a, n, pred) {
+        return Some(z);
+    }
+    let mut z = *pred;
+    if !aberth(a, n, &mut z) {
+        z = initial_guess(a, n);
+        if !aberth(a, n, &mut z) {
+            return None;
+        }
+    }
+    Some(match_to(pred, &z, n))
+}
+
+fn newton_complex(a: &[C64], n: usize, pred: &Roots) -> Option<Roots> {
+    const TOL2: f64 = 16.0 * f64::EPSILON * f64::EPSILON;
+    const CLOSE2: f64 = 1e-14;
+    if !pred[..n]
+        .iter()
+        .all(|x| x.re.is_finite() && x.im.is_finite())
+    {
+        return None;
+    }
+    let mut z = *pred;
+    for i in 0..n {
+        let mut sep2 = f64::INFINITY;
+        for j in 0..n {
+            if j != i {
+                sep2 = sep2.min((pred[i] - pred[j]).norm_sqr());
+            }
+        }
+        let mut last = false;
+        let mut done = false;
+        for _ in 0..10 {
+            let (p, dp) = eval_monic(a, n, z[i]);
+            let step = p / dp;
+            if !(step.re.is_finite() && step.im.is_finite()) {
+                return None;
+            }
+            z[i] -= step;
+            let (s2, z2) = (step.norm_sqr(), z[i].norm_sqr());
+            if last || s2 <= TOL2 * z2 {
+                done = true;
+                break;
+            }
+            last = s2 <= CLOSE2 * z2;
+        }
+        if !done || !((z[i] - pred[i]).norm_sqr() < sep2 / 9.0) {
+            return None;
+        }
+    }
+    for i in 0..n {
+        for j in 0..i {
+            if (z[i] - z[j]).norm_sqr() <= 1e-18 * (1.0 + z[i].norm_sqr()) {
+                return None;
+            }
+        }
+    }
+    Some(z)
+}
+
 /// True when every root is exactly real or has an exact conjugate among the others
 /// (nothing for [`realify`] to do).
 fn already_real(z: &[C64], n: usize) -> bool {
@@ -542,6 +608,53 @@ mod tests {
         }
         assert_eq!(r[0].im, 0.0);
         assert_eq!(r[2], r[3].conj());
+    }
+
+    #[test]
+    fn complex_coefficients_keep_the_prediction_order() {
+        // (k − r₀)(k − r₁)(k − r₂) with complex roots, coefficients from the roots
+        let r = [
+            C64::new(-0.3, 0.2),
+            C64::new(0.7, -0.1),
+            C64::new(-1.2, 0.5),
+        ];
+        let mut c = vec![C64::new(1.0, 0.0)];
+        for &ri in &r {
+            let mut next = vec![C64::new(0.0, 0.0); c.len() + 1];
+            for (p, &cp) in c.iter().enumerate() {
+                next[p + 1] += cp;
+                next[p] -= ri * cp;
+            }
+            c = next;
+        }
+        let a: Vec<C64> = c[..3].to_vec();
+        let zero = C64::new(0.0, 0.0);
+        // close predictions, listed in another order: Newton keeps that order
+        let pred = [
+            r[2] + C64::new(0.01, 0.0),
+            r[0] + C64::new(0.0, -0.02),
+            r[1],
+            zero,
+        ];
+        let got = solve_matched_complex(&a, 3, &pred).expect("roots");
+        for (g, w) in got.iter().zip([r[2], r[0], r[1]]) {
+            assert!((g - w).norm() < 1e-14, "{g} vs {w}");
+        }
+        // predictions too far for Newton (all three near one root): Aberth and the
+        // matching still return every root once
+        let far = [
+            C64::new(0.7, -0.1),
+            C64::new(0.71, -0.1),
+            C64::new(0.69, -0.11),
+            zero,
+        ];
+        let got = solve_matched_complex(&a, 3, &far).expect("roots");
+        for w in r {
+            assert!(
+                got[..3].iter().any(|g| (g - w).norm() < 1e-12),
+                "{w} missing"
+            );
+        }
     }
 
     #[test]
