@@ -1,9 +1,12 @@
 //! Roots of the characteristic polynomial F(k, t) = kⁿ + a_{n−1}kⁿ⁻¹ + … + a₀ and
 //! their assignment to continuous branches.
 //!
-//! Aberth–Ehrlich simultaneous iteration, seeded with the branch predictions of the
-//! previous sample, converges in two or three sweeps and never returns the same root
-//! twice. Real coefficients give real roots and conjugate pairs; the roots are then
+//! On the grid each root is polished by Newton from its branch prediction (real
+//! arithmetic for a real prediction, one root of an exact conjugate pair), accepted
+//! only when every root converged close to its own prediction and all are distinct;
+//! otherwise — next to a transition point, where a real pair turns complex — by
+//! Aberth–Ehrlich simultaneous iteration, seeded with the predictions, which never
+//! returns the same root twice. Real coefficients give real roots and conjugate pairs; the roots are then
 //! made exactly so (a real root has im = 0, a pair is exactly conjugate) so that the
 //! number of real roots — which changes at a transition point — is well defined.
 //! Branches are matched to predictions by the permutation with the least total

@@ -10,6 +10,13 @@
 //! Where det O vanishes the scalar equation has a regular singular point: the
 //! coefficients do not exist there, and [`Decoupler::at`] says so instead of
 //! returning infinities.
+//!
+//! Cost (it runs at every sample and quadrature node, ~2500 times a recompute):
+//! the order n is a const parameter of the inner functions, so the jets have
+//! exactly n + 1 terms and every loop unrolls; and the products c_k[i] A[i][j] are
+//! planned once per scenario from the structural zeros of A and of the rows (the
+//! same recursion run on [`Shape`]), a constant entry of A costing a scaling rather
+//! than a convolution. The 3-DOF u equation takes ~2.2k instructions a point.
 
 use crate::model::{Field, Jet, LinearModel, Output, Shape};
 
