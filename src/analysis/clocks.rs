@@ -25,7 +25,7 @@ use super::events::{EventRef, Events, SingularEvent, Transition};
 use super::roots::{Partials, Roots};
 use super::samples::{Point, Samples, point_at};
 use num_complex::Complex64 as C64;
-use std::f64::consts::PI;
+use std::f64::consts::{PI, TAU};
 
 type Row = [Option<C64>; MAX_ORDER];
 
@@ -74,30 +74,31 @@ fn finite(z: C64) -> bool {
     z.re.is_finite() && z.im.is_finite()
 }
 
-fn nearest_branch(raw: f64, target: f64) -> f64 {
+/// `raw` moved by the multiple of 2π that brings it nearest `target`. `turns` keeps
+/// the multiple used last for this branch: once arg F_k has wound, the multiple is
+/// nonzero at almost every sample and usually unchanged, so the rounding is skipped
+/// when the quotient is within ±0.49 of it (it rounds to it then: same value).
+fn nearest_branch(raw: f64, target: f64, turns: &mut f64) -> f64 {
     if (target - raw).abs() < PI {
         return raw; // the common case, without the rounding
     }
-    raw + 2.0 * PI * ((target - raw) / (2.0 * PI)).round()
+    let x = (target - raw) / TAU;
+    let m = if (x - *turns).abs() < 0.49 {
+        *turns
+    } else {
+        x.round()
+    };
+    *turns = m;
+    raw + TAU * m
 }
 
-pub fn integrate(dec: &Decoupler, s: &Samples, ev: &Events, t: &[f64]) -> Integrals {
+/// Ln F_k at every sample, continued sample to sample by unwrapping its argument.
+fn unwrap_ln_fk(s: &Samples, ev: &Events, t: &[f64]) -> Vec<Row> {
     let n = s.n;
-    let len = t.len();
-    let none: Row = [None; MAX_ORDER];
-    let mut out = Integrals {
-        tau: vec![none; len],
-        ln_a: vec![none; len],
-        ln_fk: vec![none; len],
-    };
-    if len == 0 {
-        return out;
-    }
-    let h = if len > 1 { t[1] - t[0] } else { 1.0 };
-
-    // --- Ln F_k, unwrapped sample to sample ------------------------------------
+    let mut out: Vec<Row> = vec![[None; MAX_ORDER]; t.len()];
     let mut prev: [Option<(f64, C64)>; MAX_ORDER] = [None; MAX_ORDER];
-    for j in 0..len {
+    let mut turns = [0.0f64; MAX_ORDER];
+    for (j, row) in out.iter_mut().enumerate() {
         let (Some(p), Some(r)) = (&s.partials[j], &s.roots[j]) else {
             continue;
         };
@@ -133,116 +134,214 @@ pub fn integrate(dec: &Decoupler, s: &Samples, ev: &Events, t: &[f64]) -> Integr
                             target -= sp.res_lnfk[i] * PI;
                         }
                     }
-                    nearest_branch(raw.im, target)
+                    nearest_branch(raw.im, target, &mut turns[i])
                 }
             };
             let v = C64::new(raw.re, im);
-            out.ln_fk[j][i] = Some(v);
+            row[i] = Some(v);
             prev[i] = Some((t[j], v));
         }
     }
+    out
+}
+
+/// What the grid rules read at one sample: F_t/F_k (k' = −F_t/F_k) and d ln A/dt,
+/// NaN where the sample has no equation (and d ln A/dt also where not finite).
+#[derive(Clone, Copy)]
+struct GridRow {
+    q: [C64; MAX_ORDER],
+    g: [C64; MAX_ORDER],
+}
+
+const NAN: C64 = C64::new(f64::NAN, f64::NAN);
+
+fn grid_row(s: &Samples, j: usize) -> GridRow {
+    let mut row = GridRow {
+        q: [NAN; MAX_ORDER],
+        g: [NAN; MAX_ORDER],
+    };
+    let (Some(Some(p)), Some(Some(r))) = (s.partials.get(j), s.roots.get(j)) else {
+        return row;
+    };
+    for i in 0..s.n {
+        // the second root of an exact conjugate pair has the conjugate partials, so
+        // conjugating gives the same values as the arithmetic (it is sign-symmetric)
+        if let Some(m) = (0..i).find(|&m| r[i].im != 0.0 && r[m] == r[i].conj()) {
+            row.q[i] = row.q[m].conj();
+            row.g[i] = row.g[m].conj();
+            continue;
+        }
+        row.q[i] = p[i].ft / p[i].fk;
+        let g = g_amp_of(&p[i]);
+        if finite(g) {
+            row.g[i] = g;
+        }
+    }
+    row
+}
+
+/// The first interval index after `j` where [`Events::window_of`] can change (a
+/// window bound), or `last`.
+fn segment_end(ev: &Events, j: usize, last: usize) -> usize {
+    let bounds = ev
+        .transitions
+        .iter()
+        .map(|e| e.window)
+        .chain(ev.singulars.iter().map(|e| e.window));
+    let mut end = last;
+    for (lo, hi) in bounds {
+        for b in [lo, hi] {
+            if b > j && b < end {
+                end = b;
+            }
+        }
+    }
+    end
+}
+
+pub fn integrate(dec: &Decoupler, s: &Samples, ev: &Events, t: &[f64]) -> Integrals {
+    let n = s.n;
+    let len = t.len();
+    let none: Row = [None; MAX_ORDER];
+    let ln_fk = unwrap_ln_fk(s, ev, t);
+    let mut out = Integrals {
+        tau: vec![none; len],
+        ln_a: vec![none; len],
+        ln_fk,
+    };
+    if len == 0 || s.point(0).is_none() {
+        return out;
+    }
+    let h = if len > 1 { t[1] - t[0] } else { 1.0 };
 
     // --- the cumulative integrals -----------------------------------------------
-    let Some(first) = s.point(0) else {
-        return out;
-    };
     let mut tau = [Some(C64::new(0.0, 0.0)); MAX_ORDER];
     let mut ln_a: [Option<C64>; MAX_ORDER] =
         std::array::from_fn(|i| out.ln_fk[0][i].map(|l| -0.5 * l));
     // ln γ for a coalescing branch inside a transition window
     let mut ln_g: [Option<C64>; MAX_ORDER] = [None; MAX_ORDER];
-    let _ = first;
     out.tau[0][..n].copy_from_slice(&tau[..n]);
     out.ln_a[0][..n].copy_from_slice(&ln_a[..n]);
-    // d ln A/dt at every sample, once (the four-point stencil reads each four times)
-    let g_grid: Vec<[Option<C64>; MAX_ORDER]> = s
-        .partials
-        .iter()
-        .map(|p| {
-            let mut row = [None; MAX_ORDER];
-            if let Some(p) = p {
-                for (r, q) in row.iter_mut().zip(p).take(n) {
-                    let g = g_amp_of(q);
-                    *r = finite(g).then_some(g);
-                }
+    // grid rows j − 1 ..= j + 2 for interval j, at ring[index & 3]: each sample's
+    // row is computed once (the four-point stencil reads it four times)
+    let mut ring = [grid_row(s, usize::MAX); 4];
+    for k in 0..2.min(len) {
+        ring[k] = grid_row(s, k);
+    }
+    let mut j = 0;
+    while j + 1 < len {
+        let window = ev.window_of(j);
+        let end = segment_end(ev, j, len - 1);
+        for j in j..end {
+            if j + 2 < len {
+                ring[(j + 2) & 3] = grid_row(s, j + 2);
             }
-            row
-        })
-        .collect();
-    let g_at = |j: usize, i: usize| -> Option<C64> { g_grid[j][i] };
-    for j in 0..len - 1 {
-        match ev.window_of(j) {
-            None => {
-                let (Some(r0), Some(r1), Some(q0), Some(q1)) = (
-                    s.roots[j].as_ref(),
-                    s.roots[j + 1].as_ref(),
-                    s.partials[j].as_ref(),
-                    s.partials[j + 1].as_ref(),
-                ) else {
-                    // a sample with no equation: bridge it with Gauss–Legendre
-                    let d = gl_interval(dec, s, t, j, None);
-                    for i in 0..n {
-                        let (dk, da, _) = d.map(|d| d[i]).unwrap_or((None, None, None));
-                        tau[i] = tau[i].zip(dk).map(|(a, b)| a + b);
-                        ln_a[i] = ln_a[i].zip(da).map(|(a, b)| a + b);
+            match window {
+                None => {
+                    if s.partials[j].is_none() || s.partials[j + 1].is_none() {
+                        // a sample with no equation: bridge it with Gauss–Legendre
+                        let d = gl_interval(dec, s, t, j, None);
+                        for i in 0..n {
+                            let (dk, da, _) = d.map(|d| d[i]).unwrap_or((None, None, None));
+                            tau[i] = tau[i].zip(dk).map(|(a, b)| a + b);
+                            ln_a[i] = ln_a[i].zip(da).map(|(a, b)| a + b);
+                        }
+                    } else {
+                        regular_interval(s, &ring, j, len, h, &mut tau, &mut ln_a);
                     }
                     store(&mut out, j + 1, &tau, &ln_a);
-                    continue;
-                };
-                for i in 0..n {
-                    let dk = 0.5 * h * (r0[i] + r1[i])
-                        + h * h / 12.0 * (q1[i].ft / q1[i].fk - q0[i].ft / q0[i].fk);
-                    tau[i] = tau[i].map(|x| x + dk).filter(|x| finite(*x));
-                    let da = four_point(&g_at, j, i, len, h);
-                    ln_a[i] = ln_a[i].zip(da).map(|(a, b)| a + b).filter(|x| finite(*x));
                 }
-                store(&mut out, j + 1, &tau, &ln_a);
-            }
-            Some(EventRef::Transition(e)) => {
-                let tr = &ev.transitions[e];
-                let (a, b) = tr.point.branches;
-                if j == tr.window.0 {
-                    for i in [a, b] {
-                        ln_g[i] = ln_a[i].zip(out.ln_fk[j][i]).map(|(la, lf)| la + 0.5 * lf);
+                Some(EventRef::Transition(e)) => {
+                    let tr = &ev.transitions[e];
+                    let (a, b) = tr.point.branches;
+                    if j == tr.window.0 {
+                        for i in [a, b] {
+                            ln_g[i] = ln_a[i].zip(out.ln_fk[j][i]).map(|(la, lf)| la + 0.5 * lf);
+                        }
+                    }
+                    let d = sigma_interval(dec, s, t, j, tr);
+                    for i in 0..n {
+                        let (dk, da, dg) = d.map(|d| d[i]).unwrap_or((None, None, None));
+                        tau[i] = tau[i].zip(dk).map(|(x, y)| x + y);
+                        if i == a || i == b {
+                            ln_g[i] = ln_g[i].zip(dg).map(|(x, y)| x + y);
+                            ln_a[i] = ln_g[i]
+                                .zip(out.ln_fk[j + 1][i])
+                                .map(|(lg, lf)| lg - 0.5 * lf);
+                        } else {
+                            ln_a[i] = ln_a[i].zip(da).map(|(x, y)| x + y);
+                        }
+                    }
+                    store(&mut out, j + 1, &tau, &ln_a);
+                    // leave the window: if ln A at its edge is missing, carry ln γ
+                    if j + 1 == tr.window.1 {
+                        for i in [a, b] {
+                            if ln_a[i].is_none() {
+                                ln_a[i] =
+                                    ln_g[i].zip(out.ln_fk[j + 1][i]).map(|(g, f)| g - 0.5 * f);
+                            }
+                            ln_g[i] = None;
+                        }
                     }
                 }
-                let d = sigma_interval(dec, s, t, j, tr);
-                for i in 0..n {
-                    let (dk, da, dg) = d.map(|d| d[i]).unwrap_or((None, None, None));
-                    tau[i] = tau[i].zip(dk).map(|(x, y)| x + y);
-                    if i == a || i == b {
-                        ln_g[i] = ln_g[i].zip(dg).map(|(x, y)| x + y);
-                        ln_a[i] = ln_g[i]
-                            .zip(out.ln_fk[j + 1][i])
-                            .map(|(lg, lf)| lg - 0.5 * lf);
-                    } else {
+                Some(EventRef::Singular(e)) => {
+                    let sp = &ev.singulars[e];
+                    let d = gl_interval(dec, s, t, j, Some(sp));
+                    for i in 0..n {
+                        let (dk, da, _) = d.map(|d| d[i]).unwrap_or((None, None, None));
+                        tau[i] = tau[i].zip(dk).map(|(x, y)| x + y);
                         ln_a[i] = ln_a[i].zip(da).map(|(x, y)| x + y);
                     }
+                    store(&mut out, j + 1, &tau, &ln_a);
                 }
-                store(&mut out, j + 1, &tau, &ln_a);
-                // leave the window: if ln A at its edge is missing, carry ln γ
-                if j + 1 == tr.window.1 {
-                    for i in [a, b] {
-                        if ln_a[i].is_none() {
-                            ln_a[i] = ln_g[i].zip(out.ln_fk[j + 1][i]).map(|(g, f)| g - 0.5 * f);
-                        }
-                        ln_g[i] = None;
-                    }
-                }
-            }
-            Some(EventRef::Singular(e)) => {
-                let sp = &ev.singulars[e];
-                let d = gl_interval(dec, s, t, j, Some(sp));
-                for i in 0..n {
-                    let (dk, da, _) = d.map(|d| d[i]).unwrap_or((None, None, None));
-                    tau[i] = tau[i].zip(dk).map(|(x, y)| x + y);
-                    ln_a[i] = ln_a[i].zip(da).map(|(x, y)| x + y);
-                }
-                store(&mut out, j + 1, &tau, &ln_a);
             }
         }
+        j = end;
     }
     out
+}
+
+/// One interval with both samples present and no event: the Hermite rule for τ and
+/// the four-point rule for ln A (centred when j − 1 and j + 2 have finite values).
+fn regular_interval(
+    s: &Samples,
+    ring: &[GridRow; 4],
+    j: usize,
+    len: usize,
+    h: f64,
+    tau: &mut Row,
+    ln_a: &mut Row,
+) {
+    let (Some(r0), Some(r1)) = (s.roots[j].as_ref(), s.roots[j + 1].as_ref()) else {
+        return;
+    };
+    let (row0, row1) = (&ring[j & 3], &ring[(j + 1) & 3]);
+    let rowm = (j >= 1).then(|| &ring[(j + 3) & 3]);
+    let row2 = (j + 2 < len).then(|| &ring[(j + 2) & 3]);
+    for i in 0..s.n {
+        let dk = 0.5 * h * (r0[i] + r1[i]) + h * h / 12.0 * (row1.q[i] - row0.q[i]);
+        tau[i] = tau[i].map(|x| x + dk).filter(|x| finite(*x));
+        let (f0, f1) = (row0.g[i], row1.g[i]);
+        let fm = rowm.map_or(NAN, |r| r.g[i]);
+        let f2 = row2.map_or(NAN, |r| r.g[i]);
+        let da = if !(finite(f0) && finite(f1)) {
+            None
+        } else if finite(fm) && finite(f2) {
+            Some(h / 24.0 * (-fm + 13.0 * f0 + 13.0 * f1 - f2))
+        } else {
+            // one-sided at the ends of the grid or of the data
+            let g_at = |k: usize, i: usize| -> Option<C64> {
+                let g = if k + 1 >= j && k <= j + 2 {
+                    ring[k & 3].g[i]
+                } else {
+                    grid_row(s, k).g[i]
+                };
+                finite(g).then_some(g)
+            };
+            four_point(&g_at, j, i, len, h)
+        };
+        ln_a[i] = ln_a[i].zip(da).map(|(a, b)| a + b).filter(|x| finite(*x));
+    }
 }
 
 fn store(out: &mut Integrals, j: usize, tau: &Row, ln_a: &Row) {
