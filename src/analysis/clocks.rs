@@ -9,7 +9,9 @@
 //! - Ln ∂F/∂k, continued by unwrapping its argument (the γ = 1 amplitude).
 //!
 //! Close to an event the integrands are not smooth and the grid rules are replaced on
-//! the event's window by 5-point Gauss–Legendre with the roots solved at the nodes:
+//! the event's window by Gauss quadrature per grid interval with the roots solved at
+//! the nodes: 5-point Gauss–Legendre within 2 steps of the event, 5-point
+//! Gauss–Lobatto (the endpoints are the grid samples: three solves, not five) beyond:
 //!
 //! - at a transition point t_c, k − k_c ~ √(t − t_c): substituting t = t_c ± σ²
 //!   makes every integrand smooth in σ. There ½ F_kk F_t / F_k² ~ 1/(t − t_c) is not
@@ -37,20 +39,78 @@ pub struct Integrals {
     pub ln_fk: Vec<Row>,
 }
 
-const GL_X: [f64; 5] = [
-    0.5 - 0.5 * 0.906_179_845_938_664,
-    0.5 - 0.5 * 0.538_469_310_105_683_1,
-    0.5,
-    0.5 + 0.5 * 0.538_469_310_105_683_1,
-    0.5 + 0.5 * 0.906_179_845_938_664,
-];
-const GL_W: [f64; 5] = [
-    0.5 * 0.236_926_885_056_189_1,
-    0.5 * 0.478_628_670_499_366_5,
-    0.5 * 0.568_888_888_888_888_9,
-    0.5 * 0.478_628_670_499_366_5,
-    0.5 * 0.236_926_885_056_189_1,
-];
+/// A quadrature rule on [0, 1]. With `ends`, the first and last nodes are 0 and 1
+/// and their values are read from the grid samples instead of solved for.
+pub(crate) struct Rule {
+    x: &'static [f64],
+    w: &'static [f64],
+    ends: bool,
+}
+
+/// 5-point Gauss–Legendre (degree 9): the rule next to an event, and where a
+/// sample is missing.
+const GAUSS5: Rule = Rule {
+    x: &[
+        0.5 - 0.5 * 0.906_179_845_938_664,
+        0.5 - 0.5 * 0.538_469_310_105_683_1,
+        0.5,
+        0.5 + 0.5 * 0.538_469_310_105_683_1,
+        0.5 + 0.5 * 0.906_179_845_938_664,
+    ],
+    w: &[
+        0.5 * 0.236_926_885_056_189_1,
+        0.5 * 0.478_628_670_499_366_5,
+        0.5 * 0.568_888_888_888_888_9,
+        0.5 * 0.478_628_670_499_366_5,
+        0.5 * 0.236_926_885_056_189_1,
+    ],
+    ends: false,
+};
+
+/// 5-point Gauss–Lobatto (nodes 0, ½ ∓ ½√(3/7), ½, 1; degree 7, the error constant
+/// of 4-point Gauss–Legendre): the endpoints are grid samples, so an interval costs
+/// three root solves instead of five. Used from [`LOBATTO_STEPS`] grid steps from
+/// the event on.
+const LOBATTO5: Rule = Rule {
+    x: &[
+        0.0,
+        0.5 - 0.5 * 0.654_653_670_707_977_1,
+        0.5,
+        0.5 + 0.5 * 0.654_653_670_707_977_1,
+        1.0,
+    ],
+    w: &[
+        1.0 / 20.0,
+        49.0 / 180.0,
+        16.0 / 45.0,
+        49.0 / 180.0,
+        1.0 / 20.0,
+    ],
+    ends: true,
+};
+
+/// Distance from the event (in grid steps, from the interval's nearer end) from which
+/// an event window's interval takes [`LOBATTO5`] instead of [`GAUSS5`]. Measured on
+/// the four shipped cases with events (per interval, against 7-point Gauss–Legendre,
+/// the test `lobatto_against_gauss7`): at ≥ 2 steps Lobatto-5 is within ~1e-15 of it
+/// (the pole-subtracted integrands of a singular window are at their cancellation
+/// noise, ~1e-14, with either rule); closer in it degrades to ~1e-12 (the √ and 1/t
+/// behaviour), so 5-point Gauss stays there.
+const LOBATTO_STEPS: f64 = 2.0;
+
+/// The rule for interval [ta, tb] of a window around an event at `te`.
+fn rule_for(ta: f64, tb: f64, te: f64, h: f64) -> &'static Rule {
+    let d = if ta <= te && te <= tb {
+        0.0
+    } else {
+        (ta - te).abs().min((tb - te).abs()) / h.abs()
+    };
+    if d >= LOBATTO_STEPS {
+        &LOBATTO5
+    } else {
+        &GAUSS5
+    }
+}
 
 /// ½ F_kk F_t / F_k²: d ln A_i / dt.
 #[inline]
@@ -240,7 +300,7 @@ pub fn integrate(dec: &Decoupler, s: &Samples, ev: &Events, t: &[f64]) -> Integr
                 None => {
                     if s.partials[j].is_none() || s.partials[j + 1].is_none() {
                         // a sample with no equation: bridge it with Gauss–Legendre
-                        let d = gl_interval(dec, s, t, j, None);
+                        let d = gl_interval(dec, s, t, j, None, &GAUSS5);
                         for i in 0..n {
                             let (dk, da, _) = d.map(|d| d[i]).unwrap_or((None, None, None));
                             tau[i] = tau[i].zip(dk).map(|(a, b)| a + b);
@@ -259,7 +319,8 @@ pub fn integrate(dec: &Decoupler, s: &Samples, ev: &Events, t: &[f64]) -> Integr
                             ln_g[i] = ln_a[i].zip(out.ln_fk[j][i]).map(|(la, lf)| la + 0.5 * lf);
                         }
                     }
-                    let d = sigma_interval(dec, s, t, j, tr);
+                    let rule = rule_for(t[j], t[j + 1], tr.point.t, h);
+                    let d = sigma_interval(dec, s, t, j, tr, rule);
                     for i in 0..n {
                         let (dk, da, dg) = d.map(|d| d[i]).unwrap_or((None, None, None));
                         tau[i] = tau[i].zip(dk).map(|(x, y)| x + y);
@@ -286,7 +347,8 @@ pub fn integrate(dec: &Decoupler, s: &Samples, ev: &Events, t: &[f64]) -> Integr
                 }
                 Some(EventRef::Singular(e)) => {
                     let sp = &ev.singulars[e];
-                    let d = gl_interval(dec, s, t, j, Some(sp));
+                    let rule = rule_for(t[j], t[j + 1], sp.point.t, h);
+                    let d = gl_interval(dec, s, t, j, Some(sp), rule);
                     for i in 0..n {
                         let (dk, da, _) = d.map(|d| d[i]).unwrap_or((None, None, None));
                         tau[i] = tau[i].zip(dk).map(|(x, y)| x + y);
@@ -378,14 +440,16 @@ fn four_point(
 
 type Deltas = [(Option<C64>, Option<C64>, Option<C64>); MAX_ORDER];
 
-/// Gauss–Legendre over [t_j, t_{j+1}] in t, with the pole parts at a singular point
-/// taken out and integrated exactly. Returns (Δτ, Δ ln A, —) per branch.
+/// Gauss quadrature ([`Rule`]) over [t_j, t_{j+1}] in t, with the pole parts at a
+/// singular point taken out and integrated exactly. Returns (Δτ, Δ ln A, —) per
+/// branch.
 fn gl_interval(
     dec: &Decoupler,
     s: &Samples,
     t: &[f64],
     j: usize,
     sing: Option<&SingularEvent>,
+    rule: &Rule,
 ) -> Option<Deltas> {
     let n = s.n;
     let (ta, tb) = (t[j], t[j + 1]);
@@ -393,29 +457,41 @@ fn gl_interval(
     let ra = s.roots[j];
     let rb = s.roots[j + 1];
     let base: Roots = ra.or(rb)?;
+    let last = rule.x.len() - 1;
     let mut acc_k = [C64::new(0.0, 0.0); MAX_ORDER];
     let mut acc_a = [C64::new(0.0, 0.0); MAX_ORDER];
-    for (x, w) in GL_X.iter().zip(GL_W) {
-        let tn = ta + x * h;
-        let mut pred = base;
-        for i in 0..n {
-            pred[i] = match (ra, rb) {
-                (Some(a), Some(b)) => a[i] + (b[i] - a[i]) * *x,
-                _ => base[i],
-            };
-        }
-        if let Some(sp) = sing {
-            // the pole branch scales like 1/(t − t_s) from the endpoint on its side
-            let i = sp.point.branch;
-            let (te, re) = if tn < sp.point.t { (ta, ra) } else { (tb, rb) };
-            if let Some(re) = re {
-                pred[i] = re[i] * ((te - sp.point.t) / (tn - sp.point.t));
+    for (node, (x, &w)) in rule.x.iter().zip(rule.w).enumerate() {
+        let sample = match node {
+            0 if rule.ends => Some(j),
+            _ if rule.ends && node == last => Some(j + 1),
+            _ => None,
+        };
+        let (tn, roots, partials) = match sample {
+            Some(js) => (t[js], s.roots[js]?, s.partials[js]?),
+            None => {
+                let tn = ta + x * h;
+                let mut pred = base;
+                for i in 0..n {
+                    pred[i] = match (ra, rb) {
+                        (Some(a), Some(b)) => a[i] + (b[i] - a[i]) * *x,
+                        _ => base[i],
+                    };
+                }
+                if let Some(sp) = sing {
+                    // the pole branch scales like 1/(t − t_s) from the endpoint on its side
+                    let i = sp.point.branch;
+                    let (te, re) = if tn < sp.point.t { (ta, ra) } else { (tb, rb) };
+                    if let Some(re) = re {
+                        pred[i] = re[i] * ((te - sp.point.t) / (tn - sp.point.t));
+                    }
+                }
+                let p = point_at(dec, tn, &pred)?;
+                (tn, p.roots, p.partials)
             }
-        }
-        let p = point_at(dec, tn, &pred)?;
+        };
         for i in 0..n {
-            let mut k = p.roots[i];
-            let mut ga = g_amp(&p, i);
+            let mut k = roots[i];
+            let mut ga = g_amp_of(&partials[i]);
             if let Some(sp) = sing {
                 let d = tn - sp.point.t;
                 k -= sp.res_k[i] / d;
@@ -444,52 +520,66 @@ fn gl_interval(
     Some(out)
 }
 
-/// Gauss–Legendre in σ, t = t_c ± σ², on the part(s) of [t_j, t_{j+1}] on each side
-/// of t_c. Returns (Δτ, Δ ln A, Δ ln γ) per branch.
+/// Gauss quadrature ([`Rule`]) in σ, t = t_c ± σ², on the part(s) of
+/// [t_j, t_{j+1}] on each side of t_c. Returns (Δτ, Δ ln A, Δ ln γ) per branch.
+/// A rule with `ends` needs t_c outside the interval (its endpoints are samples).
 fn sigma_interval(
     dec: &Decoupler,
     s: &Samples,
     t: &[f64],
     j: usize,
     tr: &Transition,
+    rule: &Rule,
 ) -> Option<Deltas> {
     let n = s.n;
     let tc = tr.point.t;
     let (ta, tb) = (t[j], t[j + 1]);
     let ra = s.roots[j]?;
     let rb = s.roots[j + 1]?;
-    let mut pieces: Vec<(f64, Roots, f64, Roots)> = Vec::with_capacity(2);
-    if ta < tc && tc < tb {
-        pieces.push((ta, ra, tc, tr.roots_at));
-        pieces.push((tc, tr.roots_at, tb, rb));
-    } else {
-        pieces.push((ta, ra, tb, rb));
+    let split = ta < tc && tc < tb;
+    let rule = if split { &GAUSS5 } else { rule };
+    let mut pieces: [(f64, Roots, f64, Roots); 2] = [(ta, ra, tb, rb); 2];
+    if split {
+        pieces = [(ta, ra, tc, tr.roots_at), (tc, tr.roots_at, tb, rb)];
     }
+    let last = rule.x.len() - 1;
     let mut acc = [[C64::new(0.0, 0.0); 3]; MAX_ORDER];
-    for (p, kp, q, kq) in pieces {
+    for &(p, kp, q, kq) in &pieces[..if split { 2 } else { 1 }] {
         let mid = 0.5 * (p + q);
         let side = if mid >= tc { 1.0 } else { -1.0 };
         let sp = (p - tc).abs().sqrt();
         let sq = (q - tc).abs().sqrt();
-        for (x, w) in GL_X.iter().zip(GL_W) {
-            let sig = sp + (sq - sp) * x;
-            let tn = tc + side * sig * sig;
-            let dt_dsig = 2.0 * side * sig;
-            let frac = if sq != sp {
-                (sig - sp) / (sq - sp)
-            } else {
-                0.5
+        for (node, (x, &w)) in rule.x.iter().zip(rule.w).enumerate() {
+            let sample = match node {
+                0 if rule.ends => Some((j, sp)),
+                _ if rule.ends && node == last => Some((j + 1, sq)),
+                _ => None,
             };
-            let mut pred = kp;
-            for i in 0..n {
-                pred[i] = kp[i] + (kq[i] - kp[i]) * frac;
-            }
-            let pt = point_at(dec, tn, &pred)?;
+            let (sig, roots, partials) = match sample {
+                Some((js, sig)) => (sig, s.roots[js]?, s.partials[js]?),
+                None => {
+                    let sig = sp + (sq - sp) * x;
+                    let tn = tc + side * sig * sig;
+                    let frac = if sq != sp {
+                        (sig - sp) / (sq - sp)
+                    } else {
+                        0.5
+                    };
+                    let mut pred = kp;
+                    for i in 0..n {
+                        pred[i] = kp[i] + (kq[i] - kp[i]) * frac;
+                    }
+                    let pt = point_at(dec, tn, &pred)?;
+                    (sig, pt.roots, pt.partials)
+                }
+            };
+            let dt_dsig = 2.0 * side * sig;
             let jac = w * (sq - sp) * dt_dsig;
             for i in 0..n {
-                acc[i][0] += jac * pt.roots[i];
-                acc[i][1] += jac * g_amp(&pt, i);
-                acc[i][2] += jac * g_gamma(&pt, i);
+                let q = &partials[i];
+                acc[i][0] += jac * roots[i];
+                acc[i][1] += jac * g_amp_of(q);
+                acc[i][2] += jac * (0.5 * q.fkt / q.fk);
             }
         }
     }
@@ -499,4 +589,130 @@ fn sigma_interval(
         out[i] = (f(acc[i][0]), f(acc[i][1]), f(acc[i][2]));
     }
     Some(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// 7-point Gauss–Legendre (degree 13), the reference for the per-interval rules.
+    const GAUSS7: Rule = Rule {
+        x: &[
+            0.5 - 0.5 * 0.949_107_912_342_758_5,
+            0.5 - 0.5 * 0.741_531_185_599_394_4,
+            0.5 - 0.5 * 0.405_845_151_377_397_2,
+            0.5,
+            0.5 + 0.5 * 0.405_845_151_377_397_2,
+            0.5 + 0.5 * 0.741_531_185_599_394_4,
+            0.5 + 0.5 * 0.949_107_912_342_758_5,
+        ],
+        w: &[
+            0.5 * 0.129_484_966_168_869_7,
+            0.5 * 0.279_705_391_489_276_7,
+            0.5 * 0.381_830_050_505_118_9,
+            0.5 * 0.417_959_183_673_469_4,
+            0.5 * 0.381_830_050_505_118_9,
+            0.5 * 0.279_705_391_489_276_7,
+            0.5 * 0.129_484_966_168_869_7,
+        ],
+        ends: false,
+    };
+
+    /// Largest |difference| over branches of (Δτ, Δ ln A, Δ ln γ), skipping Δ ln A of
+    /// the branches in `skip` (the coalescing pair: carried by ln γ instead).
+    fn max_diff(a: &Deltas, b: &Deltas, n: usize, skip: (usize, usize)) -> f64 {
+        let mut m = 0.0f64;
+        for i in 0..n {
+            let pairs = [(a[i].0, b[i].0), (a[i].1, b[i].1), (a[i].2, b[i].2)];
+            for (c, (x, y)) in pairs.into_iter().enumerate() {
+                if c == 1 && (i == skip.0 || i == skip.1) {
+                    continue;
+                }
+                match (x, y) {
+                    (Some(x), Some(y)) => m = m.max((x - y).norm()),
+                    (None, None) => {}
+                    _ => m = f64::INFINITY,
+                }
+            }
+        }
+        m
+    }
+
+    /// Per interval of every event window on the four shipped cases with events:
+    /// the rule [`rule_for`] picks against 7-point Gauss. Where it picks Lobatto-5
+    /// (≥ LOBATTO_STEPS from the event), its deviation is bounded separately for the
+    /// two window kinds: in σ (transitions) the integrands are smooth and both
+    /// rules meet ~1e-15; with a pole subtracted (singular points) every rule sits on
+    /// the cancellation noise of k − ρ/(t − t_s), ~1e-14, and Lobatto-5 must stay
+    /// within a few times 5-point Gauss's own deviation there.
+    #[test]
+    fn lobatto_against_gauss7() {
+        // worst[window kind][rule]: kind 0 transition, 1 singular; rule 0 Gauss5, 1 Lobatto5
+        let mut worst = [[0.0f64; 2]; 2];
+        let mut far = 0;
+        for name in [
+            "table1-3dof-theta-mw1",
+            "table1-3dof-u-mw1-caption20",
+            "table1-3dof-u-mw1",
+            "table1-3dof-u-mw2",
+        ] {
+            let path = format!(
+                "{}/assets/scenarios/{name}.toml",
+                env!("CARGO_MANIFEST_DIR")
+            );
+            let sc = crate::scenario::Scenario::from_file(std::path::Path::new(&path))
+                .expect("shipped scenario parses");
+            let dec = Decoupler::new(&sc.model, sc.output);
+            let t = sc.time.times();
+            let s = Samples::compute(&dec, &t).expect("samples");
+            let ev = super::super::events::find(&dec, &s, &t);
+            let h = t[1] - t[0];
+            for j in 0..t.len() - 1 {
+                let (kind, te) = match ev.window_of(j) {
+                    None => continue,
+                    Some(EventRef::Transition(e)) => (0, ev.transitions[e].point.t),
+                    Some(EventRef::Singular(e)) => (1, ev.singulars[e].point.t),
+                };
+                if !rule_for(t[j], t[j + 1], te, h).ends {
+                    continue;
+                }
+                far += 1;
+                let run = |rule: &Rule| match ev.window_of(j) {
+                    Some(EventRef::Transition(e)) => {
+                        sigma_interval(&dec, &s, &t, j, &ev.transitions[e], rule).unwrap()
+                    }
+                    Some(EventRef::Singular(e)) => {
+                        gl_interval(&dec, &s, &t, j, Some(&ev.singulars[e]), rule).unwrap()
+                    }
+                    None => unreachable!(),
+                };
+                let skip = match ev.window_of(j) {
+                    Some(EventRef::Transition(e)) => ev.transitions[e].point.branches,
+                    _ => (usize::MAX, usize::MAX),
+                };
+                let reference = run(&GAUSS7);
+                for (r, rule) in [&GAUSS5, &LOBATTO5].into_iter().enumerate() {
+                    let d = max_diff(&run(rule), &reference, s.n, skip);
+                    worst[kind][r] = worst[kind][r].max(d);
+                }
+            }
+        }
+        println!(
+            "worst per-interval |rule − Gauss7| beyond {LOBATTO_STEPS} steps ({far} intervals): \
+             transitions Gauss5 {:.1e} Lobatto5 {:.1e}; singular points Gauss5 {:.1e} Lobatto5 {:.1e}",
+            worst[0][0], worst[0][1], worst[1][0], worst[1][1]
+        );
+        assert!(far > 100, "only {far} intervals took Lobatto5");
+        assert!(
+            worst[0][1] < 5e-15,
+            "transition windows: {:.1e}",
+            worst[0][1]
+        );
+        assert!(
+            worst[1][1] < 4.0 * worst[1][0],
+            "singular windows: Lobatto5 {:.1e} vs Gauss5 {:.1e}",
+            worst[1][1],
+            worst[1][0]
+        );
+    }
 }
