@@ -6,7 +6,8 @@
 //!   exact: −F_t/F_k), fourth order;
 //! - ln A_i, A_i = (∂F/∂k)^{−1/2} γ_i, from d ln A/dt = ½ F_kk F_t / F_k² with the
 //!   four-point rule h/24 (−f₋₁ + 13 f₀ + 13 f₁ − f₂), fourth order;
-//! - Ln ∂F/∂k, continued by unwrapping its argument (the γ = 1 amplitude).
+//! - Ln ∂F/∂k, its argument continued by the turn over each step (the γ = 1
+//!   amplitude).
 //!
 //! Close to an event the integrands are not smooth and the grid rules are replaced on
 //! the event's window by Gauss quadrature per grid interval with the roots solved at
@@ -136,8 +137,8 @@ fn finite(z: C64) -> bool {
 
 /// `raw` moved by the multiple of 2π that brings it nearest `target`. `turns` keeps
 /// the multiple used last for this branch: once arg F_k has wound, the multiple is
-/// nonzero at almost every sample and usually unchanged, so the rounding is skipped
-/// when the quotient is within ±0.49 of it (it rounds to it then: same value).
+/// nonzero and usually unchanged, so the rounding is skipped when the quotient is
+/// within ±0.49 of it (it rounds to it then: same value).
 fn nearest_branch(raw: f64, target: f64, turns: &mut f64) -> f64 {
     if (target - raw).abs() < PI {
         return raw; // the common case, without the rounding
@@ -152,54 +153,101 @@ fn nearest_branch(raw: f64, target: f64, turns: &mut f64) -> f64 {
     raw + TAU * m
 }
 
-/// Ln F_k at every sample, continued sample to sample by unwrapping its argument.
+/// Largest |Im/Re| of F_k(t_j) conj F_k(t_prev) for which the turn of arg F_k over
+/// the step is taken from [`atan_small`] (|turn| ≤ atan(1/16) ≈ 0.062 rad; the
+/// steps of the shipped cases are far smaller) instead of from the principal atan2.
+const SMALL_TURN: f64 = 1.0 / 16.0;
+
+/// atan x for |x| ≤ [`SMALL_TURN`]: the Taylor series to x^15, truncation
+/// x^17/17 ≤ 5e-21 |x| (below the rounding of the sum), odd like atan.
+#[inline]
+fn atan_small(x: f64) -> f64 {
+    let x2 = x * x;
+    let mut p = -1.0 / 15.0;
+    for c in [
+        1.0 / 13.0,
+        -1.0 / 11.0,
+        1.0 / 9.0,
+        -1.0 / 7.0,
+        1.0 / 5.0,
+        -1.0 / 3.0,
+    ] {
+        p = p * x2 + c;
+    }
+    x + x * x2 * p
+}
+
+/// Ln F_k at every sample, continued sample to sample. The argument is carried by
+/// the turn over each step, arg(F_k(t_j) conj F_k(t_prev)), by the series while it is
+/// small: no atan2 at most samples (each step adds a rounding, ~1e-16 rad, so the
+/// continued argument drifts ~1e-14 over the grid from the principal-value route).
+/// Else (the first sample, a large turn, a singular point crossed) the principal
+/// argument is moved to the branch nearest the continuation.
 fn unwrap_ln_fk(s: &Samples, ev: &Events, t: &[f64]) -> Vec<Row> {
     let n = s.n;
     let mut out: Vec<Row> = vec![[None; MAX_ORDER]; t.len()];
-    let mut prev: [Option<(f64, C64)>; MAX_ORDER] = [None; MAX_ORDER];
+    // per branch: (t, Ln F_k, F_k) at its last sample with a value
+    let mut prev: [Option<(f64, C64, C64)>; MAX_ORDER] = [None; MAX_ORDER];
     let mut turns = [0.0f64; MAX_ORDER];
     for (j, row) in out.iter_mut().enumerate() {
         let (Some(p), Some(r)) = (&s.partials[j], &s.roots[j]) else {
             continue;
         };
-        let mut raws = [C64::new(0.0, 0.0); MAX_ORDER];
+        // the first root of an exact conjugate pair that root i belongs to
+        let pair = |i: usize| (0..i).find(|&m| r[i].im != 0.0 && r[m] == r[i].conj());
+        // principal arg F_k: by conjugation for the second root of an exact pair (its
+        // F_k is the exact conjugate), without atan2 where F_k is real (a real root)
+        let principal = |i: usize| -> f64 {
+            let (sign, fk) = match pair(i) {
+                Some(m) => (-1.0, p[m].fk),
+                None => (1.0, p[i].fk),
+            };
+            sign * if fk.im == 0.0 {
+                if fk.re > 0.0 {
+                    fk.im
+                } else {
+                    PI.copysign(fk.im)
+                }
+            } else {
+                fk.im.atan2(fk.re)
+            }
+        };
+        let mut res = [0.0f64; MAX_ORDER];
         for i in 0..n {
             let fk = p[i].fk;
             if !(finite(fk) && fk.norm_sqr() > 0.0) {
                 continue;
             }
-            // principal Ln F_k: by conjugation for the second root of an exact pair
-            // (its F_k is the exact conjugate), without atan2 where F_k is real (a
-            // real root), else in full — the same values either way
-            let raw = match (0..i).find(|&m| r[i].im != 0.0 && r[m] == r[i].conj()) {
-                Some(m) => raws[m].conj(),
-                None if fk.im == 0.0 => C64::new(
-                    0.5 * fk.norm_sqr().ln(),
-                    if fk.re > 0.0 {
-                        fk.im
-                    } else {
-                        PI.copysign(fk.im)
-                    },
-                ),
-                None => C64::new(0.5 * fk.norm_sqr().ln(), fk.im.atan2(fk.re)),
+            let re = match pair(i) {
+                Some(m) if res[m] != 0.0 => res[m],
+                _ => 0.5 * fk.norm_sqr().ln(),
             };
-            raws[i] = raw;
+            res[i] = re;
             let im = match prev[i] {
-                None => raw.im,
-                Some((tp, lp)) => {
-                    // across a singular point arg F_k turns by −mπ (along t + i0)
-                    let mut target = lp.im;
-                    for sp in &ev.singulars {
-                        if tp < sp.point.t && sp.point.t < t[j] {
-                            target -= sp.res_lnfk[i] * PI;
+                None => principal(i),
+                Some((tp, lp, fkp)) => {
+                    let crossed = ev
+                        .singulars
+                        .iter()
+                        .any(|sp| tp < sp.point.t && sp.point.t < t[j]);
+                    let z = fk * fkp.conj();
+                    if !crossed && z.re > 0.0 && z.im.abs() <= SMALL_TURN * z.re {
+                        lp.im + atan_small(z.im / z.re)
+                    } else {
+                        // across a singular point arg F_k turns by −mπ (along t + i0)
+                        let mut target = lp.im;
+                        for sp in &ev.singulars {
+                            if tp < sp.point.t && sp.point.t < t[j] {
+                                target -= sp.res_lnfk[i] * PI;
+                            }
                         }
+                        nearest_branch(principal(i), target, &mut turns[i])
                     }
-                    nearest_branch(raw.im, target, &mut turns[i])
                 }
             };
-            let v = C64::new(raw.re, im);
+            let v = C64::new(re, im);
             row[i] = Some(v);
-            prev[i] = Some((t[j], v));
+            prev[i] = Some((t[j], v, fk));
         }
     }
     out
@@ -714,5 +762,62 @@ mod tests {
             worst[1][1],
             worst[1][0]
         );
+    }
+
+    #[test]
+    fn atan_small_matches_atan() {
+        let mut worst = 0.0f64;
+        for k in -1000..=1000 {
+            let x = SMALL_TURN * f64::from(k) / 1000.0;
+            worst = worst.max((atan_small(x) - x.atan()).abs());
+        }
+        assert!(
+            worst <= 2.0 * f64::EPSILON * SMALL_TURN,
+            "off atan by {worst:.1e}"
+        );
+    }
+
+    /// The continued argument of F_k stays on the principal one modulo 2π at every
+    /// sample (the turns summed step by step do not drift off it).
+    #[test]
+    fn continued_arg_fk_is_the_principal_one_mod_2pi() {
+        for name in [
+            "table1-3dof-u-mw1",
+            "table1-3dof-theta-mw1",
+            "table1-2dof-u",
+        ] {
+            let path = format!(
+                "{}/assets/scenarios/{name}.toml",
+                env!("CARGO_MANIFEST_DIR")
+            );
+            let sc = crate::scenario::Scenario::from_file(std::path::Path::new(&path))
+                .expect("shipped scenario parses");
+            let dec = Decoupler::new(&sc.model, sc.output);
+            let t = sc.time.times();
+            let s = Samples::compute(&dec, &t).expect("samples");
+            let ev = super::super::events::find(&dec, &s, &t);
+            let ln = unwrap_ln_fk(&s, &ev, &t);
+            let mut worst = 0.0f64;
+            let mut count = 0;
+            for (j, row) in ln.iter().enumerate() {
+                let Some(p) = &s.partials[j] else { continue };
+                for i in 0..s.n {
+                    let Some(v) = row[i] else { continue };
+                    let fk = p[i].fk;
+                    let off = (v.im - fk.im.atan2(fk.re)) / TAU;
+                    worst = worst.max((off - off.round()).abs() * TAU);
+                    assert!((v.re - 0.5 * fk.norm_sqr().ln()).abs() <= 1e-15 * v.re.abs().max(1.0));
+                    count += 1;
+                }
+            }
+            println!(
+                "{name}: continued arg F_k vs principal mod 2π: {worst:.1e} rad over {count} values"
+            );
+            assert!(count > 1000, "{name}: {count} values");
+            assert!(
+                worst < 1e-12,
+                "{name}: continued arg off the principal by {worst:.1e} rad"
+            );
+        }
     }
 }
