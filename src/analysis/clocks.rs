@@ -6,10 +6,13 @@
 //!   exact: −F_t/F_k), fourth order;
 //! - ln A_i, A_i = (∂F/∂k)^{−1/2} γ_i, from d ln A/dt = ½ F_kk F_t / F_k² with the
 //!   four-point rule h/24 (−f₋₁ + 13 f₀ + 13 f₁ − f₂), fourth order;
-//! - Ln ∂F/∂k, continued by unwrapping its argument (the γ = 1 amplitude).
+//! - Ln ∂F/∂k, its argument continued by the turn over each step (the γ = 1
+//!   amplitude).
 //!
 //! Close to an event the integrands are not smooth and the grid rules are replaced on
-//! the event's window by 5-point Gauss–Legendre with the roots solved at the nodes:
+//! the event's window by Gauss quadrature per grid interval with the roots solved at
+//! the nodes: 5-point Gauss–Legendre within 2 steps of the event, 5-point
+//! Gauss–Lobatto (the endpoints are the grid samples: three solves, not five) beyond:
 //!
 //! - at a transition point t_c, k − k_c ~ √(t − t_c): substituting t = t_c ± σ²
 //!   makes every integrand smooth in σ. There ½ F_kk F_t / F_k² ~ 1/(t − t_c) is not
@@ -25,7 +28,7 @@ use super::events::{EventRef, Events, SingularEvent, Transition};
 use super::roots::{Partials, Roots};
 use super::samples::{Point, Samples, point_at};
 use num_complex::Complex64 as C64;
-use std::f64::consts::PI;
+use std::f64::consts::{PI, TAU};
 
 type Row = [Option<C64>; MAX_ORDER];
 
@@ -37,20 +40,78 @@ pub struct Integrals {
     pub ln_fk: Vec<Row>,
 }
 
-const GL_X: [f64; 5] = [
-    0.5 - 0.5 * 0.906_179_845_938_664,
-    0.5 - 0.5 * 0.538_469_310_105_683_1,
-    0.5,
-    0.5 + 0.5 * 0.538_469_310_105_683_1,
-    0.5 + 0.5 * 0.906_179_845_938_664,
-];
-const GL_W: [f64; 5] = [
-    0.5 * 0.236_926_885_056_189_1,
-    0.5 * 0.478_628_670_499_366_5,
-    0.5 * 0.568_888_888_888_888_9,
-    0.5 * 0.478_628_670_499_366_5,
-    0.5 * 0.236_926_885_056_189_1,
-];
+/// A quadrature rule on [0, 1]. With `ends`, the first and last nodes are 0 and 1
+/// and their values are read from the grid samples instead of solved for.
+pub(crate) struct Rule {
+    x: &'static [f64],
+    w: &'static [f64],
+    ends: bool,
+}
+
+/// 5-point Gauss–Legendre (degree 9): the rule next to an event, and where a
+/// sample is missing.
+const GAUSS5: Rule = Rule {
+    x: &[
+        0.5 - 0.5 * 0.906_179_845_938_664,
+        0.5 - 0.5 * 0.538_469_310_105_683_1,
+        0.5,
+        0.5 + 0.5 * 0.538_469_310_105_683_1,
+        0.5 + 0.5 * 0.906_179_845_938_664,
+    ],
+    w: &[
+        0.5 * 0.236_926_885_056_189_1,
+        0.5 * 0.478_628_670_499_366_5,
+        0.5 * 0.568_888_888_888_888_9,
+        0.5 * 0.478_628_670_499_366_5,
+        0.5 * 0.236_926_885_056_189_1,
+    ],
+    ends: false,
+};
+
+/// 5-point Gauss–Lobatto (nodes 0, ½ ∓ ½√(3/7), ½, 1; degree 7, the error constant
+/// of 4-point Gauss–Legendre): the endpoints are grid samples, so an interval costs
+/// three root solves instead of five. Used from [`LOBATTO_STEPS`] grid steps from
+/// the event on.
+const LOBATTO5: Rule = Rule {
+    x: &[
+        0.0,
+        0.5 - 0.5 * 0.654_653_670_707_977_1,
+        0.5,
+        0.5 + 0.5 * 0.654_653_670_707_977_1,
+        1.0,
+    ],
+    w: &[
+        1.0 / 20.0,
+        49.0 / 180.0,
+        16.0 / 45.0,
+        49.0 / 180.0,
+        1.0 / 20.0,
+    ],
+    ends: true,
+};
+
+/// Distance from the event (in grid steps, from the interval's nearer end) from which
+/// an event window's interval takes [`LOBATTO5`] instead of [`GAUSS5`]. Measured on
+/// the four shipped cases with events (per interval, against 7-point Gauss–Legendre,
+/// the test `lobatto_against_gauss7`): at ≥ 2 steps Lobatto-5 is within ~1e-15 of it
+/// (the pole-subtracted integrands of a singular window are at their cancellation
+/// noise, ~1e-14, with either rule); closer in it degrades to ~1e-12 (the √ and 1/t
+/// behaviour), so 5-point Gauss stays there.
+const LOBATTO_STEPS: f64 = 2.0;
+
+/// The rule for interval [ta, tb] of a window around an event at `te`.
+fn rule_for(ta: f64, tb: f64, te: f64, h: f64) -> &'static Rule {
+    let d = if ta <= te && te <= tb {
+        0.0
+    } else {
+        (ta - te).abs().min((tb - te).abs()) / h.abs()
+    };
+    if d >= LOBATTO_STEPS {
+        &LOBATTO5
+    } else {
+        &GAUSS5
+    }
+}
 
 /// ½ F_kk F_t / F_k²: d ln A_i / dt.
 #[inline]
@@ -74,175 +135,323 @@ fn finite(z: C64) -> bool {
     z.re.is_finite() && z.im.is_finite()
 }
 
-fn nearest_branch(raw: f64, target: f64) -> f64 {
+/// `raw` moved by the multiple of 2π that brings it nearest `target`. `turns` keeps
+/// the multiple used last for this branch: once arg F_k has wound, the multiple is
+/// nonzero and usually unchanged, so the rounding is skipped when the quotient is
+/// within ±0.49 of it (it rounds to it then: same value).
+fn nearest_branch(raw: f64, target: f64, turns: &mut f64) -> f64 {
     if (target - raw).abs() < PI {
         return raw; // the common case, without the rounding
     }
-    raw + 2.0 * PI * ((target - raw) / (2.0 * PI)).round()
+    let x = (target - raw) / TAU;
+    let m = if (x - *turns).abs() < 0.49 {
+        *turns
+    } else {
+        x.round()
+    };
+    *turns = m;
+    raw + TAU * m
+}
+
+/// Largest |Im/Re| of F_k(t_j) conj F_k(t_prev) for which the turn of arg F_k over
+/// the step is taken from [`atan_small`] (|turn| ≤ atan(1/16) ≈ 0.062 rad; the
+/// steps of the shipped cases are far smaller) instead of from the principal atan2.
+const SMALL_TURN: f64 = 1.0 / 16.0;
+
+/// atan x for |x| ≤ [`SMALL_TURN`]: the Taylor series to x^15, truncation
+/// x^17/17 ≤ 5e-21 |x| (below the rounding of the sum), odd like atan.
+#[inline]
+fn atan_small(x: f64) -> f64 {
+    let x2 = x * x;
+    let mut p = -1.0 / 15.0;
+    for c in [
+        1.0 / 13.0,
+        -1.0 / 11.0,
+        1.0 / 9.0,
+        -1.0 / 7.0,
+        1.0 / 5.0,
+        -1.0 / 3.0,
+    ] {
+        p = p * x2 + c;
+    }
+    x + x * x2 * p
+}
+
+/// Ln F_k at every sample, continued sample to sample. The argument is carried by
+/// the turn over each step, arg(F_k(t_j) conj F_k(t_prev)), by the series while it is
+/// small: no atan2 at most samples (each step adds a rounding, ~1e-16 rad, so the
+/// continued argument drifts ~1e-14 over the grid from the principal-value route).
+/// Else (the first sample, a large turn, a singular point crossed) the principal
+/// argument is moved to the branch nearest the continuation.
+fn unwrap_ln_fk(s: &Samples, ev: &Events, t: &[f64]) -> Vec<Row> {
+    let n = s.n;
+    let mut out: Vec<Row> = vec![[None; MAX_ORDER]; t.len()];
+    // per branch: (t, Ln F_k, F_k) at its last sample with a value
+    let mut prev: [Option<(f64, C64, C64)>; MAX_ORDER] = [None; MAX_ORDER];
+    let mut turns = [0.0f64; MAX_ORDER];
+    for (j, row) in out.iter_mut().enumerate() {
+        let (Some(p), Some(r)) = (&s.partials[j], &s.roots[j]) else {
+            continue;
+        };
+        // the first root of an exact conjugate pair that root i belongs to
+        let pair = |i: usize| (0..i).find(|&m| r[i].im != 0.0 && r[m] == r[i].conj());
+        // principal arg F_k: by conjugation for the second root of an exact pair (its
+        // F_k is the exact conjugate), without atan2 where F_k is real (a real root)
+        let principal = |i: usize| -> f64 {
+            let (sign, fk) = match pair(i) {
+                Some(m) => (-1.0, p[m].fk),
+                None => (1.0, p[i].fk),
+            };
+            sign * if fk.im == 0.0 {
+                if fk.re > 0.0 {
+                    fk.im
+                } else {
+                    PI.copysign(fk.im)
+                }
+            } else {
+                fk.im.atan2(fk.re)
+            }
+        };
+        let mut res = [0.0f64; MAX_ORDER];
+        for i in 0..n {
+            let fk = p[i].fk;
+            if !(finite(fk) && fk.norm_sqr() > 0.0) {
+                continue;
+            }
+            let re = match pair(i) {
+                Some(m) if res[m] != 0.0 => res[m],
+                _ => 0.5 * fk.norm_sqr().ln(),
+            };
+            res[i] = re;
+            let im = match prev[i] {
+                None => principal(i),
+                Some((tp, lp, fkp)) => {
+                    let crossed = ev
+                        .singulars
+                        .iter()
+                        .any(|sp| tp < sp.point.t && sp.point.t < t[j]);
+                    let z = fk * fkp.conj();
+                    if !crossed && z.re > 0.0 && z.im.abs() <= SMALL_TURN * z.re {
+                        lp.im + atan_small(z.im / z.re)
+                    } else {
+                        // across a singular point arg F_k turns by −mπ (along t + i0)
+                        let mut target = lp.im;
+                        for sp in &ev.singulars {
+                            if tp < sp.point.t && sp.point.t < t[j] {
+                                target -= sp.res_lnfk[i] * PI;
+                            }
+                        }
+                        nearest_branch(principal(i), target, &mut turns[i])
+                    }
+                }
+            };
+            let v = C64::new(re, im);
+            row[i] = Some(v);
+            prev[i] = Some((t[j], v, fk));
+        }
+    }
+    out
+}
+
+/// What the grid rules read at one sample: F_t/F_k (k' = −F_t/F_k) and d ln A/dt,
+/// NaN where the sample has no equation (and d ln A/dt also where not finite).
+#[derive(Clone, Copy)]
+struct GridRow {
+    q: [C64; MAX_ORDER],
+    g: [C64; MAX_ORDER],
+}
+
+const NAN: C64 = C64::new(f64::NAN, f64::NAN);
+
+fn grid_row(s: &Samples, j: usize) -> GridRow {
+    let mut row = GridRow {
+        q: [NAN; MAX_ORDER],
+        g: [NAN; MAX_ORDER],
+    };
+    let (Some(Some(p)), Some(Some(r))) = (s.partials.get(j), s.roots.get(j)) else {
+        return row;
+    };
+    for i in 0..s.n {
+        // the second root of an exact conjugate pair has the conjugate partials, so
+        // conjugating gives the same values as the arithmetic (it is sign-symmetric)
+        if let Some(m) = (0..i).find(|&m| r[i].im != 0.0 && r[m] == r[i].conj()) {
+            row.q[i] = row.q[m].conj();
+            row.g[i] = row.g[m].conj();
+            continue;
+        }
+        row.q[i] = p[i].ft / p[i].fk;
+        let g = g_amp_of(&p[i]);
+        if finite(g) {
+            row.g[i] = g;
+        }
+    }
+    row
+}
+
+/// The first interval index after `j` where [`Events::window_of`] can change (a
+/// window bound), or `last`.
+fn segment_end(ev: &Events, j: usize, last: usize) -> usize {
+    let bounds = ev
+        .transitions
+        .iter()
+        .map(|e| e.window)
+        .chain(ev.singulars.iter().map(|e| e.window));
+    let mut end = last;
+    for (lo, hi) in bounds {
+        for b in [lo, hi] {
+            if b > j && b < end {
+                end = b;
+            }
+        }
+    }
+    end
 }
 
 pub fn integrate(dec: &Decoupler, s: &Samples, ev: &Events, t: &[f64]) -> Integrals {
     let n = s.n;
     let len = t.len();
     let none: Row = [None; MAX_ORDER];
+    let ln_fk = unwrap_ln_fk(s, ev, t);
     let mut out = Integrals {
         tau: vec![none; len],
         ln_a: vec![none; len],
-        ln_fk: vec![none; len],
+        ln_fk,
     };
-    if len == 0 {
+    if len == 0 || s.point(0).is_none() {
         return out;
     }
     let h = if len > 1 { t[1] - t[0] } else { 1.0 };
 
-    // --- Ln F_k, unwrapped sample to sample ------------------------------------
-    let mut prev: [Option<(f64, C64)>; MAX_ORDER] = [None; MAX_ORDER];
-    for j in 0..len {
-        let (Some(p), Some(r)) = (&s.partials[j], &s.roots[j]) else {
-            continue;
-        };
-        let mut raws = [C64::new(0.0, 0.0); MAX_ORDER];
-        for i in 0..n {
-            let fk = p[i].fk;
-            if !(finite(fk) && fk.norm_sqr() > 0.0) {
-                continue;
-            }
-            // principal Ln F_k: by conjugation for the second root of an exact pair
-            // (its F_k is the exact conjugate), without atan2 where F_k is real (a
-            // real root), else in full — the same values either way
-            let raw = match (0..i).find(|&m| r[i].im != 0.0 && r[m] == r[i].conj()) {
-                Some(m) => raws[m].conj(),
-                None if fk.im == 0.0 => C64::new(
-                    0.5 * fk.norm_sqr().ln(),
-                    if fk.re > 0.0 {
-                        fk.im
-                    } else {
-                        PI.copysign(fk.im)
-                    },
-                ),
-                None => C64::new(0.5 * fk.norm_sqr().ln(), fk.im.atan2(fk.re)),
-            };
-            raws[i] = raw;
-            let im = match prev[i] {
-                None => raw.im,
-                Some((tp, lp)) => {
-                    // across a singular point arg F_k turns by −mπ (along t + i0)
-                    let mut target = lp.im;
-                    for sp in &ev.singulars {
-                        if tp < sp.point.t && sp.point.t < t[j] {
-                            target -= sp.res_lnfk[i] * PI;
-                        }
-                    }
-                    nearest_branch(raw.im, target)
-                }
-            };
-            let v = C64::new(raw.re, im);
-            out.ln_fk[j][i] = Some(v);
-            prev[i] = Some((t[j], v));
-        }
-    }
-
     // --- the cumulative integrals -----------------------------------------------
-    let Some(first) = s.point(0) else {
-        return out;
-    };
     let mut tau = [Some(C64::new(0.0, 0.0)); MAX_ORDER];
     let mut ln_a: [Option<C64>; MAX_ORDER] =
         std::array::from_fn(|i| out.ln_fk[0][i].map(|l| -0.5 * l));
     // ln γ for a coalescing branch inside a transition window
     let mut ln_g: [Option<C64>; MAX_ORDER] = [None; MAX_ORDER];
-    let _ = first;
     out.tau[0][..n].copy_from_slice(&tau[..n]);
     out.ln_a[0][..n].copy_from_slice(&ln_a[..n]);
-    // d ln A/dt at every sample, once (the four-point stencil reads each four times)
-    let g_grid: Vec<[Option<C64>; MAX_ORDER]> = s
-        .partials
-        .iter()
-        .map(|p| {
-            let mut row = [None; MAX_ORDER];
-            if let Some(p) = p {
-                for (r, q) in row.iter_mut().zip(p).take(n) {
-                    let g = g_amp_of(q);
-                    *r = finite(g).then_some(g);
-                }
+    // grid rows j − 1 ..= j + 2 for interval j, at ring[index & 3]: each sample's
+    // row is computed once (the four-point stencil reads it four times)
+    let mut ring = [grid_row(s, usize::MAX); 4];
+    for k in 0..2.min(len) {
+        ring[k] = grid_row(s, k);
+    }
+    let mut j = 0;
+    while j + 1 < len {
+        let window = ev.window_of(j);
+        let end = segment_end(ev, j, len - 1);
+        for j in j..end {
+            if j + 2 < len {
+                ring[(j + 2) & 3] = grid_row(s, j + 2);
             }
-            row
-        })
-        .collect();
-    let g_at = |j: usize, i: usize| -> Option<C64> { g_grid[j][i] };
-    for j in 0..len - 1 {
-        match ev.window_of(j) {
-            None => {
-                let (Some(r0), Some(r1), Some(q0), Some(q1)) = (
-                    s.roots[j].as_ref(),
-                    s.roots[j + 1].as_ref(),
-                    s.partials[j].as_ref(),
-                    s.partials[j + 1].as_ref(),
-                ) else {
-                    // a sample with no equation: bridge it with Gauss–Legendre
-                    let d = gl_interval(dec, s, t, j, None);
-                    for i in 0..n {
-                        let (dk, da, _) = d.map(|d| d[i]).unwrap_or((None, None, None));
-                        tau[i] = tau[i].zip(dk).map(|(a, b)| a + b);
-                        ln_a[i] = ln_a[i].zip(da).map(|(a, b)| a + b);
+            match window {
+                None => {
+                    if s.partials[j].is_none() || s.partials[j + 1].is_none() {
+                        // a sample with no equation: bridge it with Gauss–Legendre
+                        let d = gl_interval(dec, s, t, j, None, &GAUSS5);
+                        for i in 0..n {
+                            let (dk, da, _) = d.map(|d| d[i]).unwrap_or((None, None, None));
+                            tau[i] = tau[i].zip(dk).map(|(a, b)| a + b);
+                            ln_a[i] = ln_a[i].zip(da).map(|(a, b)| a + b);
+                        }
+                    } else {
+                        regular_interval(s, &ring, j, len, h, &mut tau, &mut ln_a);
                     }
                     store(&mut out, j + 1, &tau, &ln_a);
-                    continue;
-                };
-                for i in 0..n {
-                    let dk = 0.5 * h * (r0[i] + r1[i])
-                        + h * h / 12.0 * (q1[i].ft / q1[i].fk - q0[i].ft / q0[i].fk);
-                    tau[i] = tau[i].map(|x| x + dk).filter(|x| finite(*x));
-                    let da = four_point(&g_at, j, i, len, h);
-                    ln_a[i] = ln_a[i].zip(da).map(|(a, b)| a + b).filter(|x| finite(*x));
                 }
-                store(&mut out, j + 1, &tau, &ln_a);
-            }
-            Some(EventRef::Transition(e)) => {
-                let tr = &ev.transitions[e];
-                let (a, b) = tr.point.branches;
-                if j == tr.window.0 {
-                    for i in [a, b] {
-                        ln_g[i] = ln_a[i].zip(out.ln_fk[j][i]).map(|(la, lf)| la + 0.5 * lf);
+                Some(EventRef::Transition(e)) => {
+                    let tr = &ev.transitions[e];
+                    let (a, b) = tr.point.branches;
+                    if j == tr.window.0 {
+                        for i in [a, b] {
+                            ln_g[i] = ln_a[i].zip(out.ln_fk[j][i]).map(|(la, lf)| la + 0.5 * lf);
+                        }
+                    }
+                    let rule = rule_for(t[j], t[j + 1], tr.point.t, h);
+                    let d = sigma_interval(dec, s, t, j, tr, rule);
+                    for i in 0..n {
+                        let (dk, da, dg) = d.map(|d| d[i]).unwrap_or((None, None, None));
+                        tau[i] = tau[i].zip(dk).map(|(x, y)| x + y);
+                        if i == a || i == b {
+                            ln_g[i] = ln_g[i].zip(dg).map(|(x, y)| x + y);
+                            ln_a[i] = ln_g[i]
+                                .zip(out.ln_fk[j + 1][i])
+                                .map(|(lg, lf)| lg - 0.5 * lf);
+                        } else {
+                            ln_a[i] = ln_a[i].zip(da).map(|(x, y)| x + y);
+                        }
+                    }
+                    store(&mut out, j + 1, &tau, &ln_a);
+                    // leave the window: if ln A at its edge is missing, carry ln γ
+                    if j + 1 == tr.window.1 {
+                        for i in [a, b] {
+                            if ln_a[i].is_none() {
+                                ln_a[i] =
+                                    ln_g[i].zip(out.ln_fk[j + 1][i]).map(|(g, f)| g - 0.5 * f);
+                            }
+                            ln_g[i] = None;
+                        }
                     }
                 }
-                let d = sigma_interval(dec, s, t, j, tr);
-                for i in 0..n {
-                    let (dk, da, dg) = d.map(|d| d[i]).unwrap_or((None, None, None));
-                    tau[i] = tau[i].zip(dk).map(|(x, y)| x + y);
-                    if i == a || i == b {
-                        ln_g[i] = ln_g[i].zip(dg).map(|(x, y)| x + y);
-                        ln_a[i] = ln_g[i]
-                            .zip(out.ln_fk[j + 1][i])
-                            .map(|(lg, lf)| lg - 0.5 * lf);
-                    } else {
+                Some(EventRef::Singular(e)) => {
+                    let sp = &ev.singulars[e];
+                    let rule = rule_for(t[j], t[j + 1], sp.point.t, h);
+                    let d = gl_interval(dec, s, t, j, Some(sp), rule);
+                    for i in 0..n {
+                        let (dk, da, _) = d.map(|d| d[i]).unwrap_or((None, None, None));
+                        tau[i] = tau[i].zip(dk).map(|(x, y)| x + y);
                         ln_a[i] = ln_a[i].zip(da).map(|(x, y)| x + y);
                     }
+                    store(&mut out, j + 1, &tau, &ln_a);
                 }
-                store(&mut out, j + 1, &tau, &ln_a);
-                // leave the window: if ln A at its edge is missing, carry ln γ
-                if j + 1 == tr.window.1 {
-                    for i in [a, b] {
-                        if ln_a[i].is_none() {
-                            ln_a[i] = ln_g[i].zip(out.ln_fk[j + 1][i]).map(|(g, f)| g - 0.5 * f);
-                        }
-                        ln_g[i] = None;
-                    }
-                }
-            }
-            Some(EventRef::Singular(e)) => {
-                let sp = &ev.singulars[e];
-                let d = gl_interval(dec, s, t, j, Some(sp));
-                for i in 0..n {
-                    let (dk, da, _) = d.map(|d| d[i]).unwrap_or((None, None, None));
-                    tau[i] = tau[i].zip(dk).map(|(x, y)| x + y);
-                    ln_a[i] = ln_a[i].zip(da).map(|(x, y)| x + y);
-                }
-                store(&mut out, j + 1, &tau, &ln_a);
             }
         }
+        j = end;
     }
     out
+}
+
+/// One interval with both samples present and no event: the Hermite rule for τ and
+/// the four-point rule for ln A (centred when j − 1 and j + 2 have finite values).
+fn regular_interval(
+    s: &Samples,
+    ring: &[GridRow; 4],
+    j: usize,
+    len: usize,
+    h: f64,
+    tau: &mut Row,
+    ln_a: &mut Row,
+) {
+    let (Some(r0), Some(r1)) = (s.roots[j].as_ref(), s.roots[j + 1].as_ref()) else {
+        return;
+    };
+    let (row0, row1) = (&ring[j & 3], &ring[(j + 1) & 3]);
+    let rowm = (j >= 1).then(|| &ring[(j + 3) & 3]);
+    let row2 = (j + 2 < len).then(|| &ring[(j + 2) & 3]);
+    for i in 0..s.n {
+        let dk = 0.5 * h * (r0[i] + r1[i]) + h * h / 12.0 * (row1.q[i] - row0.q[i]);
+        tau[i] = tau[i].map(|x| x + dk).filter(|x| finite(*x));
+        let (f0, f1) = (row0.g[i], row1.g[i]);
+        let fm = rowm.map_or(NAN, |r| r.g[i]);
+        let f2 = row2.map_or(NAN, |r| r.g[i]);
+        let da = if !(finite(f0) && finite(f1)) {
+            None
+        } else if finite(fm) && finite(f2) {
+            Some(h / 24.0 * (-fm + 13.0 * f0 + 13.0 * f1 - f2))
+        } else {
+            // one-sided at the ends of the grid or of the data
+            let g_at = |k: usize, i: usize| -> Option<C64> {
+                let g = if k + 1 >= j && k <= j + 2 {
+                    ring[k & 3].g[i]
+                } else {
+                    grid_row(s, k).g[i]
+                };
+                finite(g).then_some(g)
+            };
+            four_point(&g_at, j, i, len, h)
+        };
+        ln_a[i] = ln_a[i].zip(da).map(|(a, b)| a + b).filter(|x| finite(*x));
+    }
 }
 
 fn store(out: &mut Integrals, j: usize, tau: &Row, ln_a: &Row) {
@@ -279,14 +488,16 @@ fn four_point(
 
 type Deltas = [(Option<C64>, Option<C64>, Option<C64>); MAX_ORDER];
 
-/// Gauss–Legendre over [t_j, t_{j+1}] in t, with the pole parts at a singular point
-/// taken out and integrated exactly. Returns (Δτ, Δ ln A, —) per branch.
+/// Gauss quadrature ([`Rule`]) over [t_j, t_{j+1}] in t, with the pole parts at a
+/// singular point taken out and integrated exactly. Returns (Δτ, Δ ln A, —) per
+/// branch.
 fn gl_interval(
     dec: &Decoupler,
     s: &Samples,
     t: &[f64],
     j: usize,
     sing: Option<&SingularEvent>,
+    rule: &Rule,
 ) -> Option<Deltas> {
     let n = s.n;
     let (ta, tb) = (t[j], t[j + 1]);
@@ -294,29 +505,41 @@ fn gl_interval(
     let ra = s.roots[j];
     let rb = s.roots[j + 1];
     let base: Roots = ra.or(rb)?;
+    let last = rule.x.len() - 1;
     let mut acc_k = [C64::new(0.0, 0.0); MAX_ORDER];
     let mut acc_a = [C64::new(0.0, 0.0); MAX_ORDER];
-    for (x, w) in GL_X.iter().zip(GL_W) {
-        let tn = ta + x * h;
-        let mut pred = base;
-        for i in 0..n {
-            pred[i] = match (ra, rb) {
-                (Some(a), Some(b)) => a[i] + (b[i] - a[i]) * *x,
-                _ => base[i],
-            };
-        }
-        if let Some(sp) = sing {
-            // the pole branch scales like 1/(t − t_s) from the endpoint on its side
-            let i = sp.point.branch;
-            let (te, re) = if tn < sp.point.t { (ta, ra) } else { (tb, rb) };
-            if let Some(re) = re {
-                pred[i] = re[i] * ((te - sp.point.t) / (tn - sp.point.t));
+    for (node, (x, &w)) in rule.x.iter().zip(rule.w).enumerate() {
+        let sample = match node {
+            0 if rule.ends => Some(j),
+            _ if rule.ends && node == last => Some(j + 1),
+            _ => None,
+        };
+        let (tn, roots, partials) = match sample {
+            Some(js) => (t[js], s.roots[js]?, s.partials[js]?),
+            None => {
+                let tn = ta + x * h;
+                let mut pred = base;
+                for i in 0..n {
+                    pred[i] = match (ra, rb) {
+                        (Some(a), Some(b)) => a[i] + (b[i] - a[i]) * *x,
+                        _ => base[i],
+                    };
+                }
+                if let Some(sp) = sing {
+                    // the pole branch scales like 1/(t − t_s) from the endpoint on its side
+                    let i = sp.point.branch;
+                    let (te, re) = if tn < sp.point.t { (ta, ra) } else { (tb, rb) };
+                    if let Some(re) = re {
+                        pred[i] = re[i] * ((te - sp.point.t) / (tn - sp.point.t));
+                    }
+                }
+                let p = point_at(dec, tn, &pred)?;
+                (tn, p.roots, p.partials)
             }
-        }
-        let p = point_at(dec, tn, &pred)?;
+        };
         for i in 0..n {
-            let mut k = p.roots[i];
-            let mut ga = g_amp(&p, i);
+            let mut k = roots[i];
+            let mut ga = g_amp_of(&partials[i]);
             if let Some(sp) = sing {
                 let d = tn - sp.point.t;
                 k -= sp.res_k[i] / d;
@@ -345,52 +568,66 @@ fn gl_interval(
     Some(out)
 }
 
-/// Gauss–Legendre in σ, t = t_c ± σ², on the part(s) of [t_j, t_{j+1}] on each side
-/// of t_c. Returns (Δτ, Δ ln A, Δ ln γ) per branch.
+/// Gauss quadrature ([`Rule`]) in σ, t = t_c ± σ², on the part(s) of
+/// [t_j, t_{j+1}] on each side of t_c. Returns (Δτ, Δ ln A, Δ ln γ) per branch.
+/// A rule with `ends` needs t_c outside the interval (its endpoints are samples).
 fn sigma_interval(
     dec: &Decoupler,
     s: &Samples,
     t: &[f64],
     j: usize,
     tr: &Transition,
+    rule: &Rule,
 ) -> Option<Deltas> {
     let n = s.n;
     let tc = tr.point.t;
     let (ta, tb) = (t[j], t[j + 1]);
     let ra = s.roots[j]?;
     let rb = s.roots[j + 1]?;
-    let mut pieces: Vec<(f64, Roots, f64, Roots)> = Vec::with_capacity(2);
-    if ta < tc && tc < tb {
-        pieces.push((ta, ra, tc, tr.roots_at));
-        pieces.push((tc, tr.roots_at, tb, rb));
-    } else {
-        pieces.push((ta, ra, tb, rb));
+    let split = ta < tc && tc < tb;
+    let rule = if split { &GAUSS5 } else { rule };
+    let mut pieces: [(f64, Roots, f64, Roots); 2] = [(ta, ra, tb, rb); 2];
+    if split {
+        pieces = [(ta, ra, tc, tr.roots_at), (tc, tr.roots_at, tb, rb)];
     }
+    let last = rule.x.len() - 1;
     let mut acc = [[C64::new(0.0, 0.0); 3]; MAX_ORDER];
-    for (p, kp, q, kq) in pieces {
+    for &(p, kp, q, kq) in &pieces[..if split { 2 } else { 1 }] {
         let mid = 0.5 * (p + q);
         let side = if mid >= tc { 1.0 } else { -1.0 };
         let sp = (p - tc).abs().sqrt();
         let sq = (q - tc).abs().sqrt();
-        for (x, w) in GL_X.iter().zip(GL_W) {
-            let sig = sp + (sq - sp) * x;
-            let tn = tc + side * sig * sig;
-            let dt_dsig = 2.0 * side * sig;
-            let frac = if sq != sp {
-                (sig - sp) / (sq - sp)
-            } else {
-                0.5
+        for (node, (x, &w)) in rule.x.iter().zip(rule.w).enumerate() {
+            let sample = match node {
+                0 if rule.ends => Some((j, sp)),
+                _ if rule.ends && node == last => Some((j + 1, sq)),
+                _ => None,
             };
-            let mut pred = kp;
-            for i in 0..n {
-                pred[i] = kp[i] + (kq[i] - kp[i]) * frac;
-            }
-            let pt = point_at(dec, tn, &pred)?;
+            let (sig, roots, partials) = match sample {
+                Some((js, sig)) => (sig, s.roots[js]?, s.partials[js]?),
+                None => {
+                    let sig = sp + (sq - sp) * x;
+                    let tn = tc + side * sig * sig;
+                    let frac = if sq != sp {
+                        (sig - sp) / (sq - sp)
+                    } else {
+                        0.5
+                    };
+                    let mut pred = kp;
+                    for i in 0..n {
+                        pred[i] = kp[i] + (kq[i] - kp[i]) * frac;
+                    }
+                    let pt = point_at(dec, tn, &pred)?;
+                    (sig, pt.roots, pt.partials)
+                }
+            };
+            let dt_dsig = 2.0 * side * sig;
             let jac = w * (sq - sp) * dt_dsig;
             for i in 0..n {
-                acc[i][0] += jac * pt.roots[i];
-                acc[i][1] += jac * g_amp(&pt, i);
-                acc[i][2] += jac * g_gamma(&pt, i);
+                let q = &partials[i];
+                acc[i][0] += jac * roots[i];
+                acc[i][1] += jac * g_amp_of(q);
+                acc[i][2] += jac * (0.5 * q.fkt / q.fk);
             }
         }
     }
@@ -400,4 +637,187 @@ fn sigma_interval(
         out[i] = (f(acc[i][0]), f(acc[i][1]), f(acc[i][2]));
     }
     Some(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// 7-point Gauss–Legendre (degree 13), the reference for the per-interval rules.
+    const GAUSS7: Rule = Rule {
+        x: &[
+            0.5 - 0.5 * 0.949_107_912_342_758_5,
+            0.5 - 0.5 * 0.741_531_185_599_394_4,
+            0.5 - 0.5 * 0.405_845_151_377_397_2,
+            0.5,
+            0.5 + 0.5 * 0.405_845_151_377_397_2,
+            0.5 + 0.5 * 0.741_531_185_599_394_4,
+            0.5 + 0.5 * 0.949_107_912_342_758_5,
+        ],
+        w: &[
+            0.5 * 0.129_484_966_168_869_7,
+            0.5 * 0.279_705_391_489_276_7,
+            0.5 * 0.381_830_050_505_118_9,
+            0.5 * 0.417_959_183_673_469_4,
+            0.5 * 0.381_830_050_505_118_9,
+            0.5 * 0.279_705_391_489_276_7,
+            0.5 * 0.129_484_966_168_869_7,
+        ],
+        ends: false,
+    };
+
+    /// Largest |difference| over branches of (Δτ, Δ ln A, Δ ln γ), skipping Δ ln A of
+    /// the branches in `skip` (the coalescing pair: carried by ln γ instead).
+    fn max_diff(a: &Deltas, b: &Deltas, n: usize, skip: (usize, usize)) -> f64 {
+        let mut m = 0.0f64;
+        for i in 0..n {
+            let pairs = [(a[i].0, b[i].0), (a[i].1, b[i].1), (a[i].2, b[i].2)];
+            for (c, (x, y)) in pairs.into_iter().enumerate() {
+                if c == 1 && (i == skip.0 || i == skip.1) {
+                    continue;
+                }
+                match (x, y) {
+                    (Some(x), Some(y)) => m = m.max((x - y).norm()),
+                    (None, None) => {}
+                    _ => m = f64::INFINITY,
+                }
+            }
+        }
+        m
+    }
+
+    /// Per interval of every event window on the four shipped cases with events:
+    /// the rule [`rule_for`] picks against 7-point Gauss. Where it picks Lobatto-5
+    /// (≥ LOBATTO_STEPS from the event), its deviation is bounded separately for the
+    /// two window kinds: in σ (transitions) the integrands are smooth and both
+    /// rules meet ~1e-15; with a pole subtracted (singular points) every rule sits on
+    /// the cancellation noise of k − ρ/(t − t_s), ~1e-14, and Lobatto-5 must stay
+    /// within a few times 5-point Gauss's own deviation there.
+    #[test]
+    fn lobatto_against_gauss7() {
+        // worst[window kind][rule]: kind 0 transition, 1 singular; rule 0 Gauss5, 1 Lobatto5
+        let mut worst = [[0.0f64; 2]; 2];
+        let mut far = 0;
+        for name in [
+            "table1-3dof-theta-mw1",
+            "table1-3dof-u-mw1-caption20",
+            "table1-3dof-u-mw1",
+            "table1-3dof-u-mw2",
+        ] {
+            let path = format!(
+                "{}/assets/scenarios/{name}.toml",
+                env!("CARGO_MANIFEST_DIR")
+            );
+            let sc = crate::scenario::Scenario::from_file(std::path::Path::new(&path))
+                .expect("shipped scenario parses");
+            let dec = Decoupler::new(&sc.model, sc.output);
+            let t = sc.time.times();
+            let s = Samples::compute(&dec, &t).expect("samples");
+            let ev = super::super::events::find(&dec, &s, &t);
+            let h = t[1] - t[0];
+            for j in 0..t.len() - 1 {
+                let (kind, te) = match ev.window_of(j) {
+                    None => continue,
+                    Some(EventRef::Transition(e)) => (0, ev.transitions[e].point.t),
+                    Some(EventRef::Singular(e)) => (1, ev.singulars[e].point.t),
+                };
+                if !rule_for(t[j], t[j + 1], te, h).ends {
+                    continue;
+                }
+                far += 1;
+                let run = |rule: &Rule| match ev.window_of(j) {
+                    Some(EventRef::Transition(e)) => {
+                        sigma_interval(&dec, &s, &t, j, &ev.transitions[e], rule).unwrap()
+                    }
+                    Some(EventRef::Singular(e)) => {
+                        gl_interval(&dec, &s, &t, j, Some(&ev.singulars[e]), rule).unwrap()
+                    }
+                    None => unreachable!(),
+                };
+                let skip = match ev.window_of(j) {
+                    Some(EventRef::Transition(e)) => ev.transitions[e].point.branches,
+                    _ => (usize::MAX, usize::MAX),
+                };
+                let reference = run(&GAUSS7);
+                for (r, rule) in [&GAUSS5, &LOBATTO5].into_iter().enumerate() {
+                    let d = max_diff(&run(rule), &reference, s.n, skip);
+                    worst[kind][r] = worst[kind][r].max(d);
+                }
+            }
+        }
+        println!(
+            "worst per-interval |rule − Gauss7| beyond {LOBATTO_STEPS} steps ({far} intervals): \
+             transitions Gauss5 {:.1e} Lobatto5 {:.1e}; singular points Gauss5 {:.1e} Lobatto5 {:.1e}",
+            worst[0][0], worst[0][1], worst[1][0], worst[1][1]
+        );
+        assert!(far > 100, "only {far} intervals took Lobatto5");
+        assert!(
+            worst[0][1] < 5e-15,
+            "transition windows: {:.1e}",
+            worst[0][1]
+        );
+        assert!(
+            worst[1][1] < 4.0 * worst[1][0],
+            "singular windows: Lobatto5 {:.1e} vs Gauss5 {:.1e}",
+            worst[1][1],
+            worst[1][0]
+        );
+    }
+
+    #[test]
+    fn atan_small_matches_atan() {
+        let mut worst = 0.0f64;
+        for k in -1000..=1000 {
+            let x = SMALL_TURN * f64::from(k) / 1000.0;
+            worst = worst.max((atan_small(x) - x.atan()).abs());
+        }
+        assert!(
+            worst <= 2.0 * f64::EPSILON * SMALL_TURN,
+            "off atan by {worst:.1e}"
+        );
+    }
+
+    /// The continued argument of F_k stays on the principal one modulo 2π at every
+    /// sample (the turns summed step by step do not drift off it).
+    #[test]
+    fn continued_arg_fk_is_the_principal_one_mod_2pi() {
+        for name in [
+            "table1-3dof-u-mw1",
+            "table1-3dof-theta-mw1",
+            "table1-2dof-u",
+        ] {
+            let path = format!(
+                "{}/assets/scenarios/{name}.toml",
+                env!("CARGO_MANIFEST_DIR")
+            );
+            let sc = crate::scenario::Scenario::from_file(std::path::Path::new(&path))
+                .expect("shipped scenario parses");
+            let dec = Decoupler::new(&sc.model, sc.output);
+            let t = sc.time.times();
+            let s = Samples::compute(&dec, &t).expect("samples");
+            let ev = super::super::events::find(&dec, &s, &t);
+            let ln = unwrap_ln_fk(&s, &ev, &t);
+            let mut worst = 0.0f64;
+            let mut count = 0;
+            for (j, row) in ln.iter().enumerate() {
+                let Some(p) = &s.partials[j] else { continue };
+                for i in 0..s.n {
+                    let Some(v) = row[i] else { continue };
+                    let fk = p[i].fk;
+                    let off = (v.im - fk.im.atan2(fk.re)) / TAU;
+                    worst = worst.max((off - off.round()).abs() * TAU);
+                    assert!((v.re - 0.5 * fk.norm_sqr().ln()).abs() <= 1e-15 * v.re.abs().max(1.0));
+                    count += 1;
+                }
+            }
+            println!(
+                "{name}: continued arg F_k vs principal mod 2π: {worst:.1e} rad over {count} values"
+            );
+            assert!(count > 1000, "{name}: {count} values");
+            assert!(
+                worst < 1e-12,
+                "{name}: continued arg off the principal by {worst:.1e} rad"
+            );
+        }
+    }
 }
