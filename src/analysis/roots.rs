@@ -320,7 +320,7 @@ fn eval_real_at<const N: usize>(a: &[f64], z: C64) -> (C64, C64) {
     let mut dp = C64::new(0.0, 0.0);
     for j in (0..N).rev() {
         dp = dp * z + p;
-        p = p * z;
+        p *= z;
         p.re += a[j];
     }
     (p, dp)

@@ -140,7 +140,7 @@ impl super::LinearModel {
         let a = self.a_jet::<Shape, 2>(Shape::Nonzero);
         Sparsity {
             nonzero: std::array::from_fn(|i| {
-                std::array::from_fn(|j| a[i][j].c.iter().any(|&x| x == Shape::Nonzero))
+                std::array::from_fn(|j| a[i][j].c.contains(&Shape::Nonzero))
             }),
             varying: std::array::from_fn(|i| {
                 std::array::from_fn(|j| a[i][j].c[1] == Shape::Nonzero)
