@@ -23,12 +23,18 @@
 //!   the real axis (the transition points, known from the start) are dropped.
 //! - **Which branches, and η.** The roots are followed from the real axis at Re t*
 //!   up the vertical segment to t*; the two that meet there name the pair (a, b).
-//!   η = |Im ∫_{Re t*}^{t*} (k_a − k_b)/2 dt|. With t = Re t* + i(Im t* − σ²) the
-//!   integrand σ (k_a − k_b) is smooth in σ (k_a − k_b ~ √(t* − t)), so 8-point
-//!   Gauss–Legendre panels in σ converge fast; a panel is bisected where its halves
-//!   disagree with it (a third root passing near the pair makes the integrand nearly
-//!   singular). The sign of k_a − k_b (the two may swap labels where they are close)
-//!   is kept continuous through (k_a − k_b)/σ.
+//!   η = |Im ∫_{Re t*}^{t*} (k_a − k_b)/2 dt|. The roots are solved only at
+//!   Chebyshev–Lobatto points in Im t (16, doubled to 32 or 64 until the series
+//!   converges), where P = (k_a − k_b)²/(t* − t) is interpolated: a symmetric function
+//!   of the pair, P is analytic at t* and where the pair nearly meets on the path (the
+//!   near-singularities of k_a − k_b itself). With t = Re t* + i(Im t* − σ²),
+//!   k_a − k_b = σ √(i P), and σ² √(i P) is integrated adaptively on the interpolant
+//!   (no root solves), the √ kept continuous and checked against the roots at every
+//!   node. Where the series does not converge (a third root near the pair makes P
+//!   itself nearly singular) or the check fails, η falls back to the direct
+//!   quadrature: 8-point Gauss–Legendre panels in σ (the integrand σ (k_a − k_b) is
+//!   smooth in σ, k_a − k_b ~ √(t* − t)), bisected where their halves disagree, the
+//!   sign of k_a − k_b kept continuous through (k_a − k_b)/σ.
 
 use super::decouple::{Decoupler, MAX_ORDER};
 use super::events::Events;
@@ -549,6 +555,301 @@ pub fn strength(
     eta.is_finite().then_some((eta, (a, b), kstar))
 }
 
+/// Chebyshev–Lobatto intervals in u = Im t on [0, Im t*] at which the roots are solved
+/// for [`strength_smooth`] first; doubled (the old nodes are among the new) up to
+/// [`CHEB_MAX`] where the series has not converged.
+pub const CHEB_N: usize = 16;
+/// The most Chebyshev–Lobatto intervals before [`strength`] takes over.
+pub const CHEB_MAX: usize = 64;
+/// The Chebyshev series of P = (k_a − k_b)²/(t* − t) is accepted when its last three
+/// coefficients are below this fraction of its largest one.
+pub const CHEB_TAIL: f64 = 1e-9;
+/// Relative tolerance of the quadrature of √(i P) on the interpolant (cheap: no root
+/// solves).
+const SMOOTH_TOL: f64 = 1e-10;
+/// Equal panels in σ the quadrature on the interpolant starts from.
+const SMOOTH_PANELS: usize = 4;
+
+/// Σ c_k T_k(s) by Clenshaw's recurrence.
+fn clenshaw(c: &[C64], s: f64) -> C64 {
+    let (mut b1, mut b2) = (C64::new(0.0, 0.0), C64::new(0.0, 0.0));
+    for &ck in c[1..].iter().rev() {
+        let b0 = ck + 2.0 * s * b1 - b2;
+        b2 = b1;
+        b1 = b0;
+    }
+    c[0] + s * b1 - b2
+}
+
+/// √z on the principal branch, without the polar form `C64::sqrt` goes through.
+#[inline]
+fn csqrt(z: C64) -> C64 {
+    let r = roots::abs(z);
+    let re = (0.5 * (r + z.re)).max(0.0).sqrt();
+    let im = (0.5 * (r - z.re)).max(0.0).sqrt();
+    C64::new(re, if z.im < 0.0 { -im } else { im })
+}
+
+/// The integrand σ (k_a − k_b) = σ² w(σ), w = √(i P(t(σ))), of η on the Chebyshev
+/// interpolant of P, with the sign of the square root kept continuous from point to
+/// point (left to right in σ).
+struct Smooth<'c> {
+    c: &'c [C64],
+    y: f64,
+    /// (σ, w) at the ends of the accepted panels, ascending: where the continuous
+    /// branch is known, for the check against the nodes.
+    ends: Vec<(f64, C64)>,
+}
+
+impl Smooth<'_> {
+    /// w at σ, its sign continued from `prev`.
+    fn w(&self, sig: f64, prev: C64) -> C64 {
+        let p = clenshaw(self.c, 1.0 - 2.0 * sig * sig / self.y);
+        let w = csqrt(C64::new(-p.im, p.re));
+        if (w - prev).norm_sqr() > (w + prev).norm_sqr() {
+            -w
+        } else {
+            w
+        }
+    }
+
+    /// Σ over the 8 Gauss–Legendre nodes of [lo, hi] (ascending), from w(lo) = `w_lo`:
+    /// the sum and w(hi).
+    fn panel(&self, lo: f64, hi: f64, w_lo: C64) -> (C64, C64) {
+        let (c, h) = (0.5 * (lo + hi), 0.5 * (hi - lo));
+        let mut w = w_lo;
+        let mut sum = C64::new(0.0, 0.0);
+        for q in 0..GL_X.len() {
+            let sig = c + h * GL_X[q];
+            w = self.w(sig, w);
+            sum += h * GL_W[q] * sig * sig * w;
+        }
+        (sum, self.w(hi, w))
+    }
+
+    /// ∫ over [lo, hi] whose panel value is `whole`, bisected until the halves agree
+    /// with it to `tol` per unit σ: the integral and w(hi).
+    fn adapt(
+        &mut self,
+        lo: f64,
+        hi: f64,
+        w_lo: C64,
+        whole: C64,
+        tol: f64,
+        depth: u32,
+    ) -> (C64, C64) {
+        let mid = 0.5 * (lo + hi);
+        let (l, w_mid) = self.panel(lo, mid, w_lo);
+        let (r, w_hi) = self.panel(mid, hi, w_mid);
+        if (l + r - whole).norm() <= tol * (hi - lo) || depth == 0 {
+            self.ends.push((mid, w_mid));
+            self.ends.push((hi, w_hi));
+            return (l + r, w_hi);
+        }
+        let (l, w_mid) = self.adapt(lo, mid, w_lo, l, tol, depth - 1);
+        let (r, w_hi) = self.adapt(mid, hi, w_mid, r, tol, depth - 1);
+        (l + r, w_hi)
+    }
+}
+
+/// P(t*) = lim (k_a − k_b)²/(t* − t) = 8 F_t/F_kk at the double root (from
+/// F ≈ ½ F_kk (k − k*)² + F_t (t − t*)), with k* first polished by Newton on F_k
+/// (a simple zero there): the mean of the two Aberth roots is good to only ~1e-9,
+/// which left a 1e-10 plateau in the Chebyshev coefficients.
+fn p_at_double_root(a: &[C64], da: &[C64], n: usize, k0: C64) -> Option<C64> {
+    let one = C64::new(1.0, 0.0);
+    let coef = |j: usize| if j == n { one } else { a[j] };
+    let mut k = k0;
+    for _ in 0..3 {
+        // F_k and F_kk at k
+        let (mut fk, mut fkk) = (C64::new(0.0, 0.0), C64::new(0.0, 0.0));
+        let mut pw = one;
+        for j in 1..=n {
+            fk += coef(j) * j as f64 * pw;
+            pw *= k;
+        }
+        let mut pw = one;
+        for j in 2..=n {
+            fkk += coef(j) * (j * (j - 1)) as f64 * pw;
+            pw *= k;
+        }
+        let step = fk / fkk;
+        if !(step.re.is_finite() && step.im.is_finite()) {
+            return None;
+        }
+        k -= step;
+    }
+    let (mut ft, mut fkk) = (C64::new(0.0, 0.0), C64::new(0.0, 0.0));
+    let mut pw = one;
+    for &dj in &da[..n] {
+        ft += dj * pw;
+        pw *= k;
+    }
+    let mut pw = one;
+    for j in 2..=n {
+        fkk += coef(j) * (j * (j - 1)) as f64 * pw;
+        pw *= k;
+    }
+    let p = 8.0 * ft / fkk;
+    (p.re.is_finite() && p.im.is_finite() && roots::abs(k - k0) < 1e-3 * (1.0 + roots::abs(k0)))
+        .then_some(p)
+}
+
+/// η and the pair for a zero t* by interpolating the pair instead of integrating
+/// root solves: `None` where the interpolant is not trusted (the caller falls back to
+/// [`strength`]).
+///
+/// P(t) = (k_a − k_b)²/(t* − t) is a symmetric function of the pair, so it is analytic
+/// wherever the pair stays apart from the other roots — at t* (a simple zero of the
+/// numerator, divided out: P(t*) = 8 F_t/F_kk at the double root) and at a near-miss
+/// of the pair itself on the path, where k_a − k_b is nearly singular and the direct
+/// quadrature needed ~300 root solves (table1-3dof-u-mw1, t* ≈ 12.32 + 1.58i). It is
+/// interpolated at Chebyshev–Lobatto points in u = Im t on [0, Im t*] (the ends are
+/// free: the grid's roots and t*), doubled from [`CHEB_N`] until the last three
+/// Chebyshev coefficients fall below [`CHEB_TAIL`] of the largest. η = |Im i ∫₀^√y σ²
+/// √(i P) dσ| is then integrated adaptively on the interpolant, where an evaluation
+/// costs no root solve, and the continuous √ is checked against k_a − k_b at every
+/// node.
+fn strength_smooth(
+    dec: &Decoupler,
+    s: &Samples,
+    t: &[f64],
+    tstar: C64,
+) -> Option<(f64, (usize, usize), C64)> {
+    let n = s.n;
+    let (x, y) = (tstar.re, tstar.im);
+    if y.is_nan() || y <= 0.0 || n < 2 {
+        return None;
+    }
+    let r0 = real_roots_at(dec, s, t, x)?;
+    let eq_star = dec.at::<C64>(tstar).ok()?;
+    let u_of =
+        |m: usize, j: usize| 0.5 * y * (1.0 + (j as f64 * std::f64::consts::PI / m as f64).cos());
+    // roots at the Lobatto nodes j = 0 (t*) … m (real axis); [0] unused until known
+    let mut rs: Vec<Roots> = Vec::new();
+    let mut m = CHEB_N;
+    while m <= CHEB_MAX {
+        let mut next: Vec<Roots> = vec![r0; m + 1];
+        let mut prev_t = C64::new(x, 0.0);
+        let mut prev = r0;
+        for j in (1..m).rev() {
+            let tt = C64::new(x, u_of(m, j));
+            let r = if !rs.is_empty() && j % 2 == 0 {
+                rs[j / 2]
+            } else {
+                follow(dec, n, prev_t, &prev, tt, 12)?
+            };
+            next[j] = r;
+            prev = r;
+            prev_t = tt;
+        }
+        rs = next;
+        // at t* itself: the closest pair names the branches
+        let mut z = rs[1];
+        if !roots::aberth(&eq_star.a, n, &mut z) {
+            return None;
+        }
+        let rstar = roots::match_to(&rs[1], &z, n);
+        rs[0] = rstar;
+        let mut best = (0, 1);
+        let mut bd = f64::INFINITY;
+        for i in 0..n {
+            for k in i + 1..n {
+                let d = roots::abs(rstar[i] - rstar[k]);
+                if d < bd {
+                    bd = d;
+                    best = (i, k);
+                }
+            }
+        }
+        let (a, b) = best;
+        let kstar = 0.5 * (rstar[a] + rstar[b]);
+        let p_star = p_at_double_root(&eq_star.a, &eq_star.da, n, kstar)?;
+        let d: Vec<C64> = rs.iter().map(|r| r[a] - r[b]).collect();
+        let mut p: Vec<C64> = (0..=m)
+            .map(|j| d[j] * d[j] / C64::new(0.0, y - u_of(m, j)))
+            .collect();
+        p[0] = p_star;
+        // Chebyshev coefficients in s = 2u/y − 1 (s_j = cos(jπ/m)), by DCT-I with the
+        // cosines from the recurrence T_{k+1} = 2 s T_k − T_{k−1}
+        let mut c = vec![C64::new(0.0, 0.0); m + 1];
+        for (j, &pj) in p.iter().enumerate() {
+            let sj = (j as f64 * std::f64::consts::PI / m as f64).cos();
+            let wj = if j == 0 || j == m { 0.5 } else { 1.0 };
+            let (mut t0, mut t1) = (1.0, sj);
+            for ck in c.iter_mut() {
+                *ck += wj * t0 * pj;
+                let t2 = 2.0 * sj * t1 - t0;
+                t0 = t1;
+                t1 = t2;
+            }
+        }
+        for (k, ck) in c.iter_mut().enumerate() {
+            *ck *= if k == 0 || k == m {
+                1.0 / m as f64
+            } else {
+                2.0 / m as f64
+            };
+        }
+        let cmax = c.iter().map(|z| z.norm()).fold(0.0, f64::max);
+        let tail = c[m - 2..].iter().map(|z| z.norm()).fold(0.0, f64::max);
+        if !(cmax.is_finite() && cmax > 0.0) {
+            return None;
+        }
+        if tail > CHEB_TAIL * cmax {
+            m *= 2;
+            continue;
+        }
+        // the integral over SMOOTH_PANELS equal panels in σ, from t* down
+        let smax = y.sqrt();
+        let mut sm = Smooth {
+            c: &c,
+            y,
+            ends: Vec::with_capacity(64),
+        };
+        let mut w = sm.w(0.0, C64::new(1.0, 0.0));
+        sm.ends.push((0.0, w));
+        let scale = csqrt(C64::new(0.0, cmax)).norm() * smax * smax * smax;
+        let tol = SMOOTH_TOL * scale / smax;
+        let pw = smax / SMOOTH_PANELS as f64;
+        let mut integral = C64::new(0.0, 0.0);
+        for k in 0..SMOOTH_PANELS {
+            let (lo, hi) = (k as f64 * pw, (k + 1) as f64 * pw);
+            let (whole, _) = sm.panel(lo, hi, w);
+            let (part, w_hi) = sm.adapt(lo, hi, w, whole, tol, ETA_DEPTH);
+            integral += part;
+            w = w_hi;
+        }
+        // the continuous √ must agree with the followed roots, up to one overall sign
+        // (σ_j continued from the nearest panel end below it)
+        let mut sign = 0.0;
+        let mut e = 0;
+        for j in 1..=m {
+            let sig = (y - u_of(m, j)).max(0.0).sqrt();
+            while e + 1 < sm.ends.len() && sm.ends[e + 1].0 <= sig {
+                e += 1;
+            }
+            let wj = sm.w(sig, sm.ends[e].1);
+            let q = d[j] / (sig * wj);
+            let sj = if (q - 1.0).norm() < 1e-6 {
+                1.0
+            } else if (q + 1.0).norm() < 1e-6 {
+                -1.0
+            } else {
+                return None;
+            };
+            if sign == 0.0 {
+                sign = sj;
+            } else if sj != sign {
+                return None;
+            }
+        }
+        let eta = (C64::new(0.0, 1.0) * integral).im.abs();
+        return eta.is_finite().then_some((eta, (a, b), kstar));
+    }
+    None
+}
+
 /// Newton seeds from one local minimum t_m of one gap |k_a − k_b| on the real axis.
 #[derive(Clone, Debug, Default)]
 struct Seeds {
@@ -715,7 +1016,8 @@ pub fn find(dec: &Decoupler, s: &Samples, ev: &Events, t: &[f64]) -> Vec<Complex
     found
         .into_iter()
         .filter_map(|z| {
-            let (eta, branches, root) = strength(dec, s, t, z, ETA_PANELS)?;
+            let (eta, branches, root) =
+                strength_smooth(dec, s, t, z).or_else(|| strength(dec, s, t, z, ETA_PANELS))?;
             Some(ComplexTurningPoint {
                 t: z,
                 root,
@@ -822,5 +1124,43 @@ mod tests {
         };
         let fd = (shift(h) - shift(-h)) / (2.0 * h);
         assert!((dd - fd).norm() < 1e-8, "{dd} vs {fd}");
+    }
+
+    /// The interpolated η against the refined direct quadrature (64 adaptive panels)
+    /// on the shipped cases with turning points, where it must not need the fallback.
+    #[test]
+    fn interpolated_eta_agrees_with_the_refined_quadrature_on_shipped_cases() {
+        let mut checked = 0;
+        for case in [
+            "table1-3dof-u-mw1",
+            "table1-3dof-u-mw1-caption20",
+            "table1-3dof-theta-mw1",
+            "table1-3dof-u-mw2",
+        ] {
+            let path = format!(
+                "{}/assets/scenarios/{case}.toml",
+                env!("CARGO_MANIFEST_DIR")
+            );
+            let sc = crate::scenario::Scenario::from_file(std::path::Path::new(&path)).unwrap();
+            let dec = Decoupler::new(&sc.model, sc.output);
+            let t = sc.time.times();
+            let s = Samples::compute(&dec, &t).unwrap();
+            let ev = super::super::events::find(&dec, &s, &t);
+            for p in find(&dec, &s, &ev, &t) {
+                let (e64, br, k64) = strength(&dec, &s, &t, p.t, 64).unwrap();
+                let (e, br_s, k) = strength_smooth(&dec, &s, &t, p.t)
+                    .unwrap_or_else(|| panic!("{case}: fallback at {}", p.t));
+                assert!(
+                    (e - e64).abs() <= 1e-9 * e64,
+                    "{case} {}: {e} vs {e64}",
+                    p.t
+                );
+                assert_eq!(br, br_s, "{case} {}", p.t);
+                assert!((k - k64).norm() < 1e-7, "{case} {}: {k} vs {k64}", p.t);
+                assert_eq!(p.eta, e);
+                checked += 1;
+            }
+        }
+        assert_eq!(checked, 11);
     }
 }
