@@ -330,9 +330,17 @@ fn newton_avoiding(dec: &Decoupler, t0: C64, known: &[C64]) -> Newton {
 const KNOWN_STEP: f64 = 0.05;
 
 /// All roots of F(·, t) at complex t, matched to `pred`.
+///
+/// Newton on each root from its prediction first (about a fifth of Aberth's work:
+/// Aberth turns its seeds off their positions, costing sweeps); accepted only when
+/// every root converged, each to a point nearer its own prediction than to any other
+/// (so the n results are n distinct roots in the predictions' order), else Aberth.
 pub fn roots_at(dec: &Decoupler, t: C64, pred: &Roots) -> Option<Roots> {
     let eq = dec.at::<C64>(t).ok()?;
     let n = eq.n;
+    if let Some(z) = polish(&eq.a, n, pred) {
+        return Some(z);
+    }
     let mut z = *pred;
     if !roots::aberth(&eq.a, n, &mut z) {
         z = roots::initial_guess(&eq.a, n);
@@ -342,6 +350,41 @@ pub fn roots_at(dec: &Decoupler, t: C64, pred: &Roots) -> Option<Roots> {
     }
     Some(roots::match_to(pred, &z, n))
 }
+
+/// Newton on each root of the monic polynomial from `pred` (see [`roots_at`]).
+fn polish(a: &[C64], n: usize, pred: &Roots) -> Option<Roots> {
+    let mut z = *pred;
+    for zi in z.iter_mut().take(n) {
+        let mut done = false;
+        for _ in 0..POLISH_ITERS {
+            let (p, dp) = roots::eval_monic(a, n, *zi);
+            let step = p / dp;
+            if !(step.re.is_finite() && step.im.is_finite()) {
+                return None;
+            }
+            *zi -= step;
+            if roots::abs(step) <= 1e-14 * (1.0 + roots::abs(*zi)) {
+                done = true;
+                break;
+            }
+        }
+        if !done {
+            return None;
+        }
+    }
+    for i in 0..n {
+        let own = roots::abs(z[i] - pred[i]);
+        for j in 0..n {
+            if j != i && roots::abs(z[i] - pred[j]) <= 2.0 * own {
+                return None;
+            }
+        }
+    }
+    Some(z)
+}
+
+/// Newton iterations per root in [`polish`] before Aberth takes over.
+const POLISH_ITERS: usize = 12;
 
 /// The roots followed from `from` (at t0) to t1 along the segment, sub-stepping where
 /// a root would move more than a third of the way to its nearest neighbour.
@@ -867,18 +910,17 @@ fn seeds(s: &Samples, t: &[f64]) -> Vec<Seeds> {
     let len = t.len();
     let mut out: Vec<Seeds> = Vec::new();
     let same = |x: C64, y: C64| roots::abs(x - y) <= 1e-9 * (1.0 + roots::abs(x));
+    // |k_a − k_b|² (its minima are those of the gap, without a square root per
+    // sample), NaN where a sample has no roots: every comparison with it fails
+    let mut gap: Vec<f64> = vec![f64::NAN; len];
     for a in 0..n {
         for b in a + 1..n {
-            let gap: Vec<Option<f64>> = s
-                .roots
-                .iter()
-                .map(|r| r.map(|r| roots::abs(r[a] - r[b])).filter(|g| g.is_finite()))
-                .collect();
+            for (g, r) in gap.iter_mut().zip(&s.roots) {
+                *g = r.map_or(f64::NAN, |r| (r[a] - r[b]).norm_sqr());
+            }
             for j in 1..len.saturating_sub(1) {
-                let (Some(g0), Some(g1), Some(g2)) = (gap[j - 1], gap[j], gap[j + 1]) else {
-                    continue;
-                };
-                if !(g1 < g0 && g1 <= g2) {
+                let (g0, g1, g2) = (gap[j - 1], gap[j], gap[j + 1]);
+                if !(g1 < g0 && g1 <= g2 && g0.is_finite() && g2.is_finite()) {
                     continue;
                 }
                 let tm = t[j];
