@@ -600,15 +600,21 @@ pub fn strength(
 
 /// Chebyshev–Lobatto intervals in u = Im t on [0, Im t*] at which the roots are solved
 /// for [`strength_smooth`] first; doubled (the old nodes are among the new) up to
-/// [`CHEB_MAX`] where the series has not converged.
+/// [`CHEB_MAX`] where the series has not converged. On table1-3dof-u-mw1 the tails at
+/// 16 were 1e-7, 1e-10, 8e-6 and 1e-13 (three of the four points go on to 32, where
+/// all are ≤ 3e-13).
 pub const CHEB_N: usize = 16;
 /// The most Chebyshev–Lobatto intervals before [`strength`] takes over.
 pub const CHEB_MAX: usize = 64;
 /// The Chebyshev series of P = (k_a − k_b)²/(t* − t) is accepted when its last three
-/// coefficients are below this fraction of its largest one.
+/// coefficients are below this fraction of its largest one. Accepted series gave η
+/// within 8e-13 relative of 64 refined direct panels on all 11 shipped turning
+/// points; the floor of the tail is ~1e-13 (it was 5e-11 before P(t*) was computed
+/// at the polished double root).
 pub const CHEB_TAIL: f64 = 1e-9;
-/// Relative tolerance of the quadrature of √(i P) on the interpolant (cheap: no root
-/// solves).
+/// Relative tolerance of the quadrature of √(i P) on the interpolant, per unit σ of
+/// the scale √|P|max · Im t*^{3/2}: three orders below η's 1e-7, and cheap (no root
+/// solves; ~80k instructions a turning point on table1-3dof-u-mw1).
 const SMOOTH_TOL: f64 = 1e-10;
 /// Equal panels in σ the quadrature on the interpolant starts from.
 const SMOOTH_PANELS: usize = 4;
