@@ -7,6 +7,10 @@ use std::hint::black_box;
 use vtol_transition::analysis::solve;
 use vtol_transition::scenario::Scenario;
 
+/// The allocator of the `vtol` binary (see its main.rs), so the numbers agree.
+#[global_allocator]
+static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
+
 fn recompute(c: &mut Criterion) {
     let text = include_str!("../assets/scenarios/table1-3dof-u-mw1.toml");
     let base = Scenario::from_toml_str(text, "table1-3dof-u-mw1.toml").expect("valid");

@@ -10,6 +10,13 @@ use vtol_transition::render::{self, ImageOptions};
 use vtol_transition::scenario::{Scenario, ScenarioError};
 use vtol_transition::views::{self, View, ViewOptions};
 
+/// mimalloc instead of glibc's malloc: a recompute allocates ~3 MB of tables
+/// (samples, integrals, the Solution) and frees them; glibc trims that memory back to
+/// the kernel after each solve, so the next one took ~600 page faults — a third of
+/// a 2-DOF recompute (perf stat). mimalloc keeps freed pages for reuse.
+#[global_allocator]
+static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
+
 #[derive(Parser)]
 #[command(
     name = "vtol",
