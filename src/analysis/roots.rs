@@ -326,6 +326,11 @@ fn eval_real_at<const N: usize>(a: &[f64], z: C64) -> (C64, C64) {
     (p, dp)
 }
 
+/// Newton's stopping rule (squared, relative to |z|²): done at a step of 4 ulps, or
+/// one step after a step below 1e-7 ([`polish_all`], [`solve_matched_complex`]).
+const TOL2: f64 = 16.0 * f64::EPSILON * f64::EPSILON;
+const CLOSE2: f64 = 1e-14;
+
 /// Newton from several predictions at once (the iterations are independent, so
 /// running them in lockstep lets their dependency chains overlap). A root is done
 /// once its step is at the rounding level, or one step after a step below 1e-7
@@ -339,8 +344,6 @@ fn polish_all<const N: usize>(
     z: &mut [C64; MAX_ORDER],
     which: &[bool; MAX_ORDER],
 ) -> Option<()> {
-    const TOL2: f64 = 16.0 * f64::EPSILON * f64::EPSILON;
-    const CLOSE2: f64 = 1e-14;
     // 0: not iterated, 1: running, 2: last step, 3: done
     let mut state = [0u8; MAX_ORDER];
     for i in 0..N {
@@ -448,8 +451,6 @@ pub fn solve_matched_complex(a: &[C64], n: usize, pred: &Roots) -> Option<Roots>
 }
 
 fn newton_complex(a: &[C64], n: usize, pred: &Roots) -> Option<Roots> {
-    const TOL2: f64 = 16.0 * f64::EPSILON * f64::EPSILON;
-    const CLOSE2: f64 = 1e-14;
     if !pred[..n]
         .iter()
         .all(|x| x.re.is_finite() && x.im.is_finite())

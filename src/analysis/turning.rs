@@ -329,62 +329,13 @@ fn newton_avoiding(dec: &Decoupler, t0: C64, known: &[C64]) -> Newton {
 /// converging to it (see [`newton_avoiding`]).
 const KNOWN_STEP: f64 = 0.05;
 
-/// All roots of F(·, t) at complex t, matched to `pred`.
-///
-/// Newton on each root from its prediction first (about a fifth of Aberth's work:
-/// Aberth turns its seeds off their positions, costing sweeps); accepted only when
-/// every root converged, each to a point nearer its own prediction than to any other
-/// (so the n results are n distinct roots in the predictions' order), else Aberth.
+/// All roots of F(·, t) at complex t, matched to `pred`: Newton from each prediction
+/// where that is safe, else Aberth ([`roots::solve_matched_complex`]; Newton is about
+/// a fifth of Aberth's work, which turns its seeds off their positions).
 pub fn roots_at(dec: &Decoupler, t: C64, pred: &Roots) -> Option<Roots> {
     let eq = dec.at::<C64>(t).ok()?;
-    let n = eq.n;
-    if let Some(z) = polish(&eq.a, n, pred) {
-        return Some(z);
-    }
-    let mut z = *pred;
-    if !roots::aberth(&eq.a, n, &mut z) {
-        z = roots::initial_guess(&eq.a, n);
-        if !roots::aberth(&eq.a, n, &mut z) {
-            return None;
-        }
-    }
-    Some(roots::match_to(pred, &z, n))
+    roots::solve_matched_complex(&eq.a, eq.n, pred)
 }
-
-/// Newton on each root of the monic polynomial from `pred` (see [`roots_at`]).
-fn polish(a: &[C64], n: usize, pred: &Roots) -> Option<Roots> {
-    let mut z = *pred;
-    for zi in z.iter_mut().take(n) {
-        let mut done = false;
-        for _ in 0..POLISH_ITERS {
-            let (p, dp) = roots::eval_monic(a, n, *zi);
-            let step = p / dp;
-            if !(step.re.is_finite() && step.im.is_finite()) {
-                return None;
-            }
-            *zi -= step;
-            if roots::abs(step) <= 1e-14 * (1.0 + roots::abs(*zi)) {
-                done = true;
-                break;
-            }
-        }
-        if !done {
-            return None;
-        }
-    }
-    for i in 0..n {
-        let own = roots::abs(z[i] - pred[i]);
-        for j in 0..n {
-            if j != i && roots::abs(z[i] - pred[j]) <= 2.0 * own {
-                return None;
-            }
-        }
-    }
-    Some(z)
-}
-
-/// Newton iterations per root in [`polish`] before Aberth takes over.
-const POLISH_ITERS: usize = 12;
 
 /// The roots followed from `from` (at t0) to t1 along the segment, sub-stepping where
 /// a root would move more than a third of the way to its nearest neighbour.
