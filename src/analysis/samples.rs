@@ -74,9 +74,10 @@ impl Samples {
         // (t, dk) one valid sample further back, for the second-order predictor
         let mut prev_dk: Option<(f64, Roots)> = None;
         let mut prev_t = t.first().copied().unwrap_or(0.0);
-        for &tj in t {
-            let eq = dec.at(tj).ok();
-            let Some(e) = eq else {
+        // the equations first, four samples at a time; the roots then follow in order
+        let equations = dec.at_all(t);
+        for (&tj, eq) in t.iter().zip(equations) {
+            let Ok(e) = eq else {
                 eqs.push(None);
                 rts.push(None);
                 parts.push(None);

@@ -5,12 +5,14 @@
 
 pub mod derivatives;
 pub mod jet;
+pub mod lanes;
 pub mod schedule;
 pub mod shape;
 pub mod system;
 
 pub use derivatives::{Derivative, Derivatives, Rational};
 pub use jet::{Field, Jet};
+pub use lanes::{LANES, Lanes};
 pub use schedule::VelocityLaw;
 pub use shape::{Shape, Sparsity};
 pub use system::{Dof, LinearModel, Output, STATE_NAMES};

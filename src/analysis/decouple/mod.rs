@@ -4,8 +4,8 @@
 //! observability matrix O = [c₀ … c_{n−1}] maps the state to (y, …, y^(n−1)), so
 //! y^(n) = c_n O⁻¹ (y, …, y^(n−1)) and the monic coefficients are a = −c_n O⁻¹
 //! (paper Eqs. 4.16–4.26 do this by hand). Every c_k carries the time derivatives of
-//! A exactly through [`Jet`]s; a and a' come from two triangular solves with the LU
-//! of O's value (the jet of a to first order needs only O and O').
+//! A exactly through [`Jet`]s; a and a' come from one Gaussian elimination on O and
+//! O' together ([`eliminate`]: the jet of a to first order needs only those).
 //!
 //! Where det O vanishes the scalar equation has a regular singular point: the
 //! coefficients do not exist there, and [`Decoupler::at`] says so instead of
@@ -16,9 +16,17 @@
 //! exactly n + 1 terms and every loop unrolls; and the products c_k[i] A[i][j] are
 //! planned once per scenario from the structural zeros of A and of the rows (the
 //! same recursion run on [`Shape`]), a constant entry of A costing a scaling rather
-//! than a convolution. The 3-DOF u equation takes ~2.2k instructions a point.
+//! than a convolution. On the grid ([`Decoupler::at_all`]) four samples share one
+//! pass in the lanes of [`Lanes`], which the compiler vectorises: the 3-DOF u
+//! equation takes ~0.2 µs a sample there, half the time of one at a time (perf;
+//! the instruction count is not lower, the vector code retires more per cycle).
 
-use crate::model::{Field, Jet, LinearModel, Output, Shape};
+mod eliminate;
+
+pub use eliminate::Pivot;
+use eliminate::{FirstOrderSystem, solve_first_order};
+
+use crate::model::{Field, Jet, LANES, Lanes, LinearModel, Output, Shape};
 
 /// The largest order of a scalar equation (3-DOF: four states).
 pub const MAX_ORDER: usize = 4;
@@ -240,7 +248,7 @@ impl<'m> Decoupler<'m> {
     }
 
     /// The scalar equation at t, or [`Singular`] where det O vanishes.
-    pub fn at<T: Field>(&self, t: T) -> Result<EquationPoint<T>, Singular> {
+    pub fn at<T: Pivot>(&self, t: T) -> Result<EquationPoint<T>, Singular> {
         match self.order() {
             1 => self.at_n::<T, 1, 2>(t),
             2 => self.at_n::<T, 2, 3>(t),
@@ -249,54 +257,104 @@ impl<'m> Decoupler<'m> {
         }
     }
 
-    fn at_n<T: Field, const NO: usize, const J: usize>(
+    fn at_n<T: Pivot, const NO: usize, const J: usize>(
         &self,
         t: T,
     ) -> Result<EquationPoint<T>, Singular> {
         let mut c = [[Jet::<T, J>::zero(); NO]; J];
         self.rows_into(t, &mut c);
-        // Solve a O = −c_n, i.e. Oᵀ aᵀ = −c_nᵀ, for the jet of a to first order:
-        // O₀ a₀ = −b₀,  O₀ a₁ = −b₁ − O₁ a₀  (subscripts: Taylor order).
-        let mut m = [[T::zero(); NO]; NO]; // m = O₀ᵀ
-        let mut m1 = [[T::zero(); NO]; NO]; // O₁ᵀ
+        let (m0, m1, r0, r1) = Self::first_order_system(&c);
+        let (a0, a1, det) = solve_first_order(m0, m1, r0, r1);
+        let hadamard2 = Self::hadamard2::<NO>(|j, k| m0[j][k].norm_sqr());
+        Self::finish(a0, a1, det, hadamard2.sqrt(), t.re())
+    }
+
+    /// [`Self::at`] at every instant of `t`, four at a time in the lanes of
+    /// [`Lanes`]: the rows recursion and the solve run once per four samples (each
+    /// lane pivoting on its own values). Lane arithmetic is the scalar arithmetic in
+    /// the same order, so the results are those of `at`, bit for bit.
+    pub fn at_all(&self, t: &[f64]) -> Vec<Result<EquationPoint<f64>, Singular>> {
+        match self.order() {
+            1 => self.at_all_n::<1, 2>(t),
+            2 => self.at_all_n::<2, 3>(t),
+            3 => self.at_all_n::<3, 4>(t),
+            _ => self.at_all_n::<4, 5>(t),
+        }
+    }
+
+    fn at_all_n<const NO: usize, const J: usize>(
+        &self,
+        t: &[f64],
+    ) -> Vec<Result<EquationPoint<f64>, Singular>> {
+        let mut out = Vec::with_capacity(t.len());
+        let mut chunks = t.chunks_exact(LANES);
+        for ch in &mut chunks {
+            let mut c = [[Jet::<Lanes, J>::zero(); NO]; J];
+            self.rows_into(Lanes(std::array::from_fn(|l| ch[l])), &mut c);
+            let (m0, m1, r0, r1) = Self::first_order_system(&c);
+            let (a0, a1, det) = solve_first_order(m0, m1, r0, r1);
+            for (l, &tl) in ch.iter().enumerate() {
+                let hadamard2 = Self::hadamard2::<NO>(|j, k| m0[j][k].0[l] * m0[j][k].0[l]);
+                out.push(Self::finish(
+                    a0.map(|x| x.0[l]),
+                    a1.map(|x| x.0[l]),
+                    det.0[l],
+                    hadamard2.sqrt(),
+                    tl,
+                ));
+            }
+        }
+        for &tj in chunks.remainder() {
+            out.push(self.at_n::<f64, NO, J>(tj));
+        }
+        out
+    }
+
+    /// a O = −c_n transposed, to first order in t: Oᵀ = M₀ + εM₁ and
+    /// −c_nᵀ = r₀ + εr₁ (subscripts: Taylor order), from the rows c₀ … c_n.
+    #[inline(always)]
+    fn first_order_system<T: Field, const NO: usize, const J: usize>(
+        c: &[[Jet<T, J>; NO]; J],
+    ) -> FirstOrderSystem<T, NO> {
+        let m0 = std::array::from_fn(|j| std::array::from_fn(|k| c[k][j].c[0]));
+        let m1 = std::array::from_fn(|j| std::array::from_fn(|k| c[k][j].c[1]));
+        let r0 = std::array::from_fn(|j| -c[NO][j].c[0]);
+        let r1 = std::array::from_fn(|j| -c[NO][j].c[1]);
+        (m0, m1, r0, r1)
+    }
+
+    /// Π_k ‖c_k‖² (Hadamard's bound on det O, squared) from |Oᵀ[j][k]|².
+    #[inline(always)]
+    fn hadamard2<const NO: usize>(abs2: impl Fn(usize, usize) -> f64) -> f64 {
         let mut hadamard2 = 1.0;
         for k in 0..NO {
             let mut norm2 = 0.0;
             for j in 0..NO {
-                m[j][k] = c[k][j].c[0];
-                m1[j][k] = c[k][j].c[1];
-                norm2 += c[k][j].c[0].norm_sqr();
+                norm2 += abs2(j, k);
             }
             hadamard2 *= norm2;
         }
-        let hadamard = hadamard2.sqrt();
-        let mut r0 = [T::zero(); NO];
-        let mut r1 = [T::zero(); NO];
-        for j in 0..NO {
-            r0[j] = -c[NO][j].c[0];
-            r1[j] = -c[NO][j].c[1];
-        }
-        let lu = Lu::factor(m);
-        let det_rel = lu.det() * T::from_f64(1.0 / hadamard);
-        let t_re = t.re();
-        if !(hadamard > 0.0) || !det_rel.is_finite() || det_rel.magnitude() < SINGULAR_REL_DET {
+        hadamard2
+    }
+
+    /// The equation from the solve, or [`Singular`] where det O is below
+    /// [`SINGULAR_REL_DET`] of its Hadamard bound or the solve is not finite.
+    #[inline(always)]
+    fn finish<T: Field, const NO: usize>(
+        a0: [T; NO],
+        a1: [T; NO],
+        det: T,
+        hadamard: f64,
+        t: f64,
+    ) -> Result<EquationPoint<T>, Singular> {
+        let det_rel = det * T::from_f64(1.0 / hadamard);
+        if !(hadamard > 0.0)
+            || !det_rel.is_finite()
+            || det_rel.magnitude() < SINGULAR_REL_DET
+            || !a0.iter().chain(&a1).all(|x| x.is_finite())
+        {
             return Err(Singular {
-                t: t_re,
-                det_rel: det_rel.magnitude(),
-            });
-        }
-        let a0 = lu.solve(r0);
-        // r1 − O₁ᵀ a₀
-        let mut rhs = r1;
-        for j in 0..NO {
-            for k in 0..NO {
-                rhs[j] -= m1[j][k] * a0[k];
-            }
-        }
-        let a1 = lu.solve(rhs);
-        if !a0.iter().chain(&a1).all(|x| x.is_finite()) {
-            return Err(Singular {
-                t: t_re,
+                t,
                 det_rel: det_rel.magnitude(),
             });
         }

@@ -252,3 +252,38 @@ fn constant_coefficients_reduce_to_eq_4_24() {
         assert!(close(e.a[j], c[j], 1e-10), "a{j}: {} vs {}", e.a[j], c[j]);
     }
 }
+
+#[test]
+fn batched_equations_are_the_single_ones_bit_for_bit() {
+    // Every shipped scenario on its grid, and the 3-DOF M_w (i) u equation on a grid
+    // through its singular point t = 0 (a lane that fails beside lanes that do not);
+    // 2001 samples leave a remainder of 1 after the batches of 4.
+    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/assets/scenarios");
+    let mut checked = 0;
+    for entry in std::fs::read_dir(dir).expect("assets/scenarios") {
+        let path = entry.expect("entry").path();
+        if path.extension().is_none_or(|e| e != "toml") {
+            continue;
+        }
+        let s = Scenario::from_file(&path).expect("shipped scenario parses");
+        let d = Decoupler::new(&s.model, s.output);
+        let t = s.time.times();
+        let batched = d.at_all(&t);
+        assert_eq!(batched.len(), t.len());
+        for (&tj, b) in t.iter().zip(&batched) {
+            assert_eq!(*b, d.at(tj), "{} at t = {tj}", path.display());
+        }
+        checked += 1;
+    }
+    assert!(checked >= 7, "only {checked} scenarios found");
+
+    let m = table1(Dof::Three, true);
+    let d = Decoupler::new(&m, Output::U);
+    let t: Vec<f64> = (0..23).map(|j| -0.5 + 0.05 * j as f64).collect();
+    let batched = d.at_all(&t);
+    assert!(batched.iter().any(|b| b.is_err()), "t = 0 is singular");
+    assert!(batched.iter().any(|b| b.is_ok()));
+    for (&tj, b) in t.iter().zip(&batched) {
+        assert_eq!(*b, d.at(tj), "t = {tj}");
+    }
+}
