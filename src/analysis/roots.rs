@@ -300,30 +300,34 @@ pub fn initial_guess(a: &[C64], n: usize) -> Roots {
     z
 }
 
-/// p(x) and p'(x) of the real monic polynomial at real x.
+/// p(x), p'(x) and ½p''(x) of the real monic polynomial at real x.
 #[inline]
-fn eval_real<const N: usize>(a: &[f64], x: f64) -> (f64, f64) {
+fn eval_real<const N: usize>(a: &[f64], x: f64) -> (f64, f64, f64) {
     let mut p = 1.0;
     let mut dp = 0.0;
+    let mut hp = 0.0;
     for j in (0..N).rev() {
+        hp = hp * x + dp;
         dp = dp * x + p;
         p = p * x + a[j];
     }
-    (p, dp)
+    (p, dp, hp)
 }
 
-/// p(z) and p'(z) of the real monic polynomial at complex z (real coefficients:
-/// half the multiplications of [`eval_monic`]).
+/// p(z), p'(z) and ½p''(z) of the real monic polynomial at complex z (real
+/// coefficients: half the multiplications of [`eval_monic`]).
 #[inline]
-fn eval_real_at<const N: usize>(a: &[f64], z: C64) -> (C64, C64) {
+fn eval_real_at<const N: usize>(a: &[f64], z: C64) -> (C64, C64, C64) {
     let mut p = C64::new(1.0, 0.0);
     let mut dp = C64::new(0.0, 0.0);
+    let mut hp = C64::new(0.0, 0.0);
     for j in (0..N).rev() {
+        hp = hp * z + dp;
         dp = dp * z + p;
         p *= z;
         p.re += a[j];
     }
-    (p, dp)
+    (p, dp, hp)
 }
 
 /// Newton's stopping rule (squared, relative to |z|²): done at a step of 4 ulps, or
@@ -357,21 +361,29 @@ fn polish_all<const N: usize>(
             if state[i] == 0 || state[i] == 3 {
                 continue;
             }
-            let (step2, size2) = if z[i].im == 0.0 {
-                let (p, dp) = eval_real::<N>(a, z[i].re);
+            // |½p''/p'|², the constant of Newton's quadratic convergence: the next
+            // step would be ≈ |½p''/p'| step²
+            let (step2, size2, k2) = if z[i].im == 0.0 {
+                let (p, dp, hp) = eval_real::<N>(a, z[i].re);
                 let step = p / dp;
                 z[i].re -= step;
-                (step * step, z[i].re * z[i].re)
+                let k = hp / dp;
+                (step * step, z[i].re * z[i].re, k * k)
             } else {
-                let (p, dp) = eval_real_at::<N>(a, z[i]);
+                let (p, dp, hp) = eval_real_at::<N>(a, z[i]);
                 let step = p / dp;
                 z[i] -= step;
-                (step.norm_sqr(), z[i].norm_sqr())
+                (step.norm_sqr(), z[i].norm_sqr(), (hp / dp).norm_sqr())
             };
             if !step2.is_finite() {
                 return None;
             }
-            if state[i] == 2 || step2 <= TOL2 * size2 {
+            // done: a step at rounding level; the step after a small one; or a small
+            // step after which quadratic convergence leaves less than rounding
+            if state[i] == 2
+                || step2 <= TOL2 * size2
+                || (step2 <= CLOSE2 * size2 && k2 * step2 * step2 <= TOL2 * size2)
+            {
                 state[i] = 3;
             } else {
                 if step2 <= CLOSE2 * size2 {
