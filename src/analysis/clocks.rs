@@ -159,22 +159,28 @@ fn nearest_branch(raw: f64, target: f64, turns: &mut f64) -> f64 {
 const SMALL_TURN: f64 = 1.0 / 16.0;
 
 /// atan x for |x| ≤ [`SMALL_TURN`]: the Taylor series to x^15, truncation
-/// x^17/17 ≤ 5e-21 |x| (below the rounding of the sum), odd like atan.
+/// x^17/17 ≤ 5e-21 |x| (below the rounding of the sum), odd like atan. The
+/// polynomial in y = x² is evaluated by Estrin's scheme (dependency depth 4 instead
+/// of Horner's 7: this runs for every branch at every sample).
 #[inline]
 fn atan_small(x: f64) -> f64 {
-    let x2 = x * x;
-    let mut p = -1.0 / 15.0;
-    for c in [
-        1.0 / 13.0,
-        -1.0 / 11.0,
-        1.0 / 9.0,
-        -1.0 / 7.0,
-        1.0 / 5.0,
+    const C: [f64; 7] = [
         -1.0 / 3.0,
-    ] {
-        p = p * x2 + c;
-    }
-    x + x * x2 * p
+        1.0 / 5.0,
+        -1.0 / 7.0,
+        1.0 / 9.0,
+        -1.0 / 11.0,
+        1.0 / 13.0,
+        -1.0 / 15.0,
+    ];
+    let y = x * x;
+    let y2 = y * y;
+    let y4 = y2 * y2;
+    let p01 = C[0] + C[1] * y;
+    let p23 = C[2] + C[3] * y;
+    let p45 = C[4] + C[5] * y;
+    let p = (p01 + y2 * p23) + y4 * (p45 + y2 * C[6]);
+    x + x * y * p
 }
 
 /// Ln F_k at every sample, continued sample to sample. The argument is carried by
