@@ -416,10 +416,13 @@ fn newton_from<const N: usize>(a: &[f64], pred: &Roots) -> Option<Roots> {
             sep2[j] = sep2[j].min(d);
         }
     }
-    let partner = |i: usize| (0..N).find(|&j| j != i && pred[j] == pred[i].conj());
-    // the partner of an exact conjugate pair is filled in afterwards
-    let lead: [bool; MAX_ORDER] =
-        std::array::from_fn(|i| i < N && !(pred[i].im < 0.0 && partner(i).is_some()));
+    // the partner of an exact conjugate pair (Im < 0) is filled in afterwards
+    let partner: [Option<usize>; MAX_ORDER] = std::array::from_fn(|i| {
+        (i < N && pred[i].im < 0.0)
+            .then(|| (0..N).find(|&j| j != i && pred[j] == pred[i].conj()))
+            .flatten()
+    });
+    let lead: [bool; MAX_ORDER] = std::array::from_fn(|i| i < N && partner[i].is_none());
     polish_all::<N>(a, &mut z, &lead)?;
     for i in 0..N {
         if lead[i] && !((z[i] - pred[i]).norm_sqr() < sep2[i] / 9.0) {
@@ -427,9 +430,7 @@ fn newton_from<const N: usize>(a: &[f64], pred: &Roots) -> Option<Roots> {
         }
     }
     for i in 0..N {
-        if pred[i].im < 0.0
-            && let Some(j) = partner(i)
-        {
+        if let Some(j) = partner[i] {
             z[i] = z[j].conj();
         }
     }
@@ -511,8 +512,9 @@ fn newton_complex(a: &[C64], n: usize, pred: &Roots) -> Option<Roots> {
 /// (nothing for [`realify`] to do).
 fn already_real(z: &[C64], n: usize) -> bool {
     (0..n).all(|i| {
-        let tol = 1e-9 * (1.0 + abs(z[i]));
-        z[i].im == 0.0 || (z[i].im.abs() > tol && (0..n).any(|j| j != i && z[j] == z[i].conj()))
+        z[i].im == 0.0
+            || (z[i].im.abs() > 1e-9 * (1.0 + abs(z[i]))
+                && (0..n).any(|j| j != i && z[j] == z[i].conj()))
     })
 }
 
@@ -521,10 +523,13 @@ pub fn solve_matched(a_real: &[f64], n: usize, pred: &Roots) -> Option<Roots> {
     let finite_pred = pred[..n]
         .iter()
         .all(|x| x.re.is_finite() && x.im.is_finite());
-    let mut a = [C64::new(0.0, 0.0); MAX_ORDER];
-    for j in 0..n {
-        a[j] = C64::new(a_real[j], 0.0);
-    }
+    let complex = || {
+        let mut a = [C64::new(0.0, 0.0); MAX_ORDER];
+        for j in 0..n {
+            a[j] = C64::new(a_real[j], 0.0);
+        }
+        a
+    };
     let newton = match n {
         _ if !finite_pred => None,
         1 => newton_from::<1>(a_real, pred),
@@ -534,10 +539,11 @@ pub fn solve_matched(a_real: &[f64], n: usize, pred: &Roots) -> Option<Roots> {
     };
     if let Some(mut z) = newton {
         if !already_real(&z, n) {
-            realify(&mut z, n, &a);
+            realify(&mut z, n, &complex());
         }
         return Some(z);
     }
+    let a = complex();
     let mut z = *pred;
     if !finite_pred {
         z = initial_guess(&a, n);

@@ -135,16 +135,28 @@ impl Samples {
 /// quarter of the way to its nearest neighbour (near a double root the slope is
 /// unbounded and the plain previous value predicts better).
 pub fn predict(r: &Roots, dk: &Roots, n: usize, h: f64) -> Roots {
-    let mut p = *r;
-    for i in 0..n {
-        let step = dk[i] * h;
-        let mut nearest2 = f64::INFINITY;
-        for j in 0..n {
-            if j != i {
-                nearest2 = nearest2.min((r[i] - r[j]).norm_sqr());
-            }
+    match n {
+        1 => predict_n::<1>(r, dk, h),
+        2 => predict_n::<2>(r, dk, h),
+        3 => predict_n::<3>(r, dk, h),
+        _ => predict_n::<4>(r, dk, h),
+    }
+}
+
+#[inline]
+fn predict_n<const N: usize>(r: &Roots, dk: &Roots, h: f64) -> Roots {
+    let mut nearest2 = [f64::INFINITY; MAX_ORDER];
+    for i in 0..N {
+        for j in i + 1..N {
+            let d = (r[i] - r[j]).norm_sqr();
+            nearest2[i] = nearest2[i].min(d);
+            nearest2[j] = nearest2[j].min(d);
         }
-        if step.re.is_finite() && step.im.is_finite() && step.norm_sqr() < 0.0625 * nearest2 {
+    }
+    let mut p = *r;
+    for i in 0..N {
+        let step = dk[i] * h;
+        if step.re.is_finite() && step.im.is_finite() && step.norm_sqr() < 0.0625 * nearest2[i] {
             p[i] = r[i] + step;
         }
     }
