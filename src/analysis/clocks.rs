@@ -11,8 +11,8 @@
 //!
 //! Close to an event the integrands are not smooth and the grid rules are replaced on
 //! the event's window by Gauss quadrature per grid interval with the roots solved at
-//! the nodes: 5-point Gauss–Legendre within 2 steps of the event, 5-point
-//! Gauss–Lobatto (the endpoints are the grid samples: three solves, not five) beyond:
+//! the nodes: 5-point Gauss–Legendre within 2 steps of the event, 4-point
+//! Gauss–Lobatto (the endpoints are the grid samples: two solves, not five) beyond:
 //!
 //! - at a transition point t_c, k − k_c ~ √(t − t_c): substituting t = t_c ± σ²
 //!   makes every integrand smooth in σ. There ½ F_kk F_t / F_k² ~ 1/(t − t_c) is not
@@ -68,35 +68,28 @@ const GAUSS5: Rule = Rule {
     ends: false,
 };
 
-/// 5-point Gauss–Lobatto (nodes 0, ½ ∓ ½√(3/7), ½, 1; degree 7, the error constant
-/// of 4-point Gauss–Legendre): the endpoints are grid samples, so an interval costs
-/// three root solves instead of five. Used from [`LOBATTO_STEPS`] grid steps from
-/// the event on.
-const LOBATTO5: Rule = Rule {
+/// 4-point Gauss–Lobatto (nodes 0, ½ ∓ √5/10, 1; weights 1/12, 5/12; degree 5):
+/// the endpoints are grid samples, so an interval costs two root solves instead of
+/// five. Used from [`LOBATTO_STEPS`] grid steps from the event on.
+const LOBATTO4: Rule = Rule {
     x: &[
         0.0,
-        0.5 - 0.5 * 0.654_653_670_707_977_1,
-        0.5,
-        0.5 + 0.5 * 0.654_653_670_707_977_1,
+        0.5 - 0.223_606_797_749_979,
+        0.5 + 0.223_606_797_749_979,
         1.0,
     ],
-    w: &[
-        1.0 / 20.0,
-        49.0 / 180.0,
-        16.0 / 45.0,
-        49.0 / 180.0,
-        1.0 / 20.0,
-    ],
+    w: &[1.0 / 12.0, 5.0 / 12.0, 5.0 / 12.0, 1.0 / 12.0],
     ends: true,
 };
 
 /// Distance from the event (in grid steps, from the interval's nearer end) from which
-/// an event window's interval takes [`LOBATTO5`] instead of [`GAUSS5`]. Measured on
+/// an event window's interval takes [`LOBATTO4`] instead of [`GAUSS5`]. Measured on
 /// the four shipped cases with events (per interval, against 7-point Gauss–Legendre,
-/// the test `lobatto_against_gauss7`): at ≥ 2 steps Lobatto-5 is within ~1e-15 of it
-/// (the pole-subtracted integrands of a singular window are at their cancellation
-/// noise, ~1e-14, with either rule); closer in it degrades to ~1e-12 (the √ and 1/t
-/// behaviour), so 5-point Gauss stays there.
+/// the test `lobatto_against_gauss7`): at ≥ 2 steps Lobatto-4 is within 6e-12 of it
+/// at transitions (1e-12 from 6 steps on) and 2e-13 at singular points, as close as
+/// 5-point Gauss gets nearer in (~1e-12, the √ and 1/t behaviour) and far below the
+/// grid rules' ~1e-9 a step at the window's edge. (5-point Lobatto met 1e-15 for a
+/// third more root solves; 3-point, Simpson, only 2e-8.)
 const LOBATTO_STEPS: f64 = 2.0;
 
 /// The rule for interval [ta, tb] of a window around an event at `te`.
@@ -107,7 +100,7 @@ fn rule_for(ta: f64, tb: f64, te: f64, h: f64) -> &'static Rule {
         (ta - te).abs().min((tb - te).abs()) / h.abs()
     };
     if d >= LOBATTO_STEPS {
-        &LOBATTO5
+        &LOBATTO4
     } else {
         &GAUSS5
     }
@@ -693,15 +686,14 @@ mod tests {
     }
 
     /// Per interval of every event window on the four shipped cases with events:
-    /// the rule [`rule_for`] picks against 7-point Gauss. Where it picks Lobatto-5
-    /// (≥ LOBATTO_STEPS from the event), its deviation is bounded separately for the
-    /// two window kinds: in σ (transitions) the integrands are smooth and both
-    /// rules meet ~1e-15; with a pole subtracted (singular points) every rule sits on
-    /// the cancellation noise of k − ρ/(t − t_s), ~1e-14, and Lobatto-5 must stay
-    /// within a few times 5-point Gauss's own deviation there.
+    /// the rule [`rule_for`] picks against 7-point Gauss. Where it picks Lobatto-4
+    /// (≥ LOBATTO_STEPS from the event) its deviation must stay below 1e-11 an
+    /// interval: a window's ≤ 50 intervals then add < 1e-9, the error a step of the
+    /// grid rules at the window's edge (measured: 6e-12 at transitions, 2e-13 with a
+    /// pole subtracted at singular points).
     #[test]
     fn lobatto_against_gauss7() {
-        // worst[window kind][rule]: kind 0 transition, 1 singular; rule 0 Gauss5, 1 Lobatto5
+        // worst[window kind][rule]: kind 0 transition, 1 singular; rule 0 Gauss5, 1 Lobatto4
         let mut worst = [[0.0f64; 2]; 2];
         let mut far = 0;
         for name in [
@@ -745,7 +737,7 @@ mod tests {
                     _ => (usize::MAX, usize::MAX),
                 };
                 let reference = run(&GAUSS7);
-                for (r, rule) in [&GAUSS5, &LOBATTO5].into_iter().enumerate() {
+                for (r, rule) in [&GAUSS5, &LOBATTO4].into_iter().enumerate() {
                     let d = max_diff(&run(rule), &reference, s.n, skip);
                     worst[kind][r] = worst[kind][r].max(d);
                 }
@@ -753,21 +745,13 @@ mod tests {
         }
         println!(
             "worst per-interval |rule − Gauss7| beyond {LOBATTO_STEPS} steps ({far} intervals): \
-             transitions Gauss5 {:.1e} Lobatto5 {:.1e}; singular points Gauss5 {:.1e} Lobatto5 {:.1e}",
+             transitions Gauss5 {:.1e} Lobatto4 {:.1e}; singular points Gauss5 {:.1e} Lobatto4 {:.1e}",
             worst[0][0], worst[0][1], worst[1][0], worst[1][1]
         );
-        assert!(far > 100, "only {far} intervals took Lobatto5");
-        assert!(
-            worst[0][1] < 5e-15,
-            "transition windows: {:.1e}",
-            worst[0][1]
-        );
-        assert!(
-            worst[1][1] < 4.0 * worst[1][0],
-            "singular windows: Lobatto5 {:.1e} vs Gauss5 {:.1e}",
-            worst[1][1],
-            worst[1][0]
-        );
+        assert!(far > 100, "only {far} intervals took Lobatto4");
+        for (kind, w) in ["transition", "singular"].iter().zip(&worst) {
+            assert!(w[1] < 1e-11, "{kind} windows: Lobatto4 off by {:.1e}", w[1]);
+        }
     }
 
     #[test]
