@@ -105,7 +105,9 @@ impl LinearModel {
 
     /// [`Self::a_jet`] into a caller's matrix, which must be zero on entry (the
     /// structurally zero entries are not written): the hot path of the decoupling,
-    /// which would otherwise zero and copy the matrix twice.
+    /// which would otherwise zero and copy the matrix twice. Every call assigns the
+    /// same entries (which depend on the model only), each before it is read, so a
+    /// matrix it has filled can be passed again without zeroing.
     #[inline]
     pub fn a_jet_into<T: Field, const N: usize>(&self, t: T, a: &mut JetMatrix<T, N>) {
         let v = self.law.eval_time::<T, N>(t);

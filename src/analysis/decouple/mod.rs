@@ -26,6 +26,7 @@ mod eliminate;
 pub use eliminate::Pivot;
 use eliminate::{FirstOrderSystem, solve_first_order};
 
+use crate::model::system::JetMatrix;
 use crate::model::{Field, Jet, LANES, Lanes, LinearModel, Output, Shape};
 
 /// The largest order of a scalar equation (3-DOF: four states).
@@ -161,7 +162,22 @@ impl<'m> Decoupler<'m> {
         c: &mut [[Jet<T, J>; NO]; J],
     ) {
         let mut full = [[Jet::<T, J>::zero(); 4]; 4];
-        self.model.a_jet_into(t, &mut full);
+        self.rows_reusing(t, c, &mut full);
+    }
+
+    /// [`Self::rows_into`] with the caller's A(t) scratch, so that a loop zeroes its
+    /// buffers once instead of at every point: `c` and `full` must be zero on the
+    /// first call, and may then be passed again as this left them. That holds because
+    /// every call writes the same entries (c₀'s output entry, every entry of c₁ … c_n,
+    /// and the entries of A that [`LinearModel::a_jet_into`] assigns) and no other.
+    #[inline(always)]
+    fn rows_reusing<T: Field, const NO: usize, const J: usize>(
+        &self,
+        t: T,
+        c: &mut [[Jet<T, J>; NO]; J],
+        full: &mut JetMatrix<T, J>,
+    ) {
+        self.model.a_jet_into(t, full);
         let idx: [usize; NO] = std::array::from_fn(|i| self.idx[i]);
         c[0][self.out_row] = Jet::constant(T::one());
         // c₁ = c₀ A is the output's row of A.
@@ -288,9 +304,10 @@ impl<'m> Decoupler<'m> {
     ) -> Vec<Result<EquationPoint<f64>, Singular>> {
         let mut out = Vec::with_capacity(t.len());
         let mut chunks = t.chunks_exact(LANES);
+        let mut c = [[Jet::<Lanes, J>::zero(); NO]; J];
+        let mut full = [[Jet::<Lanes, J>::zero(); 4]; 4];
         for ch in &mut chunks {
-            let mut c = [[Jet::<Lanes, J>::zero(); NO]; J];
-            self.rows_into(Lanes(std::array::from_fn(|l| ch[l])), &mut c);
+            self.rows_reusing(Lanes(std::array::from_fn(|l| ch[l])), &mut c, &mut full);
             let (m0, m1, r0, r1) = Self::first_order_system(&c);
             let (a0, a1, det) = solve_first_order(m0, m1, r0, r1);
             for (l, &tl) in ch.iter().enumerate() {
