@@ -1,5 +1,7 @@
-//! What all pipelines share: the target they render into, blending, and the small
-//! "viewport in pixels" uniform of the 2D pipelines.
+//! What all pipelines share: the target they render into, blending, the pipeline
+//! construction itself ([`PipelineSpec`]: a renderer says only what differs), the
+//! bind-group entries, and the small "viewport in pixels" uniform and instanced
+//! quads of the 2D pipelines.
 
 use wgpu::util::DeviceExt as _;
 
@@ -79,17 +81,140 @@ pub(crate) struct ViewportUniform {
 pub(crate) fn viewport_layout(device: &wgpu::Device, label: &str) -> wgpu::BindGroupLayout {
     device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
         label: Some(label),
-        entries: &[wgpu::BindGroupLayoutEntry {
-            binding: 0,
-            visibility: wgpu::ShaderStages::VERTEX_FRAGMENT,
-            ty: wgpu::BindingType::Buffer {
-                ty: wgpu::BufferBindingType::Uniform,
-                has_dynamic_offset: false,
-                min_binding_size: None,
-            },
-            count: None,
-        }],
+        entries: &[uniform_entry(0)],
     })
+}
+
+/// A uniform buffer at `binding`, seen by both stages.
+pub(crate) fn uniform_entry(binding: u32) -> wgpu::BindGroupLayoutEntry {
+    wgpu::BindGroupLayoutEntry {
+        binding,
+        visibility: wgpu::ShaderStages::VERTEX_FRAGMENT,
+        ty: wgpu::BindingType::Buffer {
+            ty: wgpu::BufferBindingType::Uniform,
+            has_dynamic_offset: false,
+            min_binding_size: None,
+        },
+        count: None,
+    }
+}
+
+/// A 2D float texture at `binding`, read by the fragment stage.
+pub(crate) fn texture_entry(binding: u32, filterable: bool) -> wgpu::BindGroupLayoutEntry {
+    wgpu::BindGroupLayoutEntry {
+        binding,
+        visibility: wgpu::ShaderStages::FRAGMENT,
+        ty: wgpu::BindingType::Texture {
+            sample_type: wgpu::TextureSampleType::Float { filterable },
+            view_dimension: wgpu::TextureViewDimension::D2,
+            multisampled: false,
+        },
+        count: None,
+    }
+}
+
+/// A filtering sampler at `binding`, for the fragment stage.
+pub(crate) fn sampler_entry(binding: u32) -> wgpu::BindGroupLayoutEntry {
+    wgpu::BindGroupLayoutEntry {
+        binding,
+        visibility: wgpu::ShaderStages::FRAGMENT,
+        ty: wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering),
+        count: None,
+    }
+}
+
+/// What one renderer's pipeline says of itself. The rest is common to all of them:
+/// entry points `vs_main` and `fs_main`, one bind group (index 0), and the target's
+/// colour format, blending, sRGB override and multisampling ([`TargetFormat`]).
+pub(crate) struct PipelineSpec<'a> {
+    pub label: &'a str,
+    pub shader: &'a wgpu::ShaderModule,
+    pub bind_group: &'a wgpu::BindGroupLayout,
+    /// The one vertex buffer, or `None` where the vertex shader makes its vertices
+    /// from their index.
+    pub vertices: Option<wgpu::VertexBufferLayout<'a>>,
+    pub topology: wgpu::PrimitiveTopology,
+    /// Depth-tested and written (the 3D surface), or drawn over what is there.
+    pub depth_test: bool,
+}
+
+pub(crate) fn render_pipeline(
+    device: &wgpu::Device,
+    target: &TargetFormat,
+    spec: PipelineSpec<'_>,
+) -> wgpu::RenderPipeline {
+    let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+        label: Some(spec.label),
+        bind_group_layouts: &[Some(spec.bind_group)],
+        immediate_size: 0,
+    });
+    let buffers = [spec.vertices];
+    device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+        label: Some(spec.label),
+        layout: Some(&layout),
+        vertex: wgpu::VertexState {
+            module: spec.shader,
+            entry_point: Some("vs_main"),
+            compilation_options: Default::default(),
+            buffers: if buffers[0].is_some() { &buffers } else { &[] },
+        },
+        primitive: wgpu::PrimitiveState {
+            topology: spec.topology,
+            ..Default::default()
+        },
+        depth_stencil: target.depth_state(spec.depth_test),
+        multisample: target.multisample(),
+        fragment: Some(wgpu::FragmentState {
+            module: spec.shader,
+            entry_point: Some("fs_main"),
+            compilation_options: target.compilation_options(),
+            targets: &target.color_target(),
+        }),
+        multiview_mask: None,
+        cache: None,
+    })
+}
+
+/// One frame's instances of a renderer that draws a quad (a four-vertex strip) per
+/// instance, with the viewport uniform: the lines and the markers.
+pub struct PreparedQuads {
+    instances: Option<wgpu::Buffer>,
+    count: u32,
+    bind_group: wgpu::BindGroup,
+}
+
+impl PreparedQuads {
+    pub(crate) fn new<T: bytemuck::Pod>(
+        device: &wgpu::Device,
+        label: &str,
+        instances: &[T],
+        layout: &wgpu::BindGroupLayout,
+        viewport_px: [f32; 2],
+    ) -> Self {
+        let buffer = (!instances.is_empty()).then(|| {
+            device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                label: Some(label),
+                contents: bytemuck::cast_slice(instances),
+                usage: wgpu::BufferUsages::VERTEX,
+            })
+        });
+        Self {
+            instances: buffer,
+            count: instances.len() as u32,
+            bind_group: viewport_bind_group(device, layout, viewport_px),
+        }
+    }
+
+    /// Nothing for no instances.
+    pub(crate) fn draw(&self, pass: &mut wgpu::RenderPass<'_>, pipeline: &wgpu::RenderPipeline) {
+        let Some(buf) = &self.instances else {
+            return;
+        };
+        pass.set_pipeline(pipeline);
+        pass.set_bind_group(0, &self.bind_group, &[]);
+        pass.set_vertex_buffer(0, buf.slice(..));
+        pass.draw(0..4, 0..self.count);
+    }
 }
 
 pub(crate) fn viewport_bind_group(

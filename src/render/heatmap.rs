@@ -10,7 +10,10 @@
 use wgpu::util::DeviceExt as _;
 
 use crate::render::Colormap;
-use crate::render::gpu::{TargetFormat, linear_sampler, lut_texture};
+use crate::render::gpu::{
+    PipelineSpec, TargetFormat, linear_sampler, lut_texture, render_pipeline, sampler_entry,
+    texture_entry, uniform_entry,
+};
 
 #[repr(C)]
 #[derive(Clone, Copy, Debug, bytemuck::Pod, bytemuck::Zeroable)]
@@ -45,68 +48,27 @@ pub struct PreparedHeatmap {
 impl HeatmapRenderer {
     pub fn new(device: &wgpu::Device, target: &TargetFormat) -> Self {
         let shader = device.create_shader_module(wgpu::include_wgsl!("../../shaders/heatmap.wgsl"));
-        let tex_entry = |binding, filterable| wgpu::BindGroupLayoutEntry {
-            binding,
-            visibility: wgpu::ShaderStages::FRAGMENT,
-            ty: wgpu::BindingType::Texture {
-                sample_type: wgpu::TextureSampleType::Float { filterable },
-                view_dimension: wgpu::TextureViewDimension::D2,
-                multisampled: false,
-            },
-            count: None,
-        };
         let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("heatmap"),
             entries: &[
-                wgpu::BindGroupLayoutEntry {
-                    binding: 0,
-                    visibility: wgpu::ShaderStages::VERTEX_FRAGMENT,
-                    ty: wgpu::BindingType::Buffer {
-                        ty: wgpu::BufferBindingType::Uniform,
-                        has_dynamic_offset: false,
-                        min_binding_size: None,
-                    },
-                    count: None,
-                },
-                tex_entry(1, false),
-                tex_entry(2, true),
-                wgpu::BindGroupLayoutEntry {
-                    binding: 3,
-                    visibility: wgpu::ShaderStages::FRAGMENT,
-                    ty: wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering),
-                    count: None,
-                },
+                uniform_entry(0),
+                texture_entry(1, false),
+                texture_entry(2, true),
+                sampler_entry(3),
             ],
         });
-        let pl = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-            label: Some("heatmap"),
-            bind_group_layouts: &[Some(&layout)],
-            immediate_size: 0,
-        });
-        let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-            label: Some("heatmap"),
-            layout: Some(&pl),
-            vertex: wgpu::VertexState {
-                module: &shader,
-                entry_point: Some("vs_main"),
-                compilation_options: Default::default(),
-                buffers: &[],
-            },
-            primitive: wgpu::PrimitiveState {
+        let pipeline = render_pipeline(
+            device,
+            target,
+            PipelineSpec {
+                label: "heatmap",
+                shader: &shader,
+                bind_group: &layout,
+                vertices: None,
                 topology: wgpu::PrimitiveTopology::TriangleStrip,
-                ..Default::default()
+                depth_test: false,
             },
-            depth_stencil: target.depth_state(false),
-            multisample: target.multisample(),
-            fragment: Some(wgpu::FragmentState {
-                module: &shader,
-                entry_point: Some("fs_main"),
-                compilation_options: target.compilation_options(),
-                targets: &target.color_target(),
-            }),
-            multiview_mask: None,
-            cache: None,
-        });
+        );
         Self {
             pipeline,
             layout,

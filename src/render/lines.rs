@@ -38,9 +38,9 @@
 //! at most a few thousand segments on screen, which keeps uploads small enough for
 //! 60 fps without touching the shape.
 
-use wgpu::util::DeviceExt as _;
-
-use crate::render::gpu::{TargetFormat, viewport_bind_group, viewport_layout};
+use crate::render::gpu::{
+    PipelineSpec, PreparedQuads, TargetFormat, render_pipeline, viewport_layout,
+};
 use crate::render::markers::MarkerInstance;
 
 /// Points closer than this (physical pixels) to the previous kept point are dropped.
@@ -259,53 +259,32 @@ pub struct LineRenderer {
 }
 
 /// GPU buffers of one [`LineDrawData`], ready to draw.
-pub struct PreparedLines {
-    instances: Option<wgpu::Buffer>,
-    count: u32,
-    bind_group: wgpu::BindGroup,
-}
+pub type PreparedLines = PreparedQuads;
 
 impl LineRenderer {
     pub fn new(device: &wgpu::Device, target: &TargetFormat) -> Self {
         let shader = device.create_shader_module(wgpu::include_wgsl!("../../shaders/lines.wgsl"));
         let layout = viewport_layout(device, "lines globals");
-        let pl = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-            label: Some("lines"),
-            bind_group_layouts: &[Some(&layout)],
-            immediate_size: 0,
-        });
         let attrs = wgpu::vertex_attr_array![
             0 => Float32x2, 1 => Float32x2, 2 => Float32x4, 3 => Float32x4,
             4 => Float32x2, 5 => Float32x4
         ];
-        let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-            label: Some("lines"),
-            layout: Some(&pl),
-            vertex: wgpu::VertexState {
-                module: &shader,
-                entry_point: Some("vs_main"),
-                compilation_options: Default::default(),
-                buffers: &[Some(wgpu::VertexBufferLayout {
+        let pipeline = render_pipeline(
+            device,
+            target,
+            PipelineSpec {
+                label: "lines",
+                shader: &shader,
+                bind_group: &layout,
+                vertices: Some(wgpu::VertexBufferLayout {
                     array_stride: std::mem::size_of::<LineSegment>() as u64,
                     step_mode: wgpu::VertexStepMode::Instance,
                     attributes: &attrs,
-                })],
-            },
-            primitive: wgpu::PrimitiveState {
+                }),
                 topology: wgpu::PrimitiveTopology::TriangleStrip,
-                ..Default::default()
+                depth_test: false,
             },
-            depth_stencil: target.depth_state(false),
-            multisample: target.multisample(),
-            fragment: Some(wgpu::FragmentState {
-                module: &shader,
-                entry_point: Some("fs_main"),
-                compilation_options: target.compilation_options(),
-                targets: &target.color_target(),
-            }),
-            multiview_mask: None,
-            cache: None,
-        });
+        );
         Self { pipeline, layout }
     }
 
@@ -316,28 +295,17 @@ impl LineRenderer {
         data: &LineDrawData,
         viewport_px: [f32; 2],
     ) -> PreparedLines {
-        let instances = (!data.segments.is_empty()).then(|| {
-            device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-                label: Some("line segments"),
-                contents: bytemuck::cast_slice(&data.segments),
-                usage: wgpu::BufferUsages::VERTEX,
-            })
-        });
-        PreparedLines {
-            instances,
-            count: data.segments.len() as u32,
-            bind_group: viewport_bind_group(device, &self.layout, viewport_px),
-        }
+        PreparedQuads::new(
+            device,
+            "line segments",
+            &data.segments,
+            &self.layout,
+            viewport_px,
+        )
     }
 
     pub fn draw(&self, pass: &mut wgpu::RenderPass<'_>, prepared: &PreparedLines) {
-        let Some(buf) = &prepared.instances else {
-            return;
-        };
-        pass.set_pipeline(&self.pipeline);
-        pass.set_bind_group(0, &prepared.bind_group, &[]);
-        pass.set_vertex_buffer(0, buf.slice(..));
-        pass.draw(0..4, 0..prepared.count);
+        prepared.draw(pass, &self.pipeline);
     }
 }
 

@@ -7,10 +7,10 @@
 //! use `0.5 − d`, outlines `stroke/2 + 0.5 − |d|`. Arrowheads are filled triangles
 //! whose rotation is the direction of travel along a curve.
 
-use wgpu::util::DeviceExt as _;
-
 use crate::render::data::MarkerShape;
-use crate::render::gpu::{TargetFormat, viewport_bind_group, viewport_layout};
+use crate::render::gpu::{
+    PipelineSpec, PreparedQuads, TargetFormat, render_pipeline, viewport_layout,
+};
 
 #[repr(C)]
 #[derive(Clone, Copy, Debug, PartialEq, bytemuck::Pod, bytemuck::Zeroable)]
@@ -60,50 +60,30 @@ pub struct MarkerRenderer {
     layout: wgpu::BindGroupLayout,
 }
 
-pub struct PreparedMarkers {
-    instances: Option<wgpu::Buffer>,
-    count: u32,
-    bind_group: wgpu::BindGroup,
-}
+/// GPU buffers of one [`MarkerDrawData`], ready to draw.
+pub type PreparedMarkers = PreparedQuads;
 
 impl MarkerRenderer {
     pub fn new(device: &wgpu::Device, target: &TargetFormat) -> Self {
         let shader = device.create_shader_module(wgpu::include_wgsl!("../../shaders/markers.wgsl"));
         let layout = viewport_layout(device, "markers globals");
-        let pl = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-            label: Some("markers"),
-            bind_group_layouts: &[Some(&layout)],
-            immediate_size: 0,
-        });
         let attrs = wgpu::vertex_attr_array![0 => Float32x2, 1 => Float32x4, 2 => Float32x4];
-        let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-            label: Some("markers"),
-            layout: Some(&pl),
-            vertex: wgpu::VertexState {
-                module: &shader,
-                entry_point: Some("vs_main"),
-                compilation_options: Default::default(),
-                buffers: &[Some(wgpu::VertexBufferLayout {
+        let pipeline = render_pipeline(
+            device,
+            target,
+            PipelineSpec {
+                label: "markers",
+                shader: &shader,
+                bind_group: &layout,
+                vertices: Some(wgpu::VertexBufferLayout {
                     array_stride: std::mem::size_of::<MarkerInstance>() as u64,
                     step_mode: wgpu::VertexStepMode::Instance,
                     attributes: &attrs,
-                })],
-            },
-            primitive: wgpu::PrimitiveState {
+                }),
                 topology: wgpu::PrimitiveTopology::TriangleStrip,
-                ..Default::default()
+                depth_test: false,
             },
-            depth_stencil: target.depth_state(false),
-            multisample: target.multisample(),
-            fragment: Some(wgpu::FragmentState {
-                module: &shader,
-                entry_point: Some("fs_main"),
-                compilation_options: target.compilation_options(),
-                targets: &target.color_target(),
-            }),
-            multiview_mask: None,
-            cache: None,
-        });
+        );
         Self { pipeline, layout }
     }
 
@@ -113,27 +93,10 @@ impl MarkerRenderer {
         data: &MarkerDrawData,
         viewport_px: [f32; 2],
     ) -> PreparedMarkers {
-        let instances = (!data.markers.is_empty()).then(|| {
-            device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-                label: Some("markers"),
-                contents: bytemuck::cast_slice(&data.markers),
-                usage: wgpu::BufferUsages::VERTEX,
-            })
-        });
-        PreparedMarkers {
-            instances,
-            count: data.markers.len() as u32,
-            bind_group: viewport_bind_group(device, &self.layout, viewport_px),
-        }
+        PreparedQuads::new(device, "markers", &data.markers, &self.layout, viewport_px)
     }
 
     pub fn draw(&self, pass: &mut wgpu::RenderPass<'_>, prepared: &PreparedMarkers) {
-        let Some(buf) = &prepared.instances else {
-            return;
-        };
-        pass.set_pipeline(&self.pipeline);
-        pass.set_bind_group(0, &prepared.bind_group, &[]);
-        pass.set_vertex_buffer(0, buf.slice(..));
-        pass.draw(0..4, 0..prepared.count);
+        prepared.draw(pass, &self.pipeline);
     }
 }

@@ -25,7 +25,10 @@ use wgpu::util::DeviceExt as _;
 
 use crate::render::Colormap;
 use crate::render::data::{OrbitCamera, Surface3D};
-use crate::render::gpu::{TargetFormat, linear_sampler, lut_texture};
+use crate::render::gpu::{
+    PipelineSpec, TargetFormat, linear_sampler, lut_texture, render_pipeline, sampler_entry,
+    texture_entry, uniform_entry,
+};
 
 /// Half-extents of the normalized box the surface is drawn in.
 pub const BOX: [f32; 3] = [1.0, 1.0, 0.5];
@@ -199,66 +202,25 @@ impl SurfaceRenderer {
         let shader = device.create_shader_module(wgpu::include_wgsl!("../../shaders/surface.wgsl"));
         let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("surface"),
-            entries: &[
-                wgpu::BindGroupLayoutEntry {
-                    binding: 0,
-                    visibility: wgpu::ShaderStages::VERTEX_FRAGMENT,
-                    ty: wgpu::BindingType::Buffer {
-                        ty: wgpu::BufferBindingType::Uniform,
-                        has_dynamic_offset: false,
-                        min_binding_size: None,
-                    },
-                    count: None,
-                },
-                wgpu::BindGroupLayoutEntry {
-                    binding: 1,
-                    visibility: wgpu::ShaderStages::FRAGMENT,
-                    ty: wgpu::BindingType::Texture {
-                        sample_type: wgpu::TextureSampleType::Float { filterable: true },
-                        view_dimension: wgpu::TextureViewDimension::D2,
-                        multisampled: false,
-                    },
-                    count: None,
-                },
-                wgpu::BindGroupLayoutEntry {
-                    binding: 2,
-                    visibility: wgpu::ShaderStages::FRAGMENT,
-                    ty: wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering),
-                    count: None,
-                },
-            ],
-        });
-        let pl = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-            label: Some("surface"),
-            bind_group_layouts: &[Some(&layout)],
-            immediate_size: 0,
+            entries: &[uniform_entry(0), texture_entry(1, true), sampler_entry(2)],
         });
         let attrs = wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3, 2 => Float32x3];
-        let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-            label: Some("surface"),
-            layout: Some(&pl),
-            vertex: wgpu::VertexState {
-                module: &shader,
-                entry_point: Some("vs_main"),
-                compilation_options: Default::default(),
-                buffers: &[Some(wgpu::VertexBufferLayout {
+        let pipeline = render_pipeline(
+            device,
+            target,
+            PipelineSpec {
+                label: "surface",
+                shader: &shader,
+                bind_group: &layout,
+                vertices: Some(wgpu::VertexBufferLayout {
                     array_stride: std::mem::size_of::<SurfaceVertex>() as u64,
                     step_mode: wgpu::VertexStepMode::Vertex,
                     attributes: &attrs,
-                })],
+                }),
+                topology: wgpu::PrimitiveTopology::TriangleList,
+                depth_test: true,
             },
-            primitive: wgpu::PrimitiveState::default(),
-            depth_stencil: target.depth_state(true),
-            multisample: target.multisample(),
-            fragment: Some(wgpu::FragmentState {
-                module: &shader,
-                entry_point: Some("fs_main"),
-                compilation_options: target.compilation_options(),
-                targets: &target.color_target(),
-            }),
-            multiview_mask: None,
-            cache: None,
-        });
+        );
         Self {
             pipeline,
             layout,

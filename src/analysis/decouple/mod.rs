@@ -193,10 +193,10 @@ impl<'m> Decoupler<'m> {
             }
             let terms = &self.plan.terms[k][..self.plan.len[k]];
             match J - k {
-                1 => Self::accumulate::<T, NO, J, 1>(terms, &idx, &full, ck, next),
-                2 => Self::accumulate::<T, NO, J, 2>(terms, &idx, &full, ck, next),
-                3 => Self::accumulate::<T, NO, J, 3>(terms, &idx, &full, ck, next),
-                _ => Self::accumulate::<T, NO, J, 4>(terms, &idx, &full, ck, next),
+                1 => Self::accumulate::<T, NO, J, 1>(terms, &idx, full, ck, next),
+                2 => Self::accumulate::<T, NO, J, 2>(terms, &idx, full, ck, next),
+                3 => Self::accumulate::<T, NO, J, 3>(terms, &idx, full, ck, next),
+                _ => Self::accumulate::<T, NO, J, 4>(terms, &idx, full, ck, next),
             }
         }
     }
