@@ -16,46 +16,11 @@
 //! - bridged = exact to 1e-8 inside a window that starts at time.start: both are the
 //!   same equations from the same state at DOP853's tolerance.
 
+use super::fixtures::{G, scenario, shipped};
 use super::*;
-use crate::model::{Derivative, Derivatives, Dof, LinearModel, Output, Rational, VelocityLaw};
-use crate::scenario::{InitialCondition, Scenario, TimeGrid};
+use crate::model::{Derivative, Derivatives, Dof, Output, Rational, VelocityLaw};
+use crate::scenario::{InitialCondition, Scenario};
 use num_complex::Complex64 as C64;
-
-fn scenario(
-    dof: Dof,
-    output: Output,
-    law: VelocityLaw,
-    derivatives: Derivatives,
-    time: (f64, f64, usize),
-    initial: InitialCondition,
-) -> Scenario {
-    Scenario {
-        name: "test".into(),
-        model: LinearModel {
-            dof,
-            g: G,
-            law,
-            derivatives,
-        },
-        output,
-        time: TimeGrid {
-            start: time.0,
-            end: time.1,
-            samples: time.2,
-        },
-        initial,
-    }
-}
-
-fn shipped(name: &str) -> Scenario {
-    let path = format!(
-        "{}/assets/scenarios/{name}.toml",
-        env!("CARGO_MANIFEST_DIR")
-    );
-    Scenario::from_file(std::path::Path::new(&path)).expect("shipped scenario parses")
-}
-
-const G: f64 = 32.2;
 
 fn d_star() -> f64 {
     (1.0 / 432.0f64).sqrt()

@@ -640,6 +640,7 @@ fn sigma_interval(
 
 #[cfg(test)]
 mod tests {
+    use super::super::fixtures::{WITH_EVENTS, shipped};
     use super::*;
 
     /// 7-point Gauss–Legendre (degree 13), the reference for the per-interval rules.
@@ -696,18 +697,8 @@ mod tests {
         // worst[window kind][rule]: kind 0 transition, 1 singular; rule 0 Gauss5, 1 Lobatto4
         let mut worst = [[0.0f64; 2]; 2];
         let mut far = 0;
-        for name in [
-            "table1-3dof-theta-mw1",
-            "table1-3dof-u-mw1-caption20",
-            "table1-3dof-u-mw1",
-            "table1-3dof-u-mw2",
-        ] {
-            let path = format!(
-                "{}/assets/scenarios/{name}.toml",
-                env!("CARGO_MANIFEST_DIR")
-            );
-            let sc = crate::scenario::Scenario::from_file(std::path::Path::new(&path))
-                .expect("shipped scenario parses");
+        for name in WITH_EVENTS {
+            let sc = shipped(name);
             let dec = Decoupler::new(&sc.model, sc.output);
             let t = sc.time.times();
             let s = Samples::compute(&dec, &t).expect("samples");
@@ -776,12 +767,7 @@ mod tests {
             "table1-3dof-theta-mw1",
             "table1-2dof-u",
         ] {
-            let path = format!(
-                "{}/assets/scenarios/{name}.toml",
-                env!("CARGO_MANIFEST_DIR")
-            );
-            let sc = crate::scenario::Scenario::from_file(std::path::Path::new(&path))
-                .expect("shipped scenario parses");
+            let sc = shipped(name);
             let dec = Decoupler::new(&sc.model, sc.output);
             let t = sc.time.times();
             let s = Samples::compute(&dec, &t).expect("samples");

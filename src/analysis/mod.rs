@@ -125,6 +125,9 @@ pub fn solve_timed(scenario: &Scenario) -> Result<(Solution, StageTimes), Analys
 }
 
 #[cfg(test)]
+mod fixtures;
+
+#[cfg(test)]
 mod tests;
 
 #[cfg(test)]

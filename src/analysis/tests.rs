@@ -10,47 +10,14 @@
 //! - `CONSTANT_REL` 1e-9: for constant coefficients every approximation is exact; the
 //!   residue is the integrator's error.
 
+use super::fixtures::{scenario, shipped};
 use super::*;
-use crate::model::{Derivative, Derivatives, Dof, LinearModel, Output, Rational, VelocityLaw};
-use crate::scenario::{InitialCondition, Scenario, TimeGrid};
+use crate::model::{Derivative, Derivatives, Dof, Output, Rational, VelocityLaw};
+use crate::scenario::{InitialCondition, Scenario};
 
 const EXACT_REL: f64 = 1e-8;
 const CLOCK_REL: f64 = 1e-8;
 const CONSTANT_REL: f64 = 1e-9;
-
-fn scenario(
-    dof: Dof,
-    output: Output,
-    law: VelocityLaw,
-    derivatives: Derivatives,
-    time: (f64, f64, usize),
-    initial: InitialCondition,
-) -> Scenario {
-    Scenario {
-        name: "test".into(),
-        model: LinearModel {
-            dof,
-            g: 32.2,
-            law,
-            derivatives,
-        },
-        output,
-        time: TimeGrid {
-            start: time.0,
-            end: time.1,
-            samples: time.2,
-        },
-        initial,
-    }
-}
-
-fn shipped(name: &str) -> Scenario {
-    let path = format!(
-        "{}/assets/scenarios/{name}.toml",
-        env!("CARGO_MANIFEST_DIR")
-    );
-    Scenario::from_file(std::path::Path::new(&path)).expect("shipped scenario parses")
-}
 
 fn max_rel(a: &[f64], b: &[f64]) -> f64 {
     let scale = b.iter().fold(0.0f64, |m, x| m.max(x.abs()));

@@ -1041,6 +1041,7 @@ const SEED_SKIP: f64 = 0.05;
 
 #[cfg(test)]
 mod tests {
+    use super::super::fixtures::{WITH_EVENTS, shipped};
     use super::*;
 
     #[test]
@@ -1130,17 +1131,8 @@ mod tests {
     #[test]
     fn interpolated_eta_agrees_with_the_refined_quadrature_on_shipped_cases() {
         let mut checked = 0;
-        for case in [
-            "table1-3dof-u-mw1",
-            "table1-3dof-u-mw1-caption20",
-            "table1-3dof-theta-mw1",
-            "table1-3dof-u-mw2",
-        ] {
-            let path = format!(
-                "{}/assets/scenarios/{case}.toml",
-                env!("CARGO_MANIFEST_DIR")
-            );
-            let sc = crate::scenario::Scenario::from_file(std::path::Path::new(&path)).unwrap();
+        for case in WITH_EVENTS {
+            let sc = shipped(case);
             let dec = Decoupler::new(&sc.model, sc.output);
             let t = sc.time.times();
             let s = Samples::compute(&dec, &t).unwrap();

@@ -1,0 +1,52 @@
+//! Scenarios the analysis tests share: a scenario built from its parts, and the
+//! shipped files of `assets/scenarios/`.
+
+use crate::model::{Derivatives, Dof, LinearModel, Output, VelocityLaw};
+use crate::scenario::{InitialCondition, Scenario, TimeGrid};
+
+/// g of every test model (Table 1's 32.2 ft/s²).
+pub const G: f64 = 32.2;
+
+/// A scenario from its parts, on `time` = (start, end, samples).
+pub fn scenario(
+    dof: Dof,
+    output: Output,
+    law: VelocityLaw,
+    derivatives: Derivatives,
+    time: (f64, f64, usize),
+    initial: InitialCondition,
+) -> Scenario {
+    Scenario {
+        name: "test".into(),
+        model: LinearModel {
+            dof,
+            g: G,
+            law,
+            derivatives,
+        },
+        output,
+        time: TimeGrid {
+            start: time.0,
+            end: time.1,
+            samples: time.2,
+        },
+        initial,
+    }
+}
+
+/// `assets/scenarios/{name}.toml`.
+pub fn shipped(name: &str) -> Scenario {
+    let path = format!(
+        "{}/assets/scenarios/{name}.toml",
+        env!("CARGO_MANIFEST_DIR")
+    );
+    Scenario::from_file(std::path::Path::new(&path)).expect("shipped scenario parses")
+}
+
+/// The shipped cases with transition or singular points (the others have none).
+pub const WITH_EVENTS: [&str; 4] = [
+    "table1-3dof-theta-mw1",
+    "table1-3dof-u-mw1-caption20",
+    "table1-3dof-u-mw1",
+    "table1-3dof-u-mw2",
+];
