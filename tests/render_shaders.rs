@@ -1,5 +1,6 @@
 //! Every WGSL file in `shaders/` parses and validates with naga (the version
-//! wgpu 30 uses), with the entry points the pipelines expect. Needs no GPU.
+//! wgpu 30 uses), with the entry points the pipelines expect, as the renderers
+//! build it: the file followed by `shaders/shared/output.wgsl`. Needs no GPU.
 
 use std::path::Path;
 
@@ -14,8 +15,15 @@ fn all_shaders_validate() {
         .filter(|p| p.extension().is_some_and(|e| e == "wgsl"))
         .collect();
     entries.sort();
+    let output = std::fs::read_to_string(dir.join("shared/output.wgsl")).expect("shared shader");
     for path in entries {
-        let src = std::fs::read_to_string(&path).expect("readable shader");
+        let own = std::fs::read_to_string(&path).expect("readable shader");
+        assert!(
+            !own.contains("fn encode_output"),
+            "{} defines encode_output itself",
+            path.display()
+        );
+        let src = format!("{own}\n{output}");
         let module = naga::front::wgsl::parse_str(&src)
             .unwrap_or_else(|e| panic!("{}: {}", path.display(), e.emit_to_string(&src)));
         naga::valid::Validator::new(

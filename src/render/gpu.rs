@@ -123,6 +123,20 @@ pub(crate) fn sampler_entry(binding: u32) -> wgpu::BindGroupLayoutEntry {
     }
 }
 
+/// How every fragment shader writes its output (`encode_output`, with the
+/// `SRGB_ENCODE` override of [`TargetFormat::compilation_options`]). WGSL has no
+/// include, so [`shader_module`] appends it to each pipeline's own file.
+pub(crate) const OUTPUT_WGSL: &str = include_str!("../../shaders/shared/output.wgsl");
+
+/// A pipeline's shader: its own WGSL file (first, so that the line numbers of a
+/// compile error are the file's) followed by [`OUTPUT_WGSL`].
+pub(crate) fn shader_module(device: &wgpu::Device, label: &str, wgsl: &str) -> wgpu::ShaderModule {
+    device.create_shader_module(wgpu::ShaderModuleDescriptor {
+        label: Some(label),
+        source: wgpu::ShaderSource::Wgsl(format!("{wgsl}\n{OUTPUT_WGSL}").into()),
+    })
+}
+
 /// What one renderer's pipeline says of itself. The rest is common to all of them:
 /// entry points `vs_main` and `fs_main`, one bind group (index 0), and the target's
 /// colour format, blending, sRGB override and multisampling ([`TargetFormat`]).

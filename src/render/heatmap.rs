@@ -12,7 +12,7 @@ use wgpu::util::DeviceExt as _;
 use crate::render::Colormap;
 use crate::render::gpu::{
     PipelineSpec, TargetFormat, linear_sampler, lut_texture, render_pipeline, sampler_entry,
-    texture_entry, uniform_entry,
+    shader_module, texture_entry, uniform_entry,
 };
 
 #[repr(C)]
@@ -47,7 +47,11 @@ pub struct PreparedHeatmap {
 
 impl HeatmapRenderer {
     pub fn new(device: &wgpu::Device, target: &TargetFormat) -> Self {
-        let shader = device.create_shader_module(wgpu::include_wgsl!("../../shaders/heatmap.wgsl"));
+        let shader = shader_module(
+            device,
+            "heatmap",
+            include_str!("../../shaders/heatmap.wgsl"),
+        );
         let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("heatmap"),
             entries: &[

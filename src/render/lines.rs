@@ -39,7 +39,7 @@
 //! 60 fps without touching the shape.
 
 use crate::render::gpu::{
-    PipelineSpec, PreparedQuads, TargetFormat, render_pipeline, viewport_layout,
+    PipelineSpec, PreparedQuads, TargetFormat, render_pipeline, shader_module, viewport_layout,
 };
 use crate::render::markers::MarkerInstance;
 
@@ -263,7 +263,7 @@ pub type PreparedLines = PreparedQuads;
 
 impl LineRenderer {
     pub fn new(device: &wgpu::Device, target: &TargetFormat) -> Self {
-        let shader = device.create_shader_module(wgpu::include_wgsl!("../../shaders/lines.wgsl"));
+        let shader = shader_module(device, "lines", include_str!("../../shaders/lines.wgsl"));
         let layout = viewport_layout(device, "lines globals");
         let attrs = wgpu::vertex_attr_array![
             0 => Float32x2, 1 => Float32x2, 2 => Float32x4, 3 => Float32x4,

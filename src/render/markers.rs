@@ -9,7 +9,7 @@
 
 use crate::render::data::MarkerShape;
 use crate::render::gpu::{
-    PipelineSpec, PreparedQuads, TargetFormat, render_pipeline, viewport_layout,
+    PipelineSpec, PreparedQuads, TargetFormat, render_pipeline, shader_module, viewport_layout,
 };
 
 #[repr(C)]
@@ -65,7 +65,11 @@ pub type PreparedMarkers = PreparedQuads;
 
 impl MarkerRenderer {
     pub fn new(device: &wgpu::Device, target: &TargetFormat) -> Self {
-        let shader = device.create_shader_module(wgpu::include_wgsl!("../../shaders/markers.wgsl"));
+        let shader = shader_module(
+            device,
+            "markers",
+            include_str!("../../shaders/markers.wgsl"),
+        );
         let layout = viewport_layout(device, "markers globals");
         let attrs = wgpu::vertex_attr_array![0 => Float32x2, 1 => Float32x4, 2 => Float32x4];
         let pipeline = render_pipeline(

@@ -27,7 +27,7 @@ use crate::render::Colormap;
 use crate::render::data::{OrbitCamera, Surface3D};
 use crate::render::gpu::{
     PipelineSpec, TargetFormat, linear_sampler, lut_texture, render_pipeline, sampler_entry,
-    texture_entry, uniform_entry,
+    shader_module, texture_entry, uniform_entry,
 };
 
 /// Half-extents of the normalized box the surface is drawn in.
@@ -199,7 +199,11 @@ pub struct PreparedSurface {
 
 impl SurfaceRenderer {
     pub fn new(device: &wgpu::Device, target: &TargetFormat) -> Self {
-        let shader = device.create_shader_module(wgpu::include_wgsl!("../../shaders/surface.wgsl"));
+        let shader = shader_module(
+            device,
+            "surface",
+            include_str!("../../shaders/surface.wgsl"),
+        );
         let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("surface"),
             entries: &[uniform_entry(0), texture_entry(1, true), sampler_entry(2)],
