@@ -317,6 +317,45 @@ fn branches_are_continuous_on_the_paper_cases() {
 }
 
 #[test]
+fn grid_roots_are_polished_to_machine_precision() {
+    // Backward error: each root k is an exact root of F with coefficients moved by
+    // |F(k)| / Σ|a_j||k|^j relatively. Horner's own rounding is ~2n ε of that sum,
+    // so a root polished to the last bit gives ≤ 2n ε; 16 ε (n ≤ 4) leaves a factor
+    // of two. A Newton run stopped one step early leaves ~1e-10 or more.
+    use num_complex::Complex64 as C64;
+    let mut checked = 0usize;
+    for name in [
+        "table1-2dof-u",
+        "table1-2dof-w",
+        "table1-3dof-u-mw1",
+        "table1-3dof-u-mw2",
+        "table1-3dof-theta-mw1",
+    ] {
+        let sol = solve(&shipped(name)).expect("solves");
+        for (j, (coef, roots)) in sol.coefficients.iter().zip(&sol.roots).enumerate() {
+            let (Some(a), Some(r)) = (coef, roots) else {
+                continue;
+            };
+            for &k in r.iter() {
+                let (mut p, mut scale) = (C64::new(1.0, 0.0), 1.0);
+                for &aj in a.iter().rev() {
+                    p = p * k + aj;
+                    scale = scale * k.norm() + aj.abs();
+                }
+                let backward = p.norm() / scale;
+                assert!(
+                    backward <= 16.0 * f64::EPSILON,
+                    "{name} t={}: root {k} has backward error {backward:.1e}",
+                    sol.t[j]
+                );
+                checked += 1;
+            }
+        }
+    }
+    assert!(checked > 30_000, "only {checked} roots checked");
+}
+
+#[test]
 fn composite_follows_the_two_dof_cases_to_a_few_per_cent() {
     for name in ["table1-2dof-u", "table1-2dof-theta"] {
         let sol = solve(&shipped(name)).expect("solves");
