@@ -331,7 +331,9 @@ fn eval_real_at<const N: usize>(a: &[f64], z: C64) -> (C64, C64, C64) {
 }
 
 /// Newton's stopping rule (squared, relative to |z|²): done at a step of 4 ulps, or
-/// one step after a step below 1e-7 ([`polish_all`], [`solve_matched_complex`]).
+/// one step after a step below 1e-7 ([`polish_all`], [`solve_matched_complex`]);
+/// [`polish_all`] also stops at a step below 1e-7 whose quadratic-convergence
+/// successor ½|p''/p'| step² is below 4 ulps.
 const TOL2: f64 = 16.0 * f64::EPSILON * f64::EPSILON;
 const CLOSE2: f64 = 1e-14;
 
@@ -340,8 +342,10 @@ const CLOSE2: f64 = 1e-14;
 /// once its step is at the rounding level, or one step after a step below 1e-7
 /// relative (quadratic convergence leaves an error ~1e-14 after it, and the final
 /// step takes that to rounding), which saves the iteration that would only confirm
-/// convergence. A real start is iterated in real arithmetic, so its root is exactly
-/// real. `None` if any does not converge in 8 steps.
+/// convergence — or right after that small step when the error it leaves,
+/// ≈ ½|p''/p'| step², is already below rounding (on the 3-DOF u grid: 1.6
+/// evaluations a root on average). A real start is iterated in real arithmetic, so
+/// its root is exactly real. `None` if any does not converge in 8 steps.
 #[inline]
 fn polish_all<const N: usize>(
     a: &[f64],
