@@ -274,8 +274,9 @@ fn frozen(s: &Samples, y0: &[f64; MAX_ORDER], t: &[f64]) -> Vec<Option<f64>> {
 pub(super) fn exp_c(z: C64) -> C64 {
     let r = z.re.exp();
     if z.im == 0.0 {
-        // the clock of a real branch: sin ±0 = ±0 and cos 0 = 1, exactly
-        return C64::new(r, r * z.im);
+        // the clock of a real branch: cos 0 = 1 exactly, and +0 for the sine, which
+        // is what the kernel below gives for either zero
+        return C64::new(r, 0.0);
     }
     let (s, c) = sin_cos(z.im);
     C64::new(r * c, r * s)
@@ -357,13 +358,13 @@ mod tests {
         // conjugate arguments give exactly conjugate values (the pairs rely on it)
         let z = C64::new(0.3, 17.25);
         assert_eq!(exp_c(z.conj()), exp_c(z).conj());
-        // a real argument (the shortcut) is the library's value, and the sign of a
-        // zero imaginary part carries through as sin ±0 = ±0 would
+        // a real argument (the shortcut) gives the library's e^x and exactly what
+        // the kernel gives for a zero angle, down to the sign of the zero
         for z in [C64::new(-2.5, 0.0), C64::new(-2.5, -0.0)] {
             let e = exp_c(z);
-            assert_eq!(e.re, z.re.exp());
-            assert_eq!(e.im, 0.0);
-            assert_eq!(e.im.is_sign_negative(), z.im.is_sign_negative());
+            let (s, c) = sin_cos(z.im);
+            assert_eq!(e.re, z.re.exp() * c);
+            assert_eq!(e.im.to_bits(), (z.re.exp() * s).to_bits());
         }
     }
 
