@@ -167,12 +167,16 @@ pub(super) fn basis(s: &Samples, j: usize, i: usize, n: usize) -> Option<[C64; M
 
 /// The composite's terms c_i A_i(t_j) e^{τ_i(t_j) − τ_i(t_ref)}.
 pub(super) fn terms(sol: &Solution, c: &[C64], j: usize, jr: usize) -> Option<[C64; MAX_ORDER]> {
-    let n = sol.order;
+    terms_from(sol, c.get(..sol.order)?, j, &reference_clocks(sol, jr)?)
+}
+
+/// τ_i(t_ref) of every branch at sample `jr`, or `None` if one is missing.
+fn reference_clocks(sol: &Solution, jr: usize) -> Option<[C64; MAX_ORDER]> {
     let mut tr = [C64::new(0.0, 0.0); MAX_ORDER];
-    for (i, x) in tr.iter_mut().enumerate().take(n) {
+    for (i, x) in tr.iter_mut().enumerate().take(sol.order) {
         *x = sol.clocks.get(jr)?.get(i).copied().flatten()?;
     }
-    terms_from(sol, c.get(..n)?, j, &tr)
+    Some(tr)
 }
 
 /// [`terms`] with the reference clocks `tr` already read. Branches whose amplitude
@@ -341,17 +345,9 @@ pub fn fill(
         let Some((c, jr)) = &seg else {
             continue; // `out` is None there already
         };
-        let mut tr = [C64::new(0.0, 0.0); MAX_ORDER];
-        let mut tr_ok = c.len() == n;
-        for (i, x) in tr.iter_mut().enumerate().take(n) {
-            match sol.clocks[*jr][i] {
-                Some(z) => *x = z,
-                None => tr_ok = false,
-            }
-        }
-        if !tr_ok {
+        let Some(tr) = reference_clocks(sol, *jr).filter(|_| c.len() == n) else {
             continue;
-        }
+        };
         for j in jb + 1..next {
             if near_singular(t[j]) {
                 continue;

@@ -25,7 +25,7 @@
 
 use super::decouple::{Decoupler, MAX_ORDER};
 use super::events::{EventRef, Events, SingularEvent, Transition};
-use super::roots::{Partials, Roots};
+use super::roots::{self, Partials, Roots};
 use super::samples::{Point, Samples, point_at};
 use num_complex::Complex64 as C64;
 use std::f64::consts::{PI, TAU};
@@ -46,6 +46,18 @@ pub(crate) struct Rule {
     x: &'static [f64],
     w: &'static [f64],
     ends: bool,
+}
+
+impl Rule {
+    /// The grid sample that node `node` of interval [t_j, t_{j+1}] falls on (its ends,
+    /// for a rule with `ends`), or `None` where the roots must be solved.
+    fn sample(&self, node: usize, j: usize) -> Option<usize> {
+        match node {
+            0 if self.ends => Some(j),
+            _ if self.ends && node == self.x.len() - 1 => Some(j + 1),
+            _ => None,
+        }
+    }
 }
 
 /// 5-point Gauss–Legendre (degree 9): the rule next to an event, and where a
@@ -119,8 +131,7 @@ fn g_amp_of(q: &Partials) -> C64 {
 
 /// ½ ∂_tF_k / F_k: d ln γ_i / dt (Eq. 2.13).
 #[inline]
-pub fn g_gamma(p: &Point, i: usize) -> C64 {
-    let q = p.partials[i];
+fn g_gamma_of(q: &Partials) -> C64 {
     0.5 * q.fkt / q.fk
 }
 
@@ -193,7 +204,7 @@ fn unwrap_ln_fk(s: &Samples, ev: &Events, t: &[f64]) -> Vec<Row> {
             continue;
         };
         // the first root of an exact conjugate pair that root i belongs to
-        let pair = |i: usize| (0..i).find(|&m| r[i].im != 0.0 && r[m] == r[i].conj());
+        let pair = |i: usize| roots::earlier_conjugate(r, i);
         // principal arg F_k: by conjugation for the second root of an exact pair (its
         // F_k is the exact conjugate), without atan2 where F_k is real (a real root)
         let principal = |i: usize| -> f64 {
@@ -273,7 +284,7 @@ fn grid_row(s: &Samples, j: usize) -> GridRow {
     for i in 0..s.n {
         // the second root of an exact conjugate pair has the conjugate partials, so
         // conjugating gives the same values as the arithmetic (it is sign-symmetric)
-        if let Some(m) = (0..i).find(|&m| r[i].im != 0.0 && r[m] == r[i].conj()) {
+        if let Some(m) = roots::earlier_conjugate(r, i) {
             row.q[i] = row.q[m].conj();
             row.g[i] = row.g[m].conj();
             continue;
@@ -348,11 +359,7 @@ pub fn integrate(dec: &Decoupler, s: &Samples, ev: &Events, t: &[f64]) -> Integr
                     if s.partials[j].is_none() || s.partials[j + 1].is_none() {
                         // a sample with no equation: bridge it with Gauss–Legendre
                         let d = gl_interval(dec, s, t, j, None, &GAUSS5);
-                        for i in 0..n {
-                            let (dk, da, _) = d.map(|d| d[i]).unwrap_or((None, None, None));
-                            tau[i] = tau[i].zip(dk).map(|(a, b)| a + b);
-                            ln_a[i] = ln_a[i].zip(da).map(|(a, b)| a + b);
-                        }
+                        add_deltas(&d, n, &mut tau, &mut ln_a);
                     } else {
                         regular_interval(s, &ring, j, len, h, &mut tau, &mut ln_a);
                     }
@@ -396,11 +403,7 @@ pub fn integrate(dec: &Decoupler, s: &Samples, ev: &Events, t: &[f64]) -> Integr
                     let sp = &ev.singulars[e];
                     let rule = rule_for(t[j], t[j + 1], sp.point.t, h);
                     let d = gl_interval(dec, s, t, j, Some(sp), rule);
-                    for i in 0..n {
-                        let (dk, da, _) = d.map(|d| d[i]).unwrap_or((None, None, None));
-                        tau[i] = tau[i].zip(dk).map(|(x, y)| x + y);
-                        ln_a[i] = ln_a[i].zip(da).map(|(x, y)| x + y);
-                    }
+                    add_deltas(&d, n, &mut tau, &mut ln_a);
                     store(&mut out, j + 1, &tau, &ln_a);
                 }
             }
@@ -450,6 +453,16 @@ fn regular_interval(
             four_point(&g_at, j, i, len, h)
         };
         ln_a[i] = ln_a[i].zip(da).map(|(a, b)| a + b).filter(|x| finite(*x));
+    }
+}
+
+/// τ and ln A advanced by an interval's (Δτ, Δ ln A); a missing Δ (or interval)
+/// leaves the branch missing from there on.
+fn add_deltas(d: &Option<Deltas>, n: usize, tau: &mut Row, ln_a: &mut Row) {
+    for i in 0..n {
+        let (dk, da, _) = d.map(|d| d[i]).unwrap_or((None, None, None));
+        tau[i] = tau[i].zip(dk).map(|(x, y)| x + y);
+        ln_a[i] = ln_a[i].zip(da).map(|(x, y)| x + y);
     }
 }
 
@@ -504,16 +517,10 @@ fn gl_interval(
     let ra = s.roots[j];
     let rb = s.roots[j + 1];
     let base: Roots = ra.or(rb)?;
-    let last = rule.x.len() - 1;
     let mut acc_k = [C64::new(0.0, 0.0); MAX_ORDER];
     let mut acc_a = [C64::new(0.0, 0.0); MAX_ORDER];
     for (node, (x, &w)) in rule.x.iter().zip(rule.w).enumerate() {
-        let sample = match node {
-            0 if rule.ends => Some(j),
-            _ if rule.ends && node == last => Some(j + 1),
-            _ => None,
-        };
-        let (tn, roots, partials) = match sample {
+        let (tn, roots, partials) = match rule.sample(node, j) {
             Some(js) => (t[js], s.roots[js]?, s.partials[js]?),
             None => {
                 let tn = ta + x * h;
@@ -589,7 +596,6 @@ fn sigma_interval(
     if split {
         pieces = [(ta, ra, tc, tr.roots_at), (tc, tr.roots_at, tb, rb)];
     }
-    let last = rule.x.len() - 1;
     let mut acc = [[C64::new(0.0, 0.0); 3]; MAX_ORDER];
     for &(p, kp, q, kq) in &pieces[..if split { 2 } else { 1 }] {
         let mid = 0.5 * (p + q);
@@ -597,13 +603,8 @@ fn sigma_interval(
         let sp = (p - tc).abs().sqrt();
         let sq = (q - tc).abs().sqrt();
         for (node, (x, &w)) in rule.x.iter().zip(rule.w).enumerate() {
-            let sample = match node {
-                0 if rule.ends => Some((j, sp)),
-                _ if rule.ends && node == last => Some((j + 1, sq)),
-                _ => None,
-            };
-            let (sig, roots, partials) = match sample {
-                Some((js, sig)) => (sig, s.roots[js]?, s.partials[js]?),
+            let (sig, roots, partials) = match rule.sample(node, j) {
+                Some(js) => (if js == j { sp } else { sq }, s.roots[js]?, s.partials[js]?),
                 None => {
                     let sig = sp + (sq - sp) * x;
                     let tn = tc + side * sig * sig;
@@ -626,7 +627,7 @@ fn sigma_interval(
                 let q = &partials[i];
                 acc[i][0] += jac * roots[i];
                 acc[i][1] += jac * g_amp_of(q);
-                acc[i][2] += jac * (0.5 * q.fkt / q.fk);
+                acc[i][2] += jac * g_gamma_of(q);
             }
         }
     }

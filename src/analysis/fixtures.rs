@@ -50,3 +50,20 @@ pub const WITH_EVENTS: [&str; 4] = [
     "table1-3dof-u-mw1",
     "table1-3dof-u-mw2",
 ];
+
+/// a₀ … a_{n−1} of the monic polynomial Π (k − r_i), ascending (the leading 1 left
+/// out, as the solvers take it).
+pub fn monic_from_roots(r: &[num_complex::Complex64]) -> Vec<num_complex::Complex64> {
+    use num_complex::Complex64 as C64;
+    let mut c = vec![C64::new(1.0, 0.0)];
+    for &ri in r {
+        let mut next = vec![C64::new(0.0, 0.0); c.len() + 1];
+        for (p, &cp) in c.iter().enumerate() {
+            next[p + 1] += cp;
+            next[p] -= ri * cp;
+        }
+        c = next;
+    }
+    c.truncate(r.len());
+    c
+}

@@ -6,8 +6,8 @@
 //! only when every root converged close to its own prediction and all are distinct;
 //! otherwise — next to a transition point, where a real pair turns complex — by
 //! Aberth–Ehrlich simultaneous iteration, seeded with the predictions, which never
-//! returns the same root twice. Real coefficients give real roots and conjugate pairs; the roots are then
-//! made exactly so (a real root has im = 0, a pair is exactly conjugate) so that the
+//! returns the same root twice. Real coefficients give real roots and conjugate
+//! pairs; the roots are then made exactly so (a real root has im = 0, a pair is exactly conjugate) so that the
 //! number of real roots — which changes at a transition point — is well defined.
 //! Branches are matched to predictions by the permutation with the least total
 //! chordal distance (the distance on the Riemann sphere), so a root going through
@@ -300,6 +300,33 @@ pub fn initial_guess(a: &[C64], n: usize) -> Roots {
     z
 }
 
+/// Squared distance from each of the first `n` roots to its nearest other one.
+#[inline]
+pub fn nearest2(z: &Roots, n: usize) -> [f64; MAX_ORDER] {
+    let mut d2 = [f64::INFINITY; MAX_ORDER];
+    for i in 0..n {
+        for j in i + 1..n {
+            let d = (z[i] - z[j]).norm_sqr();
+            d2[i] = d2[i].min(d);
+            d2[j] = d2[j].min(d);
+        }
+    }
+    d2
+}
+
+/// No two of the first `n` roots coincide (to ~1e-9 relative): Newton did not run
+/// two predictions into one root.
+fn distinct(z: &Roots, n: usize) -> bool {
+    (0..n).all(|i| (0..i).all(|j| (z[i] - z[j]).norm_sqr() > 1e-18 * (1.0 + z[i].norm_sqr())))
+}
+
+/// The earlier root of which root i is the exact conjugate, if any (real
+/// coefficients: its partials, amplitudes and logarithms are the conjugates).
+#[inline]
+pub fn earlier_conjugate(z: &Roots, i: usize) -> Option<usize> {
+    (0..i).find(|&m| z[i].im != 0.0 && z[m] == z[i].conj())
+}
+
 /// p(x), p'(x) and ½p''(x) of the real monic polynomial at real x.
 #[inline]
 fn eval_real<const N: usize>(a: &[f64], x: f64) -> (f64, f64, f64) {
@@ -411,15 +438,7 @@ fn polish_all<const N: usize>(
 /// pair that has just turned complex, or the reverse).
 fn newton_from<const N: usize>(a: &[f64], pred: &Roots) -> Option<Roots> {
     let mut z = *pred;
-    // squared distance to the nearest other prediction
-    let mut sep2 = [f64::INFINITY; MAX_ORDER];
-    for i in 0..N {
-        for j in i + 1..N {
-            let d = (pred[i] - pred[j]).norm_sqr();
-            sep2[i] = sep2[i].min(d);
-            sep2[j] = sep2[j].min(d);
-        }
-    }
+    let sep2 = nearest2(pred, N);
     // the partner of an exact conjugate pair (Im < 0) is filled in afterwards
     let partner: [Option<usize>; MAX_ORDER] = std::array::from_fn(|i| {
         (i < N && pred[i].im < 0.0)
@@ -438,14 +457,7 @@ fn newton_from<const N: usize>(a: &[f64], pred: &Roots) -> Option<Roots> {
             z[i] = z[j].conj();
         }
     }
-    for i in 0..N {
-        for j in 0..i {
-            if (z[i] - z[j]).norm_sqr() <= 1e-18 * (1.0 + z[i].norm_sqr()) {
-                return None;
-            }
-        }
-    }
-    Some(z)
+    distinct(&z, N).then_some(z)
 }
 
 /// All roots of a monic polynomial with complex coefficients (the characteristic
@@ -475,13 +487,8 @@ fn newton_complex(a: &[C64], n: usize, pred: &Roots) -> Option<Roots> {
         return None;
     }
     let mut z = *pred;
+    let sep2 = nearest2(pred, n);
     for i in 0..n {
-        let mut sep2 = f64::INFINITY;
-        for j in 0..n {
-            if j != i {
-                sep2 = sep2.min((pred[i] - pred[j]).norm_sqr());
-            }
-        }
         let mut last = false;
         let mut done = false;
         for _ in 0..10 {
@@ -498,18 +505,11 @@ fn newton_complex(a: &[C64], n: usize, pred: &Roots) -> Option<Roots> {
             }
             last = s2 <= CLOSE2 * z2;
         }
-        if !done || !((z[i] - pred[i]).norm_sqr() < sep2 / 9.0) {
+        if !done || !((z[i] - pred[i]).norm_sqr() < sep2[i] / 9.0) {
             return None;
         }
     }
-    for i in 0..n {
-        for j in 0..i {
-            if (z[i] - z[j]).norm_sqr() <= 1e-18 * (1.0 + z[i].norm_sqr()) {
-                return None;
-            }
-        }
-    }
-    Some(z)
+    distinct(&z, n).then_some(z)
 }
 
 /// True when every root is exactly real or has an exact conjugate among the others
@@ -644,16 +644,7 @@ mod tests {
             C64::new(0.7, -0.1),
             C64::new(-1.2, 0.5),
         ];
-        let mut c = vec![C64::new(1.0, 0.0)];
-        for &ri in &r {
-            let mut next = vec![C64::new(0.0, 0.0); c.len() + 1];
-            for (p, &cp) in c.iter().enumerate() {
-                next[p + 1] += cp;
-                next[p] -= ri * cp;
-            }
-            c = next;
-        }
-        let a: Vec<C64> = c[..3].to_vec();
+        let a = super::super::fixtures::monic_from_roots(&r);
         let zero = C64::new(0.0, 0.0);
         // close predictions, listed in another order: Newton keeps that order
         let pred = [

@@ -39,7 +39,7 @@ pub fn partials_all(eq: &EquationPoint<f64>, r: &Roots) -> [Partials; MAX_ORDER]
     }; MAX_ORDER];
     for i in 0..eq.n {
         // real coefficients: the partials at a conjugate root are the conjugates
-        p[i] = match (0..i).find(|&j| r[i].im != 0.0 && r[j] == r[i].conj()) {
+        p[i] = match roots::earlier_conjugate(r, i) {
             Some(j) => Partials {
                 fk: p[j].fk.conj(),
                 fkk: p[j].fkk.conj(),
@@ -83,7 +83,6 @@ impl Samples {
                 parts.push(None);
                 continue;
             };
-            let a_c: [C64; MAX_ORDER] = std::array::from_fn(|j| C64::new(e.a[j], 0.0));
             let pred = match &prev {
                 Some((r, dk)) => {
                     // Adams–Bashforth 2 on dk/dt: an O(h³) prediction, so Newton
@@ -98,7 +97,7 @@ impl Samples {
                     };
                     predict(r, &slope, n, tj - prev_t)
                 }
-                None => roots::initial_guess(&a_c, n),
+                None => roots::initial_guess(&e.a.map(|x| C64::new(x, 0.0)), n),
             };
             let r =
                 roots::solve_matched(&e.a, n, &pred).ok_or(AnalysisError::RootsFailed { t: tj })?;
@@ -145,14 +144,7 @@ pub fn predict(r: &Roots, dk: &Roots, n: usize, h: f64) -> Roots {
 
 #[inline]
 fn predict_n<const N: usize>(r: &Roots, dk: &Roots, h: f64) -> Roots {
-    let mut nearest2 = [f64::INFINITY; MAX_ORDER];
-    for i in 0..N {
-        for j in i + 1..N {
-            let d = (r[i] - r[j]).norm_sqr();
-            nearest2[i] = nearest2[i].min(d);
-            nearest2[j] = nearest2[j].min(d);
-        }
-    }
+    let nearest2 = roots::nearest2(r, N);
     let mut p = *r;
     for i in 0..N {
         let step = dk[i] * h;

@@ -22,13 +22,6 @@ impl<T: Copy> Row<T> {
             v,
         }
     }
-
-    pub fn from_slice(s: &[T], fill: T) -> Self {
-        let n = s.len().min(MAX_ORDER);
-        let mut v = [fill; MAX_ORDER];
-        v[..n].copy_from_slice(&s[..n]);
-        Self { n, v }
-    }
 }
 
 impl<T: Copy> std::ops::Deref for Row<T> {

@@ -499,18 +499,7 @@ pub fn strength(
     }
     // at t* itself: the closest pair names the branches
     let rstar = roots_at(dec, tstar, &prev)?;
-    let mut best = (0, 1);
-    let mut bd = f64::INFINITY;
-    for i in 0..n {
-        for j in i + 1..n {
-            let d = roots::abs(rstar[i] - rstar[j]);
-            if d < bd {
-                bd = d;
-                best = (i, j);
-            }
-        }
-    }
-    let (a, b) = best;
+    let (a, b) = closest_pair(&rstar, n);
     let kstar = 0.5 * (rstar[a] + rstar[b]);
     // the oriented differences along the first pass, from the real axis down
     path.pts[0].2 = r0[a] - r0[b];
@@ -652,6 +641,23 @@ impl Smooth<'_> {
     }
 }
 
+/// The two of the first `n` roots closest together: at t* the pair that coalesces
+/// (the first such pair on a tie).
+fn closest_pair(r: &Roots, n: usize) -> (usize, usize) {
+    let mut best = (0, 1);
+    let mut bd = f64::INFINITY;
+    for i in 0..n {
+        for j in i + 1..n {
+            let d = roots::abs(r[i] - r[j]);
+            if d < bd {
+                bd = d;
+                best = (i, j);
+            }
+        }
+    }
+    best
+}
+
 /// P(t*) = lim (k_a − k_b)²/(t* − t) = 8 F_t/F_kk at the double root (from
 /// F ≈ ½ F_kk (k − k*)² + F_t (t − t*)), with k* first polished by Newton on F_k
 /// (a simple zero there): the mean of the two Aberth roots is good to only ~1e-9,
@@ -751,18 +757,7 @@ fn strength_smooth(
         }
         let rstar = roots::match_to(&rs[1], &z, n);
         rs[0] = rstar;
-        let mut best = (0, 1);
-        let mut bd = f64::INFINITY;
-        for i in 0..n {
-            for k in i + 1..n {
-                let d = roots::abs(rstar[i] - rstar[k]);
-                if d < bd {
-                    bd = d;
-                    best = (i, k);
-                }
-            }
-        }
-        let (a, b) = best;
+        let (a, b) = closest_pair(&rstar, n);
         let kstar = 0.5 * (rstar[a] + rstar[b]);
         let p_star = p_at_double_root(&eq_star.a, &eq_star.da, n, kstar)?;
         let d: Vec<C64> = rs.iter().map(|r| r[a] - r[b]).collect();
@@ -1041,7 +1036,7 @@ const SEED_SKIP: f64 = 0.05;
 
 #[cfg(test)]
 mod tests {
-    use super::super::fixtures::{WITH_EVENTS, shipped};
+    use super::super::fixtures::{WITH_EVENTS, monic_from_roots, shipped};
     use super::*;
 
     #[test]
@@ -1054,17 +1049,7 @@ mod tests {
             C64::new(0.1, 1.1),
         ];
         for n in 2..=4 {
-            // coefficients of the monic polynomial, ascending
-            let mut c = vec![C64::new(1.0, 0.0)];
-            for &ri in &r[..n] {
-                let mut next = vec![C64::new(0.0, 0.0); c.len() + 1];
-                for (p, &cp) in c.iter().enumerate() {
-                    next[p + 1] += cp;
-                    next[p] -= ri * cp;
-                }
-                c = next;
-            }
-            let a: Vec<C64> = c[..n].to_vec();
+            let a = monic_from_roots(&r[..n]);
             let zero = vec![C64::new(0.0, 0.0); n];
             let (d, _) = discriminant(&a, &zero, n).unwrap();
             let (ds, _) = sylvester_discriminant(&a, &zero, n).unwrap();

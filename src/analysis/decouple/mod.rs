@@ -223,23 +223,6 @@ impl<'m> Decoupler<'m> {
         }
     }
 
-    /// O(t)ᵀ (values) and its Hadamard bound Π ‖c_k‖.
-    fn observability_t<const NO: usize, const J: usize>(
-        c: &[[Jet<f64, J>; NO]; J],
-    ) -> ([[f64; NO]; NO], f64) {
-        let mut m = [[0.0; NO]; NO];
-        let mut hadamard = 1.0;
-        for k in 0..NO {
-            let mut norm2 = 0.0;
-            for j in 0..NO {
-                m[j][k] = c[k][j].c[0];
-                norm2 += m[j][k] * m[j][k];
-            }
-            hadamard *= norm2.sqrt();
-        }
-        (m, hadamard)
-    }
-
     /// The observability matrix O(t) (rows c₀ … c_{n−1}), values only.
     pub fn observability(&self, t: f64) -> [[f64; MAX_ORDER]; MAX_ORDER] {
         fn go<const NO: usize, const J: usize>(
@@ -388,14 +371,16 @@ impl<'m> Decoupler<'m> {
     }
 
     /// det O / Hadamard bound at real t, defined also where [`Self::at`] refuses:
-    /// its sign changes bracket the singular points.
+    /// its sign changes bracket the singular points. The same elimination and bound
+    /// as [`Self::at`]'s test, so both see one quantity.
     pub fn det_rel(&self, t: f64) -> f64 {
         fn go<const NO: usize, const J: usize>(d: &Decoupler, t: f64) -> f64 {
-            let (m, hadamard) = Decoupler::observability_t::<NO, J>(&d.rows::<f64, NO, J>(t));
+            let (m0, m1, r0, r1) = Decoupler::first_order_system(&d.rows::<f64, NO, J>(t));
+            let hadamard = Decoupler::hadamard2::<NO>(|j, k| m0[j][k] * m0[j][k]).sqrt();
             if hadamard == 0.0 {
                 return 0.0;
             }
-            Lu::factor(m).det() / hadamard
+            solve_first_order(m0, m1, r0, r1).2 * (1.0 / hadamard)
         }
         match self.order() {
             1 => go::<1, 2>(self, t),
@@ -406,18 +391,16 @@ impl<'m> Decoupler<'m> {
     }
 }
 
-/// LU with partial pivoting of a small dense matrix (the order is a const parameter,
-/// so the loops unroll).
+/// LU with partial pivoting of a small dense real matrix, for [`solve_small`] (the
+/// order is a const parameter, so the loops unroll).
 struct Lu<T: Field, const NO: usize> {
     lu: [[T; NO]; NO],
     perm: [usize; NO],
-    sign: f64,
 }
 
 impl<T: Field, const NO: usize> Lu<T, NO> {
     fn factor(mut a: [[T; NO]; NO]) -> Self {
         let mut perm: [usize; NO] = std::array::from_fn(|i| i);
-        let mut sign = 1.0;
         for k in 0..NO {
             let mut p = k;
             let mut best = a[k][k].magnitude();
@@ -431,7 +414,6 @@ impl<T: Field, const NO: usize> Lu<T, NO> {
             if p != k {
                 a.swap(p, k);
                 perm.swap(p, k);
-                sign = -sign;
             }
             let piv = a[k][k];
             if piv == T::zero() {
@@ -447,15 +429,7 @@ impl<T: Field, const NO: usize> Lu<T, NO> {
                 }
             }
         }
-        Self { lu: a, perm, sign }
-    }
-
-    fn det(&self) -> T {
-        let mut d = T::from_f64(self.sign);
-        for k in 0..NO {
-            d *= self.lu[k][k];
-        }
-        d
+        Self { lu: a, perm }
     }
 
     fn solve(&self, b: [T; NO]) -> [T; NO] {
