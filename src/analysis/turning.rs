@@ -498,9 +498,10 @@ pub fn strength(
         prev_t = tt;
     }
     // at t* itself: the closest pair names the branches
-    let rstar = roots_at(dec, tstar, &prev)?;
+    let eq_star = dec.at::<C64>(tstar).ok()?;
+    let rstar = roots::solve_matched_complex(&eq_star.a, n, &prev)?;
     let (a, b) = closest_pair(&rstar, n);
-    let kstar = 0.5 * (rstar[a] + rstar[b]);
+    let kstar = polish_double_root(&eq_star.a, n, 0.5 * (rstar[a] + rstar[b]))?;
     // the oriented differences along the first pass, from the real axis down
     path.pts[0].2 = r0[a] - r0[b];
     let mut q_prev = (r0[a] - r0[b]) / smax;
@@ -658,11 +659,13 @@ fn closest_pair(r: &Roots, n: usize) -> (usize, usize) {
     best
 }
 
-/// P(t*) = lim (k_a − k_b)²/(t* − t) = 8 F_t/F_kk at the double root (from
-/// F ≈ ½ F_kk (k − k*)² + F_t (t − t*)), with k* first polished by Newton on F_k
-/// (a simple zero there): the mean of the two Aberth roots is good to only ~1e-9,
-/// which left a 1e-10 plateau in the Chebyshev coefficients.
-fn p_at_double_root(a: &[C64], da: &[C64], n: usize, k0: C64) -> Option<C64> {
+/// The double root k* at t*, polished by Newton on F_k (a simple zero there) from
+/// the mean k0 of the two closest roots. That mean is good to only ~1e-9 (a double
+/// root is ill-conditioned for a polynomial solver: it moved by 3e-9 with the
+/// starting point), which had left a 1e-10 plateau in the Chebyshev coefficients of
+/// P and made the exported root depend on the path it was reached by. `None` if
+/// Newton leaves the neighbourhood of k0.
+fn polish_double_root(a: &[C64], n: usize, k0: C64) -> Option<C64> {
     let one = C64::new(1.0, 0.0);
     let coef = |j: usize| if j == n { one } else { a[j] };
     let mut k = k0;
@@ -685,6 +688,14 @@ fn p_at_double_root(a: &[C64], da: &[C64], n: usize, k0: C64) -> Option<C64> {
         }
         k -= step;
     }
+    (roots::abs(k - k0) < 1e-3 * (1.0 + roots::abs(k0))).then_some(k)
+}
+
+/// P(t*) = lim (k_a − k_b)²/(t* − t) = 8 F_t/F_kk at the double root k (from
+/// F ≈ ½ F_kk (k − k*)² + F_t (t − t*)), polished by [`polish_double_root`].
+fn p_at_double_root(a: &[C64], da: &[C64], n: usize, k: C64) -> Option<C64> {
+    let one = C64::new(1.0, 0.0);
+    let coef = |j: usize| if j == n { one } else { a[j] };
     let (mut ft, mut fkk) = (C64::new(0.0, 0.0), C64::new(0.0, 0.0));
     let mut pw = one;
     for &dj in &da[..n] {
@@ -697,8 +708,7 @@ fn p_at_double_root(a: &[C64], da: &[C64], n: usize, k0: C64) -> Option<C64> {
         pw *= k;
     }
     let p = 8.0 * ft / fkk;
-    (p.re.is_finite() && p.im.is_finite() && roots::abs(k - k0) < 1e-3 * (1.0 + roots::abs(k0)))
-        .then_some(p)
+    (p.re.is_finite() && p.im.is_finite()).then_some(p)
 }
 
 /// η and the pair for a zero t* by interpolating the pair instead of integrating
@@ -758,7 +768,7 @@ fn strength_smooth(
         let rstar = roots::match_to(&rs[1], &z, n);
         rs[0] = rstar;
         let (a, b) = closest_pair(&rstar, n);
-        let kstar = 0.5 * (rstar[a] + rstar[b]);
+        let kstar = polish_double_root(&eq_star.a, n, 0.5 * (rstar[a] + rstar[b]))?;
         let p_star = p_at_double_root(&eq_star.a, &eq_star.da, n, kstar)?;
         let d: Vec<C64> = rs.iter().map(|r| r[a] - r[b]).collect();
         let mut p: Vec<C64> = (0..=m)
@@ -1132,7 +1142,24 @@ mod tests {
                     p.t
                 );
                 assert_eq!(br, br_s, "{case} {}", p.t);
-                assert!((k - k64).norm() < 1e-7, "{case} {}: {k} vs {k64}", p.t);
+                // both polish the double root, whichever path reached it: they agree
+                // to rounding (the Aberth means they start from differ by ~1e-9)
+                assert!(
+                    (k - k64).norm() <= 1e-13 * (1.0 + k.norm()),
+                    "{case} {}: {k} vs {k64}",
+                    p.t
+                );
+                // and k* is a double root at t*: F and F_k vanish there relative to
+                // the size of their terms (the rounding of t* moves F by ~F_t 1e-15)
+                let eq = dec.at::<C64>(p.t).unwrap();
+                let (f, fk) = roots::eval_monic(&eq.a, eq.n, k);
+                let mut scale = k.norm().powi(eq.n as i32);
+                for j in 0..eq.n {
+                    scale += eq.a[j].norm() * k.norm().powi(j as i32);
+                }
+                assert!(f.norm() <= 1e-13 * scale, "{case} {}: F = {f}", p.t);
+                assert!(fk.norm() <= 1e-12 * scale, "{case} {}: F_k = {fk}", p.t);
+                assert_eq!(p.root, k);
                 assert_eq!(p.eta, e);
                 checked += 1;
             }
