@@ -110,6 +110,202 @@ proptest! {
     }
 }
 
+/// A·V + B with A, B drawn from the given ranges: a derivative that varies with V.
+fn linear_in_v(
+    b: std::ops::Range<f64>,
+    a: std::ops::Range<f64>,
+) -> impl Strategy<Value = Rational> {
+    (b, a).prop_map(|(b, a)| Rational {
+        num: vec![b, a],
+        den: vec![1.0],
+    })
+}
+
+/// Derivatives of a plausible tilt-wing (signs and sizes around Table 1's, each
+/// varying with V, M_w through zero or not), so that most draws are stable enough to
+/// compare and the 3-DOF equations are regular: the random scenarios of
+/// [`scenario`] are mostly explosive there.
+fn plausible() -> impl Strategy<Value = Scenario> {
+    (
+        (
+            linear_in_v(-0.3..-0.02, -0.002..0.0),
+            prop_oneof![
+                Just(Rational::constant(0.0)),
+                linear_in_v(-0.05..0.05, -1e-4..1e-4)
+            ],
+            prop_oneof![
+                linear_in_v(-0.3..0.0, -0.005..0.0),
+                (-0.5..0.0f64, 5.0..20.0f64).prop_map(|(a, d)| Rational {
+                    num: vec![0.0, a / d],
+                    den: vec![1.0, 1.0 / d]
+                }),
+            ],
+            linear_in_v(-1.0..-0.05, -0.01..0.0),
+        ),
+        (
+            linear_in_v(-1.0..-0.05, -0.01..0.0),
+            linear_in_v(-0.02..0.02, -2e-4..2e-4),
+            linear_in_v(-0.02..0.02, -1e-4..1e-4),
+            prop_oneof![
+                Just(Rational::constant(0.0)),
+                linear_in_v(-0.005..0.0, -1e-5..0.0)
+            ],
+        ),
+        prop_oneof![3 => Just(Dof::Three), 1 => Just(Dof::Two)],
+        prop_oneof![Just(Output::U), Just(Output::W), Just(Output::Theta)],
+        law(),
+        (0.0..5.0f64, 10.0..40.0f64, 50usize..400),
+        proptest::collection::vec(-1.0..1.0f64, 4),
+        any::<bool>(),
+    )
+        .prop_map(
+            |(
+                (xu, xw, zu, zw),
+                (mq, mu, mw, mwd),
+                dof,
+                output,
+                law,
+                (start, len, samples),
+                init,
+                state_form,
+            )| {
+                let mut derivatives = Derivatives::default();
+                for (d, r) in [
+                    (Derivative::Xu, xu),
+                    (Derivative::Xw, xw),
+                    (Derivative::Zu, zu),
+                    (Derivative::Zw, zw),
+                    (Derivative::Mq, mq),
+                    (Derivative::Mu, mu),
+                    (Derivative::Mw, mw),
+                    (Derivative::Mwdot, mwd),
+                ] {
+                    derivatives.set(d, r);
+                }
+                let model = LinearModel {
+                    dof,
+                    g: 32.2,
+                    law,
+                    derivatives,
+                };
+                let n = model.order(output);
+                let initial = if state_form {
+                    InitialCondition::State([init[0], init[1], init[2], init[3]])
+                } else {
+                    InitialCondition::Output(init[..n].to_vec())
+                };
+                Scenario {
+                    name: "plausible".into(),
+                    model,
+                    output,
+                    time: TimeGrid {
+                        start,
+                        end: start + len,
+                        samples,
+                    },
+                    initial,
+                }
+            },
+        )
+}
+
+proptest! {
+    #![proptest_config(config(200))]
+
+    /// The decoupling is exact for any scenario, not only the paper's: y^(n) =
+    /// −Σ a_j(t) y^(j), integrated on its own with the coefficients the decoupler
+    /// gives at the integrator's times, reproduces the output of x' = A(t) x. Random
+    /// laws, outputs, degrees of freedom and derivatives ([`plausible`]: X_w, M_wdot
+    /// and a denominator included); skipped where the window holds a singular point
+    /// (the scalar equation has no coefficients there) or where O(t) is so close to
+    /// singular, or the solution so large, that the scalar equation is ill-conditioned.
+    ///
+    /// Tolerance 1e-6 of the largest |y|: both integrations run at rtol 1e-11, but a
+    /// scalar equation whose det O passes near zero amplifies the error of its
+    /// integration by 1/|det O|rel, kept above 1e-5 here.
+    #[test]
+    fn random_scalar_equations_reproduce_the_state_space_output(s in plausible()) {
+        use vtol_transition::analysis::{Decoupler, exact, ode};
+        prop_assume!(s.validate().is_ok() && s.time.samples >= 20);
+        let Ok(sol) = solve(&s) else { return Ok(()) };
+        prop_assume!(sol.singular_points.is_empty());
+        let dec = Decoupler::new(&s.model, s.output);
+        let n = dec.order();
+        // well conditioned on the grid (and between: the samples are dense enough for
+        // a smooth det O that stays this far from zero)
+        let well = sol.t.iter().all(|&t| dec.at(t).is_ok_and(|e| e.det_rel.abs() > 1e-5));
+        prop_assume!(well);
+        let scale = sol.responses.exact.iter().fold(0.0f64, |m, y| m.max(y.abs()));
+        prop_assume!(scale > 1e-9 && scale < 1e12);
+        let init = exact::initial_state(&s, &dec).expect("mapped once already");
+        let mut y0 = [0.0; 4];
+        y0[..n].copy_from_slice(&init.y0[..n]);
+        let mut y = vec![f64::NAN; sol.t.len()];
+        let mut failed = false;
+        let run = ode::integrate(
+            |t, z: &[f64; 4]| {
+                let mut dz = [0.0; 4];
+                match dec.at(t) {
+                    Ok(e) => {
+                        dz[..n - 1].copy_from_slice(&z[1..n]);
+                        dz[n - 1] = -(0..n).map(|j| e.a[j] * z[j]).sum::<f64>();
+                    }
+                    Err(_) => failed = true,
+                }
+                dz
+            },
+            s.time.start,
+            y0,
+            &sol.t,
+            exact::TOLERANCE,
+            |j, z| y[j] = z[0],
+        );
+        prop_assume!(run.is_ok() && !failed);
+        for (j, (a, b)) in y.iter().zip(&sol.responses.exact).enumerate() {
+            prop_assert!(
+                (a - b).abs() <= 1e-6 * scale,
+                "t = {}: scalar {} vs state space {} (scale {})", sol.t[j], a, b, scale
+            );
+        }
+    }
+}
+
+proptest! {
+    #![proptest_config(config(200))]
+
+    /// With V held constant every derivative is constant and the system stationary:
+    /// frozen, fast, composite and composite with γ = 1 all equal the exact response
+    /// (Sec. 4.1), for any plausible aircraft, output and initial condition. Skipped
+    /// where repeated roots at the start leave the c_i unfixed, or the response is
+    /// explosive or vanishing.
+    ///
+    /// Tolerance 1e-9 of the largest |y| (the issue's): the exact response is good to
+    /// ~1e-11 relative, the modal sums to rounding times the conditioning of the
+    /// Vandermonde system for the c_i, which random roots can raise.
+    #[test]
+    fn constant_speed_every_approximation_is_the_exact_response(
+        s in plausible(),
+        v in 0.0..150.0f64,
+    ) {
+        let mut s = s;
+        s.model.law = VelocityLaw::Linear { v0: v, accel: 0.0 };
+        prop_assume!(s.validate().is_ok());
+        let Ok(sol) = solve(&s) else { return Ok(()) };
+        prop_assume!(!sol.c_fast.is_empty() && !sol.c_composite.is_empty());
+        let scale = sol.responses.exact.iter().fold(0.0f64, |m, y| m.max(y.abs()));
+        prop_assume!(scale > 1e-9 && scale < 1e6);
+        for (name, approx) in sol.responses.approximations() {
+            for (j, (a, e)) in approx.iter().zip(&sol.responses.exact).enumerate() {
+                let a = a.ok_or_else(|| TestCaseError::fail(format!("{name}: null at t = {}", sol.t[j])))?;
+                prop_assert!(
+                    (a - e).abs() <= 1e-9 * scale,
+                    "{}: t = {}: {} vs exact {} (scale {})", name, sol.t[j], a, e, scale
+                );
+            }
+        }
+    }
+}
+
 const SHIPPED: [&str; 7] = [
     include_str!("../assets/scenarios/table1-2dof-u.toml"),
     include_str!("../assets/scenarios/table1-2dof-theta.toml"),
