@@ -25,6 +25,7 @@
 
 use super::decouple::{Decoupler, MAX_ORDER};
 use super::events::{EventRef, Events, SingularEvent, Transition};
+use super::quadrature::{GAUSS_LEGENDRE_5, GAUSS_LOBATTO_4, Nodes};
 use super::roots::{self, Partials, Roots};
 use super::samples::{Point, Samples, point_at};
 use num_complex::Complex64 as C64;
@@ -60,23 +61,14 @@ impl Rule {
     }
 }
 
+const GAUSS5_UNIT: Nodes<5> = GAUSS_LEGENDRE_5.on_unit();
+const LOBATTO4_UNIT: Nodes<4> = GAUSS_LOBATTO_4.on_unit();
+
 /// 5-point Gauss–Legendre (degree 9): the rule next to an event, and where a
 /// sample is missing.
 const GAUSS5: Rule = Rule {
-    x: &[
-        0.5 - 0.5 * 0.906_179_845_938_664,
-        0.5 - 0.5 * 0.538_469_310_105_683_1,
-        0.5,
-        0.5 + 0.5 * 0.538_469_310_105_683_1,
-        0.5 + 0.5 * 0.906_179_845_938_664,
-    ],
-    w: &[
-        0.5 * 0.236_926_885_056_189_1,
-        0.5 * 0.478_628_670_499_366_5,
-        0.5 * 0.568_888_888_888_888_9,
-        0.5 * 0.478_628_670_499_366_5,
-        0.5 * 0.236_926_885_056_189_1,
-    ],
+    x: &GAUSS5_UNIT.x,
+    w: &GAUSS5_UNIT.w,
     ends: false,
 };
 
@@ -84,13 +76,8 @@ const GAUSS5: Rule = Rule {
 /// the endpoints are grid samples, so an interval costs two root solves instead of
 /// five. Used from [`LOBATTO_STEPS`] grid steps from the event on.
 const LOBATTO4: Rule = Rule {
-    x: &[
-        0.0,
-        0.5 - 0.223_606_797_749_979,
-        0.5 + 0.223_606_797_749_979,
-        1.0,
-    ],
-    w: &[1.0 / 12.0, 5.0 / 12.0, 5.0 / 12.0, 1.0 / 12.0],
+    x: &LOBATTO4_UNIT.x,
+    w: &LOBATTO4_UNIT.w,
     ends: true,
 };
 
@@ -642,28 +629,14 @@ fn sigma_interval(
 #[cfg(test)]
 mod tests {
     use super::super::fixtures::{WITH_EVENTS, shipped};
+    use super::super::quadrature::GAUSS_LEGENDRE_7;
     use super::*;
 
+    const GAUSS7_UNIT: Nodes<7> = GAUSS_LEGENDRE_7.on_unit();
     /// 7-point Gauss–Legendre (degree 13), the reference for the per-interval rules.
     const GAUSS7: Rule = Rule {
-        x: &[
-            0.5 - 0.5 * 0.949_107_912_342_758_5,
-            0.5 - 0.5 * 0.741_531_185_599_394_4,
-            0.5 - 0.5 * 0.405_845_151_377_397_2,
-            0.5,
-            0.5 + 0.5 * 0.405_845_151_377_397_2,
-            0.5 + 0.5 * 0.741_531_185_599_394_4,
-            0.5 + 0.5 * 0.949_107_912_342_758_5,
-        ],
-        w: &[
-            0.5 * 0.129_484_966_168_869_7,
-            0.5 * 0.279_705_391_489_276_7,
-            0.5 * 0.381_830_050_505_118_9,
-            0.5 * 0.417_959_183_673_469_4,
-            0.5 * 0.381_830_050_505_118_9,
-            0.5 * 0.279_705_391_489_276_7,
-            0.5 * 0.129_484_966_168_869_7,
-        ],
+        x: &GAUSS7_UNIT.x,
+        w: &GAUSS7_UNIT.w,
         ends: false,
     };
 

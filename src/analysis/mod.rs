@@ -4,7 +4,8 @@
 //! ([`roots`]), singular and transition points ([`events`]), clocks and amplitudes
 //! ([`clocks`]), the approximations ([`approx`]) and the exact integral ([`exact`],
 //! on the DOP853 integrator of [`ode`]), the complex turning points ([`turning`]) and
-//! the bridged approximation across them ([`bridge`]).
+//! the bridged approximation across them ([`bridge`]). The fixed quadrature rules
+//! live in [`quadrature`].
 
 pub mod approx;
 pub mod bridge;
@@ -13,6 +14,7 @@ pub mod decouple;
 pub mod events;
 pub mod exact;
 pub mod ode;
+pub mod quadrature;
 pub mod roots;
 pub mod samples;
 pub mod solution;

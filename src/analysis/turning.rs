@@ -38,6 +38,7 @@
 
 use super::decouple::{Decoupler, MAX_ORDER};
 use super::events::Events;
+use super::quadrature::{GAUSS_LEGENDRE_4, GAUSS_LEGENDRE_8};
 use super::roots::{self, Roots};
 use super::samples::{Samples, point_at};
 use super::solution::ComplexTurningPoint;
@@ -62,39 +63,11 @@ pub const ETA_TOL: f64 = 1e-7;
 /// The deepest bisection of a panel.
 const ETA_DEPTH: u32 = 12;
 
-const GL_X: [f64; 8] = [
-    -0.960_289_856_497_536_2,
-    -0.796_666_477_413_626_7,
-    -0.525_532_409_916_329,
-    -0.183_434_642_495_649_78,
-    0.183_434_642_495_649_78,
-    0.525_532_409_916_329,
-    0.796_666_477_413_626_7,
-    0.960_289_856_497_536_2,
-];
-const GL_W: [f64; 8] = [
-    0.101_228_536_290_377_06,
-    0.222_381_034_453_374_43,
-    0.313_706_645_877_886_9,
-    0.362_683_783_378_361_66,
-    0.362_683_783_378_361_66,
-    0.313_706_645_877_886_9,
-    0.222_381_034_453_374_43,
-    0.101_228_536_290_377_06,
-];
-
-const GL4_X: [f64; 4] = [
-    -0.861_136_311_594_052_6,
-    -0.339_981_043_584_856_3,
-    0.339_981_043_584_856_3,
-    0.861_136_311_594_052_6,
-];
-const GL4_W: [f64; 4] = [
-    0.347_854_845_137_453_8,
-    0.652_145_154_862_546_2,
-    0.652_145_154_862_546_2,
-    0.347_854_845_137_453_8,
-];
+/// η's panels: 8-point Gauss–Legendre, checked by its 4-point rule.
+const GL_X: [f64; 8] = GAUSS_LEGENDRE_8.x;
+const GL_W: [f64; 8] = GAUSS_LEGENDRE_8.w;
+const GL4_X: [f64; 4] = GAUSS_LEGENDRE_4.x;
+const GL4_W: [f64; 4] = GAUSS_LEGENDRE_4.w;
 
 /// A dual number over ℂ: a value and its t-derivative.
 #[derive(Clone, Copy, Debug)]
