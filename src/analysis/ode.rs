@@ -371,6 +371,39 @@ mod tests {
         atol: 1e-14,
     };
 
+    /// The typed tableau against the conditions every correct one meets: each row of
+    /// A sums to its node c_i (stages 1 … 15, the dense-output ones included), the
+    /// 8th-order weights (row 12) integrate t^{k−1} exactly for k ≤ 8 (Σ b_i c_i^{k−1}
+    /// = 1/k), and the 5th- and 3rd-order error estimates weigh a constant to zero.
+    /// A mistyped digit in most entries breaks one of them at far above 1e-15.
+    #[test]
+    fn tableau_meets_its_order_conditions() {
+        // rounding of a sum: a few ε of Σ|terms| (rows 8–11 have entries up to 43
+        // that cancel to c ≤ 1: there that is ~1e-14; the published decimals
+        // themselves meet every condition to 1e-28)
+        let tol = |terms: &mut dyn Iterator<Item = f64>| {
+            8.0 * f64::EPSILON * terms.map(f64::abs).sum::<f64>()
+        };
+        for i in 1..16 {
+            let sum: f64 = A[i].iter().sum();
+            let tol = tol(&mut A[i].iter().copied());
+            assert!(
+                (sum - C[i]).abs() <= tol,
+                "row {i}: Σ a = {sum}, c = {}",
+                C[i]
+            );
+        }
+        for k in 1..=8 {
+            let term = |i: usize| A[12][i] * C[i].powi(k - 1);
+            let q: f64 = (0..12).map(term).sum();
+            let tol = tol(&mut (0..12).map(term));
+            assert!((q - 1.0 / k as f64).abs() <= tol, "b · c^{}: {q}", k - 1);
+        }
+        let (e5, e3): (f64, f64) = (E5.iter().sum(), E3.iter().sum());
+        let (t5, t3) = (tol(&mut E5.iter().copied()), tol(&mut E3.iter().copied()));
+        assert!(e5.abs() <= t5 && e3.abs() <= t3, "error weights {e5}, {e3}");
+    }
+
     #[test]
     fn harmonic_oscillator_with_dense_output() {
         // y'' = −ω²y: y = cos ωt; the dense output is checked between steps.
