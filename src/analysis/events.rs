@@ -3,7 +3,7 @@
 //! and amplitudes need a quadrature that knows the local behaviour.
 
 use super::decouple::{Decoupler, MAX_ORDER};
-use super::roots::Roots;
+use super::roots::{self, Roots};
 use super::samples::{Point, Samples, point_at};
 use super::solution::{RootBranch, SingularPoint, TransitionPoint};
 use num_complex::Complex64 as C64;
@@ -232,8 +232,9 @@ fn refine_transition(
         None => fa,
     });
     let p = point_at(dec, tc, &pred_at(tc)).or(last)?;
-    let kc = 0.5 * (p.roots[a] + p.roots[b]);
-    let kc = C64::new(kc.re, 0.0);
+    let mean = C64::new(0.5 * (p.roots[a] + p.roots[b]).re, 0.0);
+    let coef = p.eq.a.map(|x| C64::new(x, 0.0));
+    let kc = roots::polish_double_root(&coef, n, mean).map_or(mean, |k| C64::new(k.re, 0.0));
     let mut roots_at = p.roots;
     roots_at[a] = kc;
     roots_at[b] = kc;

@@ -563,6 +563,39 @@ pub fn solve_matched(a_real: &[f64], n: usize, pred: &Roots) -> Option<Roots> {
     Some(match_to(pred, &z, n))
 }
 
+/// The double root k* of the monic F (coefficients `a`) at a transition or turning
+/// point, polished by Newton on F_k (a simple zero there) from the mean k0 of the two
+/// closest roots. That mean is good to only ~1e-9 (a double root is ill-conditioned
+/// for a polynomial solver: it moved by 3e-9 with the starting point), which had left
+/// a 1e-10 plateau in η's Chebyshev coefficients and made the exported double roots
+/// depend on the path they were reached by. Real a and k0 stay real. `None` if
+/// Newton leaves the neighbourhood of k0.
+pub fn polish_double_root(a: &[C64], n: usize, k0: C64) -> Option<C64> {
+    let one = C64::new(1.0, 0.0);
+    let coef = |j: usize| if j == n { one } else { a[j] };
+    let mut k = k0;
+    for _ in 0..3 {
+        // F_k and F_kk at k
+        let (mut fk, mut fkk) = (C64::new(0.0, 0.0), C64::new(0.0, 0.0));
+        let mut pw = one;
+        for j in 1..=n {
+            fk += coef(j) * j as f64 * pw;
+            pw *= k;
+        }
+        let mut pw = one;
+        for j in 2..=n {
+            fkk += coef(j) * (j * (j - 1)) as f64 * pw;
+            pw *= k;
+        }
+        let step = fk / fkk;
+        if !(step.re.is_finite() && step.im.is_finite()) {
+            return None;
+        }
+        k -= step;
+    }
+    (abs(k - k0) < 1e-3 * (1.0 + abs(k0))).then_some(k)
+}
+
 /// ∂F/∂k, ∂²F/∂k², ∂F/∂t (fixed k) and ∂²F/∂k∂t at a root.
 #[derive(Clone, Copy, Debug)]
 pub struct Partials {

@@ -210,6 +210,43 @@ fn scalar_equation_integrated_alone_reproduces_the_state_space_output() {
     }
 }
 
+/// Every transition point of the shipped cases is a double root to rounding: F and
+/// F_k vanish at (k_c, t_c) relative to the size of their terms. The mean of the two
+/// roots solved at t_c, which was exported before, is off by up to 6e-10 there and
+/// leaves |F_k| ~ 1e-10 of the scale; the polished root leaves ~1e-16.
+#[test]
+fn transition_points_are_double_roots_to_rounding() {
+    use super::fixtures::WITH_EVENTS;
+    let mut checked = 0;
+    for case in WITH_EVENTS {
+        let s = shipped(case);
+        let sol = solve(&s).expect("solves");
+        let dec = Decoupler::new(&s.model, s.output);
+        for tp in &sol.transition_points {
+            let e = dec.at(tp.t).expect("regular at t_c");
+            let a: Vec<num_complex::Complex64> = e.a[..e.n]
+                .iter()
+                .map(|&x| num_complex::Complex64::new(x, 0.0))
+                .collect();
+            let k = tp.root;
+            let (f, fk) = roots::eval_monic(&a, e.n, k);
+            let mut scale = k.norm().powi(e.n as i32);
+            for (j, aj) in a.iter().enumerate() {
+                scale += aj.norm() * k.norm().powi(j as i32);
+            }
+            // F at t_c moves by F_t times t_c's own error (~1e-15 s)
+            assert!(f.norm() <= 1e-13 * scale, "{case} t_c {}: F = {f}", tp.t);
+            assert!(
+                fk.norm() <= 1e-13 * scale,
+                "{case} t_c {}: F_k = {fk}",
+                tp.t
+            );
+            checked += 1;
+        }
+    }
+    assert!(checked >= 5, "{checked} transition points checked");
+}
+
 #[test]
 fn transition_point_of_a_cubic_with_closed_form_discriminant() {
     // 2-DOF u with X_u = −0.5, M_q = −1 constant and g M_u = 0.01 + 0.001 V, V = t:
@@ -245,9 +282,11 @@ fn transition_point_of_a_cubic_with_closed_form_discriminant() {
     );
     let tp = &sol.transition_points[0];
     assert!((tp.t - tc).abs() < 1e-6, "t_c {} vs {tc}", tp.t);
+    // the double root is the zero of F_k, polished to rounding (the mean of the two
+    // roots at t_c, before, was off by ~1e-9)
     assert!(
-        (tp.root.re - k1).abs() < 1e-6 && tp.root.im == 0.0,
-        "k_c {}",
+        (tp.root.re - k1).abs() < 1e-14 && tp.root.im == 0.0,
+        "k_c {} vs {k1}",
         tp.root
     );
     assert!(tp.real_to_complex);

@@ -474,7 +474,7 @@ pub fn strength(
     let eq_star = dec.at::<C64>(tstar).ok()?;
     let rstar = roots::solve_matched_complex(&eq_star.a, n, &prev)?;
     let (a, b) = closest_pair(&rstar, n);
-    let kstar = polish_double_root(&eq_star.a, n, 0.5 * (rstar[a] + rstar[b]))?;
+    let kstar = roots::polish_double_root(&eq_star.a, n, 0.5 * (rstar[a] + rstar[b]))?;
     // the oriented differences along the first pass, from the real axis down
     path.pts[0].2 = r0[a] - r0[b];
     let mut q_prev = (r0[a] - r0[b]) / smax;
@@ -632,40 +632,8 @@ fn closest_pair(r: &Roots, n: usize) -> (usize, usize) {
     best
 }
 
-/// The double root k* at t*, polished by Newton on F_k (a simple zero there) from
-/// the mean k0 of the two closest roots. That mean is good to only ~1e-9 (a double
-/// root is ill-conditioned for a polynomial solver: it moved by 3e-9 with the
-/// starting point), which had left a 1e-10 plateau in the Chebyshev coefficients of
-/// P and made the exported root depend on the path it was reached by. `None` if
-/// Newton leaves the neighbourhood of k0.
-fn polish_double_root(a: &[C64], n: usize, k0: C64) -> Option<C64> {
-    let one = C64::new(1.0, 0.0);
-    let coef = |j: usize| if j == n { one } else { a[j] };
-    let mut k = k0;
-    for _ in 0..3 {
-        // F_k and F_kk at k
-        let (mut fk, mut fkk) = (C64::new(0.0, 0.0), C64::new(0.0, 0.0));
-        let mut pw = one;
-        for j in 1..=n {
-            fk += coef(j) * j as f64 * pw;
-            pw *= k;
-        }
-        let mut pw = one;
-        for j in 2..=n {
-            fkk += coef(j) * (j * (j - 1)) as f64 * pw;
-            pw *= k;
-        }
-        let step = fk / fkk;
-        if !(step.re.is_finite() && step.im.is_finite()) {
-            return None;
-        }
-        k -= step;
-    }
-    (roots::abs(k - k0) < 1e-3 * (1.0 + roots::abs(k0))).then_some(k)
-}
-
 /// P(t*) = lim (k_a − k_b)²/(t* − t) = 8 F_t/F_kk at the double root k (from
-/// F ≈ ½ F_kk (k − k*)² + F_t (t − t*)), polished by [`polish_double_root`].
+/// F ≈ ½ F_kk (k − k*)² + F_t (t − t*)), polished by [`roots::polish_double_root`].
 fn p_at_double_root(a: &[C64], da: &[C64], n: usize, k: C64) -> Option<C64> {
     let one = C64::new(1.0, 0.0);
     let coef = |j: usize| if j == n { one } else { a[j] };
@@ -741,7 +709,7 @@ fn strength_smooth(
         let rstar = roots::match_to(&rs[1], &z, n);
         rs[0] = rstar;
         let (a, b) = closest_pair(&rstar, n);
-        let kstar = polish_double_root(&eq_star.a, n, 0.5 * (rstar[a] + rstar[b]))?;
+        let kstar = roots::polish_double_root(&eq_star.a, n, 0.5 * (rstar[a] + rstar[b]))?;
         let p_star = p_at_double_root(&eq_star.a, &eq_star.da, n, kstar)?;
         let d: Vec<C64> = rs.iter().map(|r| r[a] - r[b]).collect();
         let mut p: Vec<C64> = (0..=m)
