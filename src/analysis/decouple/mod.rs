@@ -391,68 +391,11 @@ impl<'m> Decoupler<'m> {
     }
 }
 
-/// LU with partial pivoting of a small dense real matrix, for [`solve_small`] (the
-/// order is a const parameter, so the loops unroll).
-struct Lu<T: Field, const NO: usize> {
-    lu: [[T; NO]; NO],
-    perm: [usize; NO],
-}
-
-impl<T: Field, const NO: usize> Lu<T, NO> {
-    fn factor(mut a: [[T; NO]; NO]) -> Self {
-        let mut perm: [usize; NO] = std::array::from_fn(|i| i);
-        for k in 0..NO {
-            let mut p = k;
-            let mut best = a[k][k].magnitude();
-            for (i, row) in a.iter().enumerate().skip(k + 1) {
-                let m = row[k].magnitude();
-                if m > best {
-                    best = m;
-                    p = i;
-                }
-            }
-            if p != k {
-                a.swap(p, k);
-                perm.swap(p, k);
-            }
-            let piv = a[k][k];
-            if piv == T::zero() {
-                continue;
-            }
-            let inv = T::one() / piv;
-            for i in k + 1..NO {
-                let f = a[i][k] * inv;
-                a[i][k] = f;
-                for j in k + 1..NO {
-                    let akj = a[k][j];
-                    a[i][j] -= f * akj;
-                }
-            }
-        }
-        Self { lu: a, perm }
-    }
-
-    fn solve(&self, b: [T; NO]) -> [T; NO] {
-        let mut x = [T::zero(); NO];
-        for i in 0..NO {
-            let mut s = b[self.perm[i]];
-            for j in 0..i {
-                s -= self.lu[i][j] * x[j];
-            }
-            x[i] = s;
-        }
-        for i in (0..NO).rev() {
-            let mut s = x[i];
-            for j in i + 1..NO {
-                s -= self.lu[i][j] * x[j];
-            }
-            x[i] = s / self.lu[i][i];
-        }
-        x
-    }
-}
-
-/// Solves the n×n real system m x = b (values only), or `None` if singular.
+/// Solves the n×n real system m x = b (values only), or `None` if singular by the
+/// decoupling's own test (|det m| below [`SINGULAR_REL_DET`] of Hadamard's bound),
+/// so that O(t) is singular here exactly where [`Decoupler::at`] reports it. The
+/// elimination is [`solve_first_order`]'s with zero first-order parts: one pivoting
+/// solver for the crate (this one runs once per solve and per bridge window).
 pub fn solve_small(
     m: [[f64; MAX_ORDER]; MAX_ORDER],
     b: [f64; MAX_ORDER],
@@ -462,17 +405,14 @@ pub fn solve_small(
         m: [[f64; MAX_ORDER]; MAX_ORDER],
         b: [f64; MAX_ORDER],
     ) -> Option<[f64; MAX_ORDER]> {
-        let mm: [[f64; NO]; NO] = std::array::from_fn(|i| std::array::from_fn(|j| m[i][j]));
-        let lu = Lu::factor(mm);
-        let scale = mm.iter().flatten().fold(0.0f64, |s, x| s.max(x.abs()));
-        let min_piv = (0..NO).fold(f64::INFINITY, |s, k| s.min(lu.lu[k][k].abs()));
-        if !(min_piv > 1e-14 * scale) {
-            return None;
-        }
-        let x = lu.solve(std::array::from_fn(|i| b[i]));
+        let m0: [[f64; NO]; NO] = std::array::from_fn(|i| std::array::from_fn(|j| m[i][j]));
+        let b0: [f64; NO] = std::array::from_fn(|i| b[i]);
+        let (x, _, det) = solve_first_order(m0, [[0.0; NO]; NO], b0, [0.0; NO]);
+        let hadamard = Decoupler::hadamard2::<NO>(|j, k| m0[j][k] * m0[j][k]).sqrt();
+        let well = hadamard > 0.0 && (det / hadamard).abs() >= SINGULAR_REL_DET;
         let mut out = [0.0; MAX_ORDER];
         out[..NO].copy_from_slice(&x);
-        x.iter().all(|v| v.is_finite()).then_some(out)
+        (well && x.iter().all(|v| v.is_finite())).then_some(out)
     }
     match n {
         0 => Some([0.0; MAX_ORDER]),

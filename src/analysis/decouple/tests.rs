@@ -287,3 +287,43 @@ fn batched_equations_are_the_single_ones_bit_for_bit() {
         assert_eq!(*b, d.at(tj), "t = {tj}");
     }
 }
+
+/// `solve_small` against nalgebra's LU on a system whose first column forces pivot
+/// swaps, for every order; `None` for an exactly singular O and for one whose
+/// determinant is below the decoupling's relative threshold.
+#[test]
+fn solve_small_against_nalgebra_and_its_singular_test() {
+    let m = [
+        [0.1, 2.0, -1.0, 0.5],
+        [-3.0, 0.2, 1.0, 1.0],
+        [0.5, -1.0, 4.0, -2.0],
+        [7.0, 1.0, 0.3, 2.0],
+    ];
+    let b = [1.0, -2.0, 0.5, 3.0];
+    for n in 1..=4 {
+        let x = solve_small(m, b, n).expect("regular");
+        let mm = nalgebra::DMatrix::from_fn(n, n, |i, j| m[i][j]);
+        let want = mm
+            .lu()
+            .solve(&nalgebra::DVector::from_fn(n, |i, _| b[i]))
+            .unwrap();
+        for i in 0..n {
+            assert!(
+                (x[i] - want[i]).abs() <= 1e-14 * want.amax().max(1.0),
+                "n {n}, x{i}"
+            );
+        }
+    }
+    // rows 2 and 3 equal: exactly singular
+    let mut s = m;
+    s[2] = s[1];
+    assert!(solve_small(s, b, 4).is_none());
+    // row 3 = row 1 + 1e-15·e₀: det ~1e-15 of its Hadamard bound, below 1e-13
+    let mut s = m;
+    s[3] = s[1];
+    s[3][0] += 1e-15;
+    assert!(solve_small(s, b, 4).is_none());
+    // the same nudge at 1e-9 is regular again
+    s[3][0] = m[1][0] + 1e-9;
+    assert!(solve_small(s, b, 4).is_some());
+}
