@@ -126,22 +126,14 @@ fn finite(z: C64) -> bool {
     z.re.is_finite() && z.im.is_finite()
 }
 
-/// `raw` moved by the multiple of 2π that brings it nearest `target`. `turns` keeps
-/// the multiple used last for this branch: once arg F_k has wound, the multiple is
-/// nonzero and usually unchanged, so the rounding is skipped when the quotient is
-/// within ±0.49 of it (it rounds to it then: same value).
-fn nearest_branch(raw: f64, target: f64, turns: &mut f64) -> f64 {
+/// `raw` moved by the multiple of 2π that brings it nearest `target` (only where
+/// the turn over a step is not small: the first sample, a large turn, a singular
+/// point crossed; elsewhere the continuation adds [`atan_small`] of the turn).
+fn nearest_branch(raw: f64, target: f64) -> f64 {
     if (target - raw).abs() < PI {
-        return raw; // the common case, without the rounding
+        return raw;
     }
-    let x = (target - raw) / TAU;
-    let m = if (x - *turns).abs() < 0.49 {
-        *turns
-    } else {
-        x.round()
-    };
-    *turns = m;
-    raw + TAU * m
+    raw + TAU * ((target - raw) / TAU).round()
 }
 
 /// Largest |Im/Re| of F_k(t_j) conj F_k(t_prev) for which the turn of arg F_k over
@@ -185,7 +177,6 @@ fn unwrap_ln_fk(s: &Samples, ev: &Events, t: &[f64]) -> Vec<Row> {
     let mut out: Vec<Row> = vec![[None; MAX_ORDER]; t.len()];
     // per branch: (t, Ln F_k, F_k) at its last sample with a value
     let mut prev: [Option<(f64, C64, C64)>; MAX_ORDER] = [None; MAX_ORDER];
-    let mut turns = [0.0f64; MAX_ORDER];
     for (j, row) in out.iter_mut().enumerate() {
         let (Some(p), Some(r)) = (&s.partials[j], &s.roots[j]) else {
             continue;
@@ -238,7 +229,7 @@ fn unwrap_ln_fk(s: &Samples, ev: &Events, t: &[f64]) -> Vec<Row> {
                                 target -= sp.res_lnfk[i] * PI;
                             }
                         }
-                        nearest_branch(principal(i), target, &mut turns[i])
+                        nearest_branch(principal(i), target)
                     }
                 }
             };
