@@ -137,7 +137,15 @@ pub fn fill(
     let mut fast = Vec::with_capacity(len);
     let mut comp = Vec::with_capacity(len);
     let mut g1 = Vec::with_capacity(len);
-    let fin = |ok: bool, y: f64| (ok && y.is_finite()).then_some(y);
+    // the first sample where each sum had every term but overflowed (fast, composite,
+    // γ = 1), for the warning that says why the rest is null
+    let mut overflow: [Option<f64>; 3] = [None; 3];
+    let mut fin = |which: usize, ok: bool, y: f64, t: f64| {
+        if ok && !y.is_finite() && overflow[which].is_none() {
+            overflow[which] = Some(t);
+        }
+        (ok && y.is_finite()).then_some(y)
+    };
     for j in 0..len {
         let tj = sol.t[j];
         if singular
@@ -176,9 +184,27 @@ pub fn fill(
                 _ => okg = false,
             }
         }
-        fast.push(fin(okf, yf));
-        comp.push(fin(okc, yc));
-        g1.push(fin(okg, yg));
+        fast.push(fin(0, okf, yf, tj));
+        comp.push(fin(1, okc, yc, tj));
+        g1.push(fin(2, okg, yg, tj));
+    }
+    let frozen = &sol.responses.frozen;
+    let frozen_overflow = frozen
+        .first()
+        .is_some_and(|y| y.is_some())
+        .then(|| frozen.iter().position(|y| y.is_none()).map(|j| sol.t[j]))
+        .flatten();
+    for (name, t) in [
+        ("frozen", frozen_overflow),
+        ("fast", overflow[0]),
+        ("composite", overflow[1]),
+        ("composite_gamma1", overflow[2]),
+    ] {
+        if let Some(t) = t {
+            sol.warnings.push(format!(
+                "the {name} approximation overflows at t = {t:.6} s (null where it does)"
+            ));
+        }
     }
     sol.c_fast = c_fast.unwrap_or_default();
     sol.c_composite = c_comp.unwrap_or_default();

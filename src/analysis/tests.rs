@@ -214,6 +214,40 @@ fn scalar_equation_integrated_alone_reproduces_the_state_space_output() {
 /// F_k vanish at (k_c, t_c) relative to the size of their terms. The mean of the two
 /// roots solved at t_c, which was exported before, is off by up to 6e-10 there and
 /// leaves |F_k| ~ 1e-10 of the scale; the polished root leaves ~1e-16.
+/// An approximation that overflows is null from there on and says so in a warning
+/// with the time: started at t = 0.01 s, next to the singular point at t = 0, the
+/// 3-DOF u M_w (i) coefficients are huge and the frozen solution overflows within
+/// the window. The shipped cases warn of nothing of the kind.
+#[test]
+fn an_overflowing_approximation_is_named_in_a_warning() {
+    let mut s = shipped("table1-3dof-u-mw1");
+    s.time.start = 0.01;
+    s.time.end = 12.0;
+    s.time.samples = 1200;
+    let sol = solve(&s).expect("solves");
+    let first_null = sol.responses.frozen.iter().position(|y| y.is_none());
+    let j = first_null.expect("the frozen solution overflows here");
+    let w: Vec<&String> = sol
+        .warnings
+        .iter()
+        .filter(|w| w.contains("frozen"))
+        .collect();
+    assert_eq!(w.len(), 1, "{:?}", sol.warnings);
+    assert!(w[0].contains(&format!("{:.6}", sol.t[j])), "{}", w[0]);
+    for case in [
+        "table1-2dof-u",
+        "table1-3dof-u-mw1",
+        "table1-3dof-theta-mw1",
+    ] {
+        let sol = solve(&shipped(case)).expect("solves");
+        assert!(
+            !sol.warnings.iter().any(|w| w.contains("overflows")),
+            "{case}: {:?}",
+            sol.warnings
+        );
+    }
+}
+
 #[test]
 fn transition_points_are_double_roots_to_rounding() {
     use super::fixtures::WITH_EVENTS;
