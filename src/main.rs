@@ -106,11 +106,22 @@ fn load(path: &Path) -> Result<Scenario, Failure> {
     Ok(s)
 }
 
+/// Solves, printing the analysis's own warnings (an overflow, repeated roots at the
+/// start; the scenario's were printed by [`load`]) to stderr as `load` does.
+fn solve(path: &Path, s: &Scenario) -> Result<analysis::Solution, Failure> {
+    let sol = analysis::solve(s).map_err(|e| analysis_failure(path, e))?;
+    let from_scenario = s.warnings().len();
+    for w in sol.warnings.iter().skip(from_scenario) {
+        eprintln!("warning: {}: {w}", path.display());
+    }
+    Ok(sol)
+}
+
 fn run(cli: Cli) -> Result<(), Failure> {
     match cli.command {
         Some(Command::Export { scenario, out }) => {
             let s = load(&scenario)?;
-            let sol = analysis::solve(&s).map_err(|e| analysis_failure(&scenario, e))?;
+            let sol = solve(&scenario, &s)?;
             let text = serde_json::to_string(&export::to_json(&sol)).context("serialising")?;
             match out {
                 Some(p) => {
@@ -143,7 +154,7 @@ fn run(cli: Cli) -> Result<(), Failure> {
                 )));
             }
             let s = load(&scenario)?;
-            let sol = analysis::solve(&s).map_err(|e| analysis_failure(&scenario, e))?;
+            let sol = solve(&scenario, &s)?;
             let opts = ViewOptions {
                 cursor_t: cursor,
                 ..Default::default()
@@ -166,7 +177,7 @@ fn run(cli: Cli) -> Result<(), Failure> {
             let mut stages: Vec<Vec<f64>> =
                 vec![Vec::with_capacity(repeat); analysis::STAGES.len()];
             // one warm-up run
-            analysis::solve(&s).map_err(|e| analysis_failure(&scenario, e))?;
+            solve(&scenario, &s)?;
             for _ in 0..repeat {
                 let t0 = std::time::Instant::now();
                 let (sol, times) =

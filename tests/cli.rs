@@ -50,6 +50,42 @@ fn export_writes_the_schema_without_nan() {
 }
 
 #[test]
+fn export_prints_the_analysis_warnings() {
+    // started at t = 0.01, next to the singular point at t = 0, the frozen solution
+    // of 3-DOF u M_w (i) overflows inside the window: the export succeeds, the JSON
+    // carries the warning, and stderr prints it once, naming the file
+    let dir = std::env::temp_dir().join(format!("vtol-cli-w-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("early.toml");
+    let src = std::fs::read_to_string(asset("table1-3dof-u-mw1.toml")).unwrap();
+    let early = src
+        .replace("start = 1.0", "start = 0.01")
+        .replace("end = 60.0", "end = 12.0")
+        .replace("samples = 2001", "samples = 1200");
+    assert_ne!(early, src);
+    std::fs::write(&path, early).unwrap();
+    let out = vtol()
+        .args(["export", path.to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert!(out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr);
+    let lines: Vec<&str> = err.lines().filter(|l| l.contains("overflows")).collect();
+    assert_eq!(lines.len(), 1, "{err}");
+    assert!(
+        lines[0].starts_with("warning: ") && lines[0].contains("early.toml: the frozen"),
+        "{err}"
+    );
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let warnings = v["warnings"].as_array().unwrap();
+    assert!(warnings.iter().any(|w| {
+        w.as_str()
+            .unwrap()
+            .contains("frozen approximation overflows")
+    }));
+}
+
+#[test]
 fn bad_scenario_exits_2_naming_file_key_and_line() {
     let dir = std::env::temp_dir().join(format!("vtol-cli-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
