@@ -45,6 +45,50 @@ fn law() -> impl Strategy<Value = VelocityLaw> {
     ]
 }
 
+/// The scenario of a drawn model (g = 32.2): the window from (start, length,
+/// samples) and the initial condition from four numbers, as a physical state or as
+/// the output's first n derivatives.
+fn assemble(
+    name: &str,
+    (dof, law, drawn): (
+        Dof,
+        VelocityLaw,
+        impl IntoIterator<Item = (Derivative, Rational)>,
+    ),
+    output: Output,
+    (start, len, samples): (f64, f64, usize),
+    init: &[f64],
+    state_form: bool,
+) -> Scenario {
+    let mut derivatives = Derivatives::default();
+    for (d, r) in drawn {
+        derivatives.set(d, r);
+    }
+    let model = LinearModel {
+        dof,
+        g: 32.2,
+        law,
+        derivatives,
+    };
+    let n = model.order(output);
+    let initial = if state_form {
+        InitialCondition::State([init[0], init[1], init[2], init[3]])
+    } else {
+        InitialCondition::Output(init[..n].to_vec())
+    };
+    Scenario {
+        name: name.into(),
+        model,
+        output,
+        time: TimeGrid {
+            start,
+            end: start + len,
+            samples,
+        },
+        initial,
+    }
+}
+
 fn scenario() -> impl Strategy<Value = Scenario> {
     (
         prop_oneof![Just(Dof::Two), Just(Dof::Three)],
@@ -55,37 +99,10 @@ fn scenario() -> impl Strategy<Value = Scenario> {
         proptest::collection::vec(-1.0..1.0f64, 4),
         any::<bool>(),
     )
-        .prop_map(
-            |(dof, output, law, rats, (start, len, samples), init, state_form)| {
-                let mut derivatives = Derivatives::default();
-                for (d, r) in Derivative::ALL.into_iter().zip(rats) {
-                    derivatives.set(d, r);
-                }
-                let model = LinearModel {
-                    dof,
-                    g: 32.2,
-                    law,
-                    derivatives,
-                };
-                let n = model.order(output);
-                let initial = if state_form {
-                    InitialCondition::State([init[0], init[1], init[2], init[3]])
-                } else {
-                    InitialCondition::Output(init[..n].to_vec())
-                };
-                Scenario {
-                    name: "random".into(),
-                    model,
-                    output,
-                    time: TimeGrid {
-                        start,
-                        end: start + len,
-                        samples,
-                    },
-                    initial,
-                }
-            },
-        )
+        .prop_map(|(dof, output, law, rats, window, init, state_form)| {
+            let model = (dof, law, Derivative::ALL.into_iter().zip(rats));
+            assemble("random", model, output, window, &init, state_form)
+        })
 }
 
 proptest! {
@@ -159,18 +176,8 @@ fn plausible() -> impl Strategy<Value = Scenario> {
         any::<bool>(),
     )
         .prop_map(
-            |(
-                (xu, xw, zu, zw),
-                (mq, mu, mw, mwd),
-                dof,
-                output,
-                law,
-                (start, len, samples),
-                init,
-                state_form,
-            )| {
-                let mut derivatives = Derivatives::default();
-                for (d, r) in [
+            |((xu, xw, zu, zw), (mq, mu, mw, mwd), dof, output, law, window, init, state_form)| {
+                let drawn = [
                     (Derivative::Xu, xu),
                     (Derivative::Xw, xw),
                     (Derivative::Zu, zu),
@@ -179,32 +186,9 @@ fn plausible() -> impl Strategy<Value = Scenario> {
                     (Derivative::Mu, mu),
                     (Derivative::Mw, mw),
                     (Derivative::Mwdot, mwd),
-                ] {
-                    derivatives.set(d, r);
-                }
-                let model = LinearModel {
-                    dof,
-                    g: 32.2,
-                    law,
-                    derivatives,
-                };
-                let n = model.order(output);
-                let initial = if state_form {
-                    InitialCondition::State([init[0], init[1], init[2], init[3]])
-                } else {
-                    InitialCondition::Output(init[..n].to_vec())
-                };
-                Scenario {
-                    name: "plausible".into(),
-                    model,
-                    output,
-                    time: TimeGrid {
-                        start,
-                        end: start + len,
-                        samples,
-                    },
-                    initial,
-                }
+                ];
+                let model = (dof, law, drawn);
+                assemble("plausible", model, output, window, &init, state_form)
             },
         )
 }
