@@ -7,6 +7,33 @@
 //! the bridged approximation across them ([`bridge`]). The fixed quadrature rules
 //! live in [`quadrature`].
 
+/// Evaluates `$call` with the const `$N` bound to the order `$n` (1 … 4; larger
+/// takes 4, the largest order a decoupling produces), so that a routine generic in
+/// its order runs with unrolled loops: `with_order!(n, N => predict_n::<N>(r, dk, h))`.
+/// A two-parameter routine takes `{ N + 1 }` as its second.
+macro_rules! with_order {
+    ($n:expr, $N:ident => $call:expr) => {
+        match $n {
+            1 => {
+                const $N: usize = 1;
+                $call
+            }
+            2 => {
+                const $N: usize = 2;
+                $call
+            }
+            3 => {
+                const $N: usize = 3;
+                $call
+            }
+            _ => {
+                const $N: usize = 4;
+                $call
+            }
+        }
+    };
+}
+
 pub mod approx;
 pub mod bridge;
 pub mod clocks;

@@ -534,12 +534,10 @@ pub fn solve_matched(a_real: &[f64], n: usize, pred: &Roots) -> Option<Roots> {
         }
         a
     };
-    let newton = match n {
-        _ if !finite_pred => None,
-        1 => newton_from::<1>(a_real, pred),
-        2 => newton_from::<2>(a_real, pred),
-        3 => newton_from::<3>(a_real, pred),
-        _ => newton_from::<4>(a_real, pred),
+    let newton = if finite_pred {
+        with_order!(n, N => newton_from::<N>(a_real, pred))
+    } else {
+        None
     };
     if let Some(mut z) = newton {
         if !already_real(&z, n) {
@@ -607,12 +605,7 @@ pub struct Partials {
 
 #[inline]
 pub fn partials(a: &[f64], da: &[f64], n: usize, k: C64) -> Partials {
-    match n {
-        1 => partials_n::<1>(a, da, k),
-        2 => partials_n::<2>(a, da, k),
-        3 => partials_n::<3>(a, da, k),
-        _ => partials_n::<4>(a, da, k),
-    }
+    with_order!(n, N => partials_n::<N>(a, da, k))
 }
 
 /// [`partials`] for a const degree (the Horner loops unroll).

@@ -166,12 +166,7 @@ impl Samples {
 /// quarter of the way to its nearest neighbour (near a double root the slope is
 /// unbounded and the plain previous value predicts better).
 pub fn predict(r: &Roots, dk: &Roots, n: usize, h: f64) -> Roots {
-    match n {
-        1 => predict_n::<1>(r, dk, h),
-        2 => predict_n::<2>(r, dk, h),
-        3 => predict_n::<3>(r, dk, h),
-        _ => predict_n::<4>(r, dk, h),
-    }
+    with_order!(n, N => predict_n::<N>(r, dk, h))
 }
 
 #[inline]

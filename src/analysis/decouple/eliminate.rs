@@ -21,29 +21,26 @@ pub trait Pivot: Field {
     fn select(m: Self::Mask, a: Self, b: Self) -> Self;
 }
 
-impl Pivot for f64 {
-    type Mask = bool;
-    #[inline(always)]
-    fn larger(self, other: Self) -> bool {
-        self.abs() > other.abs()
-    }
-    #[inline(always)]
-    fn select(m: bool, a: Self, b: Self) -> Self {
-        if m { a } else { b }
-    }
+/// One instant: a plain comparison (by |x| for f64, which the lanes must match bit
+/// for bit, and by |z|² for ℂ) and a plain choice.
+macro_rules! scalar_pivot {
+    ($t:ty, $size:ident) => {
+        impl Pivot for $t {
+            type Mask = bool;
+            #[inline(always)]
+            fn larger(self, other: Self) -> bool {
+                self.$size() > other.$size()
+            }
+            #[inline(always)]
+            fn select(m: bool, a: Self, b: Self) -> Self {
+                if m { a } else { b }
+            }
+        }
+    };
 }
 
-impl Pivot for Complex64 {
-    type Mask = bool;
-    #[inline(always)]
-    fn larger(self, other: Self) -> bool {
-        self.norm_sqr() > other.norm_sqr()
-    }
-    #[inline(always)]
-    fn select(m: bool, a: Self, b: Self) -> Self {
-        if m { a } else { b }
-    }
-}
+scalar_pivot!(f64, abs);
+scalar_pivot!(Complex64, norm_sqr);
 
 impl Pivot for Lanes {
     type Mask = [bool; LANES];

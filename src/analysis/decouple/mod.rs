@@ -102,12 +102,7 @@ impl<'m> Decoupler<'m> {
             out_row,
             plan: dense,
         };
-        let live = match d.order() {
-            1 => d.live_rows::<1, 2>(),
-            2 => d.live_rows::<2, 3>(),
-            3 => d.live_rows::<3, 4>(),
-            _ => d.live_rows::<4, 5>(),
-        };
+        let live = with_order!(d.order(), N => d.live_rows::<N, { N + 1 }>());
         let mut plan = dense;
         for k in 0..MAX_ORDER {
             plan.len[k] = 0;
@@ -238,22 +233,12 @@ impl<'m> Decoupler<'m> {
             }
             o
         }
-        match self.order() {
-            1 => go::<1, 2>(self, t),
-            2 => go::<2, 3>(self, t),
-            3 => go::<3, 4>(self, t),
-            _ => go::<4, 5>(self, t),
-        }
+        with_order!(self.order(), N => go::<N, { N + 1 }>(self, t))
     }
 
     /// The scalar equation at t, or [`Singular`] where det O vanishes.
     pub fn at<T: Pivot>(&self, t: T) -> Result<EquationPoint<T>, Singular> {
-        match self.order() {
-            1 => self.at_n::<T, 1, 2>(t),
-            2 => self.at_n::<T, 2, 3>(t),
-            3 => self.at_n::<T, 3, 4>(t),
-            _ => self.at_n::<T, 4, 5>(t),
-        }
+        with_order!(self.order(), N => self.at_n::<T, N, { N + 1 }>(t))
     }
 
     fn at_n<T: Pivot, const NO: usize, const J: usize>(
@@ -273,12 +258,7 @@ impl<'m> Decoupler<'m> {
     /// lane pivoting on its own values). Lane arithmetic is the scalar arithmetic in
     /// the same order, so the results are those of `at`, bit for bit.
     pub fn at_all(&self, t: &[f64]) -> Vec<Result<EquationPoint<f64>, Singular>> {
-        match self.order() {
-            1 => self.at_all_n::<1, 2>(t),
-            2 => self.at_all_n::<2, 3>(t),
-            3 => self.at_all_n::<3, 4>(t),
-            _ => self.at_all_n::<4, 5>(t),
-        }
+        with_order!(self.order(), N => self.at_all_n::<N, { N + 1 }>(t))
     }
 
     fn at_all_n<const NO: usize, const J: usize>(
@@ -382,12 +362,7 @@ impl<'m> Decoupler<'m> {
             }
             solve_first_order(m0, m1, r0, r1).2 * (1.0 / hadamard)
         }
-        match self.order() {
-            1 => go::<1, 2>(self, t),
-            2 => go::<2, 3>(self, t),
-            3 => go::<3, 4>(self, t),
-            _ => go::<4, 5>(self, t),
-        }
+        with_order!(self.order(), N => go::<N, { N + 1 }>(self, t))
     }
 }
 
@@ -414,12 +389,10 @@ pub fn solve_small(
         out[..NO].copy_from_slice(&x);
         (well && x.iter().all(|v| v.is_finite())).then_some(out)
     }
-    match n {
-        0 => Some([0.0; MAX_ORDER]),
-        1 => go::<1>(m, b),
-        2 => go::<2>(m, b),
-        3 => go::<3>(m, b),
-        _ => go::<4>(m, b),
+    if n == 0 {
+        Some([0.0; MAX_ORDER])
+    } else {
+        with_order!(n, N => go::<N>(m, b))
     }
 }
 
