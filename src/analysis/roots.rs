@@ -7,8 +7,9 @@
 //! otherwise — next to a transition point, where a real pair turns complex — by
 //! Aberth–Ehrlich simultaneous iteration, seeded with the predictions, which never
 //! returns the same root twice. Real coefficients give real roots and conjugate
-//! pairs; the roots are then made exactly so (a real root has im = 0, a pair is exactly conjugate) so that the
-//! number of real roots — which changes at a transition point — is well defined.
+//! pairs; the roots are then made exactly so (a real root has im = 0, a pair is
+//! exactly conjugate) so that the number of real roots — which changes at a
+//! transition point — is well defined.
 //! Branches are matched to predictions by the permutation with the least total
 //! chordal distance (the distance on the Riemann sphere), so a root going through
 //! infinity at a singular point stays on its branch.
@@ -370,8 +371,8 @@ const CLOSE2: f64 = 1e-14;
 /// relative (quadratic convergence leaves an error ~1e-14 after it, and the final
 /// step takes that to rounding), which saves the iteration that would only confirm
 /// convergence — or right after that small step when the error it leaves,
-/// ≈ ½|p''/p'| step², is already below rounding (on the 3-DOF u grid: 1.6
-/// evaluations a root on average). A real start is iterated in real arithmetic, so
+/// ≈ ½|p''/p'| step², is already below rounding (on the 3-DOF u grid, from the
+/// Adams–Bashforth predictions of [`super::samples`]: 1.1 evaluations a root). A real start is iterated in real arithmetic, so
 /// its root is exactly real. `None` if any does not converge in 8 steps.
 #[inline]
 fn polish_all<const N: usize>(
@@ -569,22 +570,9 @@ pub fn solve_matched(a_real: &[f64], n: usize, pred: &Roots) -> Option<Roots> {
 /// depend on the path they were reached by. Real a and k0 stay real. `None` if
 /// Newton leaves the neighbourhood of k0.
 pub fn polish_double_root(a: &[C64], n: usize, k0: C64) -> Option<C64> {
-    let one = C64::new(1.0, 0.0);
-    let coef = |j: usize| if j == n { one } else { a[j] };
     let mut k = k0;
     for _ in 0..3 {
-        // F_k and F_kk at k
-        let (mut fk, mut fkk) = (C64::new(0.0, 0.0), C64::new(0.0, 0.0));
-        let mut pw = one;
-        for j in 1..=n {
-            fk += coef(j) * j as f64 * pw;
-            pw *= k;
-        }
-        let mut pw = one;
-        for j in 2..=n {
-            fkk += coef(j) * (j * (j - 1)) as f64 * pw;
-            pw *= k;
-        }
+        let (fk, fkk) = fk_fkk(a, n, k);
         let step = fk / fkk;
         if !(step.re.is_finite() && step.im.is_finite()) {
             return None;
@@ -592,6 +580,26 @@ pub fn polish_double_root(a: &[C64], n: usize, k0: C64) -> Option<C64> {
         k -= step;
     }
     (abs(k - k0) < 1e-3 * (1.0 + abs(k0))).then_some(k)
+}
+
+/// F_k and F_kk of the monic F (coefficients `a`, complex) at k, by power sums: the
+/// double-root routines' derivatives ([`polish_double_root`], and P(t*) in
+/// [`super::turning`]).
+pub fn fk_fkk(a: &[C64], n: usize, k: C64) -> (C64, C64) {
+    let one = C64::new(1.0, 0.0);
+    let coef = |j: usize| if j == n { one } else { a[j] };
+    let (mut fk, mut fkk) = (C64::new(0.0, 0.0), C64::new(0.0, 0.0));
+    let mut pw = one;
+    for j in 1..=n {
+        fk += coef(j) * j as f64 * pw;
+        pw *= k;
+    }
+    let mut pw = one;
+    for j in 2..=n {
+        fkk += coef(j) * (j * (j - 1)) as f64 * pw;
+        pw *= k;
+    }
+    (fk, fkk)
 }
 
 /// ∂F/∂k, ∂²F/∂k², ∂F/∂t (fixed k) and ∂²F/∂k∂t at a root.

@@ -112,8 +112,7 @@ impl Samples {
                 eqs.push(None);
                 rts.push(None);
                 parts.push(None);
-                // the next valid sample starts a new history (unequal step)
-                depth = depth.min(1);
+                // the next step is unequal: the history restarts there
                 prev_h = f64::NAN;
                 continue;
             };

@@ -262,17 +262,12 @@ fn transition_points_are_double_roots_to_rounding() {
                 .iter()
                 .map(|&x| num_complex::Complex64::new(x, 0.0))
                 .collect();
-            let k = tp.root;
-            let (f, fk) = roots::eval_monic(&a, e.n, k);
-            let mut scale = k.norm().powi(e.n as i32);
-            for (j, aj) in a.iter().enumerate() {
-                scale += aj.norm() * k.norm().powi(j as i32);
-            }
+            let (f, fk) = super::fixtures::double_root_residuals(&a, e.n, tp.root);
             // F at t_c moves by F_t times t_c's own error (~1e-15 s)
-            assert!(f.norm() <= 1e-13 * scale, "{case} t_c {}: F = {f}", tp.t);
+            assert!(f <= 1e-13, "{case} t_c {}: |F| = {f} of the scale", tp.t);
             assert!(
-                fk.norm() <= 1e-13 * scale,
-                "{case} t_c {}: F_k = {fk}",
+                fk <= 1e-13,
+                "{case} t_c {}: |F_k| = {fk} of the scale",
                 tp.t
             );
             checked += 1;

@@ -635,20 +635,12 @@ fn closest_pair(r: &Roots, n: usize) -> (usize, usize) {
 /// P(t*) = lim (k_a − k_b)²/(t* − t) = 8 F_t/F_kk at the double root k (from
 /// F ≈ ½ F_kk (k − k*)² + F_t (t − t*)), polished by [`roots::polish_double_root`].
 fn p_at_double_root(a: &[C64], da: &[C64], n: usize, k: C64) -> Option<C64> {
-    let one = C64::new(1.0, 0.0);
-    let coef = |j: usize| if j == n { one } else { a[j] };
-    let (mut ft, mut fkk) = (C64::new(0.0, 0.0), C64::new(0.0, 0.0));
-    let mut pw = one;
+    let (mut ft, mut pw) = (C64::new(0.0, 0.0), C64::new(1.0, 0.0));
     for &dj in &da[..n] {
         ft += dj * pw;
         pw *= k;
     }
-    let mut pw = one;
-    for j in 2..=n {
-        fkk += coef(j) * (j * (j - 1)) as f64 * pw;
-        pw *= k;
-    }
-    let p = 8.0 * ft / fkk;
+    let p = 8.0 * ft / roots::fk_fkk(a, n, k).1;
     (p.re.is_finite() && p.im.is_finite()).then_some(p)
 }
 
@@ -987,7 +979,7 @@ const SEED_SKIP: f64 = 0.05;
 
 #[cfg(test)]
 mod tests {
-    use super::super::fixtures::{WITH_EVENTS, monic_from_roots, shipped};
+    use super::super::fixtures::{WITH_EVENTS, double_root_residuals, monic_from_roots, shipped};
     use super::*;
 
     #[test]
@@ -1093,13 +1085,9 @@ mod tests {
                 // and k* is a double root at t*: F and F_k vanish there relative to
                 // the size of their terms (the rounding of t* moves F by ~F_t 1e-15)
                 let eq = dec.at::<C64>(p.t).unwrap();
-                let (f, fk) = roots::eval_monic(&eq.a, eq.n, k);
-                let mut scale = k.norm().powi(eq.n as i32);
-                for j in 0..eq.n {
-                    scale += eq.a[j].norm() * k.norm().powi(j as i32);
-                }
-                assert!(f.norm() <= 1e-13 * scale, "{case} {}: F = {f}", p.t);
-                assert!(fk.norm() <= 1e-12 * scale, "{case} {}: F_k = {fk}", p.t);
+                let (f, fk) = double_root_residuals(&eq.a, eq.n, k);
+                assert!(f <= 1e-13, "{case} {}: |F| = {f} of the scale", p.t);
+                assert!(fk <= 1e-12, "{case} {}: |F_k| = {fk} of the scale", p.t);
                 assert_eq!(p.root, k);
                 assert_eq!(p.eta, e);
                 checked += 1;

@@ -382,12 +382,12 @@ pub fn solve_small(
     ) -> Option<[f64; MAX_ORDER]> {
         let m0: [[f64; NO]; NO] = std::array::from_fn(|i| std::array::from_fn(|j| m[i][j]));
         let b0: [f64; NO] = std::array::from_fn(|i| b[i]);
-        let (x, _, det) = solve_first_order(m0, [[0.0; NO]; NO], b0, [0.0; NO]);
+        let (x, x1, det) = solve_first_order(m0, [[0.0; NO]; NO], b0, [0.0; NO]);
         let hadamard = Decoupler::hadamard2::<NO>(|j, k| m0[j][k] * m0[j][k]).sqrt();
-        let well = hadamard > 0.0 && (det / hadamard).abs() >= SINGULAR_REL_DET;
-        let mut out = [0.0; MAX_ORDER];
-        out[..NO].copy_from_slice(&x);
-        (well && x.iter().all(|v| v.is_finite())).then_some(out)
+        // the decoupling's own test and padding (the first-order part is zero)
+        Decoupler::finish(x, x1, det, hadamard, 0.0)
+            .ok()
+            .map(|e| e.a)
     }
     if n == 0 {
         Some([0.0; MAX_ORDER])
