@@ -10,6 +10,24 @@ fn asset(name: &str) -> String {
     format!("{}/assets/scenarios/{name}", env!("CARGO_MANIFEST_DIR"))
 }
 
+/// `vtol export` of a shipped scenario with text replacements (each must apply),
+/// written as `name` in a fresh temporary folder.
+fn export_edited(asset_name: &str, name: &str, edits: &[(&str, &str)]) -> std::process::Output {
+    let dir = std::env::temp_dir().join(format!("vtol-cli-{name}-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join(name);
+    let mut text = std::fs::read_to_string(asset(asset_name)).unwrap();
+    for (from, to) in edits {
+        assert!(text.contains(from), "{asset_name} has no `{from}`");
+        text = text.replace(from, to);
+    }
+    std::fs::write(&path, text).unwrap();
+    vtol()
+        .args(["export", path.to_str().unwrap()])
+        .output()
+        .unwrap()
+}
+
 #[test]
 fn export_writes_the_schema_without_nan() {
     let out = vtol()
@@ -54,20 +72,15 @@ fn export_prints_the_analysis_warnings() {
     // started at t = 0.01, next to the singular point at t = 0, the frozen solution
     // of 3-DOF u M_w (i) overflows inside the window: the export succeeds, the JSON
     // carries the warning, and stderr prints it once, naming the file
-    let dir = std::env::temp_dir().join(format!("vtol-cli-w-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let path = dir.join("early.toml");
-    let src = std::fs::read_to_string(asset("table1-3dof-u-mw1.toml")).unwrap();
-    let early = src
-        .replace("start = 1.0", "start = 0.01")
-        .replace("end = 60.0", "end = 12.0")
-        .replace("samples = 2001", "samples = 1200");
-    assert_ne!(early, src);
-    std::fs::write(&path, early).unwrap();
-    let out = vtol()
-        .args(["export", path.to_str().unwrap()])
-        .output()
-        .unwrap();
+    let out = export_edited(
+        "table1-3dof-u-mw1.toml",
+        "early.toml",
+        &[
+            ("start = 1.0", "start = 0.01"),
+            ("end = 60.0", "end = 12.0"),
+            ("samples = 2001", "samples = 1200"),
+        ],
+    );
     assert!(out.status.success());
     let err = String::from_utf8_lossy(&out.stderr);
     let lines: Vec<&str> = err.lines().filter(|l| l.contains("overflows")).collect();
@@ -87,15 +100,11 @@ fn export_prints_the_analysis_warnings() {
 
 #[test]
 fn bad_scenario_exits_2_naming_file_key_and_line() {
-    let dir = std::env::temp_dir().join(format!("vtol-cli-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let bad = dir.join("bad.toml");
-    let good = std::fs::read_to_string(asset("table1-2dof-u.toml")).unwrap();
-    std::fs::write(&bad, good.replace("samples = 2001", "samples = -3")).unwrap();
-    let out = vtol()
-        .args(["export", bad.to_str().unwrap()])
-        .output()
-        .unwrap();
+    let out = export_edited(
+        "table1-2dof-u.toml",
+        "bad.toml",
+        &[("samples = 2001", "samples = -3")],
+    );
     assert_eq!(out.status.code(), Some(2));
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(
@@ -108,15 +117,11 @@ fn bad_scenario_exits_2_naming_file_key_and_line() {
 
 #[test]
 fn singular_start_exits_2_with_key() {
-    let dir = std::env::temp_dir().join(format!("vtol-cli-s-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let p = dir.join("singular.toml");
-    let good = std::fs::read_to_string(asset("table1-3dof-u-mw1.toml")).unwrap();
-    std::fs::write(&p, good.replace("start = 1.0", "start = 0.0")).unwrap();
-    let out = vtol()
-        .args(["export", p.to_str().unwrap()])
-        .output()
-        .unwrap();
+    let out = export_edited(
+        "table1-3dof-u-mw1.toml",
+        "singular.toml",
+        &[("start = 1.0", "start = 0.0")],
+    );
     assert_eq!(out.status.code(), Some(2));
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(

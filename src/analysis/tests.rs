@@ -227,6 +227,10 @@ fn an_overflowing_approximation_is_named_in_a_warning() {
     let sol = solve(&s).expect("solves");
     let first_null = sol.responses.frozen.iter().position(|y| y.is_none());
     let j = first_null.expect("the frozen solution overflows here");
+    // a genuine blow-up: the frozen sum grows without bound up to the null (it is
+    // e₁ᵀ exp(C (t − t₀)) Y₀, huge here, not null for another reason)
+    let before = sol.responses.frozen[j - 1].expect("finite before");
+    assert!(before.abs() > 1e100, "frozen before the null: {before}");
     let w: Vec<&String> = sol
         .warnings
         .iter()
