@@ -96,7 +96,7 @@ pub fn to_json(sol: &Solution) -> Value {
     m.insert(
         "responses".into(),
         json!({
-            "exact": Value::Array(resp.exact.iter().map(|&x| num(x)).collect()),
+            "exact": series(&resp.exact),
             "frozen": series(&resp.frozen),
             "fast": series(&resp.fast),
             "composite": series(&resp.composite),
@@ -104,14 +104,13 @@ pub fn to_json(sol: &Solution) -> Value {
             "bridged": series(&resp.bridged),
         }),
     );
-    let st = |v: &Vec<f64>| Value::Array(v.iter().map(|&x| num(x)).collect());
     m.insert(
         "state".into(),
         json!({
-            "u": st(&sol.state[0]),
-            "w": st(&sol.state[1]),
-            "theta": st(&sol.state[2]),
-            "q": st(&sol.state[3]),
+            "u": series(&sol.state[0]),
+            "w": series(&sol.state[1]),
+            "theta": series(&sol.state[2]),
+            "q": series(&sol.state[3]),
         }),
     );
     m.insert(

@@ -121,6 +121,13 @@ proptest! {
                 let v: serde_json::Value = serde_json::from_str(&text).expect("parses");
                 prop_assert_eq!(v["t"].as_array().map(|a| a.len()), Some(s.time.samples));
                 prop_assert_eq!(sol.responses.exact.len(), s.time.samples);
+                // an exact response that stops short (a blow-up) says where
+                if sol.responses.exact.iter().any(Option::is_none) {
+                    prop_assert!(
+                        sol.warnings.iter().any(|w| w.contains("exact response stops")),
+                        "{:?}", sol.warnings
+                    );
+                }
             }
             Err(e) => prop_assert!(!e.to_string().is_empty()),
         }
@@ -219,7 +226,10 @@ proptest! {
         // a smooth det O that stays this far from zero)
         let well = sol.t.iter().all(|&t| dec.at(t).is_ok_and(|e| e.det_rel.abs() > 1e-5));
         prop_assume!(well);
-        let scale = sol.responses.exact.iter().fold(0.0f64, |m, y| m.max(y.abs()));
+        // (a response that blows up inside the window is not this property's case)
+        let exact: Option<Vec<f64>> = sol.responses.exact.iter().copied().collect();
+        let Some(exact) = exact else { return Ok(()) };
+        let scale = exact.iter().fold(0.0f64, |m, y| m.max(y.abs()));
         prop_assume!(scale > 1e-9 && scale < 1e12);
         let init = exact::initial_state(&s, &dec).expect("mapped once already");
         let mut y0 = [0.0; 4];
@@ -245,7 +255,7 @@ proptest! {
             |j, z| y[j] = z[0],
         );
         prop_assume!(run.is_ok() && !failed);
-        for (j, (a, b)) in y.iter().zip(&sol.responses.exact).enumerate() {
+        for (j, (a, b)) in y.iter().zip(&exact).enumerate() {
             prop_assert!(
                 (a - b).abs() <= 1e-6 * scale,
                 "t = {}: scalar {} vs state space {} (scale {})", sol.t[j], a, b, scale
@@ -276,10 +286,12 @@ proptest! {
         prop_assume!(s.validate().is_ok());
         let Ok(sol) = solve(&s) else { return Ok(()) };
         prop_assume!(!sol.c_fast.is_empty() && !sol.c_composite.is_empty());
-        let scale = sol.responses.exact.iter().fold(0.0f64, |m, y| m.max(y.abs()));
+        let exact: Option<Vec<f64>> = sol.responses.exact.iter().copied().collect();
+        let Some(exact) = exact else { return Ok(()) };
+        let scale = exact.iter().fold(0.0f64, |m, y| m.max(y.abs()));
         prop_assume!(scale > 1e-9 && scale < 1e6);
         for (name, approx) in sol.responses.approximations() {
-            for (j, (a, e)) in approx.iter().zip(&sol.responses.exact).enumerate() {
+            for (j, (a, e)) in approx.iter().zip(&exact).enumerate() {
                 let a = a.ok_or_else(|| TestCaseError::fail(format!("{name}: null at t = {}", sol.t[j])))?;
                 prop_assert!(
                     (a - e).abs() <= 1e-9 * scale,

@@ -16,7 +16,7 @@
 //! - bridged = exact to 1e-8 inside a window that starts at time.start: both are the
 //!   same equations from the same state at DOP853's tolerance.
 
-use super::fixtures::{G, scenario, shipped};
+use super::fixtures::{G, every, scenario, shipped};
 use super::*;
 use crate::model::{Derivative, Derivatives, Dof, Output, Rational, VelocityLaw};
 use crate::scenario::{InitialCondition, Scenario};
@@ -229,14 +229,15 @@ fn bridged_is_exact_inside_a_window_from_the_start_and_repairs_the_near_miss() {
             // the mixing zone reaches back to time.start: the window starts from the
             // exact initial state, so inside it `bridged` is the exact response
             assert_eq!(ta, sol.t[0], "{:?}", sol.bridge_windows);
-            let scale = max_abs(&sol.responses.exact);
+            let exact = every(&sol.responses.exact);
+            let scale = max_abs(&exact);
             for (j, &t) in sol.t.iter().enumerate() {
                 if t <= tb {
                     let b = sol.responses.bridged[j].expect("finite in the window");
                     assert!(
-                        (b - sol.responses.exact[j]).abs() <= 1e-8 * scale,
+                        (b - exact[j]).abs() <= 1e-8 * scale,
                         "t={t}: {b} vs {}",
-                        sol.responses.exact[j]
+                        exact[j]
                     );
                 }
             }

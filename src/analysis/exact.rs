@@ -32,9 +32,10 @@ pub fn initial_state(s: &Scenario, dec: &Decoupler) -> Result<Initial, AnalysisE
         InitialCondition::Output(y) => {
             let mut b = [0.0; MAX_ORDER];
             b[..n].copy_from_slice(&y[..n]);
-            let xs = solve_small(o, b, n).ok_or(AnalysisError::SingularAtStart {
+            let xs = solve_small(o, b, n).ok_or_else(|| AnalysisError::SingularAtStart {
                 t: t0,
                 output: s.output.name(),
+                det_rel: dec.det_rel(t0).abs(),
             })?;
             let mut x0 = [0.0; 4];
             for (k, &i) in idx.iter().enumerate() {
@@ -52,20 +53,29 @@ pub fn initial_state(s: &Scenario, dec: &Decoupler) -> Result<Initial, AnalysisE
     }
 }
 
-/// u, w, θ, q on the grid `t` (t[0] = start).
-pub fn integrate_state(
-    model: &LinearModel,
-    x0: &[f64; 4],
-    t: &[f64],
-    t0: f64,
-) -> Result<[Vec<f64>; 4], AnalysisError> {
-    let mut out: [Vec<f64>; 4] = std::array::from_fn(|_| vec![0.0; t.len()]);
-    ode::integrate(state_rhs(model), t0, *x0, t, TOLERANCE, |j, x| {
+/// The exact state on the grid: u, w, θ, q per sample, `None` from the first sample
+/// the integrator could not reach.
+#[derive(Clone, Debug)]
+pub struct StateResponse {
+    pub x: [Vec<Option<f64>>; 4],
+    /// Why the integration stopped before the end of the grid (a blow-up: the step
+    /// size underflowed or the state overflowed), if it did.
+    pub stopped: Option<ode::IntegrationError>,
+}
+
+/// u, w, θ, q on the grid `t` (t[0] = start). A solution that blows up inside the
+/// window keeps its samples up to there: the rest of the solve (roots, clocks,
+/// approximations) does not depend on it, and an absurd slider value should still
+/// show where and how the response leaves every scale.
+pub fn integrate_state(model: &LinearModel, x0: &[f64; 4], t: &[f64], t0: f64) -> StateResponse {
+    let mut x: [Vec<Option<f64>>; 4] = std::array::from_fn(|_| vec![None; t.len()]);
+    let stopped = ode::integrate(state_rhs(model), t0, *x0, t, TOLERANCE, |j, xj| {
         for i in 0..4 {
-            out[i][j] = x[i];
+            x[i][j] = Some(xj[i]);
         }
-    })?;
-    Ok(out)
+    })
+    .err();
+    StateResponse { x, stopped }
 }
 
 /// x' = A(t) x, the right-hand side of the exact and the bridged integrations.

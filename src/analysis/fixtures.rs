@@ -82,3 +82,12 @@ pub fn monic_from_roots(r: &[num_complex::Complex64]) -> Vec<num_complex::Comple
     c.truncate(r.len());
     c
 }
+
+/// The values of a response that must exist at every sample (the exact response of
+/// a scenario that does not blow up).
+pub fn every(v: &[Option<f64>]) -> Vec<f64> {
+    v.iter()
+        .enumerate()
+        .map(|(j, y)| y.unwrap_or_else(|| panic!("no value at sample {j}")))
+        .collect()
+}

@@ -59,14 +59,20 @@ use crate::scenario::Scenario;
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub enum AnalysisError {
     #[error(
-        "the decoupled {output} equation is singular at time.start = {t} (det O = 0): \
-         the output's initial conditions cannot be mapped to the state; start the window after it"
+        "the decoupled {output} equation is singular at time.start = {t}: |det O| is \
+         {det_rel:.1e} of its Hadamard bound (below {limit:.0e}, O is numerically singular), so \
+         the output's initial conditions cannot be mapped to the state; start the window \
+         elsewhere, or give `initial.state` instead",
+        limit = decouple::SINGULAR_REL_DET
     )]
-    SingularAtStart { t: f64, output: &'static str },
+    SingularAtStart {
+        t: f64,
+        output: &'static str,
+        /// |det O| / Hadamard's bound at t ([`Decoupler::det_rel`]).
+        det_rel: f64,
+    },
     #[error("the characteristic roots could not be found at t = {t}")]
     RootsFailed { t: f64 },
-    #[error("exact response: {0}")]
-    Integration(#[from] ode::IntegrationError),
     #[error("the scenario is invalid: {0}")]
     Invalid(String),
 }
@@ -124,10 +130,15 @@ pub fn solve_timed(scenario: &Scenario) -> Result<(Solution, StageTimes), Analys
     let integrals = clocks::integrate(&dec, &samples, &ev, &sol.t);
     lap(2);
     let init = exact::initial_state(scenario, &dec)?;
-    let ex = exact::integrate_state(&scenario.model, &init.x0, &sol.t, grid.start)?;
-    let out_idx = scenario.output.state_index();
-    sol.responses.exact = ex[out_idx].clone();
-    sol.state = ex;
+    let ex = exact::integrate_state(&scenario.model, &init.x0, &sol.t, grid.start);
+    if let Some(e) = &ex.stopped {
+        sol.warnings.push(format!(
+            "the exact response stops at t = {:.6} s, null from there: {e}",
+            e.t()
+        ));
+    }
+    sol.responses.exact = ex.x[scenario.output.state_index()].clone();
+    sol.state = ex.x;
     lap(3);
     approx::fill(&mut sol, &samples, &integrals, &ev, &init.y0, &dec);
     lap(4);

@@ -18,6 +18,17 @@ pub enum IntegrationError {
     TooManySteps { t: f64, steps: usize },
 }
 
+impl IntegrationError {
+    /// Where the integration stopped.
+    pub fn t(&self) -> f64 {
+        match *self {
+            Self::StepSizeUnderflow { t }
+            | Self::NonFinite { t }
+            | Self::TooManySteps { t, .. } => t,
+        }
+    }
+}
+
 /// Tolerances: err_i ≤ atol + rtol·|y_i| per step.
 #[derive(Clone, Copy, Debug)]
 pub struct Tolerance {
@@ -286,6 +297,11 @@ pub fn integrate<const N: usize>(
                         }
                     }
                     yo[i] = acc + y[i];
+                }
+                // the step's end can still be finite where its interpolant overflows
+                // (the stage derivatives of a solution near f64::MAX): stop there
+                if !yo.iter().all(|v| v.is_finite()) {
+                    return Err(IntegrationError::NonFinite { t: out[next] });
                 }
                 sink(next, &yo);
                 next += 1;

@@ -88,7 +88,8 @@ pub struct RootBranch {
 /// (a singular point, a blow-up).
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Responses {
-    pub exact: Vec<f64>,
+    /// The integrated output; `None` from where the integration stopped (a blow-up).
+    pub exact: Vec<Option<f64>>,
     pub frozen: Vec<Option<f64>>,
     pub fast: Vec<Option<f64>>,
     pub composite: Vec<Option<f64>>,
@@ -110,21 +111,26 @@ impl Responses {
     }
 }
 
-/// Relative RMS error of an approximation over the samples where it exists.
-pub fn relative_rms_error(approx: &[Option<f64>], exact: &[f64]) -> Option<f64> {
-    let rms_exact = (exact.iter().map(|y| y * y).sum::<f64>() / exact.len().max(1) as f64).sqrt();
-    let mut s = 0.0;
-    let mut count = 0usize;
-    for (a, y) in approx.iter().zip(exact) {
-        if let Some(a) = a {
-            s += (a - y) * (a - y);
-            count += 1;
-        }
-    }
-    if count == 0 || rms_exact == 0.0 {
+/// Relative RMS error of an approximation: RMS(approx − exact) / RMS(exact), both
+/// over the samples where the two exist (an approximation that is null over part of
+/// the window is judged on the rest, against the same part of the exact response).
+/// The sums are taken in units of the largest |exact|, so that a response near
+/// f64::MAX (a blow-up) does not overflow them; `None` where the ratio is not a
+/// finite number.
+pub fn relative_rms_error(approx: &[Option<f64>], exact: &[Option<f64>]) -> Option<f64> {
+    let scale = exact.iter().flatten().fold(0.0f64, |m, y| m.max(y.abs()));
+    if !(scale > 0.0 && scale.is_finite()) {
         return None;
     }
-    Some((s / count as f64).sqrt() / rms_exact)
+    let (mut d2, mut e2) = (0.0, 0.0);
+    for (a, y) in approx.iter().zip(exact) {
+        if let (Some(a), Some(y)) = (a, y) {
+            let (a, y) = (a / scale, y / scale);
+            d2 += (a - y) * (a - y);
+            e2 += y * y;
+        }
+    }
+    Some((d2 / e2).sqrt()).filter(|e| e.is_finite())
 }
 
 /// Everything computed for one scenario.
@@ -149,7 +155,7 @@ pub struct Solution {
     pub c_fast: Vec<C64>,
     pub responses: Responses,
     /// Exact physical state u, w, θ, q.
-    pub state: [Vec<f64>; 4],
+    pub state: [Vec<Option<f64>>; 4],
     pub transition_points: Vec<TransitionPoint>,
     pub singular_points: Vec<SingularPoint>,
     /// Zeros of the discriminant in complex t (0 < Im t* ≤ 3 s), by Re t*.
@@ -223,5 +229,30 @@ impl Solution {
             y += c[j] * amp_t[j]? * (tau_t[j]? - tau_i[j]?).exp();
         }
         y.re.is_finite().then_some(y.re)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// RMS of the differences where both exist (0.1 here) over RMS(exact) there (1,
+    /// not the 10/13 of all four samples), the same for a response near f64::MAX
+    /// (unscaled, its squares overflow to a NaN), and `None` where nothing can be
+    /// compared.
+    #[test]
+    fn relative_rms_error_is_scale_free_and_never_nan() {
+        let exact = [Some(1.0), Some(-1.0), Some(3.0), Some(-1.0)];
+        let approx = [Some(1.1), Some(-0.9), None, Some(-1.1)];
+        let e = relative_rms_error(&approx, &exact).unwrap();
+        assert!((e - 0.1).abs() < 1e-14, "{e}");
+        let big = 1e300;
+        let exact_big = exact.map(|y| y.map(|y| y * big));
+        let approx_big = approx.map(|y| y.map(|y| y * big));
+        let e_big = relative_rms_error(&approx_big, &exact_big).unwrap();
+        assert!((e_big - 0.1).abs() < 1e-14, "{e_big}");
+        assert_eq!(relative_rms_error(&[None; 4], &exact), None);
+        assert_eq!(relative_rms_error(&approx, &[None; 4]), None);
+        assert_eq!(relative_rms_error(&approx, &[Some(0.0); 4]), None);
     }
 }

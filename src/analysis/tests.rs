@@ -10,7 +10,7 @@
 //! - `CONSTANT_REL` 1e-9: for constant coefficients every approximation is exact; the
 //!   residue is the integrator's error.
 
-use super::fixtures::{scenario, shipped};
+use super::fixtures::{every, scenario, shipped};
 use super::*;
 use crate::model::{Derivative, Derivatives, Dof, Output, Rational, VelocityLaw};
 use crate::scenario::{InitialCondition, Scenario};
@@ -59,7 +59,7 @@ fn eq_4_10_exact_and_composite_equal_eq_4_14() {
         .iter()
         .map(|&t| (-t + (2.0 / eps) * (1.0 + eps * t).ln()).exp())
         .collect();
-    assert!(max_rel(&sol.responses.exact, &exact) < EXACT_REL);
+    assert!(max_rel(&every(&sol.responses.exact), &exact) < EXACT_REL);
     for (name, approx) in [
         ("fast", &sol.responses.fast),
         ("composite", &sol.responses.composite),
@@ -100,10 +100,10 @@ fn eq_4_21_two_dof_w() {
         .iter()
         .map(|&t| (-0.7 * t).exp() * (1.0 + 0.1 * t).powi(6))
         .collect();
-    assert!(max_rel(&sol.responses.exact, &exact) < EXACT_REL);
+    assert!(max_rel(&every(&sol.responses.exact), &exact) < EXACT_REL);
     let comp: Vec<f64> = sol.responses.composite.iter().map(|x| x.unwrap()).collect();
     assert!(max_rel(&comp, &exact) < EXACT_REL);
-    let w: Vec<f64> = sol.state[1].clone();
+    let w: Vec<f64> = every(&sol.state[1]);
     assert!(max_rel(&w, &exact) < EXACT_REL, "state.w is the plunge");
 }
 
@@ -134,7 +134,7 @@ fn constant_coefficients_every_approximation_is_exact() {
             InitialCondition::Output(vec![0.3, -0.1, 0.05, 0.02]),
         );
         let sol = solve(&s).expect("solves");
-        let ex = &sol.responses.exact;
+        let ex = &every(&sol.responses.exact);
         for (name, approx) in sol.responses.approximations() {
             let a: Vec<f64> = approx.iter().map(|x| x.expect("finite")).collect();
             let e = max_rel(&a, ex);
@@ -154,11 +154,12 @@ fn constant_coefficients_exact_response_matches_matrix_exponential() {
     for (j, &t) in sol.t.iter().enumerate().step_by(50) {
         let want = (m * t).exp() * x;
         for i in 0..4 {
-            let scale = sol.state[i].iter().fold(0.0f64, |q, v| q.max(v.abs()));
+            let x = every(&sol.state[i]);
+            let scale = x.iter().fold(0.0f64, |q, v| q.max(v.abs()));
             assert!(
-                (sol.state[i][j] - want[i]).abs() <= EXACT_REL * scale,
+                (x[j] - want[i]).abs() <= EXACT_REL * scale,
                 "state {i} at t={t}: {} vs {}",
-                sol.state[i][j],
+                x[j],
                 want[i]
             );
         }
@@ -205,7 +206,7 @@ fn scalar_equation_integrated_alone_reproduces_the_state_space_output() {
             |j, z| y[j] = z[0],
         )
         .expect("integrates");
-        let e = max_rel(&y, &sol.responses.exact);
+        let e = max_rel(&y, &every(&sol.responses.exact));
         assert!(e < 1e-7, "{name}: scalar vs state space {e}");
     }
 }
@@ -443,9 +444,28 @@ fn singular_start_is_a_clear_error() {
     let mut s = shipped("table1-3dof-u-mw1");
     s.time.start = 0.0;
     match solve(&s) {
-        Err(AnalysisError::SingularAtStart { t, .. }) => assert_eq!(t, 0.0),
+        Err(e @ AnalysisError::SingularAtStart { t, det_rel, .. }) => {
+            assert_eq!(t, 0.0);
+            // M_w = 0 at V = 0: det O vanishes there exactly, and the message says how
+            // singular O is and what to do instead
+            assert!(det_rel < decouple::SINGULAR_REL_DET, "det_rel {det_rel}");
+            let m = e.to_string();
+            assert!(
+                m.contains("Hadamard bound") && m.contains("initial.state"),
+                "{m}"
+            );
+        }
         other => panic!("expected SingularAtStart, got {other:?}"),
     }
+    // the state form needs no O⁻¹: the same start solves, without approximations
+    s.initial = InitialCondition::State([0.0, 1.0, 0.0, 0.0]);
+    let sol = solve(&s).expect("the state form solves from a singular start");
+    assert!(every(&sol.responses.exact).iter().all(|y| y.is_finite()));
+    assert!(
+        sol.warnings.iter().any(|w| w.contains("time.start")),
+        "{:?}",
+        sol.warnings
+    );
 }
 
 #[test]
@@ -474,10 +494,67 @@ fn impulse_response_follows_the_exact_one() {
     let approx: Vec<Option<f64>> = (0..obs.len())
         .map(|j| sol.impulse_response(i, i + j))
         .collect();
+    let exact: Vec<Option<f64>> = exact.into_iter().map(Some).collect();
     let e = relative_rms_error(&approx, &exact).expect("finite");
     assert!(e < 0.05, "impulse response RMS error {e}");
     assert!(
         sol.impulse_response(i, i - 1).is_none(),
         "nothing before the impulse"
     );
+}
+
+/// An exact response that overflows inside the window: w' = 30 w, w = e^{30 t}, leaves
+/// f64 at t = ln(f64::MAX)/30 ≈ 23.66 s. The solve still succeeds; the exact response
+/// is e^{30 t} (to the integrator's 1e-8) up to where the integration stopped, null
+/// from there on, and a warning says where.
+#[test]
+fn an_exact_response_that_blows_up_stops_with_a_warning() {
+    let mut d = Derivatives::default();
+    d.set(Derivative::Zw, Rational::constant(30.0));
+    let s = scenario(
+        Dof::Two,
+        Output::W,
+        VelocityLaw::Linear {
+            v0: 10.0,
+            accel: 1.0,
+        },
+        d,
+        (0.0, 40.0, 801),
+        InitialCondition::Output(vec![1.0]),
+    );
+    let sol = solve(&s).expect("a blow-up is not an error");
+    let ex = &sol.responses.exact;
+    let reached = ex.iter().take_while(|y| y.is_some()).count();
+    assert!(
+        ex[reached..].iter().all(Option::is_none),
+        "null only from the stop on"
+    );
+    let t_overflow = f64::MAX.ln() / 30.0;
+    let (t_last, t_null) = (sol.t[reached - 1], sol.t[reached]);
+    assert!(
+        t_last < t_overflow && t_null > 20.0,
+        "stopped between {t_last} and {t_null}"
+    );
+    for (y, &t) in ex.iter().zip(&sol.t).take(reached) {
+        let want = (30.0 * t).exp();
+        assert!(
+            (y.unwrap() - want).abs() <= 1e-8 * want,
+            "t = {t}: {y:?} vs {want}"
+        );
+    }
+    let warning = sol
+        .warnings
+        .iter()
+        .find(|w| w.contains("exact response stops at t = "))
+        .unwrap_or_else(|| panic!("no warning in {:?}", sol.warnings));
+    let t_stop: f64 = warning["the exact response stops at t = ".len()..]
+        .split(' ')
+        .next()
+        .and_then(|x| x.parse().ok())
+        .expect("the warning gives the time");
+    assert!(t_last <= t_stop && t_stop <= t_null, "{warning}");
+    // the export writes null there, and the state stops with the output
+    let v = crate::export::to_json(&sol);
+    assert!(v["responses"]["exact"][reached].is_null());
+    assert!(v["state"]["w"][reached].is_null() && v["state"]["w"][reached - 1].is_number());
 }

@@ -98,14 +98,14 @@ pub fn to_csv(sol: &Solution) -> String {
         let mut row = vec![
             plain(&sol.t),
             plain(&sol.velocity),
-            plain(&r.exact),
+            cell(&r.exact),
             cell(&r.frozen),
             cell(&r.fast),
             cell(&r.composite),
             cell(&r.composite_gamma1),
         ];
         for s in &sol.state {
-            row.push(plain(s));
+            row.push(cell(s));
         }
         let roots = sol.roots.get(j).and_then(|r| r.as_ref());
         for i in 0..n {

@@ -492,10 +492,17 @@ pub fn aircraft_view(ui: &mut Ui, f: &Frame) {
     let p = ui.painter_at(rect);
     p.rect_filled(rect, 2.0, Color32::from_rgb(24, 34, 48));
     let sol = f.sol;
-    let [u, w, theta, _q] = &sol.state;
-    if u.is_empty() || sol.t.len() != u.len() {
+    // the samples the exact integration reached (all of them unless it blew up)
+    let reached = sol.state[0].iter().take_while(|v| v.is_some()).count();
+    if reached == 0 || sol.t.len() != sol.state[0].len() {
         return;
     }
+    let [u, w, theta, _q] = sol.state.each_ref().map(|s| {
+        s[..reached]
+            .iter()
+            .map(|v| v.unwrap_or(0.0))
+            .collect::<Vec<f64>>()
+    });
     // Displacements x = ∫u dt, z = ∫w dt (trapezoid), scaled to fit the panel.
     let mut x = vec![0.0; u.len()];
     let mut z = vec![0.0; u.len()];

@@ -185,7 +185,7 @@ pub fn overlay_pinned(fig: &mut Figure, pinned: &Solution, view: View) {
                 .t
                 .iter()
                 .zip(&pinned.responses.exact)
-                .map(|(&t, &y)| [t, y])
+                .map(|(&t, &y)| [t, y.unwrap_or(f64::NAN)])
                 .collect();
             plot.lines.insert(
                 0,

@@ -63,8 +63,8 @@ fn decorate(plot: &mut Plot2D, sol: &Solution, opts: &ViewOptions) {
     plot.cursor_x = opts.cursor_t;
 }
 
-fn max_abs(v: &[f64]) -> f64 {
-    v.iter().fold(
+fn max_abs(v: &[Option<f64>]) -> f64 {
+    v.iter().flatten().fold(
         0.0f64,
         |m, x| if x.is_finite() { m.max(x.abs()) } else { m },
     )
@@ -114,7 +114,7 @@ pub fn response_panels(
             .label(err_label("composite, γ = 1", &r.composite_gamma1)),
     );
     out.lines.push(
-        LineSeries::new(series(t, r.exact.iter().map(|&v| Some(v))), Style::EXACT)
+        LineSeries::new(series(t, r.exact.iter().copied()), Style::EXACT)
             .width(2.2)
             .label("exact (numerical integral)"),
     );
@@ -140,7 +140,14 @@ pub fn response_panels(
         ..Default::default()
     };
     decorate(&mut err, sol, opts);
-    let diff = |a: &[Option<f64>]| series(t, a.iter().zip(&r.exact).map(|(a, e)| a.map(|a| a - e)));
+    let diff = |a: &[Option<f64>]| {
+        series(
+            t,
+            a.iter()
+                .zip(&r.exact)
+                .map(|(a, e)| Some(a.as_ref()? - e.as_ref()?)),
+        )
+    };
     err.lines.push(
         LineSeries::new(diff(&r.frozen), Style::FROZEN)
             .dash(&Style::FROZEN_DASH)
@@ -196,21 +203,15 @@ pub fn response_panels(
     };
     decorate(&mut uw, sol, opts);
     uw.lines.push(
-        LineSeries::new(
-            series(t, sol.state[0].iter().map(|&v| Some(v))),
-            Color::PALETTE[0],
-        )
-        .width(1.8)
-        .label("u"),
+        LineSeries::new(series(t, sol.state[0].iter().copied()), Color::PALETTE[0])
+            .width(1.8)
+            .label("u"),
     );
     uw.lines.push(
-        LineSeries::new(
-            series(t, sol.state[1].iter().map(|&v| Some(v))),
-            Color::PALETTE[1],
-        )
-        .width(1.8)
-        .dash(&[6.0, 3.0])
-        .label("w"),
+        LineSeries::new(series(t, sol.state[1].iter().copied()), Color::PALETTE[1])
+            .width(1.8)
+            .dash(&[6.0, 3.0])
+            .label("w"),
     );
     let mut th = Plot2D {
         title: "Exact state: pitch θ".into(),
@@ -220,12 +221,9 @@ pub fn response_panels(
     };
     decorate(&mut th, sol, opts);
     th.lines.push(
-        LineSeries::new(
-            series(t, sol.state[2].iter().map(|&v| Some(v))),
-            Color::PALETTE[2],
-        )
-        .width(1.8)
-        .label("θ"),
+        LineSeries::new(series(t, sol.state[2].iter().copied()), Color::PALETTE[2])
+            .width(1.8)
+            .label("θ"),
     );
     let mut v = Plot2D {
         title: "Trim velocity schedule V(t)".into(),

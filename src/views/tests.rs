@@ -59,7 +59,12 @@ fn response_view_has_a_legend_entry_for_every_curve_and_exact_range() {
     }
     // the vertical range comes from the exact response, not the frozen blow-up
     let (lo, hi) = p.y_axis.range.unwrap();
-    let m = s.responses.exact.iter().fold(0.0f64, |a, b| a.max(b.abs()));
+    let m = s
+        .responses
+        .exact
+        .iter()
+        .flatten()
+        .fold(0.0f64, |a, b| a.max(b.abs()));
     assert!((hi - 1.3 * m).abs() < 1e-12 && (lo + 1.3 * m).abs() < 1e-12);
 }
 

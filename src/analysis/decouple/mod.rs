@@ -367,7 +367,8 @@ impl<'m> Decoupler<'m> {
 }
 
 /// Solves the n×n real system m x = b (values only), or `None` if singular by the
-/// decoupling's own test (|det m| below [`SINGULAR_REL_DET`] of Hadamard's bound),
+/// decoupling's own test (|det m| below [`SINGULAR_REL_DET`] of Hadamard's bound, the
+/// product of the row norms),
 /// so that O(t) is singular here exactly where [`Decoupler::at`] reports it. The
 /// elimination is [`solve_first_order`]'s with zero first-order parts: one pivoting
 /// solver for the crate (this one runs once per solve and per bridge window).
@@ -383,7 +384,9 @@ pub fn solve_small(
         let m0: [[f64; NO]; NO] = std::array::from_fn(|i| std::array::from_fn(|j| m[i][j]));
         let b0: [f64; NO] = std::array::from_fn(|i| b[i]);
         let (x, x1, det) = solve_first_order(m0, [[0.0; NO]; NO], b0, [0.0; NO]);
-        let hadamard = Decoupler::hadamard2::<NO>(|j, k| m0[j][k] * m0[j][k]).sqrt();
+        // the bound over the rows of m (the c_k when m is O), as the decoupling takes
+        // it over the columns of its Oᵀ: one measure of how singular O is
+        let hadamard = Decoupler::hadamard2::<NO>(|j, k| m0[k][j] * m0[k][j]).sqrt();
         // the decoupling's own test and padding (the first-order part is zero)
         Decoupler::finish(x, x1, det, hadamard, 0.0)
             .ok()

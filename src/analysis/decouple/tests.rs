@@ -326,4 +326,17 @@ fn solve_small_against_nalgebra_and_its_singular_test() {
     // the same nudge at 1e-9 is regular again
     s[3][0] = m[1][0] + 1e-9;
     assert!(solve_small(s, b, 4).is_some());
+    // the bound is over the rows, as the decoupling's over the rows c_k of O: here
+    // det / Π‖row‖ = 1e-6 (regular) while det / Π‖column‖ = 1e-14 (the column
+    // bound refused the start of a stiff 3-DOF u scenario whose O the decoupling
+    // had accepted)
+    let mut m2 = [[0.0; MAX_ORDER]; MAX_ORDER];
+    m2[0][0] = 1.0;
+    m2[0][1] = 1e6;
+    m2[1][1] = 1e-8;
+    let x = solve_small(m2, [3.0, 2e-8, 0.0, 0.0], 2).expect("regular by the row bound");
+    assert!(
+        (x[1] - 2.0).abs() <= 1e-15 && (x[0] - (3.0 - 2e6)).abs() <= 1e-14 * 2e6,
+        "{x:?}"
+    );
 }
