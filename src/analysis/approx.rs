@@ -140,6 +140,7 @@ pub fn fill(
     // the first sample where each sum had every term but overflowed (fast, composite,
     // γ = 1), for the warning that says why the rest is null
     let mut overflow: [Option<f64>; 3] = [None; 3];
+    let mut missing = [Missing::default(); 3];
     let mut fin = |which: usize, ok: bool, y: f64, t: f64| {
         if ok && !y.is_finite() && overflow[which].is_none() {
             overflow[which] = Some(t);
@@ -159,6 +160,8 @@ pub fn fill(
         }
         let (mut yf, mut yc, mut yg) = (0.0, 0.0, 0.0);
         let (mut okf, mut okc, mut okg) = (has_f, has_c, has_c);
+        // the first branch whose clock, amplitude or Ln F_k is missing, per sum
+        let mut cause: [Option<(usize, &'static str)>; 3] = [None; 3];
         let tau_row = &ig.tau[j];
         let lf_row = &ig.ln_fk[j];
         let amp_row = &sol.amplitudes[j];
@@ -170,6 +173,9 @@ pub fn fill(
             }
             let Some(tau) = tau_row[i] else {
                 (okf, okc, okg) = (false, false, false);
+                for c in cause.iter_mut() {
+                    c.get_or_insert((i, "clock τ"));
+                }
                 continue;
             };
             // e^τ once, for all three: composite = c A e^τ, γ = 1: c e^τ e^{−½ Ln F_k}
@@ -177,11 +183,25 @@ pub fn fill(
             yf += w * (cf[i] * e_tau).re;
             match amp_row[i] {
                 Some(a) => yc += w * (cc[i] * a * e_tau).re,
-                None => okc = false,
+                None => {
+                    okc = false;
+                    cause[1].get_or_insert((i, "amplitude"));
+                }
             }
             match (lf_row[i], fk_row) {
                 (Some(lf), Some(p)) => yg += w * (cc[i] * e_tau * inv_sqrt_fk(p[i].fk, lf)).re,
-                _ => okg = false,
+                _ => {
+                    okg = false;
+                    cause[2].get_or_insert((i, "Ln ∂F/∂k"));
+                }
+            }
+        }
+        for (which, ok) in [(0, okf), (1, okc), (2, okg)] {
+            if let (false, true, Some((i, what))) = (ok, [has_f, has_c, has_c][which], cause[which])
+            {
+                let m = &mut missing[which];
+                m.count += 1;
+                m.first.get_or_insert((tj, i, what));
             }
         }
         fast.push(fin(0, okf, yf, tj));
@@ -194,6 +214,19 @@ pub fn fill(
         .is_some_and(|y| y.is_some())
         .then(|| frozen.iter().position(|y| y.is_none()).map(|j| sol.t[j]))
         .flatten();
+    for (name, m) in ["fast", "composite", "composite_gamma1"]
+        .iter()
+        .zip(missing)
+    {
+        if let Some((t, i, what)) = m.first {
+            let count = m.count;
+            sol.warnings.push(format!(
+                "the {name} approximation is null at {count} samples from t = {t:.6} s: the \
+                 {what} of branch {i} could not be carried there (through the singular and \
+                 transition points before it)"
+            ));
+        }
+    }
     for (name, t) in [
         ("frozen", frozen_overflow),
         ("fast", overflow[0]),
@@ -211,6 +244,16 @@ pub fn fill(
     sol.responses.fast = fast;
     sol.responses.composite = comp;
     sol.responses.composite_gamma1 = g1;
+}
+
+/// Samples where a sum (fast, composite, γ = 1) lacks a term for another reason than
+/// a singular point or an overflow — a clock or amplitude that could not be carried
+/// through the events before it — for the warning that says so.
+#[derive(Clone, Copy, Default)]
+struct Missing {
+    count: usize,
+    /// The first such sample: (t, branch, what is missing).
+    first: Option<(f64, usize, &'static str)>,
 }
 
 /// e^{−½ Ln F_k} for the continued logarithm `ln_fk` of `fk`, without exp or trig:

@@ -558,3 +558,77 @@ fn an_exact_response_that_blows_up_stops_with_a_warning() {
     assert!(v["responses"]["exact"][reached].is_null());
     assert!(v["state"]["w"][reached].is_null() && v["state"]["w"][reached - 1].is_number());
 }
+
+/// A transition in 0.1 s (V = 150 tanh(t / 0.05)): three transition points and a
+/// singular point within 0.25 s, and the composite's amplitude of one branch cannot
+/// be carried past them. The composite is then null for the rest of the window —
+/// which a warning must say, with where and why (it used to be silent). The shipped
+/// cases, whose only nulls are next to singular points, get no such warning.
+#[test]
+fn an_approximation_null_past_the_events_says_so() {
+    use Derivative::*;
+    let mut d = Derivatives::default();
+    for (k, num) in [
+        (Xu, vec![-0.2]),
+        (Zw, vec![-0.1, -0.004]),
+        (Mq, vec![-0.1, -0.0034]),
+        (Mu, vec![0.015, -0.0001]),
+        (Mw, vec![-0.005, 0.0, -6.6667e-7]),
+    ] {
+        d.set(k, Rational::polynomial(num));
+    }
+    d.set(
+        Zu,
+        Rational {
+            num: vec![0.0, -0.25],
+            den: vec![10.0, 1.0],
+        },
+    );
+    let s = scenario(
+        Dof::Three,
+        Output::Theta,
+        VelocityLaw::Tanh {
+            v0: 0.0,
+            v1: 150.0,
+            t_scale: 0.05,
+        },
+        d,
+        (0.0, 30.0, 2001),
+        InitialCondition::State([0.0, 0.0, 0.01, 0.0]),
+    );
+    let sol = solve(&s).expect("solves");
+    let nulls = sol
+        .responses
+        .composite
+        .iter()
+        .filter(|y| y.is_none())
+        .count();
+    assert!(
+        nulls > 1000,
+        "the case no longer shows the problem ({nulls} nulls)"
+    );
+    let w = sol
+        .warnings
+        .iter()
+        .find(|w| w.starts_with("the composite approximation is null at"))
+        .unwrap_or_else(|| panic!("no warning in {:?}", sol.warnings));
+    assert!(
+        w.contains("amplitude of branch") && w.contains(" s: "),
+        "{w}"
+    );
+    for name in [
+        "table1-2dof-u",
+        "table1-3dof-u-mw1",
+        "table1-3dof-theta-mw1",
+        "table1-3dof-u-mw1-caption20",
+    ] {
+        let sol = solve(&shipped(name)).expect("solves");
+        assert!(
+            !sol.warnings
+                .iter()
+                .any(|w| w.contains("could not be carried")),
+            "{name}: {:?}",
+            sol.warnings
+        );
+    }
+}
