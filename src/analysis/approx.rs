@@ -137,16 +137,9 @@ pub fn fill(
     let mut fast = Vec::with_capacity(len);
     let mut comp = Vec::with_capacity(len);
     let mut g1 = Vec::with_capacity(len);
-    // the first sample where each sum had every term but overflowed (fast, composite,
-    // γ = 1), for the warning that says why the rest is null
-    let mut overflow: [Option<f64>; 3] = [None; 3];
-    let mut missing = [Missing::default(); 3];
-    let mut fin = |which: usize, ok: bool, y: f64, t: f64| {
-        if ok && !y.is_finite() && overflow[which].is_none() {
-            overflow[which] = Some(t);
-        }
-        (ok && y.is_finite()).then_some(y)
-    };
+    // why each sum (fast, composite, γ = 1) is null where it is, for the warnings
+    let mut logs = [NullLog::default(); 3];
+    let available = [has_f, has_c, has_c];
     for j in 0..len {
         let tj = sol.t[j];
         if singular
@@ -158,10 +151,9 @@ pub fn fill(
             g1.push(None);
             continue;
         }
-        let (mut yf, mut yc, mut yg) = (0.0, 0.0, 0.0);
-        let (mut okf, mut okc, mut okg) = (has_f, has_c, has_c);
-        // the first branch whose clock, amplitude or Ln F_k is missing, per sum
-        let mut cause: [Option<(usize, &'static str)>; 3] = [None; 3];
+        let mut y = [0.0; 3];
+        // per sum, the first branch whose clock, amplitude or Ln F_k is missing
+        let mut lack: [Option<(usize, &'static str)>; 3] = [None; 3];
         let tau_row = &ig.tau[j];
         let lf_row = &ig.ln_fk[j];
         let amp_row = &sol.amplitudes[j];
@@ -172,41 +164,28 @@ pub fn fill(
                 continue;
             }
             let Some(tau) = tau_row[i] else {
-                (okf, okc, okg) = (false, false, false);
-                for c in cause.iter_mut() {
-                    c.get_or_insert((i, "clock τ"));
+                for l in lack.iter_mut() {
+                    l.get_or_insert((i, "clock τ"));
                 }
                 continue;
             };
             // e^τ once, for all three: composite = c A e^τ, γ = 1: c e^τ e^{−½ Ln F_k}
             let e_tau = exp_c(tau);
-            yf += w * (cf[i] * e_tau).re;
+            y[0] += w * (cf[i] * e_tau).re;
             match amp_row[i] {
-                Some(a) => yc += w * (cc[i] * a * e_tau).re,
-                None => {
-                    okc = false;
-                    cause[1].get_or_insert((i, "amplitude"));
-                }
+                Some(a) => y[1] += w * (cc[i] * a * e_tau).re,
+                None => _ = lack[1].get_or_insert((i, "amplitude")),
             }
             match (lf_row[i], fk_row) {
-                (Some(lf), Some(p)) => yg += w * (cc[i] * e_tau * inv_sqrt_fk(p[i].fk, lf)).re,
-                _ => {
-                    okg = false;
-                    cause[2].get_or_insert((i, "Ln ∂F/∂k"));
-                }
+                (Some(lf), Some(p)) => y[2] += w * (cc[i] * e_tau * inv_sqrt_fk(p[i].fk, lf)).re,
+                _ => _ = lack[2].get_or_insert((i, "Ln ∂F/∂k")),
             }
         }
-        for (which, ok) in [(0, okf), (1, okc), (2, okg)] {
-            if let (false, true, Some((i, what))) = (ok, [has_f, has_c, has_c][which], cause[which])
-            {
-                let m = &mut missing[which];
-                m.count += 1;
-                m.first.get_or_insert((tj, i, what));
-            }
-        }
-        fast.push(fin(0, okf, yf, tj));
-        comp.push(fin(1, okc, yc, tj));
-        g1.push(fin(2, okg, yg, tj));
+        let v: [Option<f64>; 3] =
+            std::array::from_fn(|k| logs[k].value(tj, available[k], lack[k], y[k]));
+        fast.push(v[0]);
+        comp.push(v[1]);
+        g1.push(v[2]);
     }
     let frozen = &sol.responses.frozen;
     let frozen_overflow = frozen
@@ -214,25 +193,20 @@ pub fn fill(
         .is_some_and(|y| y.is_some())
         .then(|| frozen.iter().position(|y| y.is_none()).map(|j| sol.t[j]))
         .flatten();
-    for (name, m) in ["fast", "composite", "composite_gamma1"]
-        .iter()
-        .zip(missing)
-    {
-        if let Some((t, i, what)) = m.first {
-            let count = m.count;
+    const SUMS: [&str; 3] = ["fast", "composite", "composite_gamma1"];
+    for (name, log) in SUMS.iter().zip(&logs) {
+        if let Some((t, i, what)) = log.first_missing {
             sol.warnings.push(format!(
-                "the {name} approximation is null at {count} samples from t = {t:.6} s: the \
+                "the {name} approximation is null at {} samples from t = {t:.6} s: the \
                  {what} of branch {i} could not be carried there (through the singular and \
-                 transition points before it)"
+                 transition points before it)",
+                log.missing
             ));
         }
     }
-    for (name, t) in [
-        ("frozen", frozen_overflow),
-        ("fast", overflow[0]),
-        ("composite", overflow[1]),
-        ("composite_gamma1", overflow[2]),
-    ] {
+    let overflows = std::iter::once(("frozen", frozen_overflow))
+        .chain(SUMS.iter().copied().zip(logs.iter().map(|l| l.overflow)));
+    for (name, t) in overflows {
         if let Some(t) = t {
             sol.warnings.push(format!(
                 "the {name} approximation overflows at t = {t:.6} s (null where it does)"
@@ -246,14 +220,43 @@ pub fn fill(
     sol.responses.composite_gamma1 = g1;
 }
 
-/// Samples where a sum (fast, composite, γ = 1) lacks a term for another reason than
-/// a singular point or an overflow — a clock or amplitude that could not be carried
-/// through the events before it — for the warning that says so.
+/// Why one sum (fast, composite, γ = 1) is null where it is, for the warnings that
+/// say so (nulls next to a singular point are expected and not logged).
 #[derive(Clone, Copy, Default)]
-struct Missing {
-    count: usize,
-    /// The first such sample: (t, branch, what is missing).
-    first: Option<(f64, usize, &'static str)>,
+struct NullLog {
+    /// The first sample where the sum had every term but overflowed.
+    overflow: Option<f64>,
+    /// Samples where a term was missing — a clock or amplitude that could not be
+    /// carried through the events before it —
+    missing: usize,
+    /// and the first of them: (t, branch, what is missing).
+    first_missing: Option<(f64, usize, &'static str)>,
+}
+
+impl NullLog {
+    /// The sum `y` at t, or `None`, logged: `available` when its c_i are fixed, `lack`
+    /// the first missing term.
+    fn value(
+        &mut self,
+        t: f64,
+        available: bool,
+        lack: Option<(usize, &'static str)>,
+        y: f64,
+    ) -> Option<f64> {
+        if !available {
+            return None;
+        }
+        if let Some((i, what)) = lack {
+            self.missing += 1;
+            self.first_missing.get_or_insert((t, i, what));
+            return None;
+        }
+        if !y.is_finite() {
+            self.overflow.get_or_insert(t);
+            return None;
+        }
+        Some(y)
+    }
 }
 
 /// e^{−½ Ln F_k} for the continued logarithm `ln_fk` of `fk`, without exp or trig:

@@ -372,8 +372,9 @@ const CLOSE2: f64 = 1e-14;
 /// step takes that to rounding), which saves the iteration that would only confirm
 /// convergence — or right after that small step when the error it leaves,
 /// ≈ ½|p''/p'| step², is already below rounding (on the 3-DOF u grid, from the
-/// Adams–Bashforth predictions of [`super::samples`]: 1.1 evaluations a root). A real start is iterated in real arithmetic, so
-/// its root is exactly real. `None` if any does not converge in 8 steps.
+/// Adams–Bashforth predictions of [`super::samples`]: 1.1 evaluations a root). A real
+/// start is iterated in real arithmetic, so its root is exactly real. `None` if any
+/// does not converge in 8 steps.
 #[inline]
 fn polish_all<const N: usize>(
     a: &[f64],

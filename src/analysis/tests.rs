@@ -616,6 +616,20 @@ fn an_approximation_null_past_the_events_says_so() {
         w.contains("amplitude of branch") && w.contains(" s: "),
         "{w}"
     );
+    // its count: the nulls other than those next to the singular point (expected
+    // there, and not the warning's), counted here from the response itself
+    let h = sol.t[1] - sol.t[0];
+    let ts = sol.singular_points[0].t;
+    let unexplained = sol
+        .t
+        .iter()
+        .zip(&sol.responses.composite)
+        .filter(|(t, y)| y.is_none() && (*t - ts).abs() >= approx::SINGULAR_NULL_STEPS * h)
+        .count();
+    assert!(
+        w.contains(&format!("null at {unexplained} samples from")),
+        "{w}"
+    );
     for name in [
         "table1-2dof-u",
         "table1-3dof-u-mw1",

@@ -497,19 +497,16 @@ pub fn aircraft_view(ui: &mut Ui, f: &Frame) {
     if reached == 0 || sol.t.len() != sol.state[0].len() {
         return;
     }
-    let [u, w, theta, _q] = sol.state.each_ref().map(|s| {
-        s[..reached]
-            .iter()
-            .map(|v| v.unwrap_or(0.0))
-            .collect::<Vec<f64>>()
-    });
+    let [u, w, theta, _q] = &sol.state;
+    // a state component at a sample below `reached` (where every one is Some)
+    let at = |x: &[Option<f64>], j: usize| x[j].unwrap_or(0.0);
     // Displacements x = ∫u dt, z = ∫w dt (trapezoid), scaled to fit the panel.
-    let mut x = vec![0.0; u.len()];
-    let mut z = vec![0.0; u.len()];
-    for j in 1..u.len() {
+    let mut x = vec![0.0; reached];
+    let mut z = vec![0.0; reached];
+    for j in 1..reached {
         let dt = sol.t[j] - sol.t[j - 1];
-        x[j] = x[j - 1] + 0.5 * (u[j] + u[j - 1]) * dt;
-        z[j] = z[j - 1] + 0.5 * (w[j] + w[j - 1]) * dt;
+        x[j] = x[j - 1] + 0.5 * (at(u, j) + at(u, j - 1)) * dt;
+        z[j] = z[j - 1] + 0.5 * (at(w, j) + at(w, j - 1)) * dt;
     }
     let max_d = x
         .iter()
@@ -517,14 +514,17 @@ pub fn aircraft_view(ui: &mut Ui, f: &Frame) {
         .fold(0.0f64, |m, v| m.max(v.abs()))
         .max(1e-9);
     let d_scale = (rect.width().min(rect.height()) as f64 * 0.3) / max_d;
-    let max_th = theta.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    let max_th = theta[..reached]
+        .iter()
+        .flatten()
+        .fold(0.0f64, |m, v| m.max(v.abs()));
     // Pitch drawn so that the largest |θ| shows as about 25°.
     let th_gain = if max_th > 0.0 {
         (0.45 / max_th).clamp(0.02, 50.0)
     } else {
         1.0
     };
-    let j = f.idx.min(u.len() - 1);
+    let j = f.idx.min(reached - 1);
     let pos =
         |j: usize| rect.center() + Vec2::new((x[j] * d_scale) as f32, (z[j] * d_scale) as f32);
     // Trail of the path so far.
@@ -540,7 +540,7 @@ pub fn aircraft_view(ui: &mut Ui, f: &Frame) {
         ));
     }
     let c = pos(j);
-    let th = (theta[j] * th_gain) as f32;
+    let th = (at(theta, j) * th_gain) as f32;
     let v = sol.velocity.get(j).copied().unwrap_or(0.0);
     let v_max = sol.velocity.iter().fold(1e-9f64, |m, v| m.max(v.abs()));
     let tilt = (std::f64::consts::FRAC_PI_2 * (1.0 - (v / v_max).clamp(0.0, 1.0))) as f32;
@@ -601,10 +601,10 @@ pub fn aircraft_view(ui: &mut Ui, f: &Frame) {
             "t = {:.2} s   V = {v:.1} ft/s   wing tilt ≈ {:.0}°\nθ = {:.4} rad{}   u = {:.3}  w = {:.3} ft/s",
             f.t,
             tilt.to_degrees(),
-            theta[j],
+            at(theta, j),
             if (th_gain - 1.0).abs() > 1e-3 { format!(" (drawn ×{th_gain:.1})") } else { String::new() },
-            u[j],
-            w[j],
+            at(u, j),
+            at(w, j),
         ),
         FontId::proportional(11.0),
         weak,

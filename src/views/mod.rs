@@ -181,12 +181,7 @@ pub fn overlay_pinned(fig: &mut Figure, pinned: &Solution, view: View) {
             }
         }
         View::Response => {
-            let pts = pinned
-                .t
-                .iter()
-                .zip(&pinned.responses.exact)
-                .map(|(&t, &y)| [t, y.unwrap_or(f64::NAN)])
-                .collect();
+            let pts = response::series(&pinned.t, pinned.responses.exact.iter().copied());
             plot.lines.insert(
                 0,
                 LineSeries::new(pts, grey)

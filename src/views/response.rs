@@ -13,7 +13,8 @@ const BRIDGED: Color = Color::rgb(204, 121, 167);
 const BRIDGED_DASH: [f32; 4] = [3.0, 2.0, 3.0, 6.0];
 const BRIDGE_BAND: Color = BRIDGED.with_alpha(28);
 
-fn series(t: &[f64], y: impl Iterator<Item = Option<f64>>) -> Vec<[f64; 2]> {
+/// Points (t, y) of a line, NaN (a gap) where y does not exist.
+pub(super) fn series(t: &[f64], y: impl Iterator<Item = Option<f64>>) -> Vec<[f64; 2]> {
     t.iter()
         .zip(y)
         .map(|(&t, v)| [t, v.unwrap_or(f64::NAN)])

@@ -368,10 +368,10 @@ impl<'m> Decoupler<'m> {
 
 /// Solves the n×n real system m x = b (values only), or `None` if singular by the
 /// decoupling's own test (|det m| below [`SINGULAR_REL_DET`] of Hadamard's bound, the
-/// product of the row norms),
-/// so that O(t) is singular here exactly where [`Decoupler::at`] reports it. The
-/// elimination is [`solve_first_order`]'s with zero first-order parts: one pivoting
-/// solver for the crate (this one runs once per solve and per bridge window).
+/// product of the row norms), so that O(t) is singular here exactly where
+/// [`Decoupler::at`] reports it. The elimination is [`solve_first_order`]'s with zero
+/// first-order parts: one pivoting solver for the crate (this one runs once per solve
+/// and per bridge window).
 pub fn solve_small(
     m: [[f64; MAX_ORDER]; MAX_ORDER],
     b: [f64; MAX_ORDER],
