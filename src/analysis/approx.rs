@@ -108,8 +108,18 @@ pub fn fill(
     sol.amplitudes = amplitudes;
 
     let (Some(k0), Some(a0)) = (k0, sol.amplitudes.first()) else {
-        sol.warnings
-            .push("no roots at time.start: approximations unavailable".into());
+        let t0 = sol.t.first().copied().unwrap_or(0.0);
+        let at_start = ev.singulars.iter().any(|e| e.point.t == t0);
+        sol.warnings.push(if at_start {
+            format!(
+                "time.start = {t0} s is a singular point of the decoupled equation (in \
+                 singular_points): it has no coefficients or roots there, so the frozen, \
+                 fast and composite approximations, all fixed at time.start, are null; \
+                 start the window after it"
+            )
+        } else {
+            "no roots at time.start: approximations unavailable".into()
+        });
         sol.responses.fast = vec![None; len];
         sol.responses.composite = vec![None; len];
         sol.responses.composite_gamma1 = vec![None; len];

@@ -383,6 +383,7 @@ pub fn integrate(dec: &Decoupler, s: &Samples, ev: &Events, t: &[f64]) -> Integr
                     let d = gl_interval(dec, s, t, j, Some(sp), rule);
                     add_deltas(&d, n, &mut tau, &mut ln_a);
                     store(&mut out, j + 1, &tau, &ln_a);
+                    withdraw_at_singular(&mut out, j + 1, t, sp);
                 }
             }
         }
@@ -441,6 +442,31 @@ fn add_deltas(d: &Option<Deltas>, n: usize, tau: &mut Row, ln_a: &mut Row) {
         let (dk, da, _) = d.map(|d| d[i]).unwrap_or((None, None, None));
         tau[i] = tau[i].zip(dk).map(|(x, y)| x + y);
         ln_a[i] = ln_a[i].zip(da).map(|(x, y)| x + y);
+    }
+}
+
+/// ln|x|, and 0 for x = 0: a singular point on a grid sample t_j = t_s. The two
+/// intervals that meet there then add −ρ ln h and +ρ ln h, which is the log term
+/// ρ (ln|t_{j+1} − t_s| − ln|t_{j−1} − t_s|) of the pair (0 for the even grid), and
+/// the running sum stays finite; the value stored at t_s itself, the finite part
+/// only, is withdrawn (see [`withdraw_at_singular`]).
+fn ln_abs_or_zero(x: f64) -> f64 {
+    if x == 0.0 { 0.0 } else { x.abs().ln() }
+}
+
+/// At a sample that is the singular point itself, the clock and ln A of a branch
+/// with a residue are infinite: `None` there, while the running sums carry on.
+fn withdraw_at_singular(out: &mut Integrals, j: usize, t: &[f64], sp: &SingularEvent) {
+    if t[j] != sp.point.t {
+        return;
+    }
+    for i in 0..MAX_ORDER {
+        if sp.res_k[i] != 0.0 {
+            out.tau[j][i] = None;
+        }
+        if sp.res_lna[i] != 0.0 {
+            out.ln_a[j][i] = None;
+        }
     }
 }
 
@@ -538,8 +564,9 @@ fn gl_interval(
         let (mut dk, mut da) = (acc_k[i], acc_a[i]);
         if let Some(sp) = sing {
             let ts = sp.point.t;
-            let log = (tb - ts).abs().ln() - (ta - ts).abs().ln();
-            let cross = if ta < ts && ts < tb { 1.0 } else { 0.0 };
+            let log = ln_abs_or_zero(tb - ts) - ln_abs_or_zero(ta - ts);
+            // the turn −iπρ belongs to the interval whose end is past t_s
+            let cross = if ta <= ts && ts < tb { 1.0 } else { 0.0 };
             dk += C64::new(sp.res_k[i] * log, -PI * sp.res_k[i] * cross);
             da += C64::new(sp.res_lna[i] * log, -PI * sp.res_lna[i] * cross);
         }

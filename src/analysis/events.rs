@@ -132,6 +132,10 @@ pub fn find(dec: &Decoupler, s: &Samples, t: &[f64]) -> Events {
             sing_times.push(ts);
         }
     }
+    // the loop above sees a zero at every sample but the last
+    if len > 1 && det[len - 1] == 0.0 {
+        sing_times.push(t[len - 1]);
+    }
     sing_times.dedup_by(|a, b| (*a - *b).abs() < 1e-12);
 
     // --- transition points: the number of real roots changes -------------------
@@ -260,25 +264,46 @@ fn singular_event(
 ) -> Option<SingularEvent> {
     let n = s.n;
     let h = if t.len() > 1 { t[1] - t[0] } else { 1.0 };
-    // nearest valid samples on each side for predictions
+    // nearest valid samples on each side for predictions; a singular point at an end
+    // of the window (time.start from hover, say) has one side only
     let before = (0..t.len())
         .rev()
-        .find(|&j| t[j] < ts && s.roots[j].is_some())?;
-    let after = (0..t.len()).find(|&j| t[j] > ts && s.roots[j].is_some())?;
-    let rb = s.roots[before]?;
-    let ra = s.roots[after]?;
+        .find(|&j| t[j] < ts && s.roots[j].is_some());
+    let after = (0..t.len()).find(|&j| t[j] > ts && s.roots[j].is_some());
+    let rb = before.and_then(|j| s.roots[j]);
+    let ra = after.and_then(|j| s.roots[j]);
     // pole branch: the largest |k| next to t_s
-    let branch = (0..n)
-        .max_by(|&x, &y| (rb[x].norm() + ra[x].norm()).total_cmp(&(rb[y].norm() + ra[y].norm())))?;
-    let delta = 1e-5 * h.max(1e-3);
+    let size = |x: usize| rb.map_or(0.0, |r| r[x].norm()) + ra.map_or(0.0, |r| r[x].norm());
+    let branch = (0..n).max_by(|&x, &y| size(x).total_cmp(&size(y)))?;
     let eval = |x: f64, base: &Roots, tb: f64| -> Option<Point> {
         // predict the pole branch by r/(t − t_s) scaling, the others unchanged
         let mut pred = *base;
         pred[branch] = base[branch] * ((tb - ts) / (x - ts));
         point_at(dec, x, &pred)
     };
-    let pm = eval(ts - delta, &rb, t[before])?;
-    let pp = eval(ts + delta, &ra, t[after])?;
+    // δ from 1e-5 h up: where det O has a higher-order zero (det ~ (t − t_s)³ at V = 0
+    // in hover) the decoupling refuses the nearest offsets
+    let mut sides = (None, None);
+    for scale in [1e-5, 1e-4, 1e-3, 1e-2] {
+        let delta = scale * h.max(1e-3);
+        let pm = before
+            .zip(rb)
+            .and_then(|(j, r)| eval(ts - delta, &r, t[j]))
+            .map(|p| (p, -delta));
+        let pp = after
+            .zip(ra)
+            .and_then(|(j, r)| eval(ts + delta, &r, t[j]))
+            .map(|p| (p, delta));
+        let done = (pm.is_some() || before.is_none()) && (pp.is_some() || after.is_none());
+        sides = (pm, pp);
+        if done {
+            break;
+        }
+    }
+    let (pm, pp) = sides;
+    if pm.is_none() && pp.is_none() && before.is_some() && after.is_some() {
+        return None;
+    }
     let mut res_k = [0.0; MAX_ORDER];
     let mut res_lna = [0.0; MAX_ORDER];
     let mut res_lnfk = [0.0; MAX_ORDER];
@@ -290,12 +315,23 @@ fn singular_event(
             let dlnfk = (pa.fkk * dk + pa.fkt) / pa.fk;
             (p.roots[i], g_a, dlnfk)
         };
-        let (k1, g1, l1) = q(&pm);
-        let (k2, g2, l2) = q(&pp);
-        let avg = |x1: C64, x2: C64| 0.5 * ((-delta) * x1.re + delta * x2.re);
-        res_k[i] = snap(avg(k1, k2));
-        res_lna[i] = snap(avg(g1, g2));
-        res_lnfk[i] = snap(avg(l1, l2));
+        // (t − t_s) q at t_s ∓ δ, averaged where both sides exist (the O(δ) regular
+        // parts cancel), else the one side (O(δ) off, which the snap removes)
+        // (an end of the window where neither offset decouples: no residues, but
+        // nothing is carried across it either)
+        let mut sum = [0.0; 3];
+        let mut count = 0.0f64;
+        for (p, d) in [&pm, &pp].into_iter().flatten() {
+            let (k, g, l) = q(p);
+            for (acc, x) in sum.iter_mut().zip([k, g, l]) {
+                *acc += d * x.re;
+            }
+            count += 1.0;
+        }
+        let count = count.max(1.0);
+        res_k[i] = snap(sum[0] / count);
+        res_lna[i] = snap(sum[1] / count);
+        res_lnfk[i] = snap(sum[2] / count);
     }
     Some(SingularEvent {
         point: SingularPoint {

@@ -13,7 +13,14 @@
 use super::fixtures::{every, scenario, shipped};
 use super::*;
 use crate::model::{Derivative, Derivatives, Dof, Output, Rational, VelocityLaw};
-use crate::scenario::{InitialCondition, Scenario};
+use crate::scenario::{InitialCondition, Scenario, TimeGrid};
+
+/// V = 150 t/(10 + t), the law of Eqs. 4.18–4.26.
+const PAPER_LAW: VelocityLaw = VelocityLaw::Hyperbolic {
+    v0: 0.0,
+    v1: 150.0,
+    t_half: 10.0,
+};
 
 const EXACT_REL: f64 = 1e-8;
 const CLOCK_REL: f64 = 1e-8;
@@ -462,10 +469,126 @@ fn singular_start_is_a_clear_error() {
     let sol = solve(&s).expect("the state form solves from a singular start");
     assert!(every(&sol.responses.exact).iter().all(|y| y.is_finite()));
     assert!(
-        sol.warnings.iter().any(|w| w.contains("time.start")),
+        sol.warnings
+            .iter()
+            .any(|w| w.contains("time.start = 0 s is a singular point")),
         "{:?}",
         sol.warnings
     );
+    // the start is a singular point (export.md's example lists 0.0), and so is the
+    // zero of −0.2 + 0.0175 t (Eq. 4.26's p_4 factor), t = 80/7
+    let ts: Vec<f64> = sol.singular_points.iter().map(|p| p.t).collect();
+    assert_eq!(ts.len(), 2, "{ts:?}");
+    assert_eq!(ts[0], 0.0);
+    assert!((ts[1] - 80.0 / 7.0).abs() < 1e-9, "{ts:?}");
+}
+
+/// From hover (V = 0 and Z_u = 0 at t = 0) the 3-DOF w equation's first two rows
+/// c₀ = e_w and c₁ = (Z_u, Z_w, 0, V) are parallel: det O is exactly zero, the
+/// elimination meets a zero pivot, and det O / Hadamard's bound came out NaN — a
+/// message that said "|det O| is NaN of its Hadamard bound", and a singular point
+/// the sign-change scan missed. Both now see the 0.
+#[test]
+fn an_exactly_singular_start_is_a_zero_not_a_nan() {
+    let mut s = scenario(
+        Dof::Three,
+        Output::W,
+        PAPER_LAW,
+        Scenario::table1_derivatives(false),
+        (0.0, 30.0, 1501),
+        InitialCondition::Output(vec![0.0, 1.0, 0.0, 0.0]),
+    );
+    let dec = Decoupler::new(&s.model, s.output);
+    assert_eq!(dec.det_rel(0.0), 0.0);
+    let e = solve(&s).expect_err("the output form cannot be mapped at a singular start");
+    let m = e.to_string();
+    assert!(!m.contains("NaN") && m.contains("0.0e0"), "{m}");
+    s.initial = InitialCondition::State([0.0, 1.0, 0.0, 0.0]);
+    let sol = solve(&s).expect("the state form solves");
+    let ts: Vec<f64> = sol.singular_points.iter().map(|p| p.t).collect();
+    assert_eq!(ts, [0.0]);
+    // the same instant as the last sample of a window that ends there (Z_u without
+    // its pole at V = −10, which the schedule now reaches)
+    s.model
+        .derivatives
+        .set(Derivative::Zu, Rational::polynomial(vec![0.0, -0.025]));
+    s.time = TimeGrid {
+        start: -3.0,
+        end: 0.0,
+        samples: 301,
+    };
+    let sol = solve(&s).expect("solves up to the singular point");
+    let ts: Vec<f64> = sol.singular_points.iter().map(|p| p.t).collect();
+    assert_eq!(ts, [0.0]);
+}
+
+/// A singular point exactly on a grid sample: M_w = (V/150)(0.02 − 0.02 V/75) is zero
+/// at V = 75, t = 10 s, which the 601-sample grid on [1, 61] hits (t_90 = 10 exactly).
+/// The clocks' log term ρ ln|t − t_s| was ±∞ on the two intervals that meet there,
+/// and the approximations were null from t_s on (509 samples). Now the running sum
+/// stays finite and must agree, at the common end t = 61, with the 602-sample grid
+/// that misses t_s: clocks to 1e-8 relative (each grid's quadrature is good to
+/// ~1e-9, test `clocks_match_a_closed_form`), the composite to 1e-6 of max |exact|.
+#[test]
+fn a_singular_point_on_a_grid_sample_is_carried_through() {
+    let mut d = Scenario::table1_derivatives(true);
+    d.set(
+        Derivative::Mw,
+        Rational::polynomial(vec![0.0, 0.02 / 150.0, -0.02 / 150.0 / 75.0]),
+    );
+    let solve_on = |samples: usize| {
+        let s = scenario(
+            Dof::Three,
+            Output::U,
+            PAPER_LAW,
+            d.clone(),
+            (1.0, 61.0, samples),
+            InitialCondition::State([1.0, 0.0, 0.0, 0.0]),
+        );
+        solve(&s).expect("solves")
+    };
+    let (on, off) = (solve_on(601), solve_on(602));
+    assert_eq!(on.t[90], 10.0);
+    for sol in [&on, &off] {
+        let ts: Vec<f64> = sol.singular_points.iter().map(|p| p.t).collect();
+        assert_eq!(ts.len(), 1, "{ts:?}");
+        assert!((ts[0] - 10.0).abs() < 1e-9, "{ts:?}");
+        assert!(
+            !sol.warnings
+                .iter()
+                .any(|w| w.contains("could not be carried")),
+            "{:?}",
+            sol.warnings
+        );
+    }
+    // the pole branch's clock is infinite at t_s itself: null there, finite around
+    let pole = on.singular_points[0].branch;
+    assert!(on.clocks[90][pole].is_none());
+    assert!(on.clocks[89][pole].is_some() && on.clocks[91][pole].is_some());
+    let (a, b) = (on.clocks.last().unwrap(), off.clocks.last().unwrap());
+    for i in 0..4 {
+        let (x, y) = (
+            a[i].expect("clock at the end"),
+            b[i].expect("clock at the end"),
+        );
+        assert!((x - y).norm() <= 1e-8 * y.norm(), "branch {i}: {x} vs {y}");
+    }
+    let scale = every(&off.responses.exact)
+        .iter()
+        .fold(0.0f64, |m, y| m.max(y.abs()));
+    let (x, y) = (
+        on.responses
+            .composite
+            .last()
+            .unwrap()
+            .expect("composite at the end"),
+        off.responses
+            .composite
+            .last()
+            .unwrap()
+            .expect("composite at the end"),
+    );
+    assert!((x - y).abs() <= 1e-6 * scale, "{x} vs {y}");
 }
 
 #[test]

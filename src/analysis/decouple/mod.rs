@@ -335,7 +335,7 @@ impl<'m> Decoupler<'m> {
         {
             return Err(Singular {
                 t,
-                det_rel: det_rel.magnitude(),
+                det_rel: exactly_singular_is_zero(det_rel.magnitude()),
             });
         }
         let mut a = [T::zero(); MAX_ORDER];
@@ -360,10 +360,20 @@ impl<'m> Decoupler<'m> {
             if hadamard == 0.0 {
                 return 0.0;
             }
-            solve_first_order(m0, m1, r0, r1).2 * (1.0 / hadamard)
+            exactly_singular_is_zero(solve_first_order(m0, m1, r0, r1).2 * (1.0 / hadamard))
         }
         with_order!(self.order(), N => go::<N, { N + 1 }>(self, t))
     }
+}
+
+/// det O / Hadamard's bound, 0 where the elimination gave NaN. The rows are finite
+/// (A(t) is checked), so a NaN comes from an exactly zero pivot — partial pivoting
+/// found a whole column zero, O is exactly singular — whose 1/0 then meets a zero
+/// (0 · ∞) in the rows below. Seen where V = 0 and a derivative vanishes with it at
+/// time.start (3-DOF w and u equations from hover): the singular point is there, and
+/// the sign-change scan and the messages need the 0 it stands for.
+fn exactly_singular_is_zero(det_rel: f64) -> f64 {
+    if det_rel.is_nan() { 0.0 } else { det_rel }
 }
 
 /// Solves the n×n real system m x = b (values only), or `None` if singular by the
