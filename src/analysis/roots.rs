@@ -41,6 +41,17 @@ pub fn eval_monic(a: &[C64], n: usize, z: C64) -> (C64, C64) {
 /// Simultaneous root iteration from `z` (updated in place). Returns false if it did
 /// not converge within the sweep limit.
 pub fn aberth(a: &[C64], n: usize, z: &mut [C64]) -> bool {
+    // a₀ = … = a_{m−1} = 0 exactly: F = k^m (k^{n−m} + … + a_m), m roots exactly 0
+    // (every derivative zeroed, say). Aberth would creep to a multiple zero root
+    // linearly and never pass the residual test below, whose scale vanishes with k.
+    let m = a[..n]
+        .iter()
+        .take_while(|c| **c == C64::new(0.0, 0.0))
+        .count();
+    if m > 0 {
+        z[n - m..n].fill(C64::new(0.0, 0.0));
+        return m == n || aberth(&a[m..], n - m, &mut z[..n - m]);
+    }
     if n == 1 {
         z[0] = -a[0];
         return z[0].re.is_finite() && z[0].im.is_finite();
@@ -669,6 +680,31 @@ mod tests {
         }
         assert_eq!(r[0].im, 0.0);
         assert_eq!(r[2], r[3].conj());
+    }
+
+    #[test]
+    fn exact_zero_roots_are_split_off() {
+        // k³ (every derivative of the 2-DOF u equation zeroed) and k²(k + 3)(k − 0.5):
+        // Aberth alone creeps to a multiple zero root and failed the residual test
+        // (the roots expected in ascending order)
+        let cases: [(&[f64], &[f64]); 2] = [
+            (&[0.0, 0.0, 0.0], &[0.0, 0.0, 0.0]),
+            (&[0.0, 0.0, -1.5, 2.5], &[-3.0, 0.0, 0.0, 0.5]),
+        ];
+        for (a, want) in cases {
+            let n = a.len();
+            let pred = [C64::new(f64::NAN, 0.0); MAX_ORDER];
+            let z = solve_matched(a, n, &pred).expect("roots of a polynomial with zero roots");
+            let mut got: Vec<f64> = z[..n].iter().map(|x| x.re).collect();
+            got.sort_by(f64::total_cmp);
+            assert!(z[..n].iter().all(|x| x.im == 0.0), "{z:?}");
+            for (g, w) in got.iter().zip(want) {
+                assert!(
+                    (g - w).abs() <= 1e-15 * (1.0 + w.abs()),
+                    "{got:?} vs {want:?}"
+                );
+            }
+        }
     }
 
     #[test]
