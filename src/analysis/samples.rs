@@ -144,12 +144,73 @@ impl Samples {
             rts.push(Some(r));
             parts.push(Some(p));
         }
-        Ok(Self {
+        let mut samples = Self {
             n,
             eq: eqs,
             roots: rts,
             partials: parts,
-        })
+        };
+        samples.orient_transitions();
+        Ok(samples)
+    }
+
+    /// Which branch continues which root through a transition point is left to root
+    /// matching at a double root, where the prediction is poorest: it came out
+    /// differently on different grids, and after a complex pair turns back into two
+    /// real roots the choice matters (the pair's clocks then have different real
+    /// parts if they entered from two real roots, and the composite moved by half its
+    /// size between grids of 801 and 3201 samples). The choice is fixed here, as
+    /// if the transition were passed along t + i0 (export.md's convention at singular
+    /// points): with (k_a − k_b)² ≈ D'·(t − t_c) continued above t_c, the root with
+    /// Im k > 0 on the complex side is the larger real root on the real side, in
+    /// either direction. A branch that breaks the rule trades columns with its
+    /// partner from the sample after the transition to the end of the grid, so every
+    /// branch stays continuous.
+    fn orient_transitions(&mut self) {
+        let n = self.n;
+        let len = self.roots.len();
+        for j in 0..len.saturating_sub(1) {
+            let (Some(ra), Some(rb)) = (self.roots[j], self.roots[j + 1]) else {
+                continue;
+            };
+            let real = |z: C64| z.im == 0.0;
+            let mut changed = [0usize; MAX_ORDER];
+            let mut count = 0;
+            for i in 0..n {
+                if real(ra[i]) != real(rb[i]) {
+                    if count < MAX_ORDER {
+                        changed[count] = i;
+                    }
+                    count += 1;
+                }
+            }
+            if count != 2 {
+                continue;
+            }
+            let (a, b) = (changed[0], changed[1]);
+            // (the real side, the complex side) of the transition
+            let (re_side, im_side) = if real(ra[a]) { (ra, rb) } else { (rb, ra) };
+            if !(real(re_side[b]) && im_side[a] == im_side[b].conj()) {
+                continue;
+            }
+            let larger = if re_side[a].re >= re_side[b].re { a } else { b };
+            let upper = if im_side[a].im > 0.0 { a } else { b };
+            if larger != upper {
+                self.swap_from(j + 1, a, b);
+            }
+        }
+    }
+
+    /// Branches a and b trade columns at samples `from..`.
+    fn swap_from(&mut self, from: usize, a: usize, b: usize) {
+        for j in from..self.roots.len() {
+            if let Some(r) = self.roots[j].as_mut() {
+                r.swap(a, b);
+            }
+            if let Some(p) = self.partials[j].as_mut() {
+                p.swap(a, b);
+            }
+        }
     }
 
     pub fn point(&self, j: usize) -> Option<Point> {

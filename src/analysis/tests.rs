@@ -769,3 +769,78 @@ fn an_approximation_null_past_the_events_says_so() {
         );
     }
 }
+
+/// A 3-DOF w case whose pair (0, 2) turns complex at 0.85 s and real again at 2.90 s
+/// (then a third transition at 5.96 s, singular points at 3.31 and 5.47 s). Which
+/// branch continues which root through a transition was left to root matching at
+/// the double root: the 801- and 3201-sample grids chose differently at 2.90 s, and
+/// as the pair entered from two real roots with different clocks, the composite
+/// differed between the grids by the size of the exact response. With the t + i0
+/// rule (Im k > 0 on the complex side ⇔ the larger real root on the real side) the
+/// grids agree: within 1e-3 of max |exact| at the shared samples (measured 4e-5,
+/// the coarse grid's quadrature next to the events).
+#[test]
+fn transitions_are_oriented_the_same_on_every_grid() {
+    let mut d = Derivatives::default();
+    d.set(Derivative::Xu, Rational::constant(-0.2));
+    d.set(Derivative::Zw, Rational::polynomial(vec![-0.08, -0.003]));
+    d.set(
+        Derivative::Zu,
+        Rational {
+            num: vec![0.0, -0.27],
+            den: vec![10.0, 1.0],
+        },
+    );
+    d.set(Derivative::Mq, Rational::polynomial(vec![-0.13, -0.0037]));
+    d.set(Derivative::Mu, Rational::polynomial(vec![0.015, -0.000126]));
+    d.set(
+        Derivative::Mw,
+        Rational::polynomial(vec![-0.005, 0.0, -0.015 / 22500.0]),
+    );
+    d.set(Derivative::Mwdot, Rational::constant(-0.0004));
+    let solve_on = |samples: usize| {
+        let s = scenario(
+            Dof::Three,
+            Output::W,
+            VelocityLaw::Tanh {
+                v0: 5.0,
+                v1: 140.0,
+                t_scale: 4.0,
+            },
+            d.clone(),
+            (0.0, 45.0, samples),
+            InitialCondition::State([-0.5, 0.0, 0.05, 0.0]),
+        );
+        solve(&s).expect("solves")
+    };
+    let (coarse, fine) = (solve_on(801), solve_on(3201));
+    for sol in [&coarse, &fine] {
+        assert_eq!(sol.transition_points.len(), 3);
+        for tp in &sol.transition_points {
+            let (a, b) = tp.branches;
+            let j = sol.t.partition_point(|&t| t < tp.t);
+            let (before, after) = (sol.roots[j - 1].unwrap(), sol.roots[j].unwrap());
+            let (re_side, im_side) = if before[a].im == 0.0 {
+                (before, after)
+            } else {
+                (after, before)
+            };
+            let larger = if re_side[a].re >= re_side[b].re { a } else { b };
+            let upper = if im_side[a].im > 0.0 { a } else { b };
+            assert_eq!(larger, upper, "transition at {}", tp.t);
+        }
+    }
+    let scale = every(&fine.responses.exact)
+        .iter()
+        .fold(0.0f64, |m, y| m.max(y.abs()));
+    let mut worst = 0.0f64;
+    for (j, y) in coarse.responses.composite.iter().enumerate() {
+        if let (Some(x), Some(z)) = (y, fine.responses.composite[4 * j]) {
+            worst = worst.max((x - z).abs() / scale);
+        }
+    }
+    assert!(
+        worst <= 1e-3,
+        "the grids' composites differ by {worst} of max |exact|"
+    );
+}
