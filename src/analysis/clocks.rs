@@ -338,8 +338,10 @@ pub fn integrate(dec: &Decoupler, s: &Samples, ev: &Events, t: &[f64]) -> Integr
                         // a sample with no equation: bridge it with Gauss–Legendre
                         let d = gl_interval(dec, s, t, j, None, &GAUSS5);
                         add_deltas(&d, n, &mut tau, &mut ln_a);
-                    } else {
-                        regular_interval(s, &ring, j, len, h, &mut tau, &mut ln_a);
+                    } else if !regular_interval(s, &ring, j, len, h, &mut tau, &mut ln_a) {
+                        // the grid does not resolve k here: Gauss–Legendre on the nodes
+                        let d = gl_interval(dec, s, t, j, None, &GAUSS5);
+                        add_deltas(&d, n, &mut tau, &mut ln_a);
                     }
                     store(&mut out, j + 1, &tau, &ln_a);
                 }
@@ -392,8 +394,42 @@ pub fn integrate(dec: &Decoupler, s: &Samples, ev: &Events, t: &[f64]) -> Integr
     out
 }
 
+/// Largest estimated error of the Hermite rule on one interval (absolute, in τ)
+/// accepted from the grid; above it the interval is integrated by 5-point
+/// Gauss–Legendre with the roots solved at its nodes. The shipped cases (h = 0.03 s)
+/// peak at 1.4e-9 thirty steps from their events, so none is refined; where the grid
+/// does not resolve a root — a pole just before time.start, k falling from 5.7 to
+/// 2.9 over the first two 0.075 s steps — the estimate reaches 3e-5 and the Gauss
+/// rule takes over (the clock then agrees with a 4× finer grid to 1e-8, not 3e-4).
+const HERMITE_TOL: f64 = 1e-8;
+
+/// Whether the Hermite rule's error on [t_j, t_{j+1}] is estimated above
+/// [`HERMITE_TOL`], from the sample values alone: against the four-point rule
+/// h/24 (−k₋₁ + 13k₀ + 13k₁ − k₂), whose error constant is 11/720 to the Hermite
+/// rule's 1/720 (both times h⁵ k⁗, opposite signs), the difference is 12× the
+/// Hermite error; one-sided at the grid's ends, against h/24 (9k₀ + 19k₁ − 5k₂ + k₃)
+/// (19/720), 20×. `false` where the stencil lacks a sample.
+#[inline]
+fn unresolved(s: &Samples, j: usize, i: usize, h: f64, dk: C64) -> bool {
+    let k = |m: usize| s.roots.get(m).and_then(|r| r.as_ref()).map(|r| r[i]);
+    let (Some(k0), Some(k1)) = (k(j), k(j + 1)) else {
+        return false;
+    };
+    let (rule, ratio) = match (j.checked_sub(1).and_then(k), k(j + 2)) {
+        (Some(km), Some(k2)) => (h / 24.0 * (-km + 13.0 * k0 + 13.0 * k1 - k2), 12.0),
+        _ => match (k(j + 2), k(j + 3)) {
+            (Some(k2), Some(k3)) => (h / 24.0 * (9.0 * k0 + 19.0 * k1 - 5.0 * k2 + k3), 20.0),
+            _ => return false,
+        },
+    };
+    let bound = ratio * HERMITE_TOL;
+    (dk - rule).norm_sqr() > bound * bound
+}
+
 /// One interval with both samples present and no event: the Hermite rule for τ and
 /// the four-point rule for ln A (centred when j − 1 and j + 2 have finite values).
+/// `false`, with nothing added, where a branch's Hermite error estimate is above
+/// [`HERMITE_TOL`]: the grid does not resolve k there.
 fn regular_interval(
     s: &Samples,
     ring: &[GridRow; 4],
@@ -402,15 +438,23 @@ fn regular_interval(
     h: f64,
     tau: &mut Row,
     ln_a: &mut Row,
-) {
+) -> bool {
     let (Some(r0), Some(r1)) = (s.roots[j].as_ref(), s.roots[j + 1].as_ref()) else {
-        return;
+        return true;
     };
     let (row0, row1) = (&ring[j & 3], &ring[(j + 1) & 3]);
     let rowm = (j >= 1).then(|| &ring[(j + 3) & 3]);
     let row2 = (j + 2 < len).then(|| &ring[(j + 2) & 3]);
+    let mut dks = [C64::new(0.0, 0.0); MAX_ORDER];
     for i in 0..s.n {
         let dk = 0.5 * h * (r0[i] + r1[i]) + h * h / 12.0 * (row1.q[i] - row0.q[i]);
+        if unresolved(s, j, i, h, dk) {
+            return false;
+        }
+        dks[i] = dk;
+    }
+    for i in 0..s.n {
+        let dk = dks[i];
         tau[i] = tau[i].map(|x| x + dk).filter(|x| finite(*x));
         let (f0, f1) = (row0.g[i], row1.g[i]);
         let fm = rowm.map_or(NAN, |r| r.g[i]);
@@ -433,6 +477,7 @@ fn regular_interval(
         };
         ln_a[i] = ln_a[i].zip(da).map(|(a, b)| a + b).filter(|x| finite(*x));
     }
+    true
 }
 
 /// τ and ln A advanced by an interval's (Δτ, Δ ln A); a missing Δ (or interval)

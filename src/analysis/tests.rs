@@ -844,3 +844,42 @@ fn transitions_are_oriented_the_same_on_every_grid() {
         "the grids' composites differ by {worst} of max |exact|"
     );
 }
+
+/// Table 1's 3-DOF u case (M_w row (i)) from 0.2 s, 0.2 s after its singular point
+/// at t = 0, on a coarse 0.075 s grid: the pole branch falls from 4.6 to 1.9 over
+/// the first steps, which the grid's Hermite rule does not resolve (its clock was
+/// 1.5e-4 off a 4× finer grid's, and stayed off). Where the rule's estimated error
+/// is above `HERMITE_TOL` the interval is now integrated by Gauss–Legendre at solved
+/// nodes: the grids agree to 1e-6 relative (measured 5e-8; the fine grid's own
+/// error is below 1e-9).
+#[test]
+fn an_unresolved_root_is_integrated_at_solved_nodes() {
+    let solve_on = |samples: usize| {
+        let mut s = shipped("table1-3dof-u-mw1");
+        s.time = TimeGrid {
+            start: 0.2,
+            end: 30.2,
+            samples,
+        };
+        s.initial = InitialCondition::State([1.0, 0.0, 0.0, 0.0]);
+        solve(&s).expect("solves")
+    };
+    let (coarse, fine) = (solve_on(401), solve_on(1601));
+    let mut worst = (0.0f64, 0.0);
+    for (j, row) in coarse.clocks.iter().enumerate() {
+        for (c, x) in row.iter().enumerate() {
+            if let (Some(x), Some(y)) = (x, fine.clocks[4 * j][c]) {
+                let e = (x - y).norm() / y.norm().max(1.0);
+                if e > worst.0 {
+                    worst = (e, coarse.t[j]);
+                }
+            }
+        }
+    }
+    assert!(
+        worst.0 <= 1e-6,
+        "clocks differ by {:.2e} at t = {}",
+        worst.0,
+        worst.1
+    );
+}
