@@ -109,7 +109,7 @@ pub fn fill(
 
     let (Some(k0), Some(a0)) = (k0, sol.amplitudes.first()) else {
         let t0 = sol.t.first().copied().unwrap_or(0.0);
-        let at_start = ev.singulars.iter().any(|e| e.point.t == t0);
+        let at_start = ev.singular_points().any(|e| e.point.t == t0);
         sol.warnings.push(if at_start {
             format!(
                 "time.start = {t0} s is a singular point of the decoupled equation (in \
@@ -137,7 +137,7 @@ pub fn fill(
         );
     }
     let h = if len > 1 { sol.t[1] - sol.t[0] } else { 1.0 };
-    let singular: Vec<f64> = ev.singulars.iter().map(|e| e.point.t).collect();
+    let singular: Vec<f64> = ev.singular_points().map(|e| e.point.t).collect();
     let zero = C64::new(0.0, 0.0);
     let cf: [C64; MAX_ORDER] =
         std::array::from_fn(|i| c_fast.as_ref().and_then(|c| c.get(i)).map_or(zero, |z| *z));

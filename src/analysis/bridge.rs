@@ -270,7 +270,7 @@ pub fn fill(
         return;
     }
     let h = t[1] - t[0];
-    let sing: Vec<f64> = ev.singulars.iter().map(|e| e.point.t).collect();
+    let sing: Vec<f64> = ev.singular_points().map(|e| e.point.t).collect();
     let cs = centres(ev, &sol.complex_turning_points);
     let wins = windows(s, &t, &cs, &sing);
     sol.bridge_windows = wins.iter().map(|&(a, b)| (t[a], t[b])).collect();

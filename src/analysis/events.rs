@@ -30,6 +30,18 @@ pub struct SingularEvent {
     pub res_k: [f64; MAX_ORDER],
     pub res_lna: [f64; MAX_ORDER],
     pub res_lnfk: [f64; MAX_ORDER],
+    /// t_s lies in the window. One just outside it (within [`WINDOW_STEPS`] of an
+    /// end: a window started 0.01 s after a singular point) is not reported, but
+    /// the clocks take its pole part out as they do inside, where a grid rule
+    /// could not integrate k ~ ρ/(t − t_s) so close to t_s.
+    pub in_window: bool,
+}
+
+impl Events {
+    /// The singular points in the window (the ones reported).
+    pub fn singular_points(&self) -> impl Iterator<Item = &SingularEvent> {
+        self.singulars.iter().filter(|e| e.in_window)
+    }
 }
 
 #[derive(Clone, Debug, Default)]
@@ -193,6 +205,23 @@ pub fn find(dec: &Decoupler, s: &Samples, t: &[f64]) -> Events {
             window: w,
         });
     }
+    // just outside either end: a sign change of det between the end sample and a
+    // point WINDOW_STEPS steps beyond it, checked to be a zero of det (not a pole of
+    // a derivative, which the scenario's checks cover only inside the window)
+    if len > 1 {
+        for (edge, beyond) in [
+            (0, t[0] - WINDOW_STEPS * h),
+            (len - 1, t[len - 1] + WINDOW_STEPS * h),
+        ] {
+            let (d0, d1) = (det[edge], dec.det_rel(beyond));
+            if d0 != 0.0 && d1.is_finite() && d1 != 0.0 && d0.signum() != d1.signum() {
+                let ts = illinois(t[edge], d0, beyond, d1, |x| dec.det_rel(x));
+                if dec.det_rel(ts).abs() < super::decouple::SINGULAR_REL_DET {
+                    sing_times.push(ts);
+                }
+            }
+        }
+    }
     for ts in sing_times {
         let w = window(ts);
         if let Some(e) = singular_event(dec, s, t, ts, w) {
@@ -334,6 +363,7 @@ fn singular_event(
         res_lnfk[i] = snap(sum[2] / count);
     }
     Some(SingularEvent {
+        in_window: t.first().is_some_and(|&a| a <= ts) && t.last().is_some_and(|&b| ts <= b),
         point: SingularPoint {
             t: ts,
             branch,
@@ -396,7 +426,7 @@ pub fn locus_branches(dec: &Decoupler, s: &Samples, ev: &Events, t: &[f64]) -> V
     for (i, b) in pts.into_iter().enumerate() {
         let mut side: Vec<(f64, Option<C64>)> =
             extra.iter().map(|(x, r)| (*x, Some(r[i]))).collect();
-        for sp in &ev.singulars {
+        for sp in ev.singular_points() {
             if sp.point.branch == i {
                 side.push((sp.point.t, None));
             }

@@ -159,7 +159,7 @@ pub fn solve_timed(scenario: &Scenario) -> Result<(Solution, StageTimes), Analys
         .collect();
     sol.locus = events::locus_branches(&dec, &samples, &ev, &sol.t);
     sol.transition_points = ev.transitions.iter().map(|e| e.point.clone()).collect();
-    sol.singular_points = ev.singulars.iter().map(|e| e.point.clone()).collect();
+    sol.singular_points = ev.singular_points().map(|e| e.point.clone()).collect();
     lap(7);
     Ok((sol, times))
 }

@@ -883,3 +883,48 @@ fn an_unresolved_root_is_integrated_at_solved_nodes() {
         worst.1
     );
 }
+
+/// The same case from 0.01 s, on 1001 samples (h ≈ 0.06 s): the singular point at
+/// t = 0 lies a sixth of a step before the window, where no grid or Gauss rule
+/// integrates k ~ ρ/t (the clocks were 9e-4 off a 4× finer grid's). A sign change
+/// of det O within 24 steps beyond either end is now an event of the clocks, its
+/// pole part integrated exactly as inside; it is not reported (only t = 80/7 is).
+/// The grids agree to 1e-7 (measured 5e-9), and the composite exists from the
+/// first sample.
+#[test]
+fn a_singular_point_just_before_the_window_is_taken_out() {
+    let solve_on = |samples: usize| {
+        let mut s = shipped("table1-3dof-u-mw1");
+        s.time = TimeGrid {
+            start: 0.01,
+            end: 60.0,
+            samples,
+        };
+        s.initial = InitialCondition::State([1.0, 0.0, 0.0, 0.0]);
+        solve(&s).expect("solves")
+    };
+    let (coarse, fine) = (solve_on(1001), solve_on(4001));
+    for sol in [&coarse, &fine] {
+        let ts: Vec<f64> = sol.singular_points.iter().map(|p| p.t).collect();
+        assert_eq!(ts.len(), 1, "{ts:?}");
+        assert!((ts[0] - 80.0 / 7.0).abs() < 1e-9, "{ts:?}");
+        assert!(sol.responses.composite[0].is_some());
+    }
+    let mut worst = (0.0f64, 0.0);
+    for (j, row) in coarse.clocks.iter().enumerate() {
+        for (c, x) in row.iter().enumerate() {
+            if let (Some(x), Some(y)) = (x, fine.clocks[4 * j][c]) {
+                let e = (x - y).norm() / y.norm().max(1.0);
+                if e > worst.0 {
+                    worst = (e, coarse.t[j]);
+                }
+            }
+        }
+    }
+    assert!(
+        worst.0 <= 1e-7,
+        "clocks differ by {:.2e} at t = {}",
+        worst.0,
+        worst.1
+    );
+}
