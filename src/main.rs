@@ -2,6 +2,7 @@
 
 use anyhow::Context;
 use clap::{Parser, Subcommand};
+use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use vtol_transition::analysis::{self, AnalysisError};
@@ -122,12 +123,22 @@ fn run(cli: Cli) -> Result<(), Failure> {
         Some(Command::Export { scenario, out }) => {
             let s = load(&scenario)?;
             let sol = solve(&scenario, &s)?;
-            let text = serde_json::to_string(&export::to_json(&sol)).context("serialising")?;
+            // streamed from the solution (no JSON tree in memory), buffered
             match out {
                 Some(p) => {
-                    std::fs::write(&p, text).with_context(|| format!("writing {}", p.display()))?
+                    let writing = || format!("writing {}", p.display());
+                    let file = std::fs::File::create(&p).with_context(writing)?;
+                    let mut w = std::io::BufWriter::new(file);
+                    export::write(&sol, &mut w).with_context(writing)?;
+                    w.flush().with_context(writing)?;
                 }
-                None => println!("{text}"),
+                None => {
+                    let mut w = std::io::BufWriter::new(std::io::stdout().lock());
+                    export::write(&sol, &mut w).context("writing to standard output")?;
+                    writeln!(w)
+                        .and_then(|_| w.flush())
+                        .context("writing to standard output")?;
+                }
             }
             Ok(())
         }
