@@ -207,7 +207,7 @@ impl Serialize for Export<'_> {
                     t: Cpx(p.t),
                 })
                 .collect(),
-            dof: sol.dof.map(|d| d.number()).unwrap_or(0) as u32,
+            dof: sol.dof.map(|d| d.number()).unwrap_or(0),
             name: &sol.name,
             order: sol.order,
             output: sol.output.map(|o| o.name()).unwrap_or(""),
