@@ -4,7 +4,9 @@
 use super::ViewOptions;
 use super::locus::output_name;
 use crate::analysis::Solution;
-use crate::render::{Axis, Color, ColorBar, Colormap, Heatmap, Plot2D, RefLine, RefLineKind};
+use crate::render::{
+    Axis, Color, ColorBar, Colormap, Heatmap, Plot2D, RefLine, RefLineKind, TextLabel,
+};
 
 pub fn impulse_plot(sol: &Solution, opts: &ViewOptions) -> Plot2D {
     let len = sol.t.len();
@@ -60,6 +62,15 @@ pub fn impulse_plot(sol: &Solution, opts: &ViewOptions) -> Plot2D {
         }),
         ..Default::default()
     };
+    if mags.is_empty() {
+        // nothing finite to colour (e.g. time.start is a singular point, so no
+        // clocks or amplitudes): say so in the plot rather than leave it blank
+        plot.annotations.push(TextLabel {
+            pos: [t0 + 0.04 * (t1 - t0), t0 + 0.75 * (t1 - t0)],
+            text: "empty: the composite has no clocks or amplitudes (see the warnings)".into(),
+            color: Color::rgb(90, 90, 90),
+        });
+    }
     plot.ref_lines.push(RefLine {
         label: Some("t = t_i".into()),
         ..RefLine::new(

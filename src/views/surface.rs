@@ -120,8 +120,16 @@ pub fn mode_surface(sol: &Solution, opts: &ViewOptions) -> Surface3D {
         Some(k) => format!("real mode {mode} (k = {:.3} at start)", k.re),
         None => format!("mode {mode}"),
     };
+    // an empty box would say nothing: the title says why it is empty
+    let title = if env.iter().any(Option::is_some) {
+        format!("Extended space (Fig. 1): {mode_name}")
+    } else {
+        "Extended space (Fig. 1): empty, the composite has no clocks or amplitudes \
+         (see the warnings)"
+            .to_string()
+    };
     Surface3D {
-        title: format!("Extended space (Fig. 1): {mode_name}"),
+        title,
         nx: NX,
         ny: NY,
         heights,

@@ -115,3 +115,28 @@ fn every_view_builds_for_every_shipped_scenario() {
         }
     }
 }
+
+/// From a singular start (Table 1's 3-DOF u case from t = 0) the composite has no
+/// clocks or amplitudes: the surface and the impulse response say they are empty
+/// instead of showing a bare box; a case with a composite gets no such note.
+#[test]
+fn views_without_a_composite_say_they_are_empty() {
+    let mut s = {
+        let p = format!(
+            "{}/assets/scenarios/table1-3dof-u-mw1.toml",
+            env!("CARGO_MANIFEST_DIR")
+        );
+        Scenario::from_file(std::path::Path::new(&p)).unwrap()
+    };
+    s.time.start = 0.0;
+    s.initial = crate::scenario::InitialCondition::State([1.0, 0.0, 0.0, 0.0]);
+    let empty = solve(&s).unwrap();
+    let full = sol("table1-3dof-u-mw1");
+    let opts = ViewOptions::default();
+    let note =
+        |p: &crate::render::Plot2D| p.annotations.iter().any(|a| a.text.starts_with("empty"));
+    assert!(mode_surface(&empty, &opts).title.contains("empty"));
+    assert!(note(&impulse_plot(&empty, &opts)));
+    assert!(!mode_surface(&full, &opts).title.contains("empty"));
+    assert!(!note(&impulse_plot(&full, &opts)));
+}
