@@ -109,13 +109,15 @@ pub fn fill(
 
     let (Some(k0), Some(a0)) = (k0, sol.amplitudes.first()) else {
         let t0 = sol.t.first().copied().unwrap_or(0.0);
-        let at_start = ev.singular_points().any(|e| e.point.t == t0);
-        sol.warnings.push(if at_start {
+        // the decoupling refused the first sample: det O is zero there, exactly (V = 0
+        // with M_w = 0) or to rounding (M_u = 0.015 − 0.0001 V at V = 150)
+        let singular_start = s.eq.first().is_some_and(|e| e.is_none());
+        sol.warnings.push(if singular_start {
             format!(
-                "time.start = {t0} s is a singular point of the decoupled equation (in \
-                 singular_points): it has no coefficients or roots there, so the frozen, \
-                 fast and composite approximations, all fixed at time.start, are null; \
-                 start the window after it"
+                "time.start = {t0} s is a singular point of the decoupled equation: it \
+                 has no coefficients or roots there, so the frozen, fast and composite \
+                 approximations, all fixed at time.start, are null; start the window \
+                 after it"
             )
         } else {
             "no roots at time.start: approximations unavailable".into()

@@ -928,3 +928,28 @@ fn a_singular_point_just_before_the_window_is_taken_out() {
         worst.1
     );
 }
+
+/// Back from forward flight (V = 150 → 0, tanh): the 2-DOF θ equation's det O is
+/// M_u = 0.015 − 0.0001 V, zero at time.start to rounding (−1.7e-18), not exactly:
+/// the first sample is refused and the singular point found at ~1e-15 s. The warning
+/// must still say that time.start is a singular point (it said "no roots").
+#[test]
+fn a_start_singular_to_rounding_is_named_as_such() {
+    let mut s = shipped("table1-2dof-theta");
+    s.model.law = VelocityLaw::Tanh {
+        v0: 150.0,
+        v1: 0.0,
+        t_scale: 15.0,
+    };
+    s.initial = InitialCondition::State([1.0, 0.0, 0.0, 0.0]);
+    let sol = solve(&s).expect("solves");
+    assert!(sol.coefficients[0].is_none());
+    assert!(
+        sol.warnings
+            .iter()
+            .any(|w| w.contains("time.start = 0 s is a singular point")),
+        "{:?}",
+        sol.warnings
+    );
+    assert!(sol.singular_points.iter().any(|p| p.t.abs() < 1e-9));
+}
