@@ -845,26 +845,22 @@ fn transitions_are_oriented_the_same_on_every_grid() {
     );
 }
 
-/// Table 1's 3-DOF u case (M_w row (i)) from 0.2 s, 0.2 s after its singular point
-/// at t = 0, on a coarse 0.075 s grid: the pole branch falls from 4.6 to 1.9 over
-/// the first steps, which the grid's Hermite rule does not resolve (its clock was
-/// 1.5e-4 off a 4× finer grid's, and stayed off). Where the rule's estimated error
-/// is above `HERMITE_TOL` the interval is now integrated by Gauss–Legendre at solved
-/// nodes: the grids agree to 1e-6 relative (measured 5e-8; the fine grid's own
-/// error is below 1e-9).
-#[test]
-fn an_unresolved_root_is_integrated_at_solved_nodes() {
-    let solve_on = |samples: usize| {
-        let mut s = shipped("table1-3dof-u-mw1");
-        s.time = TimeGrid {
-            start: 0.2,
-            end: 30.2,
-            samples,
-        };
-        s.initial = InitialCondition::State([1.0, 0.0, 0.0, 0.0]);
-        solve(&s).expect("solves")
+/// Table 1's 3-DOF u case (M_w row (i)) on [start, end] with `samples`, from the
+/// state (1, 0, 0, 0) (the output form is singular near t = 0).
+fn mw1_on(start: f64, end: f64, samples: usize) -> Solution {
+    let mut s = shipped("table1-3dof-u-mw1");
+    s.time = TimeGrid {
+        start,
+        end,
+        samples,
     };
-    let (coarse, fine) = (solve_on(401), solve_on(1601));
+    s.initial = InitialCondition::State([1.0, 0.0, 0.0, 0.0]);
+    solve(&s).expect("solves")
+}
+
+/// The largest |τ_coarse − τ_fine| / max(1, |τ_fine|) over the coarse grid's samples
+/// (the fine grid has 4× the steps, so sample j is its sample 4j), and where.
+fn clock_disagreement(coarse: &Solution, fine: &Solution) -> (f64, f64) {
     let mut worst = (0.0f64, 0.0);
     for (j, row) in coarse.clocks.iter().enumerate() {
         for (c, x) in row.iter().enumerate() {
@@ -876,12 +872,20 @@ fn an_unresolved_root_is_integrated_at_solved_nodes() {
             }
         }
     }
-    assert!(
-        worst.0 <= 1e-6,
-        "clocks differ by {:.2e} at t = {}",
-        worst.0,
-        worst.1
-    );
+    worst
+}
+
+/// The case from 0.2 s, 0.2 s after its singular point at t = 0, on a coarse
+/// 0.075 s grid: the pole branch falls from 4.6 to 1.9 over the first steps, which
+/// the grid's Hermite rule does not resolve (its clock was 1.5e-4 off a 4× finer
+/// grid's, and stayed off). Where the rule's estimated error is above `HERMITE_TOL`
+/// the interval is now integrated by Gauss–Legendre at solved nodes: the grids agree
+/// to 1e-6 relative (measured 5e-8; the fine grid's own error is below 1e-9).
+#[test]
+fn an_unresolved_root_is_integrated_at_solved_nodes() {
+    let (coarse, fine) = (mw1_on(0.2, 30.2, 401), mw1_on(0.2, 30.2, 1601));
+    let (e, t) = clock_disagreement(&coarse, &fine);
+    assert!(e <= 1e-6, "clocks differ by {e:.2e} at t = {t}");
 }
 
 /// The same case from 0.01 s, on 1001 samples (h ≈ 0.06 s): the singular point at
@@ -893,40 +897,15 @@ fn an_unresolved_root_is_integrated_at_solved_nodes() {
 /// first sample.
 #[test]
 fn a_singular_point_just_before_the_window_is_taken_out() {
-    let solve_on = |samples: usize| {
-        let mut s = shipped("table1-3dof-u-mw1");
-        s.time = TimeGrid {
-            start: 0.01,
-            end: 60.0,
-            samples,
-        };
-        s.initial = InitialCondition::State([1.0, 0.0, 0.0, 0.0]);
-        solve(&s).expect("solves")
-    };
-    let (coarse, fine) = (solve_on(1001), solve_on(4001));
+    let (coarse, fine) = (mw1_on(0.01, 60.0, 1001), mw1_on(0.01, 60.0, 4001));
     for sol in [&coarse, &fine] {
         let ts: Vec<f64> = sol.singular_points.iter().map(|p| p.t).collect();
         assert_eq!(ts.len(), 1, "{ts:?}");
         assert!((ts[0] - 80.0 / 7.0).abs() < 1e-9, "{ts:?}");
         assert!(sol.responses.composite[0].is_some());
     }
-    let mut worst = (0.0f64, 0.0);
-    for (j, row) in coarse.clocks.iter().enumerate() {
-        for (c, x) in row.iter().enumerate() {
-            if let (Some(x), Some(y)) = (x, fine.clocks[4 * j][c]) {
-                let e = (x - y).norm() / y.norm().max(1.0);
-                if e > worst.0 {
-                    worst = (e, coarse.t[j]);
-                }
-            }
-        }
-    }
-    assert!(
-        worst.0 <= 1e-7,
-        "clocks differ by {:.2e} at t = {}",
-        worst.0,
-        worst.1
-    );
+    let (e, t) = clock_disagreement(&coarse, &fine);
+    assert!(e <= 1e-7, "clocks differ by {e:.2e} at t = {t}");
 }
 
 /// Back from forward flight (V = 150 → 0, tanh): the 2-DOF θ equation's det O is
