@@ -4,7 +4,7 @@
 
 use proptest::prelude::*;
 use proptest::test_runner::{Config, RngSeed};
-use vtol_transition::analysis::solve;
+use vtol_transition::analysis::{AnalysisError, solve};
 use vtol_transition::export::to_json;
 use vtol_transition::model::{
     Derivative, Derivatives, Dof, LinearModel, Output, Rational, VelocityLaw,
@@ -24,15 +24,21 @@ fn coeff() -> impl Strategy<Value = f64> {
     prop_oneof![Just(0.0), -1.0..1.0f64, -0.01..0.01f64, -1e-4..1e-4f64]
 }
 
+/// A derivative: a random rational function of V, or (one draw in five) exactly
+/// zero, so that whole sets of derivatives vanish together (the characteristic
+/// polynomial k³ of a 2-DOF u equation with X_u = M_u = M_q = 0, which once failed).
 fn rational() -> impl Strategy<Value = Rational> {
-    (
-        proptest::collection::vec(coeff(), 1..4),
-        prop_oneof![
-            3 => Just(vec![1.0]),
-            1 => (1.0..20.0f64, 0.0..1.0f64).prop_map(|(a, b)| vec![a, b]),
-        ],
-    )
-        .prop_map(|(num, den)| Rational { num, den })
+    prop_oneof![
+        1 => Just(Rational::zero()),
+        4 => (
+            proptest::collection::vec(coeff(), 1..4),
+            prop_oneof![
+                3 => Just(vec![1.0]),
+                1 => (1.0..20.0f64, 0.0..1.0f64).prop_map(|(a, b)| vec![a, b]),
+            ],
+        )
+            .prop_map(|(num, den)| Rational { num, den }),
+    ]
 }
 
 fn law() -> impl Strategy<Value = VelocityLaw> {
@@ -129,7 +135,16 @@ proptest! {
                     );
                 }
             }
-            Err(e) => prop_assert!(!e.to_string().is_empty()),
+            // from a physical state nothing needs O⁻¹, so a valid scenario must solve;
+            // from the output form only a singular start may refuse it
+            Err(e) => {
+                prop_assert!(!e.to_string().is_empty());
+                let singular_start = matches!(e, AnalysisError::SingularAtStart { .. });
+                prop_assert!(
+                    singular_start && matches!(s.initial, InitialCondition::Output(_)),
+                    "a valid scenario failed: {e}"
+                );
+            }
         }
     }
 }

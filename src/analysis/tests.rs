@@ -932,3 +932,52 @@ fn a_start_singular_to_rounding_is_named_as_such() {
     );
     assert!(sol.singular_points.iter().any(|p| p.t.abs() < 1e-9));
 }
+
+/// Found by the property test once exact zeros were drawn: a 3-DOF u case whose
+/// characteristic polynomial has the roots 0 and ~5e-15 throughout (M_u = Z_u = 0,
+/// X_u = 0). Before the zero roots were split off it failed ("roots could not be
+/// found"); after, the complex turning-point search ran for hours: root following
+/// bisected to depth 12 against a zero separation, and η's adaptive quadrature never
+/// agreed over a path whose labels swap. Both are bounded now; the scenario solves,
+/// with the repeated-roots warning and without turning points.
+#[test]
+fn near_repeated_zero_roots_do_not_stall_the_turning_point_search() {
+    let mut d = Derivatives::default();
+    d.set(
+        Derivative::Xw,
+        Rational::polynomial(vec![0.0, 0.005408233726775647, -0.32632858158691375]),
+    );
+    d.set(
+        Derivative::Zw,
+        Rational::polynomial(vec![0.0, 0.0, 2.9919162680068895e-5]),
+    );
+    d.set(Derivative::Mw, Rational::constant(0.0046038734763415605));
+    d.set(
+        Derivative::Mq,
+        Rational::polynomial(vec![
+            -0.04036381944737311,
+            0.592142573160304,
+            -9.209562144741159e-5,
+        ]),
+    );
+    let s = scenario(
+        Dof::Three,
+        Output::U,
+        VelocityLaw::Linear {
+            v0: 35.336170128014224,
+            accel: 1.5429725895848312,
+        },
+        d,
+        (4.774026622626588, 34.525818100592495, 181),
+        InitialCondition::State([0.618, -0.264, -0.486, 0.844]),
+    );
+    let sol = solve(&s).expect("solves");
+    assert!(sol.complex_turning_points.is_empty());
+    assert!(
+        sol.warnings
+            .iter()
+            .any(|w| w.contains("repeated characteristic roots")),
+        "{:?}",
+        sol.warnings
+    );
+}

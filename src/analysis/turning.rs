@@ -322,7 +322,10 @@ fn follow(dec: &Decoupler, n: usize, t0: C64, from: &Roots, t1: C64, depth: u32)
                 sep = sep.min(roots::abs(from[i] - from[j]));
             }
         }
-        if roots::abs(r[i] - from[i]) > sep / 3.0 {
+        // a root repeated exactly (k = 0 twice, with derivatives zeroed) has no
+        // neighbour distance to measure against: bisecting for it only multiplied
+        // the solves, 2^depth of them
+        if sep > 1e-12 * (1.0 + roots::abs(from[i])) && roots::abs(r[i] - from[i]) > sep / 3.0 {
             ok = false;
         }
     }
@@ -348,6 +351,13 @@ fn real_roots_at(dec: &Decoupler, s: &Samples, t: &[f64], x: f64) -> Option<Root
     }
     point_at(dec, x, &pred).map(|p| p.roots)
 }
+
+/// The most root solves of one [`Path`] (each also scans the points before it). A
+/// path whose roots jump, so that the bisection never agrees, stops there and η is
+/// not given: an exactly repeated root (two zero roots when derivatives are zeroed)
+/// had run 2 × 2¹² panels of 16 solves, each scanning all the earlier ones — hours.
+/// The shipped cases need at most a few hundred.
+const PATH_BUDGET: usize = 4096;
 
 /// The roots along the vertical path t(σ) = Re t* + i(Im t* − σ²), at the σ
 /// evaluated so far, each with the oriented k_a − k_b once the pair is known.
@@ -378,6 +388,9 @@ impl Path<'_, '_> {
     /// σ (k_a − k_b) at σ, with the sign of k_a − k_b continuous in (k_a − k_b)/σ
     /// from the nearest evaluated point (the two may swap labels where they are close).
     fn integrand(&mut self, sig: f64, (a, b): (usize, usize)) -> Option<C64> {
+        if self.pts.len() >= PATH_BUDGET {
+            return None;
+        }
         let (r, q_near) = self.roots(sig)?;
         let mut d = r[a] - r[b];
         let q = d / sig;
@@ -874,7 +887,7 @@ fn seeds(s: &Samples, t: &[f64]) -> Vec<Seeds> {
 pub fn find(dec: &Decoupler, s: &Samples, ev: &Events, t: &[f64]) -> Vec<ComplexTurningPoint> {
     let n = s.n;
     let len = t.len();
-    if n < 2 || len < 3 {
+    if n < 2 || len < 3 || repeated_throughout(s) {
         return Vec::new();
     }
     let (t0, t1) = (t[0], t[len - 1]);
@@ -963,6 +976,21 @@ pub fn find(dec: &Decoupler, s: &Samples, ev: &Events, t: &[f64]) -> Vec<Complex
             })
         })
         .collect()
+}
+
+/// Two roots exactly equal at the first, middle and last samples with roots: the
+/// discriminant vanishes identically (k = 0 twice where a₀ = a₁ = 0, every derivative
+/// of a mode zeroed), so every t is a coalescence and there are no isolated turning
+/// points to find.
+fn repeated_throughout(s: &Samples) -> bool {
+    let rows: Vec<&Roots> = s.roots.iter().flatten().collect();
+    let Some(last) = rows.len().checked_sub(1) else {
+        return false;
+    };
+    [0, last / 2, last].iter().all(|&j| {
+        let r = rows[j];
+        (0..s.n).any(|i| (0..i).any(|m| r[i] == r[m]))
+    })
 }
 
 /// A fitted seed farther than this (s) from its minimum is not run once another seed
