@@ -137,6 +137,13 @@ pub fn fill(
              approximations cannot be fixed"
                 .into(),
         );
+    } else if let Some(gap) = closest_start_gap(&k0[..n]).filter(|&g| g < NEAR_DOUBLE) {
+        sol.warnings.push(format!(
+            "two characteristic roots nearly coincide at time.start (|k_a − k_b| = \
+             {gap:.1e} of their size): the window starts at a transition point, the c_i \
+             of the multiple-scales approximations are ill-conditioned and the sums \
+             unreliable; start the window away from it"
+        ));
     }
     let h = if len > 1 { sol.t[1] - sol.t[0] } else { 1.0 };
     let singular: Vec<f64> = ev.singular_points().map(|e| e.point.t).collect();
@@ -230,6 +237,24 @@ pub fn fill(
     sol.responses.fast = fast;
     sol.responses.composite = comp;
     sol.responses.composite_gamma1 = g1;
+}
+
+/// Below this relative gap between two roots at time.start the Vandermonde system of
+/// the c_i is ill-conditioned (its condition grows like 1/gap): on Table 1's 3-DOF u
+/// case started within 1e-7 s of its transition point (gap 4e-5) the composite
+/// differed between two grids by 92× max |exact|.
+const NEAR_DOUBLE: f64 = 1e-3;
+
+/// The smallest |k_i − k_j| / max(1, |k_i|, |k_j|) among the roots at time.start.
+fn closest_start_gap(k: &[C64]) -> Option<f64> {
+    let mut best: Option<f64> = None;
+    for i in 0..k.len() {
+        for j in 0..i {
+            let g = (k[i] - k[j]).norm() / 1f64.max(k[i].norm()).max(k[j].norm());
+            best = Some(best.map_or(g, |b: f64| b.min(g)));
+        }
+    }
+    best
 }
 
 /// Why one sum (fast, composite, γ = 1) is null where it is, for the warnings that

@@ -981,3 +981,28 @@ fn near_repeated_zero_roots_do_not_stall_the_turning_point_search() {
         sol.warnings
     );
 }
+
+/// A window started at a transition point (Table 1's 3-DOF u case from t_c =
+/// 16.3601237 s): the two roots at time.start are 4e-5 apart relative, the c_i's
+/// Vandermonde system is ill-conditioned and the composite meaningless (it differed
+/// by 92× max |exact| between two grids). A warning says so; the shipped cases,
+/// which start away from their transition points, get none.
+#[test]
+fn a_window_started_at_a_transition_point_is_warned_about() {
+    let sol = mw1_on(16.3601237, 46.3601237, 2001);
+    assert!(
+        sol.warnings
+            .iter()
+            .any(|w| w.contains("nearly coincide at time.start")),
+        "{:?}",
+        sol.warnings
+    );
+    for name in super::fixtures::WITH_EVENTS {
+        let sol = solve(&shipped(name)).expect("solves");
+        assert!(
+            !sol.warnings.iter().any(|w| w.contains("nearly coincide")),
+            "{name}: {:?}",
+            sol.warnings
+        );
+    }
+}
