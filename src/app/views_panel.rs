@@ -12,6 +12,7 @@ use super::state::Demo;
 use crate::analysis::Solution;
 use egui::{Align2, Color32, FontId, Pos2, Rect, Response, Sense, Shape, Stroke, Ui, Vec2, pos2};
 use num_complex::Complex64;
+use std::sync::{Arc, Weak};
 
 /// Branch colours (also what the end-to-end test looks for in the locus panel).
 pub const BRANCH_COLOURS: [Color32; 4] = [
@@ -160,7 +161,9 @@ impl Views {
 
 /// Everything the views read this frame.
 pub struct Frame<'a> {
-    pub sol: &'a Solution,
+    /// Shared, so that a view can cache what it derives from this solution (see
+    /// [`AircraftPath`]) and know when the solution is replaced.
+    pub sol: &'a Arc<Solution>,
     pub pinned: Option<&'a Solution>,
     pub t: f64,
     pub idx: usize,
@@ -485,39 +488,84 @@ pub fn locus_3d_view(ui: &mut Ui, orbit: &mut Orbit, f: &Frame) {
     );
 }
 
+/// What the aircraft view derives from a solution once, not every frame: the
+/// displacements x = ∫u dt, z = ∫w dt (trapezoid) over the samples the exact
+/// integration reached (all unless it blew up) and the scales. At 10⁶ samples the
+/// per-frame version allocated 16 MB and ran 10⁶ steps a frame.
+pub struct AircraftPath {
+    /// The solution this was computed from (a weak reference keeps its address
+    /// from being reused, so `ptr_eq` says whether it is still the current one).
+    of: Weak<Solution>,
+    x: Vec<f64>,
+    z: Vec<f64>,
+    /// max |x|, |z| (at least 1e-9) and max |θ| over the reached samples.
+    max_d: f64,
+    max_th: f64,
+}
+
+impl AircraftPath {
+    fn of(sol: &Arc<Solution>) -> Self {
+        let reached = sol.state[0].iter().take_while(|v| v.is_some()).count();
+        let reached = if sol.t.len() == sol.state[0].len() {
+            reached
+        } else {
+            0
+        };
+        let [u, w, theta, _q] = &sol.state;
+        let at = |x: &[Option<f64>], j: usize| x[j].unwrap_or(0.0);
+        let mut x = vec![0.0; reached];
+        let mut z = vec![0.0; reached];
+        for j in 1..reached {
+            let dt = sol.t[j] - sol.t[j - 1];
+            x[j] = x[j - 1] + 0.5 * (at(u, j) + at(u, j - 1)) * dt;
+            z[j] = z[j - 1] + 0.5 * (at(w, j) + at(w, j - 1)) * dt;
+        }
+        let max_d = x
+            .iter()
+            .chain(&z)
+            .fold(0.0f64, |m, v| m.max(v.abs()))
+            .max(1e-9);
+        let max_th = theta[..reached]
+            .iter()
+            .flatten()
+            .fold(0.0f64, |m, v| m.max(v.abs()));
+        Self {
+            of: Arc::downgrade(sol),
+            x,
+            z,
+            max_d,
+            max_th,
+        }
+    }
+}
+
 /// Side view of a tilt-wing aircraft pitching with θ(t) and displaced by ∫u, ∫w
 /// along the exact response; the wing tilts from 90° (hover) towards 0° with V.
 pub fn aircraft_view(ui: &mut Ui, f: &Frame) {
     let (rect, _resp) = view_rect(ui);
     let p = ui.painter_at(rect);
     p.rect_filled(rect, 2.0, Color32::from_rgb(24, 34, 48));
-    let sol = f.sol;
-    // the samples the exact integration reached (all of them unless it blew up)
-    let reached = sol.state[0].iter().take_while(|v| v.is_some()).count();
-    if reached == 0 || sol.t.len() != sol.state[0].len() {
+    let sol: &Solution = f.sol;
+    // one cache for every aircraft panel: they all draw the current solution
+    let id = egui::Id::unique("aircraft-path");
+    let cached = ui.ctx().data(|d| d.get_temp::<Arc<AircraftPath>>(id));
+    let path = match cached.filter(|c| c.of.ptr_eq(&Arc::downgrade(f.sol))) {
+        Some(c) => c,
+        None => {
+            let c = Arc::new(AircraftPath::of(f.sol));
+            ui.ctx().data_mut(|d| d.insert_temp(id, c.clone()));
+            c
+        }
+    };
+    let reached = path.x.len();
+    if reached == 0 {
         return;
     }
+    let (x, z, max_th) = (&path.x, &path.z, path.max_th);
     let [u, w, theta, _q] = &sol.state;
     // a state component at a sample below `reached` (where every one is Some)
     let at = |x: &[Option<f64>], j: usize| x[j].unwrap_or(0.0);
-    // Displacements x = ∫u dt, z = ∫w dt (trapezoid), scaled to fit the panel.
-    let mut x = vec![0.0; reached];
-    let mut z = vec![0.0; reached];
-    for j in 1..reached {
-        let dt = sol.t[j] - sol.t[j - 1];
-        x[j] = x[j - 1] + 0.5 * (at(u, j) + at(u, j - 1)) * dt;
-        z[j] = z[j - 1] + 0.5 * (at(w, j) + at(w, j - 1)) * dt;
-    }
-    let max_d = x
-        .iter()
-        .chain(&z)
-        .fold(0.0f64, |m, v| m.max(v.abs()))
-        .max(1e-9);
-    let d_scale = (rect.width().min(rect.height()) as f64 * 0.3) / max_d;
-    let max_th = theta[..reached]
-        .iter()
-        .flatten()
-        .fold(0.0f64, |m, v| m.max(v.abs()));
+    let d_scale = (rect.width().min(rect.height()) as f64 * 0.3) / path.max_d;
     // Pitch drawn so that the largest |θ| shows as about 25°.
     let th_gain = if max_th > 0.0 {
         (0.45 / max_th).clamp(0.02, 50.0)
@@ -641,5 +689,32 @@ mod tests {
     fn root_description_has_damping_and_frequency() {
         let d = describe_root(Complex64::new(-3.0, 4.0));
         assert!(d.contains("ζ = 0.600") && d.contains("|k| = 5.0000"), "{d}");
+    }
+}
+
+#[cfg(test)]
+mod aircraft_tests {
+    use super::*;
+
+    /// ∫u and ∫w by the trapezoid (exact for these linear w), over the samples the
+    /// exact integration reached; the cache belongs to its own solution only.
+    #[test]
+    fn aircraft_path_integrates_the_reached_state_once_per_solution() {
+        let mut sol = Solution {
+            t: vec![0.0, 1.0, 2.0, 3.0],
+            ..Default::default()
+        };
+        sol.state[0] = vec![Some(1.0); 4];
+        sol.state[1] = vec![Some(0.0), Some(2.0), Some(4.0), None];
+        sol.state[2] = vec![Some(0.1), Some(-0.3), Some(0.2), None];
+        sol.state[0][3] = None;
+        let sol = Arc::new(sol);
+        let p = AircraftPath::of(&sol);
+        assert_eq!(p.x, [0.0, 1.0, 2.0]);
+        assert_eq!(p.z, [0.0, 1.0, 4.0]);
+        assert_eq!((p.max_d, p.max_th), (4.0, 0.3));
+        assert!(p.of.ptr_eq(&Arc::downgrade(&sol)));
+        let same_content = Arc::new((*sol).clone());
+        assert!(!p.of.ptr_eq(&Arc::downgrade(&same_content)));
     }
 }
