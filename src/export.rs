@@ -73,9 +73,9 @@ impl Serialize for Coefficients<'_> {
 }
 
 /// The roots per sample, a row of `order` nulls where there are none.
-struct Roots<'a>(&'a [Option<Row<C64>>], usize);
+struct RootRows<'a>(&'a [Option<Row<C64>>], usize);
 
-impl Serialize for Roots<'_> {
+impl Serialize for RootRows<'_> {
     fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
         let nulls: Vec<Option<Cpx>> = (0..self.1).map(|_| None).collect();
         s.collect_seq(self.0.iter().map(|r| match r {
@@ -173,7 +173,7 @@ struct Document<'a> {
     order: usize,
     output: &'a str,
     responses: Responses<'a>,
-    roots: Roots<'a>,
+    roots: RootRows<'a>,
     singular_point_details: Vec<SingularDetail>,
     singular_points: Vec<Num>,
     state: State<'a>,
@@ -219,7 +219,7 @@ impl Serialize for Export<'_> {
                 fast: Series(&r.fast),
                 frozen: Series(&r.frozen),
             },
-            roots: Roots(&sol.roots, sol.order),
+            roots: RootRows(&sol.roots, sol.order),
             singular_point_details: sol
                 .singular_points
                 .iter()

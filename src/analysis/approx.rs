@@ -17,6 +17,7 @@
 use super::clocks::Integrals;
 use super::decouple::{Decoupler, MAX_ORDER};
 use super::events::Events;
+use super::roots::Roots;
 use super::samples::Samples;
 use super::solution::{Row, Solution};
 use nalgebra::{DMatrix, DVector};
@@ -137,7 +138,7 @@ pub fn fill(
              approximations cannot be fixed"
                 .into(),
         );
-    } else if let Some(gap) = closest_start_gap(&k0[..n]).filter(|&g| g < NEAR_DOUBLE) {
+    } else if let Some(gap) = closest_start_gap(&k0, n).filter(|&g| g < NEAR_DOUBLE) {
         sol.warnings.push(format!(
             "two characteristic roots nearly coincide at time.start (|k_a − k_b| = \
              {gap:.1e} of their size): the window starts at a transition point, the c_i \
@@ -245,16 +246,13 @@ pub fn fill(
 /// differed between two grids by 92× max |exact|.
 const NEAR_DOUBLE: f64 = 1e-3;
 
-/// The smallest |k_i − k_j| / max(1, |k_i|, |k_j|) among the roots at time.start.
-fn closest_start_gap(k: &[C64]) -> Option<f64> {
-    let mut best: Option<f64> = None;
-    for i in 0..k.len() {
-        for j in 0..i {
-            let g = (k[i] - k[j]).norm() / 1f64.max(k[i].norm()).max(k[j].norm());
-            best = Some(best.map_or(g, |b: f64| b.min(g)));
-        }
-    }
-    best
+/// The smallest distance from a root at time.start to its nearest other root,
+/// relative to max(1, |k_i|).
+fn closest_start_gap(k: &Roots, n: usize) -> Option<f64> {
+    let d2 = super::roots::nearest2(k, n);
+    (0..n)
+        .map(|i| d2[i].sqrt() / k[i].norm().max(1.0))
+        .min_by(f64::total_cmp)
 }
 
 /// Why one sum (fast, composite, γ = 1) is null where it is, for the warnings that

@@ -162,16 +162,8 @@ pub fn find(dec: &Decoupler, s: &Samples, t: &[f64]) -> Events {
             j += 1;
             continue;
         }
-        let mut changed = [0usize; MAX_ORDER];
-        let mut count = 0;
-        for i in 0..n {
-            if is_real(ra[i]) != is_real(rb[i]) {
-                changed[count] = i;
-                count += 1;
-            }
-        }
-        if count == 2
-            && let Some(tp) = refine_transition(dec, s, t, j, (changed[0], changed[1]))
+        if let Some(pair) = roots::realness_change(&ra, &rb, n)
+            && let Some(tp) = refine_transition(dec, s, t, j, pair)
         {
             trans.push(tp);
         }

@@ -326,6 +326,25 @@ pub fn nearest2(z: &Roots, n: usize) -> [f64; MAX_ORDER] {
     d2
 }
 
+/// The two branches that are real at one sample and not at the other, where exactly
+/// two are: a transition point lies between the samples. (Roots are exactly real or
+/// exactly conjugate after [`realify`], so Im k = 0 is the test.) The events scan
+/// and the samples' orientation rule both start from it.
+pub fn realness_change(ra: &Roots, rb: &Roots, n: usize) -> Option<(usize, usize)> {
+    let mut changed = [0usize; 2];
+    let mut count = 0;
+    for i in 0..n {
+        if (ra[i].im == 0.0) != (rb[i].im == 0.0) {
+            if count == 2 {
+                return None;
+            }
+            changed[count] = i;
+            count += 1;
+        }
+    }
+    (count == 2).then_some((changed[0], changed[1]))
+}
+
 /// No two of the first `n` roots coincide (to ~1e-9 relative): Newton did not run
 /// two predictions into one root.
 fn distinct(z: &Roots, n: usize) -> bool {

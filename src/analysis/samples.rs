@@ -173,21 +173,10 @@ impl Samples {
             let (Some(ra), Some(rb)) = (self.roots[j], self.roots[j + 1]) else {
                 continue;
             };
-            let real = |z: C64| z.im == 0.0;
-            let mut changed = [0usize; MAX_ORDER];
-            let mut count = 0;
-            for i in 0..n {
-                if real(ra[i]) != real(rb[i]) {
-                    if count < MAX_ORDER {
-                        changed[count] = i;
-                    }
-                    count += 1;
-                }
-            }
-            if count != 2 {
+            let Some((a, b)) = roots::realness_change(&ra, &rb, n) else {
                 continue;
-            }
-            let (a, b) = (changed[0], changed[1]);
+            };
+            let real = |z: C64| z.im == 0.0;
             // (the real side, the complex side) of the transition
             let (re_side, im_side) = if real(ra[a]) { (ra, rb) } else { (rb, ra) };
             if !(real(re_side[b]) && im_side[a] == im_side[b].conj()) {

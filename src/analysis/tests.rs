@@ -990,12 +990,28 @@ fn near_repeated_zero_roots_do_not_stall_the_turning_point_search() {
 #[test]
 fn a_window_started_at_a_transition_point_is_warned_about() {
     let sol = mw1_on(16.3601237, 46.3601237, 2001);
+    let warning = sol
+        .warnings
+        .iter()
+        .find(|w| w.contains("nearly coincide at time.start"))
+        .unwrap_or_else(|| panic!("no warning in {:?}", sol.warnings));
+    // the gap it names is the closest pair's among the exported roots at time.start
+    let shown: f64 = warning
+        .split("| = ")
+        .nth(1)
+        .and_then(|x| x.split(' ').next())
+        .and_then(|x| x.parse().ok())
+        .expect("the warning gives the gap");
+    let r = sol.roots[0].expect("roots at time.start");
+    let mut gap = f64::INFINITY;
+    for i in 0..r.len() {
+        for j in 0..i {
+            gap = gap.min((r[i] - r[j]).norm() / r[i].norm().max(r[j].norm()).max(1.0));
+        }
+    }
     assert!(
-        sol.warnings
-            .iter()
-            .any(|w| w.contains("nearly coincide at time.start")),
-        "{:?}",
-        sol.warnings
+        (shown - gap).abs() <= 0.05 * gap,
+        "shown {shown}, roots give {gap}"
     );
     for name in super::fixtures::WITH_EVENTS {
         let sol = solve(&shipped(name)).expect("solves");
