@@ -339,8 +339,8 @@ pub fn integrate(dec: &Decoupler, s: &Samples, ev: &Events, t: &[f64]) -> Integr
                         let d = gl_interval(dec, s, t, j, None, &GAUSS5);
                         add_deltas(&d, n, &mut tau, &mut ln_a);
                     } else if !regular_interval(s, &ring, j, len, h, &mut tau, &mut ln_a) {
-                        // the grid does not resolve k here: Gauss–Legendre on the nodes
-                        let d = gl_interval(dec, s, t, j, None, &GAUSS5);
+                        // the grid does not resolve k here: adaptive Gauss–Legendre
+                        let d = adaptive_interval(dec, s, t, j);
                         add_deltas(&d, n, &mut tau, &mut ln_a);
                     }
                     store(&mut out, j + 1, &tau, &ln_a);
@@ -395,13 +395,17 @@ pub fn integrate(dec: &Decoupler, s: &Samples, ev: &Events, t: &[f64]) -> Integr
 }
 
 /// Largest estimated error of the Hermite rule on one interval (absolute, in τ)
-/// accepted from the grid; above it the interval is integrated by 5-point
-/// Gauss–Legendre with the roots solved at its nodes. The shipped cases (h = 0.03 s)
-/// peak at 1.4e-9 thirty steps from their events, so none is refined; where the grid
-/// does not resolve a root — a pole just before time.start, k falling from 5.7 to
-/// 2.9 over the first two 0.075 s steps — the estimate reaches 3e-5 and the Gauss
-/// rule takes over (the clock then agrees with a 4× finer grid to 1e-8, not 3e-4).
-const HERMITE_TOL: f64 = 1e-8;
+/// accepted from the grid; above it the interval is integrated by adaptive 5-point
+/// Gauss–Legendre with the roots solved at its nodes ([`adaptive_interval`]). Where
+/// the grid does not resolve a root — a pole just before time.start, k falling from
+/// 5.7 to 2.9 over the first two 0.075 s steps; two roots passing within ~0.1 of
+/// each other (a complex turning point 0.014 s off the real axis, a 0.074 s grid) —
+/// the estimate reaches 3e-5 and the clocks were 1e-4 off a finer grid's. At 1e-8
+/// the accepted intervals' errors still added up to 1.3e-8 on Table 1's 3-DOF θ
+/// case (against a 16× finer grid); at 2e-9 it is 2.7e-9, for 17 of its 2000
+/// intervals refined (0.16 ms of its 3.6 ms recompute; 4 intervals and 0.06 ms on
+/// the 3-DOF u case).
+const HERMITE_TOL: f64 = 2e-9;
 
 /// Whether the Hermite rule's error on [t_j, t_{j+1}] is estimated above
 /// [`HERMITE_TOL`], from the sample values alone: against the four-point rule
@@ -478,6 +482,172 @@ fn regular_interval(
         ln_a[i] = ln_a[i].zip(da).map(|(a, b)| a + b).filter(|x| finite(*x));
     }
     true
+}
+
+/// Absolute error goal of [`adaptive_interval`] on one grid interval, for Δτ and
+/// Δ ln A alike: a hundredth of [`HERMITE_TOL`], so a refined interval is no worse
+/// than the resolved ones around it.
+const ADAPTIVE_TOL: f64 = 1e-10;
+
+/// Levels of bisection [`adaptive_interval`] may use (pieces down to h/2¹²).
+const ADAPTIVE_DEPTH: u32 = 12;
+
+/// Bisections [`adaptive_interval`] may make on one interval (11 root solves
+/// each). Where the integrand is not smooth at any scale the grid offers — a pole
+/// of k a hair off the interval — the halves never agree, and depth alone let one
+/// interval cost 2¹² bisections: random scenarios of the property test took 4×
+/// their time. The near-miss of the tests needs 23 on its worst interval, the
+/// shipped cases 1.
+const ADAPTIVE_BISECTIONS: u32 = 64;
+
+/// One end of a piece of an interval that the grid does not resolve: its time, the
+/// branch-ordered roots and their rates k' = −F_t/F_k.
+#[derive(Clone, Copy)]
+struct Knot {
+    t: f64,
+    k: Roots,
+    dk: Roots,
+}
+
+impl Knot {
+    fn new(t: f64, k: Roots, p: &[Partials; MAX_ORDER], n: usize) -> Self {
+        let mut dk = [C64::new(0.0, 0.0); MAX_ORDER];
+        for i in 0..n {
+            dk[i] = -p[i].ft / p[i].fk;
+        }
+        Knot { t, k, dk }
+    }
+
+    /// The roots at the fraction x of the piece [a, b], by cubic Hermite
+    /// interpolation of both ends' values and rates (by linear interpolation where a
+    /// rate is not finite): the predictions the root solver matches branches to.
+    fn predict(a: &Knot, b: &Knot, x: f64, n: usize) -> Roots {
+        let h = b.t - a.t;
+        let (x2, x3) = (x * x, x * x * x);
+        let (h00, h10, h01, h11) = (
+            2.0 * x3 - 3.0 * x2 + 1.0,
+            x3 - 2.0 * x2 + x,
+            -2.0 * x3 + 3.0 * x2,
+            x3 - x2,
+        );
+        let mut p = a.k;
+        for i in 0..n {
+            let cubic = a.k[i] * h00 + a.dk[i] * (h * h10) + b.k[i] * h01 + b.dk[i] * (h * h11);
+            p[i] = if finite(cubic) {
+                cubic
+            } else {
+                a.k[i] + (b.k[i] - a.k[i]) * x
+            };
+        }
+        p
+    }
+}
+
+/// (Σ w h k_i, Σ w h d ln A_i/dt) per branch over one piece.
+type PieceSums = ([C64; MAX_ORDER], [C64; MAX_ORDER]);
+
+/// 5-point Gauss–Legendre over the piece [a, b], the roots solved at its nodes from
+/// the Hermite predictions.
+fn gauss5_piece(dec: &Decoupler, a: &Knot, b: &Knot, n: usize) -> Option<PieceSums> {
+    let h = b.t - a.t;
+    let mut sums = (
+        [C64::new(0.0, 0.0); MAX_ORDER],
+        [C64::new(0.0, 0.0); MAX_ORDER],
+    );
+    for (x, &w) in GAUSS5.x.iter().zip(GAUSS5.w) {
+        let p = point_at(dec, a.t + x * h, &Knot::predict(a, b, *x, n))?;
+        for i in 0..n {
+            sums.0[i] += w * h * p.roots[i];
+            sums.1[i] += w * h * g_amp_of(&p.partials[i]);
+        }
+    }
+    Some(sums)
+}
+
+/// (Δτ, Δ ln A) over [t_j, t_{j+1}] where the grid does not resolve k (a pole just
+/// outside the window, a near-miss of two roots a little off the real axis): 5-point
+/// Gauss–Legendre on the whole, then on the halves, bisecting where they disagree
+/// by more than the piece's share of [`ADAPTIVE_TOL`]. Each bisection point is solved
+/// from the cubic Hermite prediction of its piece's ends, so branches keep their
+/// order through a near-miss that the grid's linear predictions would confuse.
+/// Without a solution at some node the plain rule is used; at the depth limit or
+/// out of [`ADAPTIVE_BISECTIONS`] without agreement the best estimate is kept.
+fn adaptive_interval(dec: &Decoupler, s: &Samples, t: &[f64], j: usize) -> Option<Deltas> {
+    let n = s.n;
+    let (Some(ra), Some(pa), Some(rb), Some(pb)) =
+        (s.roots[j], s.partials[j], s.roots[j + 1], s.partials[j + 1])
+    else {
+        return gl_interval(dec, s, t, j, None, &GAUSS5);
+    };
+    let a = Knot::new(t[j], ra, &pa, n);
+    let b = Knot::new(t[j + 1], rb, &pb, n);
+    let refined = gauss5_piece(dec, &a, &b, n).and_then(|whole| {
+        let mut acc = (
+            [C64::new(0.0, 0.0); MAX_ORDER],
+            [C64::new(0.0, 0.0); MAX_ORDER],
+        );
+        let mut budget = ADAPTIVE_BISECTIONS;
+        bisect(
+            dec,
+            &a,
+            &b,
+            whole,
+            ADAPTIVE_TOL,
+            ADAPTIVE_DEPTH,
+            &mut budget,
+            n,
+            &mut acc,
+        )?;
+        Some(acc)
+    });
+    let Some((dk, da)) = refined else {
+        return gl_interval(dec, s, t, j, None, &GAUSS5);
+    };
+    let mut out: Deltas = [(None, None, None); MAX_ORDER];
+    for i in 0..n {
+        out[i] = (
+            Some(dk[i]).filter(|z| finite(*z)),
+            Some(da[i]).filter(|z| finite(*z)),
+            None,
+        );
+    }
+    Some(out)
+}
+
+/// Adds to `acc` the integral over [a, b], of which `whole` is the one-piece
+/// estimate (see [`adaptive_interval`]).
+fn bisect(
+    dec: &Decoupler,
+    a: &Knot,
+    b: &Knot,
+    whole: PieceSums,
+    tol: f64,
+    depth: u32,
+    budget: &mut u32,
+    n: usize,
+    acc: &mut PieceSums,
+) -> Option<()> {
+    *budget = budget.saturating_sub(1);
+    let tm = 0.5 * (a.t + b.t);
+    let pm = point_at(dec, tm, &Knot::predict(a, b, 0.5, n))?;
+    let m = Knot::new(tm, pm.roots, &pm.partials, n);
+    let left = gauss5_piece(dec, a, &m, n)?;
+    let right = gauss5_piece(dec, &m, b, n)?;
+    let mut diff = 0.0f64;
+    for i in 0..n {
+        diff = diff
+            .max((left.0[i] + right.0[i] - whole.0[i]).norm())
+            .max((left.1[i] + right.1[i] - whole.1[i]).norm());
+    }
+    if diff <= tol || depth == 0 || *budget == 0 || !diff.is_finite() {
+        for i in 0..n {
+            acc.0[i] += left.0[i] + right.0[i];
+            acc.1[i] += left.1[i] + right.1[i];
+        }
+        return Some(());
+    }
+    bisect(dec, a, &m, left, 0.5 * tol, depth - 1, budget, n, acc)?;
+    bisect(dec, &m, b, right, 0.5 * tol, depth - 1, budget, n, acc)
 }
 
 /// τ and ln A advanced by an interval's (Δτ, Δ ln A); a missing Δ (or interval)

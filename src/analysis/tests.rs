@@ -888,6 +888,35 @@ fn an_unresolved_root_is_integrated_at_solved_nodes() {
     assert!(e <= 1e-6, "clocks differ by {e:.2e} at t = {t}");
 }
 
+/// A quick tanh transition (V = 5 → 150 ft/s, t_scale 2 s) seen through the 3-DOF w
+/// equation: two roots pass within ~0.1 of each other at t ≈ 1.18 s (a complex
+/// turning point 0.014 s off the real axis), inside one step of a 0.074 s grid. One
+/// 5-point Gauss rule over that interval left the clocks 6.8e-6 off a 4× finer
+/// grid's; bisecting where the halves disagree brings it to 6e-9 (bound: the
+/// issue's 1e-8 relative).
+#[test]
+fn a_near_miss_inside_one_step_is_integrated_adaptively() {
+    let on = |samples: usize| {
+        let mut s = shipped("table1-3dof-u-mw1");
+        s.output = Output::W;
+        s.model.law = VelocityLaw::Tanh {
+            v0: 5.0,
+            v1: 150.0,
+            t_scale: 2.0,
+        };
+        s.time = TimeGrid {
+            start: 1.0,
+            end: 60.0,
+            samples,
+        };
+        s.initial = InitialCondition::State([1.0, 0.5, 0.01, 0.0]);
+        solve(&s).expect("solves")
+    };
+    let (coarse, fine) = (on(801), on(3201));
+    let (e, t) = clock_disagreement(&coarse, &fine);
+    assert!(e <= CLOCK_REL, "clocks differ by {e:.2e} at t = {t}");
+}
+
 /// The same case from 0.01 s, on 1001 samples (h ≈ 0.06 s): the singular point at
 /// t = 0 lies a sixth of a step before the window, where no grid or Gauss rule
 /// integrates k ~ ρ/t (the clocks were 9e-4 off a 4× finer grid's). A sign change
