@@ -20,7 +20,17 @@
 //!   fits converged, t_m + i·{0.3, 1, 2.5} s. The closest fits of all minima run
 //!   first; a seed next to a zero already found is skipped and a run heading for one
 //!   is stopped, so each zero costs about one run. Zeros are deduplicated; those on
-//!   the real axis (the transition points, known from the start) are dropped.
+//!   the real axis (the transition points, known from the start) are dropped. A
+//!   minimum no deeper than rounding (where the roots settle) is no seed.
+//! - **A census by the argument principle** ([`Census`]). Seeds from the real axis
+//!   miss zeros that lie in the Newton basins of others (on the paper's own 3-DOF
+//!   cases, four with η ≈ 0.1–0.16). The zeros of det O^{2n−2} · disc F (analytic
+//!   through the singular points) inside the strip Re t ∈ window, Im t ∈ [0.01, 3]
+//!   are counted from its argument along the boundary, stepped so that no step can
+//!   hide a turn (the principal value checked against the integral of D'/D); where
+//!   the count exceeds the zeros found, the strip is bisected by counts down to
+//!   small cells and deflated Newton finds the rest. ~0.3 ms for the count on the
+//!   3-DOF cases, ~0.3 ms more per zero it has to find.
 //! - **Which branches, and η.** The roots are followed from the real axis at Re t*
 //!   up the vertical segment to t*; the two that meet there name the pair (a, b).
 //!   η = |Im ∫_{Re t*}^{t*} (k_a − k_b)/2 dt|. The roots are solved only at
@@ -43,6 +53,7 @@ use super::roots::{self, Roots};
 use super::samples::{Samples, point_at};
 use super::solution::ComplexTurningPoint;
 use num_complex::Complex64 as C64;
+use std::f64::consts::TAU;
 
 /// The largest Im t* reported (the 3 s).
 pub const MAX_IM: f64 = 3.0;
@@ -828,7 +839,9 @@ fn seeds(s: &Samples, t: &[f64]) -> Vec<Seeds> {
             }
             for j in 1..len.saturating_sub(1) {
                 let (g0, g1, g2) = (gap[j - 1], gap[j], gap[j + 1]);
-                if !(g1 < g0 && g1 <= g2 && g0.is_finite() && g2.is_finite()) {
+                if !(g1 < g0 && g1 <= g2 && g0.is_finite() && g2.is_finite())
+                    || rounding_level(&gap, j)
+                {
                     continue;
                 }
                 let tm = t[j];
@@ -877,6 +890,39 @@ fn seeds(s: &Samples, t: &[f64]) -> Vec<Seeds> {
     out
 }
 
+/// Samples each side over which a local minimum of a gap must be deeper than
+/// [`MIN_DEPTH`].
+const DEPTH_SPAN: usize = 8;
+
+/// Relative depth below which a local minimum of |k_a − k_b|² is rounding, not a
+/// near-miss. A zero at t* = x + iy makes the squared gap ~ c((t − x)² + y²), of
+/// relative depth (8h)²/y² over [`DEPTH_SPAN`] steps: ≥ 2.6e-8 even for y = 3 s
+/// (the largest reported) on a 10⁶-sample grid of 60 s. Where the roots settle (V
+/// constant at the end of a tanh schedule) the gaps are constant to ~1e-15, and
+/// their rounding had made ~100 minima at 3201 samples, each a futile Newton run
+/// from three blind seeds: 22 ms of a 27 ms recompute.
+const MIN_DEPTH: f64 = 1e-9;
+
+/// The local minimum of `gap` at j is no deeper than rounding over
+/// [`DEPTH_SPAN`] samples each side (fewer where the grid or the data end).
+fn rounding_level(gap: &[f64], j: usize) -> bool {
+    let side = |dir: isize| -> f64 {
+        let mut last = f64::NAN;
+        for m in 1..=DEPTH_SPAN as isize {
+            let Some(&g) = j.checked_add_signed(dir * m).and_then(|i| gap.get(i)) else {
+                break;
+            };
+            if !g.is_finite() {
+                break;
+            }
+            last = g;
+        }
+        last
+    };
+    let depth = side(-1).min(side(1)) - gap[j];
+    !(depth > MIN_DEPTH * gap[j])
+}
+
 /// The complex turning points of a solved grid, sorted by Re t*.
 ///
 /// Newton runs from every minimum's fitted seeds first; a minimum's blind seeds run
@@ -899,34 +945,37 @@ pub fn find(dec: &Decoupler, s: &Samples, ev: &Events, t: &[f64]) -> Vec<Complex
         .map(|tr| C64::new(tr.point.t, 0.0))
         .collect();
     let mut found: Vec<C64> = Vec::new();
-    let run = |seed: C64, known: &mut Vec<C64>, found: &mut Vec<C64>| -> bool {
-        if known.iter().any(|&z| roots::abs(seed - z) < SEED_SKIP) {
-            return true;
-        }
-        let z = match newton_avoiding(dec, seed, known) {
-            Newton::Converged(z) => z,
-            Newton::Known => return true,
-            Newton::Failed => return false,
-        };
+    // a converged zero: known from now on, and found if it is in the strip
+    let accept = |z: C64, known: &mut Vec<C64>, found: &mut Vec<C64>| {
         // a real polynomial's zeros come in conjugate pairs: report Im t* > 0
         let z = if z.im < 0.0 { z.conj() } else { z };
         known.push(z);
         known.push(z.conj());
         if !(z.re >= t0 && z.re <= t1 && z.im > MIN_IM && z.im <= MAX_IM) {
-            return true;
+            return;
         }
         if ev
             .transitions
             .iter()
             .any(|tr| (C64::new(tr.point.t, 0.0) - z).norm() < 1e-6)
         {
-            return true;
+            return;
         }
         if !found
             .iter()
             .any(|w| (w - z).norm() <= 1e-6 * (1.0 + z.norm()))
         {
             found.push(z);
+        }
+    };
+    let run = |seed: C64, known: &mut Vec<C64>, found: &mut Vec<C64>| -> bool {
+        if known.iter().any(|&z| roots::abs(seed - z) < SEED_SKIP) {
+            return true;
+        }
+        match newton_avoiding(dec, seed, known) {
+            Newton::Converged(z) => accept(z, known, found),
+            Newton::Known => {}
+            Newton::Failed => return false,
         }
         true
     };
@@ -962,6 +1011,7 @@ pub fn find(dec: &Decoupler, s: &Samples, ev: &Events, t: &[f64]) -> Vec<Complex
             run(seed, &mut known, &mut found);
         }
     }
+    Census::new(dec, n).complete(t0, t1, &mut known, &mut found, &accept);
     found.sort_by(|a, b| a.re.total_cmp(&b.re));
     found
         .into_iter()
@@ -976,6 +1026,373 @@ pub fn find(dec: &Decoupler, s: &Samples, ev: &Events, t: &[f64]) -> Vec<Complex
             })
         })
         .collect()
+}
+
+/// Bottom of the census rectangle (s): zeros closer to the real axis are the sharp
+/// near-misses whose gap minima seed them (and the transition points lie on it).
+const CENSUS_BOTTOM: f64 = 0.01;
+/// The most arg det O^{2n−2} disc F may turn over one accepted step of the contour.
+const CENSUS_TURN: f64 = std::f64::consts::FRAC_PI_4;
+/// The longest step along the contour (s).
+const CENSUS_STEP: f64 = 0.5;
+/// Below this step (s) the contour is taken to pass through a zero: no count.
+const CENSUS_MIN_STEP: f64 = 1e-7;
+/// Evaluations the census may spend (≈ 1 µs each); beyond, it stops where it is.
+const CENSUS_BUDGET: usize = 4000;
+/// Where a rectangle is cut, as fractions of its side: the middle, or off it where
+/// a zero lies on the cut (the count along it fails).
+const SPLITS: [f64; 3] = [0.5, 0.5 + 0.0618, 0.5 - 0.0854];
+/// Columns of the strip this wide (s) are searched by [`Census::locate`].
+const CENSUS_COLUMN: f64 = 0.5;
+/// Cells of this size (s, in Re and Im) are not bisected further: Newton runs from
+/// their centre.
+const CENSUS_CELL: f64 = 0.25;
+
+/// The census of the complex turning points in the strip, after the seeded search.
+///
+/// The seeds come from the real axis, and Newton from them goes where its basins
+/// lead: on unseen cases a zero with η = 0.013, 0.57 s off the axis between two
+/// transition points, lay in their basins and was found only by chance. The argument
+/// principle counts the zeros of det O^{2n−2} · disc F — analytic through the
+/// singular points, where disc F has poles of order 2n − 2 — inside Re t ∈ window,
+/// Im t ∈ [[`CENSUS_BOTTOM`], [`MAX_IM`]]. Where it counts more than were found, the
+/// rectangle is bisected (one new contour per split: the counts are additive) down
+/// to cells of [`CENSUS_CELL`], and deflated Newton runs from the centre of each
+/// cell short of zeros. Poles of A(t) itself at complex t (a rational derivative's
+/// denominator, the tanh law's poles) lower the count: there the census may find
+/// fewer zeros, never a zero that is none (each is a converged Newton run).
+/// Takes a converged zero: into `known` (with its conjugate), and into `found`
+/// where it lies in the strip.
+type Accept<'f> = dyn Fn(C64, &mut Vec<C64>, &mut Vec<C64>) + 'f;
+
+struct Census<'a, 'm> {
+    dec: &'a Decoupler<'m>,
+    n: usize,
+    evals: usize,
+}
+
+impl<'a, 'm> Census<'a, 'm> {
+    fn new(dec: &'a Decoupler<'m>, n: usize) -> Self {
+        Census { dec, n, evals: 0 }
+    }
+
+    /// disc F, its logarithmic derivative and det O at t.
+    fn value(&mut self, t: C64) -> Option<CensusValue> {
+        self.evals += 1;
+        if self.evals > CENSUS_BUDGET {
+            return None;
+        }
+        let c = self.dec.coefficients_and_det(t)?;
+        let (d, dd) = discriminant(&c.a, &c.da, self.n)?;
+        let rate = dd / d;
+        let ok = |z: C64| z.re.is_finite() && z.im.is_finite() && z != C64::new(0.0, 0.0);
+        (ok(d) && ok(c.det) && rate.re.is_finite() && rate.im.is_finite()).then_some(CensusValue {
+            d,
+            rate,
+            det: c.det,
+        })
+    }
+
+    /// The turn of arg det O^{2n−2} · disc F over one step from `v0` to `v1` in
+    /// direction `dir` (unit), of length h, or `None` if the step is too long to
+    /// tell. arg disc F is unwrapped against the trapezoid of its rate Im(D'/D dir),
+    /// which a full turn between two evaluations cannot fool (the principal value
+    /// alone had been: one edge's 5.84 rad read as −0.44); arg det O, smooth away
+    /// from its zeros, is held to [`CENSUS_TURN`] over the step with its power.
+    fn step_turn(&self, v0: &CensusValue, v1: &CensusValue, dir: C64, h: f64) -> Option<f64> {
+        let power = (2 * self.n - 2) as f64;
+        let predicted = 0.5 * h * ((v0.rate + v1.rate) * dir).im;
+        let principal = (v1.d / v0.d).arg();
+        let turn_d = principal + TAU * ((predicted - principal) / TAU).round();
+        let turn_det = power * (v1.det / v0.det).arg();
+        let ok = (turn_d - predicted).abs() <= CENSUS_TURN
+            && predicted.abs() <= std::f64::consts::PI
+            && turn_det.abs() <= CENSUS_TURN;
+        ok.then_some(turn_d + turn_det)
+    }
+
+    /// The turn of arg det O^{2n−2} · disc F along the segment z0 → z1 (radians),
+    /// in steps short enough for [`Self::step_turn`].
+    fn turn(&mut self, z0: C64, z1: C64) -> Option<f64> {
+        let len = roots::abs(z1 - z0);
+        let dir = (z1 - z0) / len;
+        let mut v0 = self.value(z0)?;
+        let (mut s, mut h, mut total) = (0.0, CENSUS_STEP.min(len), 0.0);
+        while s < len {
+            let h_now = h.min(len - s);
+            let z = if s + h_now >= len {
+                z1
+            } else {
+                z0 + dir * (s + h_now)
+            };
+            let v1 = self.value(z)?;
+            let Some(turn) = self.step_turn(&v0, &v1, dir, h_now) else {
+                h = 0.5 * h_now;
+                if h < CENSUS_MIN_STEP {
+                    return None;
+                }
+                continue;
+            };
+            total += turn;
+            s += h_now;
+            v0 = v1;
+            h = (2.0 * h_now).min(CENSUS_STEP);
+        }
+        Some(total)
+    }
+
+    /// The zeros inside the rectangle with corners lo, hi (none on its edges).
+    fn count(&mut self, lo: C64, hi: C64) -> Option<i64> {
+        let (b, d) = (C64::new(hi.re, lo.im), C64::new(lo.re, hi.im));
+        let total = self.turn(lo, b)? + self.turn(b, hi)? + self.turn(hi, d)? + self.turn(d, lo)?;
+        let w = total / TAU;
+        ((w - w.round()).abs() < 0.1).then(|| w.round() as i64)
+    }
+
+    /// Finds the zeros the count says `found` lacks in the strip (each converged
+    /// zero goes to `accept`).
+    ///
+    /// The strip's bottom and top edges are traced once, left to right, keeping
+    /// every accepted point with its continued argument ([`Line`]); a column
+    /// [x_a, x_b] of the strip then costs its two vertical edges (each traced once and
+    /// kept) and one evaluation per end on each line. Columns short of zeros are
+    /// bisected in Re down to [`CENSUS_COLUMN`], and those by [`Self::locate`].
+    fn complete(
+        &mut self,
+        t0: f64,
+        t1: f64,
+        known: &mut Vec<C64>,
+        found: &mut Vec<C64>,
+        accept: &Accept<'_>,
+    ) {
+        if !(t1 > t0) {
+            return;
+        }
+        let (Some(bottom), Some(top)) = (
+            self.trace_line(CENSUS_BOTTOM, t0, t1),
+            self.trace_line(MAX_IM, t0, t1),
+        ) else {
+            return;
+        };
+        let mut strip = Strip {
+            bottom,
+            top,
+            sides: Vec::new(),
+        };
+        let Some(c) = self.column_count(&mut strip, t0, t1) else {
+            return;
+        };
+        self.locate_columns(&mut strip, t0, t1, c, known, found, accept);
+    }
+
+    /// Traces arg det O^{2n−2} · disc F along Im t = y from x0 to x1.
+    fn trace_line(&mut self, y: f64, x0: f64, x1: f64) -> Option<Line> {
+        let v = self.value(C64::new(x0, y))?;
+        let mut pts = vec![LinePoint { x: x0, arg: 0.0, v }];
+        let mut h = CENSUS_STEP.min(x1 - x0);
+        let dir = C64::new(1.0, 0.0);
+        while let Some(&last) = pts.last().filter(|p| p.x < x1) {
+            let x = (last.x + h).min(x1);
+            let v = self.value(C64::new(x, y))?;
+            let Some(turn) = self.step_turn(&last.v, &v, dir, x - last.x) else {
+                h = 0.5 * (x - last.x);
+                if h < CENSUS_MIN_STEP {
+                    return None;
+                }
+                continue;
+            };
+            pts.push(LinePoint {
+                x,
+                arg: last.arg + turn,
+                v,
+            });
+            h = (2.0 * (x - last.x)).min(CENSUS_STEP);
+        }
+        Some(Line { y, pts })
+    }
+
+    /// The continued argument on `line` at x (0 at its left end).
+    fn line_arg(&mut self, line: &Line, x: f64) -> Option<f64> {
+        let k = line.pts.partition_point(|p| p.x <= x).saturating_sub(1);
+        let p = line.pts[k];
+        if p.x == x {
+            return Some(p.arg);
+        }
+        Some(p.arg + self.turn(C64::new(p.x, line.y), C64::new(x, line.y))?)
+    }
+
+    /// The turn up the vertical edge at x, traced once.
+    fn side(&mut self, strip: &mut Strip, x: f64) -> Option<f64> {
+        if let Some(&(_, v)) = strip.sides.iter().find(|(sx, _)| *sx == x) {
+            return Some(v);
+        }
+        let v = self.turn(C64::new(x, strip.bottom.y), C64::new(x, strip.top.y))?;
+        strip.sides.push((x, v));
+        Some(v)
+    }
+
+    /// The zeros in the column xa < Re t < xb of the strip.
+    fn column_count(&mut self, strip: &mut Strip, xa: f64, xb: f64) -> Option<i64> {
+        let along_bottom = self.line_arg(&strip.bottom, xb)? - self.line_arg(&strip.bottom, xa)?;
+        let along_top = self.line_arg(&strip.top, xb)? - self.line_arg(&strip.top, xa)?;
+        let total = along_bottom + self.side(strip, xb)? - along_top - self.side(strip, xa)?;
+        let w = total / TAU;
+        ((w - w.round()).abs() < 0.1).then(|| w.round() as i64)
+    }
+
+    fn locate_columns(
+        &mut self,
+        strip: &mut Strip,
+        xa: f64,
+        xb: f64,
+        count: i64,
+        known: &mut Vec<C64>,
+        found: &mut Vec<C64>,
+        accept: &Accept<'_>,
+    ) {
+        let (y0, y1) = (strip.bottom.y, strip.top.y);
+        let inside = |z: &&C64| z.re > xa && z.re < xb && z.im > y0 && z.im < y1;
+        if count <= found.iter().filter(inside).count() as i64 {
+            return;
+        }
+        if xb - xa <= CENSUS_COLUMN {
+            let (lo, hi) = (C64::new(xa, y0), C64::new(xb, y1));
+            self.locate(lo, hi, count, known, found, accept);
+            return;
+        }
+        // a zero on the cut leaves no count: cut a little off the middle instead
+        for f in SPLITS {
+            let mid = xa + f * (xb - xa);
+            if let Some(c1) = self.column_count(strip, xa, mid) {
+                self.locate_columns(strip, xa, mid, c1, known, found, accept);
+                self.locate_columns(strip, mid, xb, count - c1, known, found, accept);
+                return;
+            }
+        }
+    }
+
+    /// Bisects the rectangle lo–hi, holding `count` zeros, down to cells of
+    /// [`CENSUS_CELL`], where deflated Newton runs from the centre (then the
+    /// quarter points) until the cell has its zeros.
+    fn locate(
+        &mut self,
+        lo: C64,
+        hi: C64,
+        count: i64,
+        known: &mut Vec<C64>,
+        found: &mut Vec<C64>,
+        accept: &Accept<'_>,
+    ) {
+        let within = |z: C64| z.re > lo.re && z.re < hi.re && z.im > lo.im && z.im < hi.im;
+        let short = |found: &Vec<C64>| count > found.iter().filter(|z| within(**z)).count() as i64;
+        if !short(found) {
+            return;
+        }
+        let (w, h) = (hi.re - lo.re, hi.im - lo.im);
+        if w <= CENSUS_CELL && h <= CENSUS_CELL {
+            for (fx, fy) in [
+                (0.5, 0.5),
+                (0.25, 0.25),
+                (0.75, 0.25),
+                (0.25, 0.75),
+                (0.75, 0.75),
+            ] {
+                let seed = C64::new(lo.re + fx * w, lo.im + fy * h);
+                if let Newton::Converged(z) = self.newton_deflated(seed, known) {
+                    // only a zero of this cell: the others are counted elsewhere
+                    let z = if z.im < 0.0 { z.conj() } else { z };
+                    if within(z) {
+                        accept(z, known, found);
+                    }
+                }
+                if !short(found) {
+                    return;
+                }
+            }
+            return;
+        }
+        for f in SPLITS {
+            let (first, second) = if w >= h {
+                let mid = lo.re + f * w;
+                ((lo, C64::new(mid, hi.im)), (C64::new(mid, lo.im), hi))
+            } else {
+                let mid = lo.im + f * h;
+                ((lo, C64::new(hi.re, mid)), (C64::new(lo.re, mid), hi))
+            };
+            if let Some(c1) = self.count(first.0, first.1) {
+                self.locate(first.0, first.1, c1, known, found, accept);
+                self.locate(second.0, second.1, count - c1, known, found, accept);
+                return;
+            }
+        }
+    }
+
+    /// Newton on disc F / Π (t − z) over the `known` zeros, which are then no fixed
+    /// points: the census's search inside a cell that holds a zero not yet found
+    /// (each iteration counts against [`CENSUS_BUDGET`]).
+    fn newton_deflated(&mut self, t0: C64, known: &[C64]) -> Newton {
+        let mut t = t0;
+        for _ in 0..40 {
+            self.evals += 1;
+            if self.evals > CENSUS_BUDGET {
+                return Newton::Failed;
+            }
+            let Some((d, dd)) = disc_at(self.dec, t) else {
+                return Newton::Failed;
+            };
+            if d == C64::new(0.0, 0.0) {
+                return Newton::Converged(t);
+            }
+            let mut log_d = dd / d;
+            for &z in known {
+                log_d -= 1.0 / (t - z);
+            }
+            let mut step = 1.0 / log_d;
+            if !(step.re.is_finite() && step.im.is_finite()) {
+                return Newton::Failed;
+            }
+            let s = roots::abs(step);
+            if s > CENSUS_CELL {
+                step *= CENSUS_CELL / s;
+            }
+            t -= step;
+            if s <= 1e-10 * (1.0 + roots::abs(t)) {
+                return Newton::Converged(t);
+            }
+        }
+        Newton::Failed
+    }
+}
+
+/// A point of a traced [`Line`]: the values there and the argument continued from
+/// the line's left end.
+#[derive(Clone, Copy)]
+struct LinePoint {
+    x: f64,
+    arg: f64,
+    v: CensusValue,
+}
+
+/// disc F at a point of the census, with D'/D and det O.
+#[derive(Clone, Copy)]
+struct CensusValue {
+    d: C64,
+    rate: C64,
+    det: C64,
+}
+
+/// A horizontal edge of the census strip, traced once.
+struct Line {
+    y: f64,
+    pts: Vec<LinePoint>,
+}
+
+/// The census strip: its traced bottom and top, and the vertical edges traced so
+/// far (x, turn upwards).
+struct Strip {
+    bottom: Line,
+    top: Line,
+    sides: Vec<(f64, f64)>,
 }
 
 /// Two roots exactly equal at the first, middle and last samples with roots: the
@@ -1082,6 +1499,131 @@ mod tests {
         assert!((dd - fd).norm() < 1e-8, "{dd} vs {fd}");
     }
 
+    /// Where the roots settle (the end of a quick tanh schedule, V within 1e-12 of
+    /// 150 ft/s from t ≈ 30 s) the gaps between them are constant but for rounding,
+    /// whose wiggles had each been taken for a near-miss: ~100 minima, 300 futile
+    /// Newton runs and 22 ms at 3201 samples. They are no seeds now, while a real
+    /// near-miss of the same schedule (t ≈ 1.18 s) still is.
+    #[test]
+    fn rounding_in_settled_gaps_seeds_nothing() {
+        let on = |start: f64, end: f64| {
+            let mut sc = shipped("table1-3dof-u-mw1");
+            sc.output = crate::model::Output::W;
+            sc.model.law = crate::model::VelocityLaw::Tanh {
+                v0: 5.0,
+                v1: 150.0,
+                t_scale: 2.0,
+            };
+            sc.time.start = start;
+            sc.time.end = end;
+            sc.time.samples = 3201;
+            let dec = Decoupler::new(&sc.model, sc.output);
+            let t = sc.time.times();
+            let s = Samples::compute(&dec, &t).unwrap();
+            seeds(&s, &t)
+        };
+        let settled = on(30.0, 40.0);
+        assert!(settled.is_empty(), "{} seed groups", settled.len());
+        let early = on(1.0, 1.5);
+        assert!(
+            early.iter().any(|g| g
+                .fits
+                .iter()
+                .any(|z| (z - C64::new(1.1847, 0.0141)).norm() < 1e-3)),
+            "{early:?}"
+        );
+    }
+
+    /// Table 1's 3-DOF u decoupler, with the quick tanh schedule of the unseen cases
+    /// (V = 5 → 150 ft/s, t_scale 2 s) and output `output`.
+    fn quick_tanh(output: crate::model::Output) -> crate::scenario::Scenario {
+        let mut sc = shipped("table1-3dof-u-mw1");
+        sc.output = output;
+        sc.model.law = crate::model::VelocityLaw::Tanh {
+            v0: 5.0,
+            v1: 150.0,
+            t_scale: 2.0,
+        };
+        sc.time.start = 1.0;
+        sc.time.end = 60.0;
+        sc.time.samples = 801;
+        sc.name = format!("quick tanh, {}", output.name());
+        sc
+    }
+
+    /// The census's turn along a segment against the sum of principal values over
+    /// 4000 steps (an independent count: each step turns far less than π there). On
+    /// this edge, 0.085 s above a zero of the quick tanh θ case, the principal value
+    /// of one step had read 5.84 rad as −0.44, and the counts of the rectangles on
+    /// either side were off by one.
+    #[test]
+    fn census_turns_match_a_fine_sum_of_principal_values() {
+        let sc = quick_tanh(crate::model::Output::Theta);
+        let dec = Decoupler::new(&sc.model, sc.output);
+        let mut census = Census::new(&dec, dec.order());
+        let edges = [
+            (C64::new(2.84375, 1.505), C64::new(2.3828125, 1.505)),
+            (C64::new(2.84375, 0.01), C64::new(2.84375, 1.505)),
+            (C64::new(1.0, 3.0), C64::new(60.0, 3.0)),
+        ];
+        for (z0, z1) in edges {
+            let coarse = census.turn(z0, z1).expect("no zero on the edge");
+            let power = (2 * dec.order() - 2) as i32;
+            let cleared = |z: C64| {
+                let c = dec.coefficients_and_det(z).unwrap();
+                discriminant(&c.a, &c.da, dec.order()).unwrap().0 * c.det.powi(power)
+            };
+            let (mut fine, mut v0) = (0.0, cleared(z0));
+            for k in 1..=4000 {
+                let v1 = cleared(z0 + (z1 - z0) * (k as f64 / 4000.0));
+                fine += (v1 / v0).arg();
+                v0 = v1;
+            }
+            assert!(
+                (coarse - fine).abs() < 1e-9,
+                "{z0} → {z1}: {coarse} vs {fine}"
+            );
+        }
+    }
+
+    /// The census against the zeros themselves: on every shipped case with events,
+    /// the strip holds exactly as many zeros of det O^{2n−2} · disc F as complex
+    /// turning points are reported above its bottom edge — including those the
+    /// seeded search alone had missed on the paper's own cases (3-DOF θ: 4.99 + 0.65i
+    /// and 15.81 + 0.62i; 3-DOF u: 12.33 + 0.57i, next to 12.32 + 1.59i), and those
+    /// of the quick tanh schedule (seven for its w equation; the seeds found three).
+    #[test]
+    fn the_census_count_equals_the_turning_points_reported() {
+        let mut cases: Vec<crate::scenario::Scenario> =
+            WITH_EVENTS.iter().map(|c| shipped(c)).collect();
+        cases.push(quick_tanh(crate::model::Output::W));
+        cases.push(quick_tanh(crate::model::Output::Theta));
+        for sc in &cases {
+            let dec = Decoupler::new(&sc.model, sc.output);
+            let t = sc.time.times();
+            let s = Samples::compute(&dec, &t).unwrap();
+            let ev = super::super::events::find(&dec, &s, &t);
+            let found = find(&dec, &s, &ev, &t);
+            let (t0, t1) = (t[0], t[t.len() - 1]);
+            let mut census = Census::new(&dec, dec.order());
+            let count = census
+                .count(C64::new(t0, CENSUS_BOTTOM), C64::new(t1, MAX_IM))
+                .expect("counted");
+            let above = found.iter().filter(|p| p.t.im > CENSUS_BOTTOM).count() as i64;
+            assert_eq!(count, above, "{}: {found:?}", sc.name);
+            if sc
+                .name
+                .contains("3-DOF, output u, M_w row (i), V = 150 t/(10 + t)")
+            {
+                assert!(
+                    found
+                        .iter()
+                        .any(|p| (p.t - C64::new(12.327, 0.574)).norm() < 1e-3)
+                );
+            }
+        }
+    }
+
     /// The interpolated η against the refined direct quadrature (64 adaptive panels)
     /// on the shipped cases with turning points, where it must not need the fallback.
     #[test]
@@ -1121,6 +1663,6 @@ mod tests {
                 checked += 1;
             }
         }
-        assert_eq!(checked, 11);
+        assert_eq!(checked, 15);
     }
 }

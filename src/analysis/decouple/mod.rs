@@ -25,6 +25,7 @@ mod eliminate;
 
 pub use eliminate::Pivot;
 use eliminate::{FirstOrderSystem, solve_first_order};
+use num_complex::Complex64 as C64;
 
 use crate::model::system::JetMatrix;
 use crate::model::{Field, Jet, LANES, Lanes, LinearModel, Output, Shape};
@@ -364,6 +365,42 @@ impl<'m> Decoupler<'m> {
         }
         with_order!(self.order(), N => go::<N, { N + 1 }>(self, t))
     }
+
+    /// The coefficients a₀ … a_{n−1}, their t-derivatives and det O at complex t,
+    /// without the singularity test of [`Self::at`]: det O^{2n−2} times the
+    /// discriminant of F is analytic through the zeros of det O, where the
+    /// discriminant itself has poles (the complex turning points' census in
+    /// [`super::turning`] counts its zeros). `None` where a value is not finite (det O
+    /// exactly zero).
+    pub fn coefficients_and_det(&self, t: C64) -> Option<CoefficientsAndDet> {
+        fn go<const NO: usize, const J: usize>(
+            d: &Decoupler,
+            t: C64,
+        ) -> Option<CoefficientsAndDet> {
+            let (m0, m1, r0, r1) = Decoupler::first_order_system(&d.rows::<C64, NO, J>(t));
+            let (a0, a1, det) = solve_first_order(m0, m1, r0, r1);
+            if !(a0.iter().chain(&a1).all(|x| x.is_finite()) && det.is_finite()) {
+                return None;
+            }
+            let mut out = CoefficientsAndDet {
+                a: [C64::new(0.0, 0.0); MAX_ORDER],
+                da: [C64::new(0.0, 0.0); MAX_ORDER],
+                det,
+            };
+            out.a[..NO].copy_from_slice(&a0);
+            out.da[..NO].copy_from_slice(&a1);
+            Some(out)
+        }
+        with_order!(self.order(), N => go::<N, { N + 1 }>(self, t))
+    }
+}
+
+/// What [`Decoupler::coefficients_and_det`] gives.
+#[derive(Clone, Copy, Debug)]
+pub struct CoefficientsAndDet {
+    pub a: [C64; MAX_ORDER],
+    pub da: [C64; MAX_ORDER],
+    pub det: C64,
 }
 
 /// det O / Hadamard's bound, 0 where the elimination gave NaN. The rows are finite
