@@ -263,19 +263,35 @@ fn paint_plot(painter: &egui::Painter, plot: &Plot2D, lay: &PlotLayout, ppp: f32
             );
         }
     }
-    // Marker labels and annotations.
+    // Marker labels and annotations. A label goes above and right of its marker,
+    // or — where that would cover a label already placed (turning points close
+    // together on the locus) — to the first free one of the other corners, or
+    // stacked above.
     let small = FontId::proportional(metrics::TICK_FONT);
+    let mut placed: Vec<Rect> = Vec::new();
     for m in &plot.markers {
         if let Some(l) = &m.label {
             let p = t.to_screen(m.pos);
+            let p = Pos2::new(p[0] as f32, p[1] as f32);
             let off = m.size_px * 0.5 + 3.0;
-            clip.text(
-                Pos2::new(p[0] as f32 + off, p[1] as f32 - off),
-                Align2::LEFT_BOTTOM,
-                l,
-                small.clone(),
-                TEXT,
-            );
+            let galley = clip.layout_no_wrap(l.clone(), small.clone(), TEXT);
+            let size = galley.size();
+            let (w, h) = (size.x, size.y);
+            // top-left corners of the candidate places
+            let mut spots = vec![
+                Pos2::new(p.x + off, p.y - off - h),
+                Pos2::new(p.x - off - w, p.y - off - h),
+                Pos2::new(p.x + off, p.y + off),
+                Pos2::new(p.x - off - w, p.y + off),
+            ];
+            spots.extend((1..=4).map(|k| Pos2::new(p.x + off, p.y - off - h * (k as f32 + 1.0))));
+            let rect = spots
+                .iter()
+                .map(|&min| Rect::from_min_size(min, size))
+                .find(|r| !placed.iter().any(|q| q.intersects(*r)))
+                .unwrap_or_else(|| Rect::from_min_size(spots[0], size));
+            clip.galley(rect.min, galley, TEXT);
+            placed.push(rect.expand(1.0));
         }
     }
     for a in &plot.annotations {
