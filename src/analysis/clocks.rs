@@ -276,8 +276,7 @@ fn grid_row(s: &Samples, j: usize) -> GridRow {
     row
 }
 
-/// The first interval index after `j` where [`Events::window_of`] can change (a
-/// window bound), or `last`.
+/// The first interval index after `j` where a window begins or ends, or `last`.
 fn segment_end(ev: &Events, j: usize, last: usize) -> usize {
     let bounds = ev
         .transitions
@@ -326,9 +325,10 @@ pub fn integrate(dec: &Decoupler, s: &Samples, ev: &Events, t: &[f64]) -> Integr
     }
     let mut j = 0;
     while j + 1 < len {
-        let window = ev.window_of(j);
         let end = segment_end(ev, j, len - 1);
         for j in j..end {
+            // per interval: where windows overlap, the nearer event's
+            let window = ev.window_of(j, t);
             if j + 2 < len {
                 ring[(j + 2) & 3] = grid_row(s, j + 2);
             }
@@ -384,6 +384,18 @@ pub fn integrate(dec: &Decoupler, s: &Samples, ev: &Events, t: &[f64]) -> Integr
                     let rule = rule_for(t[j], t[j + 1], sp.point.t, h);
                     let d = gl_interval(dec, s, t, j, Some(sp), rule);
                     add_deltas(&d, n, &mut tau, &mut ln_a);
+                    // inside a transition's window too: its pair's ln γ follows
+                    // from ln A = ln γ − ½ Ln F_k
+                    for tr in &ev.transitions {
+                        if j >= tr.window.0 && j < tr.window.1 {
+                            let (a, b) = tr.point.branches;
+                            for i in [a, b] {
+                                ln_g[i] = ln_a[i]
+                                    .zip(out.ln_fk[j + 1][i])
+                                    .map(|(la, lf)| la + 0.5 * lf);
+                            }
+                        }
+                    }
                     store(&mut out, j + 1, &tau, &ln_a);
                     withdraw_at_singular(&mut out, j + 1, t, sp);
                 }
@@ -912,7 +924,7 @@ mod tests {
             let ev = super::super::events::find(&dec, &s, &t);
             let h = t[1] - t[0];
             for j in 0..t.len() - 1 {
-                let (kind, te) = match ev.window_of(j) {
+                let (kind, te) = match ev.window_of(j, &t) {
                     None => continue,
                     Some(EventRef::Transition(e)) => (0, ev.transitions[e].point.t),
                     Some(EventRef::Singular(e)) => (1, ev.singulars[e].point.t),
@@ -921,7 +933,7 @@ mod tests {
                     continue;
                 }
                 far += 1;
-                let run = |rule: &Rule| match ev.window_of(j) {
+                let run = |rule: &Rule| match ev.window_of(j, &t) {
                     Some(EventRef::Transition(e)) => {
                         sigma_interval(&dec, &s, &t, j, &ev.transitions[e], rule).unwrap()
                     }
@@ -930,7 +942,7 @@ mod tests {
                     }
                     None => unreachable!(),
                 };
-                let skip = match ev.window_of(j) {
+                let skip = match ev.window_of(j, &t) {
                     Some(EventRef::Transition(e)) => ev.transitions[e].point.branches,
                     _ => (usize::MAX, usize::MAX),
                 };

@@ -51,19 +51,36 @@ pub struct Events {
 }
 
 impl Events {
-    /// The event whose window contains interval [j, j+1].
-    pub fn window_of(&self, j: usize) -> Option<EventRef> {
-        for (i, e) in self.transitions.iter().enumerate() {
-            if j >= e.window.0 && j < e.window.1 {
-                return Some(EventRef::Transition(i));
+    /// The event whose window contains interval [t_j, t_{j+1}]; where windows
+    /// overlap, the event nearest the interval. (Transitions had always come first:
+    /// on a 0.6 s grid of the 3-DOF θ case the interval ending 0.03 s before the
+    /// singular point t = 4.23 fell in the window of the transition at 3.15, its
+    /// pole was not taken out, and the pole branch's clock came out 7e-2 off.)
+    pub fn window_of(&self, j: usize, t: &[f64]) -> Option<EventRef> {
+        let distance = |te: f64| {
+            let (ta, tb) = (t[j], t[j + 1]);
+            if ta <= te && te <= tb {
+                0.0
+            } else {
+                (ta - te).abs().min((tb - te).abs())
             }
-        }
-        for (i, e) in self.singulars.iter().enumerate() {
-            if j >= e.window.0 && j < e.window.1 {
-                return Some(EventRef::Singular(i));
-            }
-        }
-        None
+        };
+        let within = |w: (usize, usize)| j >= w.0 && j < w.1;
+        let transitions = self
+            .transitions
+            .iter()
+            .enumerate()
+            .filter(|(_, e)| within(e.window));
+        let singulars = self
+            .singulars
+            .iter()
+            .enumerate()
+            .filter(|(_, e)| within(e.window));
+        transitions
+            .map(|(i, e)| (distance(e.point.t), EventRef::Transition(i)))
+            .chain(singulars.map(|(i, e)| (distance(e.point.t), EventRef::Singular(i))))
+            .min_by(|x, y| x.0.total_cmp(&y.0))
+            .map(|(_, e)| e)
     }
 }
 

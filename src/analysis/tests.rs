@@ -917,6 +917,24 @@ fn a_near_miss_inside_one_step_is_integrated_adaptively() {
     assert!(e <= CLOCK_REL, "clocks differ by {e:.2e} at t = {t}");
 }
 
+/// Table 1's 3-DOF θ case on a 0.6 s grid (101 samples): the windows of the
+/// transition point at 3.15 s and the singular point at 4.23 s overlap, and the
+/// interval ending 0.03 s before the pole (k = −36 there) had been integrated as
+/// part of the transition's window, the pole not taken out: the clocks were 1.6e-2
+/// off a 4× finer grid's. The nearer event's window now decides: 5.6e-7 (bound
+/// 1e-5; h⁴ of the grid rules at this step leaves ~1e-7 elsewhere).
+#[test]
+fn overlapping_event_windows_take_the_nearer_event() {
+    let on = |samples: usize| {
+        let mut s = shipped("table1-3dof-theta-mw1");
+        s.time.samples = samples;
+        solve(&s).expect("solves")
+    };
+    let (coarse, fine) = (on(101), on(401));
+    let (e, t) = clock_disagreement(&coarse, &fine);
+    assert!(e <= 1e-5, "clocks differ by {e:.2e} at t = {t}");
+}
+
 /// The same case from 0.01 s, on 1001 samples (h ≈ 0.06 s): the singular point at
 /// t = 0 lies a sixth of a step before the window, where no grid or Gauss rule
 /// integrates k ~ ρ/t (the clocks were 9e-4 off a 4× finer grid's). A sign change
