@@ -24,10 +24,10 @@
 //!   after t_s (export.md's convention).
 
 use super::decouple::{Decoupler, MAX_ORDER};
-use super::events::{EventRef, Events, SingularEvent, Transition};
+use super::events::{self, EventRef, Events, SingularEvent, Transition};
 use super::quadrature::{GAUSS_LEGENDRE_5, GAUSS_LOBATTO_4, Nodes};
 use super::roots::{self, Partials, Roots};
-use super::samples::{Point, Samples, point_at};
+use super::samples::{Point, Samples, point_at, rates};
 use num_complex::Complex64 as C64;
 use std::f64::consts::{PI, TAU};
 
@@ -276,24 +276,6 @@ fn grid_row(s: &Samples, j: usize) -> GridRow {
     row
 }
 
-/// The first interval index after `j` where a window begins or ends, or `last`.
-fn segment_end(ev: &Events, j: usize, last: usize) -> usize {
-    let bounds = ev
-        .transitions
-        .iter()
-        .map(|e| e.window)
-        .chain(ev.singulars.iter().map(|e| e.window));
-    let mut end = last;
-    for (lo, hi) in bounds {
-        for b in [lo, hi] {
-            if b > j && b < end {
-                end = b;
-            }
-        }
-    }
-    end
-}
-
 pub fn integrate(dec: &Decoupler, s: &Samples, ev: &Events, t: &[f64]) -> Integrals {
     let n = s.n;
     let len = t.len();
@@ -323,85 +305,79 @@ pub fn integrate(dec: &Decoupler, s: &Samples, ev: &Events, t: &[f64]) -> Integr
     for k in 0..2.min(len) {
         ring[k] = grid_row(s, k);
     }
-    let mut j = 0;
-    while j + 1 < len {
-        let end = segment_end(ev, j, len - 1);
-        for j in j..end {
-            // per interval: where windows overlap, the nearer event's
-            let window = ev.window_of(j, t);
-            if j + 2 < len {
-                ring[(j + 2) & 3] = grid_row(s, j + 2);
-            }
-            match window {
-                None => {
-                    if s.partials[j].is_none() || s.partials[j + 1].is_none() {
-                        // a sample with no equation: bridge it with Gauss–Legendre
-                        let d = gl_interval(dec, s, t, j, None, &GAUSS5);
-                        add_deltas(&d, n, &mut tau, &mut ln_a);
-                    } else if !regular_interval(s, &ring, j, len, h, &mut tau, &mut ln_a) {
-                        // the grid does not resolve k here: adaptive Gauss–Legendre
-                        let d = adaptive_interval(dec, s, t, j);
-                        add_deltas(&d, n, &mut tau, &mut ln_a);
-                    }
-                    store(&mut out, j + 1, &tau, &ln_a);
-                }
-                Some(EventRef::Transition(e)) => {
-                    let tr = &ev.transitions[e];
-                    let (a, b) = tr.point.branches;
-                    if j == tr.window.0 {
-                        for i in [a, b] {
-                            ln_g[i] = ln_a[i].zip(out.ln_fk[j][i]).map(|(la, lf)| la + 0.5 * lf);
-                        }
-                    }
-                    let rule = rule_for(t[j], t[j + 1], tr.point.t, h);
-                    let d = sigma_interval(dec, s, t, j, tr, rule);
-                    for i in 0..n {
-                        let (dk, da, dg) = d.map(|d| d[i]).unwrap_or((None, None, None));
-                        tau[i] = tau[i].zip(dk).map(|(x, y)| x + y);
-                        if i == a || i == b {
-                            ln_g[i] = ln_g[i].zip(dg).map(|(x, y)| x + y);
-                            ln_a[i] = ln_g[i]
-                                .zip(out.ln_fk[j + 1][i])
-                                .map(|(lg, lf)| lg - 0.5 * lf);
-                        } else {
-                            ln_a[i] = ln_a[i].zip(da).map(|(x, y)| x + y);
-                        }
-                    }
-                    store(&mut out, j + 1, &tau, &ln_a);
-                    // leave the window: if ln A at its edge is missing, carry ln γ
-                    if j + 1 == tr.window.1 {
-                        for i in [a, b] {
-                            if ln_a[i].is_none() {
-                                ln_a[i] =
-                                    ln_g[i].zip(out.ln_fk[j + 1][i]).map(|(g, f)| g - 0.5 * f);
-                            }
-                            ln_g[i] = None;
-                        }
-                    }
-                }
-                Some(EventRef::Singular(e)) => {
-                    let sp = &ev.singulars[e];
-                    let rule = rule_for(t[j], t[j + 1], sp.point.t, h);
-                    let d = gl_interval(dec, s, t, j, Some(sp), rule);
+    for j in 0..len.saturating_sub(1) {
+        // per interval: where windows overlap, the nearer event's
+        let window = ev.window_of(j, t);
+        if j + 2 < len {
+            ring[(j + 2) & 3] = grid_row(s, j + 2);
+        }
+        match window {
+            None => {
+                if s.partials[j].is_none() || s.partials[j + 1].is_none() {
+                    // a sample with no equation: bridge it with Gauss–Legendre
+                    let d = gl_interval(dec, s, t, j, None, &GAUSS5);
                     add_deltas(&d, n, &mut tau, &mut ln_a);
-                    // inside a transition's window too: its pair's ln γ follows
-                    // from ln A = ln γ − ½ Ln F_k
-                    for tr in &ev.transitions {
-                        if j >= tr.window.0 && j < tr.window.1 {
-                            let (a, b) = tr.point.branches;
-                            for i in [a, b] {
-                                ln_g[i] = ln_a[i]
-                                    .zip(out.ln_fk[j + 1][i])
-                                    .map(|(la, lf)| la + 0.5 * lf);
-                            }
+                } else if !regular_interval(s, &ring, j, len, h, &mut tau, &mut ln_a) {
+                    // the grid does not resolve k here: adaptive Gauss–Legendre
+                    let d = adaptive_interval(dec, s, t, j);
+                    add_deltas(&d, n, &mut tau, &mut ln_a);
+                }
+                store(&mut out, j + 1, &tau, &ln_a);
+            }
+            Some(EventRef::Transition(e)) => {
+                let tr = &ev.transitions[e];
+                let (a, b) = tr.point.branches;
+                if j == tr.window.0 {
+                    for i in [a, b] {
+                        ln_g[i] = ln_a[i].zip(out.ln_fk[j][i]).map(|(la, lf)| la + 0.5 * lf);
+                    }
+                }
+                let rule = rule_for(t[j], t[j + 1], tr.point.t, h);
+                let d = sigma_interval(dec, s, t, j, tr, rule);
+                for i in 0..n {
+                    let (dk, da, dg) = d.map(|d| d[i]).unwrap_or((None, None, None));
+                    tau[i] = tau[i].zip(dk).map(|(x, y)| x + y);
+                    if i == a || i == b {
+                        ln_g[i] = ln_g[i].zip(dg).map(|(x, y)| x + y);
+                        ln_a[i] = ln_g[i]
+                            .zip(out.ln_fk[j + 1][i])
+                            .map(|(lg, lf)| lg - 0.5 * lf);
+                    } else {
+                        ln_a[i] = ln_a[i].zip(da).map(|(x, y)| x + y);
+                    }
+                }
+                store(&mut out, j + 1, &tau, &ln_a);
+                // leave the window: if ln A at its edge is missing, carry ln γ
+                if j + 1 == tr.window.1 {
+                    for i in [a, b] {
+                        if ln_a[i].is_none() {
+                            ln_a[i] = ln_g[i].zip(out.ln_fk[j + 1][i]).map(|(g, f)| g - 0.5 * f);
+                        }
+                        ln_g[i] = None;
+                    }
+                }
+            }
+            Some(EventRef::Singular(e)) => {
+                let sp = &ev.singulars[e];
+                let rule = rule_for(t[j], t[j + 1], sp.point.t, h);
+                let d = gl_interval(dec, s, t, j, Some(sp), rule);
+                add_deltas(&d, n, &mut tau, &mut ln_a);
+                // inside a transition's window too: its pair's ln γ follows
+                // from ln A = ln γ − ½ Ln F_k
+                for tr in &ev.transitions {
+                    if events::holds(tr.window, j) {
+                        let (a, b) = tr.point.branches;
+                        for i in [a, b] {
+                            ln_g[i] = ln_a[i]
+                                .zip(out.ln_fk[j + 1][i])
+                                .map(|(la, lf)| la + 0.5 * lf);
                         }
                     }
-                    store(&mut out, j + 1, &tau, &ln_a);
-                    withdraw_at_singular(&mut out, j + 1, t, sp);
                 }
+                store(&mut out, j + 1, &tau, &ln_a);
+                withdraw_at_singular(&mut out, j + 1, t, sp);
             }
         }
-        j = end;
     }
     out
 }
@@ -523,11 +499,11 @@ struct Knot {
 
 impl Knot {
     fn new(t: f64, k: Roots, p: &[Partials; MAX_ORDER], n: usize) -> Self {
-        let mut dk = [C64::new(0.0, 0.0); MAX_ORDER];
-        for i in 0..n {
-            dk[i] = -p[i].ft / p[i].fk;
+        Knot {
+            t,
+            k,
+            dk: rates(p, n),
         }
-        Knot { t, k, dk }
     }
 
     /// The roots at the fraction x of the piece [a, b], by cubic Hermite

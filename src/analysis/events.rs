@@ -65,23 +65,27 @@ impl Events {
                 (ta - te).abs().min((tb - te).abs())
             }
         };
-        let within = |w: (usize, usize)| j >= w.0 && j < w.1;
         let transitions = self
             .transitions
             .iter()
             .enumerate()
-            .filter(|(_, e)| within(e.window));
+            .filter(|(_, e)| holds(e.window, j));
         let singulars = self
             .singulars
             .iter()
             .enumerate()
-            .filter(|(_, e)| within(e.window));
+            .filter(|(_, e)| holds(e.window, j));
         transitions
             .map(|(i, e)| (distance(e.point.t), EventRef::Transition(i)))
             .chain(singulars.map(|(i, e)| (distance(e.point.t), EventRef::Singular(i))))
             .min_by(|x, y| x.0.total_cmp(&y.0))
             .map(|(_, e)| e)
     }
+}
+
+/// Whether an event's window — grid intervals first..end — holds interval j.
+pub fn holds(window: (usize, usize), j: usize) -> bool {
+    j >= window.0 && j < window.1
 }
 
 #[derive(Clone, Copy, Debug, PartialEq)]

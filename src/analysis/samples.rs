@@ -29,6 +29,15 @@ impl Point {
     }
 }
 
+/// dk_i/dt = −F_t/F_k of the first `n` roots.
+pub fn rates(p: &[Partials; MAX_ORDER], n: usize) -> Roots {
+    let mut dk = [C64::new(0.0, 0.0); MAX_ORDER];
+    for i in 0..n {
+        dk[i] = -p[i].ft / p[i].fk;
+    }
+    dk
+}
+
 pub fn partials_all(eq: &EquationPoint<f64>, r: &Roots) -> [Partials; MAX_ORDER] {
     let zero = C64::new(0.0, 0.0);
     let mut p = [Partials {
@@ -130,12 +139,8 @@ impl Samples {
             let r =
                 roots::solve_matched(&e.a, n, &pred).ok_or(AnalysisError::RootsFailed { t: tj })?;
             let p = partials_all(&e, &r);
-            let mut dk = [C64::new(0.0, 0.0); MAX_ORDER];
-            for i in 0..n {
-                dk[i] = -p[i].ft / p[i].fk;
-            }
             history.rotate_right(1);
-            history[0] = dk;
+            history[0] = rates(&p, n);
             depth = (depth + 1).min(AB_ORDER);
             prev_h = if prev.is_some() { h } else { f64::NAN };
             prev = Some(r);

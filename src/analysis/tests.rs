@@ -26,6 +26,11 @@ const EXACT_REL: f64 = 1e-8;
 const CLOCK_REL: f64 = 1e-8;
 const CONSTANT_REL: f64 = 1e-9;
 
+/// Whether one of the solution's warnings contains `text`.
+fn warns(sol: &Solution, text: &str) -> bool {
+    sol.warnings.iter().any(|w| w.contains(text))
+}
+
 fn max_rel(a: &[f64], b: &[f64]) -> f64 {
     let scale = b.iter().fold(0.0f64, |m, x| m.max(x.abs()));
     a.iter()
@@ -252,11 +257,7 @@ fn an_overflowing_approximation_is_named_in_a_warning() {
         "table1-3dof-theta-mw1",
     ] {
         let sol = solve(&shipped(case)).expect("solves");
-        assert!(
-            !sol.warnings.iter().any(|w| w.contains("overflows")),
-            "{case}: {:?}",
-            sol.warnings
-        );
+        assert!(!warns(&sol, "overflows"), "{case}: {:?}", sol.warnings);
     }
 }
 
@@ -469,9 +470,7 @@ fn singular_start_is_a_clear_error() {
     let sol = solve(&s).expect("the state form solves from a singular start");
     assert!(every(&sol.responses.exact).iter().all(|y| y.is_finite()));
     assert!(
-        sol.warnings
-            .iter()
-            .any(|w| w.contains("time.start = 0 s is a singular point")),
+        warns(&sol, "time.start = 0 s is a singular point"),
         "{:?}",
         sol.warnings
     );
@@ -553,13 +552,7 @@ fn a_singular_point_on_a_grid_sample_is_carried_through() {
         let ts: Vec<f64> = sol.singular_points.iter().map(|p| p.t).collect();
         assert_eq!(ts.len(), 1, "{ts:?}");
         assert!((ts[0] - 10.0).abs() < 1e-9, "{ts:?}");
-        assert!(
-            !sol.warnings
-                .iter()
-                .any(|w| w.contains("could not be carried")),
-            "{:?}",
-            sol.warnings
-        );
+        assert!(!warns(sol, "could not be carried"), "{:?}", sol.warnings);
     }
     // the pole branch's clock is infinite at t_s itself: null there, finite around
     let pole = on.singular_points[0].branch;
@@ -761,9 +754,7 @@ fn an_approximation_null_past_the_events_says_so() {
     ] {
         let sol = solve(&shipped(name)).expect("solves");
         assert!(
-            !sol.warnings
-                .iter()
-                .any(|w| w.contains("could not be carried")),
+            !warns(&sol, "could not be carried"),
             "{name}: {:?}",
             sol.warnings
         );
@@ -971,9 +962,7 @@ fn a_start_singular_to_rounding_is_named_as_such() {
     let sol = solve(&s).expect("solves");
     assert!(sol.coefficients[0].is_none());
     assert!(
-        sol.warnings
-            .iter()
-            .any(|w| w.contains("time.start = 0 s is a singular point")),
+        warns(&sol, "time.start = 0 s is a singular point"),
         "{:?}",
         sol.warnings
     );
@@ -1021,9 +1010,7 @@ fn near_repeated_zero_roots_do_not_stall_the_turning_point_search() {
     let sol = solve(&s).expect("solves");
     assert!(sol.complex_turning_points.is_empty());
     assert!(
-        sol.warnings
-            .iter()
-            .any(|w| w.contains("repeated characteristic roots")),
+        warns(&sol, "repeated characteristic roots"),
         "{:?}",
         sol.warnings
     );
@@ -1063,7 +1050,7 @@ fn a_window_started_at_a_transition_point_is_warned_about() {
     for name in super::fixtures::WITH_EVENTS {
         let sol = solve(&shipped(name)).expect("solves");
         assert!(
-            !sol.warnings.iter().any(|w| w.contains("nearly coincide")),
+            !warns(&sol, "nearly coincide"),
             "{name}: {:?}",
             sol.warnings
         );

@@ -1048,6 +1048,10 @@ const CENSUS_COLUMN: f64 = 0.5;
 /// their centre.
 const CENSUS_CELL: f64 = 0.25;
 
+/// Takes a converged zero: into `known` (with its conjugate), and into `found`
+/// where it lies in the strip.
+type Accept<'f> = dyn Fn(C64, &mut Vec<C64>, &mut Vec<C64>) + 'f;
+
 /// The census of the complex turning points in the strip, after the seeded search.
 ///
 /// The seeds come from the real axis, and Newton from them goes where its basins
@@ -1061,10 +1065,6 @@ const CENSUS_CELL: f64 = 0.25;
 /// cell short of zeros. Poles of A(t) itself at complex t (a rational derivative's
 /// denominator, the tanh law's poles) lower the count: there the census may find
 /// fewer zeros, never a zero that is none (each is a converged Newton run).
-/// Takes a converged zero: into `known` (with its conjugate), and into `found`
-/// where it lies in the strip.
-type Accept<'f> = dyn Fn(C64, &mut Vec<C64>, &mut Vec<C64>) + 'f;
-
 struct Census<'a, 'm> {
     dec: &'a Decoupler<'m>,
     n: usize,
@@ -1111,12 +1111,15 @@ impl<'a, 'm> Census<'a, 'm> {
         ok.then_some(turn_d + turn_det)
     }
 
-    /// The turn of arg det O^{2n−2} · disc F along the segment z0 → z1 (radians),
-    /// in steps short enough for [`Self::step_turn`].
-    fn turn(&mut self, z0: C64, z1: C64) -> Option<f64> {
+    /// Walks the segment z0 → z1 in steps short enough for [`Self::step_turn`]
+    /// (halved where one is not, doubled up to [`CENSUS_STEP`] after one that is),
+    /// handing `visit` each accepted point's distance from z0 and the turn of arg
+    /// det O^{2n−2} · disc F so far; returns the whole turn.
+    fn walk(&mut self, z0: C64, z1: C64, mut visit: impl FnMut(f64, f64)) -> Option<f64> {
         let len = roots::abs(z1 - z0);
         let dir = (z1 - z0) / len;
         let mut v0 = self.value(z0)?;
+        visit(0.0, 0.0);
         let (mut s, mut h, mut total) = (0.0, CENSUS_STEP.min(len), 0.0);
         while s < len {
             let h_now = h.min(len - s);
@@ -1136,17 +1139,21 @@ impl<'a, 'm> Census<'a, 'm> {
             total += turn;
             s += h_now;
             v0 = v1;
+            visit(s, total);
             h = (2.0 * h_now).min(CENSUS_STEP);
         }
         Some(total)
     }
 
+    /// The turn of arg det O^{2n−2} · disc F along the segment z0 → z1 (radians).
+    fn turn(&mut self, z0: C64, z1: C64) -> Option<f64> {
+        self.walk(z0, z1, |_, _| {})
+    }
+
     /// The zeros inside the rectangle with corners lo, hi (none on its edges).
     fn count(&mut self, lo: C64, hi: C64) -> Option<i64> {
         let (b, d) = (C64::new(hi.re, lo.im), C64::new(lo.re, hi.im));
-        let total = self.turn(lo, b)? + self.turn(b, hi)? + self.turn(hi, d)? + self.turn(d, lo)?;
-        let w = total / TAU;
-        ((w - w.round()).abs() < 0.1).then(|| w.round() as i64)
+        winding(self.turn(lo, b)? + self.turn(b, hi)? + self.turn(hi, d)? + self.turn(d, lo)?)
     }
 
     /// Finds the zeros the count says `found` lacks in the strip (each converged
@@ -1187,26 +1194,13 @@ impl<'a, 'm> Census<'a, 'm> {
 
     /// Traces arg det O^{2n−2} · disc F along Im t = y from x0 to x1.
     fn trace_line(&mut self, y: f64, x0: f64, x1: f64) -> Option<Line> {
-        let v = self.value(C64::new(x0, y))?;
-        let mut pts = vec![LinePoint { x: x0, arg: 0.0, v }];
-        let mut h = CENSUS_STEP.min(x1 - x0);
-        let dir = C64::new(1.0, 0.0);
-        while let Some(&last) = pts.last().filter(|p| p.x < x1) {
-            let x = (last.x + h).min(x1);
-            let v = self.value(C64::new(x, y))?;
-            let Some(turn) = self.step_turn(&last.v, &v, dir, x - last.x) else {
-                h = 0.5 * (x - last.x);
-                if h < CENSUS_MIN_STEP {
-                    return None;
-                }
-                continue;
-            };
-            pts.push(LinePoint {
-                x,
-                arg: last.arg + turn,
-                v,
-            });
-            h = (2.0 * (x - last.x)).min(CENSUS_STEP);
+        let mut pts = Vec::new();
+        self.walk(C64::new(x0, y), C64::new(x1, y), |s, arg| {
+            pts.push(LinePoint { x: x0 + s, arg })
+        })?;
+        // the last point is x1 itself (the walk ends on it; x0 + s may round)
+        if let Some(last) = pts.last_mut() {
+            last.x = x1;
         }
         Some(Line { y, pts })
     }
@@ -1235,9 +1229,7 @@ impl<'a, 'm> Census<'a, 'm> {
     fn column_count(&mut self, strip: &mut Strip, xa: f64, xb: f64) -> Option<i64> {
         let along_bottom = self.line_arg(&strip.bottom, xb)? - self.line_arg(&strip.bottom, xa)?;
         let along_top = self.line_arg(&strip.top, xb)? - self.line_arg(&strip.top, xa)?;
-        let total = along_bottom + self.side(strip, xb)? - along_top - self.side(strip, xa)?;
-        let w = total / TAU;
-        ((w - w.round()).abs() < 0.1).then(|| w.round() as i64)
+        winding(along_bottom + self.side(strip, xb)? - along_top - self.side(strip, xa)?)
     }
 
     fn locate_columns(
@@ -1364,13 +1356,19 @@ impl<'a, 'm> Census<'a, 'm> {
     }
 }
 
-/// A point of a traced [`Line`]: the values there and the argument continued from
-/// the line's left end.
+/// The number of zeros a closed contour's total turn (radians) stands for, or
+/// `None` where it is not close to a whole number of turns.
+fn winding(total: f64) -> Option<i64> {
+    let w = total / TAU;
+    ((w - w.round()).abs() < 0.1).then(|| w.round() as i64)
+}
+
+/// A point of a traced [`Line`], with the argument continued from the line's left
+/// end.
 #[derive(Clone, Copy)]
 struct LinePoint {
     x: f64,
     arg: f64,
-    v: CensusValue,
 }
 
 /// disc F at a point of the census, with D'/D and det O.
@@ -1507,13 +1505,7 @@ mod tests {
     #[test]
     fn rounding_in_settled_gaps_seeds_nothing() {
         let on = |start: f64, end: f64| {
-            let mut sc = shipped("table1-3dof-u-mw1");
-            sc.output = crate::model::Output::W;
-            sc.model.law = crate::model::VelocityLaw::Tanh {
-                v0: 5.0,
-                v1: 150.0,
-                t_scale: 2.0,
-            };
+            let mut sc = quick_tanh(crate::model::Output::W);
             sc.time.start = start;
             sc.time.end = end;
             sc.time.samples = 3201;
