@@ -1011,7 +1011,8 @@ pub fn find(dec: &Decoupler, s: &Samples, ev: &Events, t: &[f64]) -> Vec<Complex
             run(seed, &mut known, &mut found);
         }
     }
-    Census::new(dec, n).complete(t0, t1, &mut known, &mut found, &accept);
+    let mut census = Census::new(dec, n);
+    census.complete(t0, t1, &mut known, &mut found, &accept);
     found.sort_by(|a, b| a.re.total_cmp(&b.re));
     found
         .into_iter()
@@ -1047,6 +1048,12 @@ const CENSUS_COLUMN: f64 = 0.5;
 /// Cells of this size (s, in Re and Im) are not bisected further: Newton runs from
 /// their centre.
 const CENSUS_CELL: f64 = 0.25;
+/// An edge of the strip closer than this (s) to a pole of A(t) is moved inwards to
+/// this distance from it (a start at t = 0 puts the tanh law's poles on the left
+/// edge); the zeros in the sliver left out are not counted.
+const POLE_MARGIN: f64 = 1e-3;
+/// The half-side (s) of the square whose winding measures a pole's order, at most.
+const POLE_RADIUS: f64 = 1e-2;
 
 /// Takes a converged zero: into `known` (with its conjugate), and into `found`
 /// where it lies in the strip.
@@ -1062,18 +1069,27 @@ type Accept<'f> = dyn Fn(C64, &mut Vec<C64>, &mut Vec<C64>) + 'f;
 /// Im t ∈ [[`CENSUS_BOTTOM`], [`MAX_IM`]]. Where it counts more than were found, the
 /// rectangle is bisected (one new contour per split: the counts are additive) down
 /// to cells of [`CENSUS_CELL`], and deflated Newton runs from the centre of each
-/// cell short of zeros. Poles of A(t) itself at complex t (a rational derivative's
-/// denominator, the tanh law's poles) lower the count: there the census may find
-/// fewer zeros, never a zero that is none (each is a converged Newton run).
+/// cell short of zeros. Poles of A(t) itself at complex t (the tanh law's, and
+/// where V(t) is a zero of a derivative's denominator) would lower the counts: their
+/// orders are measured once ([`Self::complete`]) and added back in every count and
+/// moment, and an edge passing next to one is moved off it. The census never
+/// reports a zero that is none: each is a converged Newton run.
 struct Census<'a, 'm> {
     dec: &'a Decoupler<'m>,
     n: usize,
     evals: usize,
+    /// Poles of A(t) inside the strip, with the order of D's pole there.
+    poles: Vec<(C64, i64)>,
 }
 
 impl<'a, 'm> Census<'a, 'm> {
     fn new(dec: &'a Decoupler<'m>, n: usize) -> Self {
-        Census { dec, n, evals: 0 }
+        Census {
+            dec,
+            n,
+            evals: 0,
+            poles: Vec::new(),
+        }
     }
 
     /// disc F, its logarithmic derivative and det O at t.
@@ -1085,10 +1101,13 @@ impl<'a, 'm> Census<'a, 'm> {
         let c = self.dec.coefficients_and_det(t)?;
         let (d, dd) = discriminant(&c.a, &c.da, self.n)?;
         let rate = dd / d;
+        let log_rate = rate + (2 * self.n - 2) as f64 * c.det_rate;
         let ok = |z: C64| z.re.is_finite() && z.im.is_finite() && z != C64::new(0.0, 0.0);
-        (ok(d) && ok(c.det) && rate.re.is_finite() && rate.im.is_finite()).then_some(CensusValue {
+        let finite = |z: C64| z.re.is_finite() && z.im.is_finite();
+        (ok(d) && ok(c.det) && finite(rate) && finite(log_rate)).then_some(CensusValue {
             d,
             rate,
+            log_rate,
             det: c.det,
         })
     }
@@ -1113,14 +1132,18 @@ impl<'a, 'm> Census<'a, 'm> {
 
     /// Walks the segment z0 → z1 in steps short enough for [`Self::step_turn`]
     /// (halved where one is not, doubled up to [`CENSUS_STEP`] after one that is),
-    /// handing `visit` each accepted point's distance from z0 and the turn of arg
-    /// det O^{2n−2} · disc F so far; returns the whole turn.
-    fn walk(&mut self, z0: C64, z1: C64, mut visit: impl FnMut(f64, f64)) -> Option<f64> {
+    /// handing `visit` each accepted point's distance from z0 and the [`Piece`] from
+    /// z0 to it; returns the whole segment's piece.
+    fn walk(&mut self, z0: C64, z1: C64, mut visit: impl FnMut(f64, Piece)) -> Option<Piece> {
         let len = roots::abs(z1 - z0);
         let dir = (z1 - z0) / len;
+        let power = (2 * self.n - 2) as f64;
+        let ln_abs = |v: &CensusValue| roots::abs(v.d).ln() + power * roots::abs(v.det).ln();
         let mut v0 = self.value(z0)?;
-        visit(0.0, 0.0);
-        let (mut s, mut h, mut total) = (0.0, CENSUS_STEP.min(len), 0.0);
+        let mut ln0 = ln_abs(&v0);
+        visit(0.0, Piece::default());
+        let (mut s, mut h) = (0.0, CENSUS_STEP.min(len));
+        let mut total = Piece::default();
         while s < len {
             let h_now = h.min(len - s);
             let z = if s + h_now >= len {
@@ -1136,24 +1159,32 @@ impl<'a, 'm> Census<'a, 'm> {
                 }
                 continue;
             };
-            total += turn;
+            let ln1 = ln_abs(&v1);
+            let dlog = C64::new(ln1 - ln0, turn);
+            total = total.then(Piece::step(dir * h_now, dlog, v0.log_rate, v1.log_rate));
             s += h_now;
             v0 = v1;
+            ln0 = ln1;
             visit(s, total);
             h = (2.0 * h_now).min(CENSUS_STEP);
         }
         Some(total)
     }
 
-    /// The turn of arg det O^{2n−2} · disc F along the segment z0 → z1 (radians).
-    fn turn(&mut self, z0: C64, z1: C64) -> Option<f64> {
+    /// The [`Piece`] of the segment z0 → z1.
+    fn piece(&mut self, z0: C64, z1: C64) -> Option<Piece> {
         self.walk(z0, z1, |_, _| {})
     }
 
     /// The zeros inside the rectangle with corners lo, hi (none on its edges).
     fn count(&mut self, lo: C64, hi: C64) -> Option<i64> {
         let (b, d) = (C64::new(hi.re, lo.im), C64::new(lo.re, hi.im));
-        winding(self.turn(lo, b)? + self.turn(b, hi)? + self.turn(hi, d)? + self.turn(d, lo)?)
+        let contour = self
+            .piece(lo, b)?
+            .then(self.piece(b, hi)?)
+            .then(self.piece(hi, d)?)
+            .then(self.piece(d, lo)?);
+        self.zeros_inside(&contour, lo, hi).map(|z| z.count)
     }
 
     /// Finds the zeros the count says `found` lacks in the strip (each converged
@@ -1175,10 +1206,12 @@ impl<'a, 'm> Census<'a, 'm> {
         if !(t1 > t0) {
             return;
         }
-        let (Some(bottom), Some(top)) = (
-            self.trace_line(CENSUS_BOTTOM, t0, t1),
-            self.trace_line(MAX_IM, t0, t1),
-        ) else {
+        let Some((lo, hi)) = self.strip(t0, t1) else {
+            return;
+        };
+        let (x0, x1, y0, y1) = (lo.re, hi.re, lo.im, hi.im);
+        let (Some(bottom), Some(top)) = (self.trace_line(y0, x0, x1), self.trace_line(y1, x0, x1))
+        else {
             return;
         };
         let mut strip = Strip {
@@ -1186,17 +1219,94 @@ impl<'a, 'm> Census<'a, 'm> {
             top,
             sides: Vec::new(),
         };
-        let Some(c) = self.column_count(&mut strip, t0, t1) else {
+        let Some(zeros) = self.column(&mut strip, x0, x1) else {
             return;
         };
-        self.locate_columns(&mut strip, t0, t1, c, known, found, accept);
+        self.locate_columns(&mut strip, x0, x1, zeros, known, found, accept);
+    }
+
+    /// The census rectangle over the window [t0, t1]: Im t ∈ [[`CENSUS_BOTTOM`],
+    /// [`MAX_IM`]], each edge that passes within [`POLE_MARGIN`] of a pole of A(t)
+    /// moved inwards off it; the order of every pole inside is measured into
+    /// `self.poles`. `None` where a pole's order cannot be measured (the counts would
+    /// be off by it).
+    fn strip(&mut self, t0: f64, t1: f64) -> Option<(C64, C64)> {
+        // the strip, its edges moved off the poles of A(t) next to them
+        let m = POLE_MARGIN;
+        let mut candidates: Vec<C64> = Vec::new();
+        for p in self
+            .dec
+            .model()
+            .complex_pole_candidates(CENSUS_BOTTOM - m, MAX_IM + m)
+        {
+            // (two derivatives with one denominator give the same candidate twice)
+            let new = !candidates.iter().any(|&q| roots::abs(q - p) < 1e-9);
+            if new && p.re >= t0 - m && p.re <= t1 + m {
+                candidates.push(p);
+            }
+        }
+        let (mut x0, mut x1, mut y0, mut y1) = (t0, t1, CENSUS_BOTTOM, MAX_IM);
+        for p in &candidates {
+            if (p.re - t0).abs() < m {
+                x0 = x0.max(p.re + m);
+            }
+            if (p.re - t1).abs() < m {
+                x1 = x1.min(p.re - m);
+            }
+            if (p.im - CENSUS_BOTTOM).abs() < m {
+                y0 = y0.max(p.im + m);
+            }
+            if (p.im - MAX_IM).abs() < m {
+                y1 = y1.min(p.im - m);
+            }
+        }
+        if !(x1 > x0 && y1 > y0) {
+            return None;
+        }
+        let inside: Vec<C64> = candidates
+            .iter()
+            .copied()
+            .filter(|p| p.re > x0 && p.re < x1 && p.im > y0 && p.im < y1)
+            .collect();
+        for (j, &p) in inside.iter().enumerate() {
+            let nearest = inside
+                .iter()
+                .enumerate()
+                .filter(|&(k, _)| k != j)
+                .map(|(_, &q)| roots::abs(q - p))
+                .chain([p.re - x0, x1 - p.re, p.im - y0, y1 - p.im])
+                .fold(f64::INFINITY, f64::min);
+            let r = POLE_RADIUS.min(nearest / 3.0);
+            let corner = C64::new(r, r);
+            // the square around it holds no zero (a zero that close would be a
+            // cancellation): its winding is minus the pole's order
+            let w = self.count(p - corner, p + corner)?;
+            if w < 0 {
+                self.poles.push((p, -w));
+            }
+        }
+        Some((C64::new(x0, y0), C64::new(x1, y1)))
+    }
+
+    /// The zeros in the rectangle lo–hi from the contour's winding and moment
+    /// (`contour` starting at lo), with the poles of A(t) inside added back: the
+    /// argument principle counts zeros less poles (with their orders).
+    fn zeros_inside(&self, contour: &Piece, lo: C64, hi: C64) -> Option<Zeros> {
+        let mut z = Zeros::inside(contour, lo)?;
+        for &(p, order) in &self.poles {
+            if p.re > lo.re && p.re < hi.re && p.im > lo.im && p.im < hi.im {
+                z.count += order;
+                z.sum += p * order as f64;
+            }
+        }
+        Some(z)
     }
 
     /// Traces arg det O^{2n−2} · disc F along Im t = y from x0 to x1.
     fn trace_line(&mut self, y: f64, x0: f64, x1: f64) -> Option<Line> {
         let mut pts = Vec::new();
-        self.walk(C64::new(x0, y), C64::new(x1, y), |s, arg| {
-            pts.push(LinePoint { x: x0 + s, arg })
+        self.walk(C64::new(x0, y), C64::new(x1, y), |s, piece| {
+            pts.push(LinePoint { x: x0 + s, piece })
         })?;
         // the last point is x1 itself (the walk ends on it; x0 + s may round)
         if let Some(last) = pts.last_mut() {
@@ -1205,31 +1315,47 @@ impl<'a, 'm> Census<'a, 'm> {
         Some(Line { y, pts })
     }
 
-    /// The continued argument on `line` at x (0 at its left end).
-    fn line_arg(&mut self, line: &Line, x: f64) -> Option<f64> {
+    /// The piece of `line` from its left end to x.
+    fn line_prefix(&mut self, line: &Line, x: f64) -> Option<Piece> {
         let k = line.pts.partition_point(|p| p.x <= x).saturating_sub(1);
         let p = line.pts[k];
         if p.x == x {
-            return Some(p.arg);
+            return Some(p.piece);
         }
-        Some(p.arg + self.turn(C64::new(p.x, line.y), C64::new(x, line.y))?)
+        Some(
+            p.piece
+                .then(self.piece(C64::new(p.x, line.y), C64::new(x, line.y))?),
+        )
     }
 
-    /// The turn up the vertical edge at x, traced once.
-    fn side(&mut self, strip: &mut Strip, x: f64) -> Option<f64> {
+    /// The piece of `line` from xa to xb (xa < xb).
+    fn line_piece(&mut self, line: &Line, xa: f64, xb: f64) -> Option<Piece> {
+        let (a, b) = (self.line_prefix(line, xa)?, self.line_prefix(line, xb)?);
+        Some(a.until(b))
+    }
+
+    /// The piece up the vertical edge at x, traced once.
+    fn side(&mut self, strip: &mut Strip, x: f64) -> Option<Piece> {
         if let Some(&(_, v)) = strip.sides.iter().find(|(sx, _)| *sx == x) {
             return Some(v);
         }
-        let v = self.turn(C64::new(x, strip.bottom.y), C64::new(x, strip.top.y))?;
+        let v = self.piece(C64::new(x, strip.bottom.y), C64::new(x, strip.top.y))?;
         strip.sides.push((x, v));
         Some(v)
     }
 
-    /// The zeros in the column xa < Re t < xb of the strip.
-    fn column_count(&mut self, strip: &mut Strip, xa: f64, xb: f64) -> Option<i64> {
-        let along_bottom = self.line_arg(&strip.bottom, xb)? - self.line_arg(&strip.bottom, xa)?;
-        let along_top = self.line_arg(&strip.top, xb)? - self.line_arg(&strip.top, xa)?;
-        winding(along_bottom + self.side(strip, xb)? - along_top - self.side(strip, xa)?)
+    /// The zeros in the column xa < Re t < xb of the strip: how many, and their sum.
+    fn column(&mut self, strip: &mut Strip, xa: f64, xb: f64) -> Option<Zeros> {
+        let bottom = self.line_piece(&strip.bottom, xa, xb)?;
+        let top = self.line_piece(&strip.top, xa, xb)?;
+        let right = self.side(strip, xb)?;
+        let left = self.side(strip, xa)?;
+        let contour = bottom
+            .then(right)
+            .then(top.reversed())
+            .then(left.reversed());
+        let (lo, hi) = (C64::new(xa, strip.bottom.y), C64::new(xb, strip.top.y));
+        self.zeros_inside(&contour, lo, hi)
     }
 
     fn locate_columns(
@@ -1237,15 +1363,32 @@ impl<'a, 'm> Census<'a, 'm> {
         strip: &mut Strip,
         xa: f64,
         xb: f64,
-        count: i64,
+        zeros: Zeros,
         known: &mut Vec<C64>,
         found: &mut Vec<C64>,
         accept: &Accept<'_>,
     ) {
         let (y0, y1) = (strip.bottom.y, strip.top.y);
-        let inside = |z: &&C64| z.re > xa && z.re < xb && z.im > y0 && z.im < y1;
-        if count <= found.iter().filter(inside).count() as i64 {
+        let inside = |z: &C64| z.re > xa && z.re < xb && z.im > y0 && z.im < y1;
+        let count = zeros.count;
+        let (mut have, mut sum) = (0, C64::new(0.0, 0.0));
+        for z in found.iter().filter(|z| inside(z)) {
+            have += 1;
+            sum += z;
+        }
+        if count <= have {
             return;
+        }
+        if count == have + 1 {
+            // one zero short: the column's first moment less the zeros found is where
+            // it lies, to the quadrature's accuracy; Newton takes it from there
+            if let Newton::Converged(z) = self.newton_deflated(zeros.sum - sum, known) {
+                let z = if z.im < 0.0 { z.conj() } else { z };
+                if inside(&z) {
+                    accept(z, known, found);
+                    return;
+                }
+            }
         }
         if xb - xa <= CENSUS_COLUMN {
             let (lo, hi) = (C64::new(xa, y0), C64::new(xb, y1));
@@ -1255,9 +1398,13 @@ impl<'a, 'm> Census<'a, 'm> {
         // a zero on the cut leaves no count: cut a little off the middle instead
         for f in SPLITS {
             let mid = xa + f * (xb - xa);
-            if let Some(c1) = self.column_count(strip, xa, mid) {
-                self.locate_columns(strip, xa, mid, c1, known, found, accept);
-                self.locate_columns(strip, mid, xb, count - c1, known, found, accept);
+            if let Some(left) = self.column(strip, xa, mid) {
+                let right = Zeros {
+                    count: count - left.count,
+                    sum: zeros.sum - left.sum,
+                };
+                self.locate_columns(strip, xa, mid, left, known, found, accept);
+                self.locate_columns(strip, mid, xb, right, known, found, accept);
                 return;
             }
         }
@@ -1363,19 +1510,94 @@ fn winding(total: f64) -> Option<i64> {
     ((w - w.round()).abs() < 0.1).then(|| w.round() as i64)
 }
 
-/// A point of a traced [`Line`], with the argument continued from the line's left
-/// end.
+/// A point of a traced [`Line`], with the piece from the line's left end.
 #[derive(Clone, Copy)]
 struct LinePoint {
     x: f64,
-    arg: f64,
+    piece: Piece,
 }
 
-/// disc F at a point of the census, with D'/D and det O.
+/// A traced path of the census, for D = det O^{2n−2} · disc F: the change of log D
+/// along it (its imaginary part the turn, which counts zeros) and
+/// ∫ (log D − log D(start)) dz (which places them). Pieces concatenate, so a closed
+/// contour is put together from traced edges without evaluating D again.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+struct Piece {
+    integral: C64,
+    dz: C64,
+    dlog: C64,
+}
+
+impl Piece {
+    /// One straight step dz over which log D changes by `dlog`, with (d/dz) log D
+    /// `rate0`, `rate1` at its ends: ∫ log D dz by the trapezoid with the
+    /// end-derivative correction (fourth order).
+    fn step(dz: C64, dlog: C64, rate0: C64, rate1: C64) -> Piece {
+        Piece {
+            integral: dz * dlog * 0.5 + dz * dz * (rate0 - rate1) / 12.0,
+            dz,
+            dlog,
+        }
+    }
+
+    /// This path followed by `next`, which starts where it ends.
+    fn then(self, next: Piece) -> Piece {
+        Piece {
+            integral: self.integral + next.integral + self.dlog * next.dz,
+            dz: self.dz + next.dz,
+            dlog: self.dlog + next.dlog,
+        }
+    }
+
+    /// The same path walked backwards.
+    fn reversed(self) -> Piece {
+        Piece {
+            integral: self.dlog * self.dz - self.integral,
+            dz: -self.dz,
+            dlog: -self.dlog,
+        }
+    }
+
+    /// The rest of `longer` (which starts with this path) after this path.
+    fn until(self, longer: Piece) -> Piece {
+        let dz = longer.dz - self.dz;
+        Piece {
+            integral: longer.integral - self.integral - self.dlog * dz,
+            dz,
+            dlog: longer.dlog - self.dlog,
+        }
+    }
+}
+
+/// The zeros of D inside a closed contour: how many, and their sum.
+#[derive(Clone, Copy, Debug)]
+struct Zeros {
+    count: i64,
+    sum: C64,
+}
+
+impl Zeros {
+    /// From a closed contour's piece, starting at z0. The count is the winding of
+    /// log D; the sum is the first moment (1/2πi)∮ z D'/D dz, which by parts is
+    /// z0 · count − (1/2πi)∮ log D dz (log D continued from z0, where it comes back
+    /// raised by 2πi · count).
+    fn inside(contour: &Piece, z0: C64) -> Option<Zeros> {
+        let count = winding(contour.dlog.im)?;
+        let two_pi_i = C64::new(0.0, TAU);
+        Some(Zeros {
+            count,
+            sum: z0 * count as f64 - contour.integral / two_pi_i,
+        })
+    }
+}
+
+/// disc F at a point of the census, with its D'/D, det O, and the log rate of both.
 #[derive(Clone, Copy)]
 struct CensusValue {
     d: C64,
     rate: C64,
+    /// (d/dt) log det O^{2n−2} · disc F.
+    log_rate: C64,
     det: C64,
 }
 
@@ -1386,11 +1608,11 @@ struct Line {
 }
 
 /// The census strip: its traced bottom and top, and the vertical edges traced so
-/// far (x, turn upwards).
+/// far (x, its piece upwards).
 struct Strip {
     bottom: Line,
     top: Line,
-    sides: Vec<(f64, f64)>,
+    sides: Vec<(f64, Piece)>,
 }
 
 /// Two roots exactly equal at the first, middle and last samples with roots: the
@@ -1526,6 +1748,86 @@ mod tests {
         );
     }
 
+    /// Table 1's 3-DOF θ equation on the linear law V = 5 + 2.5 t, with M_q =
+    /// −0.1 − 8 / ((V − 60)² + 16): a pole of A(t) where V = 60 ± 4i, at
+    /// t = 22 + 1.6i inside the census strip, of order 12 in det O⁶ · disc F.
+    fn complex_pole_mq() -> crate::scenario::Scenario {
+        let mut sc = shipped("table1-3dof-theta-mw1");
+        sc.model.law = crate::model::VelocityLaw::Linear {
+            v0: 5.0,
+            accel: 2.5,
+        };
+        *sc.model.derivatives.get_mut(crate::model::Derivative::Mq) = crate::model::Rational {
+            num: vec![-369.6, 12.0, -0.1],
+            den: vec![3616.0, -120.0, 1.0],
+        };
+        sc.time.start = 0.0;
+        sc.time.end = 60.0;
+        sc.time.samples = 1201;
+        sc.name = "complex pole of M_q, θ".into();
+        sc
+    }
+
+    /// A pole of A(t) inside the strip lowers the argument principle's count by its
+    /// order: the census measures it (12 here) and adds it back. Before, this case's
+    /// census counted 17 − 12 = 5 zeros where the seeds had found 7, located none,
+    /// and 10 turning points (two of them 12 s from the pole, η 0.19 and 0.10) were
+    /// not reported.
+    #[test]
+    fn a_pole_of_a_in_the_strip_is_measured_and_counted_back() {
+        let sc = complex_pole_mq();
+        let dec = Decoupler::new(&sc.model, sc.output);
+        let mut census = Census::new(&dec, dec.order());
+        let (lo, hi) = census.strip(0.0, 60.0).expect("the strip");
+        assert_eq!(
+            (lo, hi),
+            (C64::new(0.0, CENSUS_BOTTOM), C64::new(60.0, MAX_IM))
+        );
+        assert_eq!(census.poles.len(), 1, "{:?}", census.poles);
+        let (p, order) = census.poles[0];
+        assert!((p - C64::new(22.0, 1.6)).norm() < 1e-12, "{p}");
+        assert_eq!(order, 12);
+        // a square around it alone: no zeros, once the pole is added back
+        let r = C64::new(0.05, 0.05);
+        assert_eq!(census.count(p - r, p + r), Some(0));
+        let t = sc.time.times();
+        let s = Samples::compute(&dec, &t).unwrap();
+        let ev = super::super::events::find(&dec, &s, &t);
+        let found = find(&dec, &s, &ev, &t);
+        assert_eq!(found.len(), 17, "{found:?}");
+        for z in [C64::new(15.544, 0.849), C64::new(34.943, 0.559)] {
+            assert!(
+                found.iter().any(|q| (q.t - z).norm() < 1e-3),
+                "{z}: {found:?}"
+            );
+        }
+    }
+
+    /// A start at t = 0 puts the tanh law's poles (t = iπ t_scale (k + ½)) on the
+    /// strip's left edge, where the census had stopped for good; the edge now moves
+    /// off them by [`POLE_MARGIN`].
+    #[test]
+    fn a_pole_on_the_strip_edge_moves_the_edge() {
+        let mut sc = quick_tanh(crate::model::Output::U);
+        sc.model.law = crate::model::VelocityLaw::Tanh {
+            v0: 5.0,
+            v1: 150.0,
+            t_scale: 1.0,
+        };
+        sc.time.start = 0.0;
+        let dec = Decoupler::new(&sc.model, sc.output);
+        let mut census = Census::new(&dec, dec.order());
+        let (lo, hi) = census.strip(0.0, 60.0).expect("the strip");
+        assert_eq!(
+            (lo, hi),
+            (C64::new(POLE_MARGIN, CENSUS_BOTTOM), C64::new(60.0, MAX_IM))
+        );
+        assert!(census.poles.is_empty());
+        assert!(census.count(lo, hi).is_some(), "the moved edge is walked");
+        // the edge through the pole cannot be
+        assert_eq!(census.count(C64::new(0.0, CENSUS_BOTTOM), hi), None);
+    }
+
     /// Table 1's 3-DOF u decoupler, with the quick tanh schedule of the unseen cases
     /// (V = 5 → 150 ft/s, t_scale 2 s) and output `output`.
     fn quick_tanh(output: crate::model::Output) -> crate::scenario::Scenario {
@@ -1541,6 +1843,50 @@ mod tests {
         sc.time.samples = 801;
         sc.name = format!("quick tanh, {}", output.name());
         sc
+    }
+
+    /// The census's first moment on a function with known zeros: the rectangle
+    /// 0 < Re z < 4, 0 < Im z < 2 around D = (z − z₁)(z − z₂)(z − z₃), z₃ outside,
+    /// walked in steps of 0.1 along edges put together as the census does (the
+    /// bottom edge from its prefixes with `until`, the top and left edges reversed).
+    /// The count is exact and the sum of the zeros inside is the quadrature's: its
+    /// fourth order leaves 7e-11 here, where the zeros are 0.3–0.6 from the edges.
+    #[test]
+    fn a_contour_piece_counts_and_sums_the_zeros_inside() {
+        let zs = [C64::new(1.3, 0.6), C64::new(2.9, 1.4), C64::new(5.0, 1.0)];
+        let log_d = |z: C64| zs.iter().map(|&w| (z - w).ln()).sum::<C64>();
+        let rate = |z: C64| zs.iter().map(|&w| 1.0 / (z - w)).sum::<C64>();
+        let edge = |a: C64, b: C64| {
+            let steps = (roots::abs(b - a) / 0.1).round() as usize;
+            let mut p = Piece::default();
+            for k in 0..steps {
+                let z0 = a + (b - a) * (k as f64 / steps as f64);
+                let z1 = a + (b - a) * ((k + 1) as f64 / steps as f64);
+                // the principal logs differ by less than π over a step this short
+                let mut dlog = log_d(z1) - log_d(z0);
+                dlog.im -= TAU * (dlog.im / TAU).round();
+                p = p.then(Piece::step(z1 - z0, dlog, rate(z0), rate(z1)));
+            }
+            p
+        };
+        let c = |x: f64, y: f64| C64::new(x, y);
+        let long_bottom = edge(c(-1.0, 0.0), c(4.0, 0.0));
+        let bottom = edge(c(-1.0, 0.0), c(0.0, 0.0)).until(long_bottom);
+        let contour = bottom
+            .then(edge(c(4.0, 0.0), c(4.0, 2.0)))
+            .then(edge(c(0.0, 2.0), c(4.0, 2.0)).reversed())
+            .then(edge(c(0.0, 0.0), c(0.0, 2.0)).reversed());
+        let zeros = Zeros::inside(&contour, c(0.0, 0.0)).expect("a whole number of turns");
+        assert_eq!(zeros.count, 2);
+        let err = roots::abs(zeros.sum - (zs[0] + zs[1]));
+        assert!(
+            err < 1e-8,
+            "sum {} vs {}: {err:.1e}",
+            zeros.sum,
+            zs[0] + zs[1]
+        );
+        // and the contour closes: log |D| comes back, dz sums to zero
+        assert!(contour.dlog.re.abs() < 1e-12 && roots::abs(contour.dz) < 1e-12);
     }
 
     /// The census's turn along a segment against the sum of principal values over
@@ -1559,7 +1905,7 @@ mod tests {
             (C64::new(1.0, 3.0), C64::new(60.0, 3.0)),
         ];
         for (z0, z1) in edges {
-            let coarse = census.turn(z0, z1).expect("no zero on the edge");
+            let coarse = census.piece(z0, z1).expect("no zero on the edge").dlog.im;
             let power = (2 * dec.order() - 2) as i32;
             let cleared = |z: C64| {
                 let c = dec.coefficients_and_det(z).unwrap();
@@ -1590,6 +1936,7 @@ mod tests {
             WITH_EVENTS.iter().map(|c| shipped(c)).collect();
         cases.push(quick_tanh(crate::model::Output::W));
         cases.push(quick_tanh(crate::model::Output::Theta));
+        cases.push(complex_pole_mq());
         for sc in &cases {
             let dec = Decoupler::new(&sc.model, sc.output);
             let t = sc.time.times();
@@ -1598,9 +1945,8 @@ mod tests {
             let found = find(&dec, &s, &ev, &t);
             let (t0, t1) = (t[0], t[t.len() - 1]);
             let mut census = Census::new(&dec, dec.order());
-            let count = census
-                .count(C64::new(t0, CENSUS_BOTTOM), C64::new(t1, MAX_IM))
-                .expect("counted");
+            let (lo, hi) = census.strip(t0, t1).expect("the strip");
+            let count = census.count(lo, hi).expect("counted");
             let above = found.iter().filter(|p| p.t.im > CENSUS_BOTTOM).count() as i64;
             assert_eq!(count, above, "{}: {found:?}", sc.name);
             if sc

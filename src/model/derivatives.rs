@@ -79,6 +79,29 @@ impl Rational {
     pub fn denominator_f64(&self, v: f64) -> f64 {
         self.den.iter().rev().fold(0.0, |acc, &x| acc * v + x)
     }
+
+    /// The zeros of the denominator in V (complex), from its companion matrix:
+    /// where the function may have poles (nalgebra's real Schur form; the degree is
+    /// that of the file's `den`, trailing zeros dropped).
+    pub fn denominator_roots(&self) -> Vec<num_complex::Complex64> {
+        let Some(top) = self.den.iter().rposition(|&c| c != 0.0) else {
+            return Vec::new();
+        };
+        if top == 0 {
+            return Vec::new();
+        }
+        let lead = self.den[top];
+        let companion = nalgebra::DMatrix::<f64>::from_fn(top, top, |i, j| {
+            if i + 1 == j {
+                1.0
+            } else if i == top - 1 {
+                -self.den[j] / lead
+            } else {
+                0.0
+            }
+        });
+        companion.complex_eigenvalues().iter().copied().collect()
+    }
 }
 
 /// The stability derivatives the scenario format knows, in file spelling.
@@ -179,6 +202,32 @@ impl Derivatives {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// (V² + 2V + 5)(V − 3) · 2 = 2V³ − 2V² − 2V − 30 (with a trailing zero that
+    /// must not count): roots −1 ± 2i and 3.
+    #[test]
+    fn denominator_roots_are_its_zeros() {
+        let r = Rational {
+            num: vec![1.0],
+            den: vec![-30.0, -2.0, -2.0, 2.0, 0.0],
+        };
+        let mut roots = r.denominator_roots();
+        roots.sort_by(|a, b| a.re.total_cmp(&b.re).then(a.im.total_cmp(&b.im)));
+        let want = [
+            num_complex::Complex64::new(-1.0, -2.0),
+            num_complex::Complex64::new(-1.0, 2.0),
+            num_complex::Complex64::new(3.0, 0.0),
+        ];
+        assert_eq!(roots.len(), 3);
+        for (z, w) in roots.iter().zip(want) {
+            assert!((z - w).norm() < 1e-12, "{z} vs {w}");
+        }
+        assert!(
+            Rational::polynomial(vec![1.0, 2.0])
+                .denominator_roots()
+                .is_empty()
+        );
+    }
 
     #[test]
     fn rational_jet_matches_value_and_slope() {

@@ -1,6 +1,8 @@
 //! Velocity schedules V(t): the trim velocity through the transition.
 
 use super::jet::{Field, Jet};
+use num_complex::Complex64 as C64;
+use std::f64::consts::PI;
 
 #[derive(Clone, Debug, PartialEq)]
 pub enum VelocityLaw {
@@ -86,6 +88,54 @@ impl VelocityLaw {
             _ => None,
         }
     }
+
+    /// The poles of V(t) off the real axis with lo ≤ Im t ≤ hi (0 < lo): the tanh
+    /// law's, at t = iπ t_scale (k + ½).
+    pub fn complex_poles(&self, lo: f64, hi: f64) -> Vec<C64> {
+        match *self {
+            VelocityLaw::Tanh { t_scale, .. } => {
+                periodic(C64::new(0.0, 0.5 * PI * t_scale), PI * t_scale, lo, hi)
+            }
+            _ => Vec::new(),
+        }
+    }
+
+    /// Every complex t with lo ≤ Im t ≤ hi where V(t) = v (the tanh law repeats with
+    /// period iπ t_scale).
+    pub fn times_of(&self, v: C64, lo: f64, hi: f64) -> Vec<C64> {
+        let t = match *self {
+            VelocityLaw::Hyperbolic { v0, v1, t_half } => t_half * (v - v0) / (v1 - v),
+            VelocityLaw::Linear { v0, accel } => (v - v0) / accel,
+            VelocityLaw::Tanh { v0, v1, t_scale } => {
+                let base = t_scale * ((v - v0) / (v1 - v0)).atanh();
+                return if base.re.is_finite() && base.im.is_finite() {
+                    periodic(base, PI * t_scale.abs(), lo, hi)
+                } else {
+                    Vec::new()
+                };
+            }
+        };
+        if t.re.is_finite() && t.im.is_finite() && (lo..=hi).contains(&t.im) {
+            vec![t]
+        } else {
+            Vec::new()
+        }
+    }
+}
+
+/// z + i·period·k for every integer k with lo ≤ Im ≤ hi (period > 0).
+fn periodic(z: C64, period: f64, lo: f64, hi: f64) -> Vec<C64> {
+    if !(period > 0.0) {
+        return Vec::new();
+    }
+    let first = ((lo - z.im) / period).ceil();
+    let last = ((hi - z.im) / period).floor();
+    if !(first.is_finite() && last.is_finite()) || last - first > 1e3 {
+        return Vec::new();
+    }
+    (first as i64..=last as i64)
+        .map(|k| C64::new(z.re, z.im + period * k as f64))
+        .collect()
 }
 
 #[cfg(test)]
@@ -106,9 +156,10 @@ mod tests {
         assert!((v.derivative(2) + 3000.0 / 3375.0).abs() < 1e-12);
     }
 
-    #[test]
-    fn closed_form_in_time_equals_the_jet_construction() {
-        for law in [
+    /// One law of each kind (the tanh law's t_scale short enough for two of its
+    /// poles to lie below Im t = 3).
+    fn laws() -> [VelocityLaw; 3] {
+        [
             VelocityLaw::Hyperbolic {
                 v0: 12.0,
                 v1: 150.0,
@@ -118,7 +169,17 @@ mod tests {
                 v0: 5.0,
                 accel: 2.5,
             },
-        ] {
+            VelocityLaw::Tanh {
+                v0: 5.0,
+                v1: 150.0,
+                t_scale: 0.4,
+            },
+        ]
+    }
+
+    #[test]
+    fn closed_form_in_time_equals_the_jet_construction() {
+        for law in &laws() {
             for t in [0.0, 3.7, 41.0] {
                 let a = law.eval_time::<f64, 6>(t);
                 let b = law.eval(&Jet::<f64, 6>::variable(t));
@@ -132,6 +193,38 @@ mod tests {
                 }
             }
         }
+    }
+
+    /// The inverse against the law itself, and the tanh law's poles where
+    /// cosh(t / t_scale) vanishes.
+    #[test]
+    fn times_of_a_velocity_are_where_the_law_takes_it() {
+        let laws = laws();
+        let v = C64::new(-10.0, 3.0);
+        for law in &laws {
+            let ts = law.times_of(v, 0.0, 3.0);
+            assert!(!ts.is_empty(), "{law:?}");
+            for t in ts {
+                let back = law.eval::<C64, 1>(&Jet::variable(t)).value();
+                assert!((back - v).norm() < 1e-10, "{law:?} at {t}: {back}");
+                assert!((0.0..=3.0).contains(&t.im));
+            }
+        }
+        // the tanh law takes v again every iπ·0.4 = 1.257i: two or three times here
+        let ts = laws[2].times_of(v, 0.0, 3.0);
+        assert!(ts.len() >= 2, "{ts:?}");
+        for pair in ts.windows(2) {
+            assert!((pair[1] - pair[0] - C64::new(0.0, PI * 0.4)).norm() < 1e-12);
+        }
+        let poles = laws[2].complex_poles(0.01, 3.0);
+        assert_eq!(poles.len(), 2, "{poles:?}");
+        for p in poles {
+            assert!(
+                (p.re).abs() < 1e-15 && ((p / 0.4).cosh()).norm() < 1e-12,
+                "{p}"
+            );
+        }
+        assert!(laws[0].complex_poles(0.01, 3.0).is_empty());
     }
 
     #[test]

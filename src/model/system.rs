@@ -140,6 +140,25 @@ impl LinearModel {
         }
     }
 
+    /// The complex times with lo ≤ Im t ≤ hi where A(t) may have a pole: those of
+    /// V(t) (the tanh law's), and those where V(t) is a zero of a derivative's
+    /// denominator. A candidate may be no pole at all (a zero cancels it, or the
+    /// derivative does not reach the output's equation): the complex turning points'
+    /// census measures each.
+    pub fn complex_pole_candidates(&self, lo: f64, hi: f64) -> Vec<num_complex::Complex64> {
+        let mut out = self.law.complex_poles(lo, hi);
+        for d in D::ALL {
+            let r = self.derivatives.get(d);
+            if r.is_zero() {
+                continue;
+            }
+            for v in r.denominator_roots() {
+                out.extend(self.law.times_of(v, lo, hi));
+            }
+        }
+        out
+    }
+
     /// A(t) values only, for the integrator's right-hand side: the same
     /// construction on one-term jets.
     pub fn a_value(&self, t: f64) -> [[f64; 4]; 4] {

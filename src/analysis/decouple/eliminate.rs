@@ -66,8 +66,22 @@ pub fn solve_first_order<T: Pivot, const NO: usize>(
     r0: [T; NO],
     r1: [T; NO],
 ) -> ([T; NO], [T; NO], T) {
+    let (x0, x1, det, _) = solve_first_order_with_det_rate(m0, m1, r0, r1);
+    (x0, x1, det)
+}
+
+/// [`solve_first_order`] with (d/dε) ln det(M₀ + εM₁) = Σ p_k'/p_k over the pivots
+/// (the row swaps do not depend on ε). Inlined, the callers that drop it pay nothing.
+#[inline(always)]
+pub fn solve_first_order_with_det_rate<T: Pivot, const NO: usize>(
+    m0: [[T; NO]; NO],
+    m1: [[T; NO]; NO],
+    r0: [T; NO],
+    r1: [T; NO],
+) -> ([T; NO], [T; NO], T, T) {
     let (mut v, mut d, mut bv, mut bd) = (m0, m1, r0, r1);
     let mut det = T::one();
+    let mut det_rate = T::zero();
     let mut inv = [T::zero(); NO];
     for k in 0..NO {
         for i in k + 1..NO {
@@ -91,6 +105,7 @@ pub fn solve_first_order<T: Pivot, const NO: usize>(
         let p = v[k][k];
         det *= p;
         inv[k] = T::one() / p;
+        det_rate += d[k][k] * inv[k];
         // d(1/p) = −p' / p²
         let inv_d = -(d[k][k] * inv[k] * inv[k]);
         for i in k + 1..NO {
@@ -116,7 +131,7 @@ pub fn solve_first_order<T: Pivot, const NO: usize>(
         xv[i] = sv * inv[i];
         xd[i] = (sd - d[i][i] * xv[i]) * inv[i];
     }
-    (xv, xd, det)
+    (xv, xd, det, det_rate)
 }
 
 #[cfg(test)]
@@ -167,6 +182,12 @@ mod tests {
             (det - det_want).abs() < 1e-12 * det_want.abs(),
             "{det} vs {det_want}"
         );
+        // the pivots' log rate is d ln det M(s)/ds (central difference as above)
+        let (.., rate) = solve_first_order_with_det_rate(m0, m1, r0, r1);
+        let det_at =
+            |s: f64| nalgebra::Matrix4::from_fn(|i, j| m0[i][j] + s * m1[i][j]).determinant();
+        let fd = (det_at(1e-5) - det_at(-1e-5)) / 2e-5 / det_want;
+        assert!((rate - fd).abs() < 1e-8, "{rate} vs {fd}");
     }
 
     #[test]

@@ -24,7 +24,7 @@
 mod eliminate;
 
 pub use eliminate::Pivot;
-use eliminate::{FirstOrderSystem, solve_first_order};
+use eliminate::{FirstOrderSystem, solve_first_order, solve_first_order_with_det_rate};
 use num_complex::Complex64 as C64;
 
 use crate::model::system::JetMatrix;
@@ -134,6 +134,11 @@ impl<'m> Decoupler<'m> {
 
     pub fn order(&self) -> usize {
         self.idx.len()
+    }
+
+    /// The model it decouples.
+    pub fn model(&self) -> &'m LinearModel {
+        self.model
     }
 
     /// The state indices (into (u, w, θ, q)) of the coupled subsystem.
@@ -366,7 +371,8 @@ impl<'m> Decoupler<'m> {
         with_order!(self.order(), N => go::<N, { N + 1 }>(self, t))
     }
 
-    /// The coefficients a₀ … a_{n−1}, their t-derivatives and det O at complex t,
+    /// The coefficients a₀ … a_{n−1}, their t-derivatives and det O (with its log
+    /// rate) at complex t,
     /// without the singularity test of [`Self::at`]: det O^{2n−2} times the
     /// discriminant of F is analytic through the zeros of det O, where the
     /// discriminant itself has poles (the complex turning points' census in
@@ -378,7 +384,7 @@ impl<'m> Decoupler<'m> {
             t: C64,
         ) -> Option<CoefficientsAndDet> {
             let (m0, m1, r0, r1) = Decoupler::first_order_system(&d.rows::<C64, NO, J>(t));
-            let (a0, a1, det) = solve_first_order(m0, m1, r0, r1);
+            let (a0, a1, det, det_rate) = solve_first_order_with_det_rate(m0, m1, r0, r1);
             if !(a0.iter().chain(&a1).all(|x| x.is_finite()) && det.is_finite()) {
                 return None;
             }
@@ -386,6 +392,7 @@ impl<'m> Decoupler<'m> {
                 a: [C64::new(0.0, 0.0); MAX_ORDER],
                 da: [C64::new(0.0, 0.0); MAX_ORDER],
                 det,
+                det_rate,
             };
             out.a[..NO].copy_from_slice(&a0);
             out.da[..NO].copy_from_slice(&a1);
@@ -401,6 +408,8 @@ pub struct CoefficientsAndDet {
     pub a: [C64; MAX_ORDER],
     pub da: [C64; MAX_ORDER],
     pub det: C64,
+    /// d ln det O / dt.
+    pub det_rate: C64,
 }
 
 /// det O / Hadamard's bound, 0 where the elimination gave NaN. The rows are finite
