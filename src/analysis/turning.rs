@@ -1011,8 +1011,7 @@ pub fn find(dec: &Decoupler, s: &Samples, ev: &Events, t: &[f64]) -> Vec<Complex
             run(seed, &mut known, &mut found);
         }
     }
-    let mut census = Census::new(dec, n);
-    census.complete(t0, t1, &mut known, &mut found, &accept);
+    Census::new(dec, n).complete(t0, t1, &mut known, &mut found, &accept);
     found.sort_by(|a, b| a.re.total_cmp(&b.re));
     found
         .into_iter()
@@ -1066,14 +1065,17 @@ type Accept<'f> = dyn Fn(C64, &mut Vec<C64>, &mut Vec<C64>) + 'f;
 /// transition points, lay in their basins and was found only by chance. The argument
 /// principle counts the zeros of det O^{2n−2} · disc F — analytic through the
 /// singular points, where disc F has poles of order 2n − 2 — inside Re t ∈ window,
-/// Im t ∈ [[`CENSUS_BOTTOM`], [`MAX_IM`]]. Where it counts more than were found, the
-/// rectangle is bisected (one new contour per split: the counts are additive) down
-/// to cells of [`CENSUS_CELL`], and deflated Newton runs from the centre of each
-/// cell short of zeros. Poles of A(t) itself at complex t (the tanh law's, and
-/// where V(t) is a zero of a derivative's denominator) would lower the counts: their
-/// orders are measured once ([`Self::complete`]) and added back in every count and
-/// moment, and an edge passing next to one is moved off it. The census never
-/// reports a zero that is none: each is a converged Newton run.
+/// Im t ∈ [[`CENSUS_BOTTOM`], [`MAX_IM`]]. Where a column of the strip holds one zero
+/// more than were found, its contour's first moment less the zeros found places it
+/// (to ~1e-2 s on the shipped and unseen cases) and deflated Newton runs from there;
+/// otherwise (or where that Newton run fails) the column is bisected (one new
+/// contour per split: counts and moments are additive), down to cells of
+/// [`CENSUS_CELL`] where deflated Newton runs from the centre. Poles of A(t) itself
+/// at complex t (the tanh law's, and where V(t) is a zero of a derivative's
+/// denominator) would lower the counts: their orders are measured once
+/// ([`Self::strip`]) and added back in every count and moment, and an edge passing
+/// next to one is moved off it. The census never reports a zero that is none: each
+/// is a converged Newton run.
 struct Census<'a, 'm> {
     dec: &'a Decoupler<'m>,
     n: usize,
@@ -1191,10 +1193,10 @@ impl<'a, 'm> Census<'a, 'm> {
     /// zero goes to `accept`).
     ///
     /// The strip's bottom and top edges are traced once, left to right, keeping
-    /// every accepted point with its continued argument ([`Line`]); a column
-    /// [x_a, x_b] of the strip then costs its two vertical edges (each traced once and
-    /// kept) and one evaluation per end on each line. Columns short of zeros are
-    /// bisected in Re down to [`CENSUS_COLUMN`], and those by [`Self::locate`].
+    /// every accepted point with its [`Piece`] from the line's start ([`Line`]); a
+    /// column [x_a, x_b] of the strip then costs its two vertical edges (each traced
+    /// once and kept) and one evaluation per end on each line
+    /// ([`Self::locate_columns`]).
     fn complete(
         &mut self,
         t0: f64,
@@ -1358,6 +1360,9 @@ impl<'a, 'm> Census<'a, 'm> {
         self.zeros_inside(&contour, lo, hi)
     }
 
+    /// Finds the zeros the column x_a < Re t < x_b holds (`zeros`) and `found` lacks:
+    /// one short, from the column's moment; else by bisecting it in Re, down to
+    /// [`CENSUS_COLUMN`], and those by [`Self::locate`].
     fn locate_columns(
         &mut self,
         strip: &mut Strip,

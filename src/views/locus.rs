@@ -105,8 +105,12 @@ pub fn locus_plot(sol: &Solution, opts: &ViewOptions) -> Plot2D {
             )
         });
     }
-    // complex turning points: the two branches' closest approach at Re t*
+    // complex turning points: the two branches' closest approach at Re t*, with η
+    // printed for those the bridge integrates across (η ≤ ETA_BRIDGE): the weak ones
+    // are many where A(t) has a complex pole (17 on one unseen case), and their
+    // labels had covered the strong ones' and each other
     for ct in &sol.complex_turning_points {
+        let labelled = ct.eta <= crate::analysis::bridge::ETA_BRIDGE;
         let Some(j) = sample_at(sol, ct.t.re) else {
             continue;
         };
@@ -119,7 +123,7 @@ pub fn locus_plot(sol: &Solution, opts: &ViewOptions) -> Plot2D {
             plot.markers.push(Marker {
                 size_px: 11.0,
                 filled: false,
-                label: (m == 0).then(|| format!("η = {}", fmt(ct.eta))),
+                label: (m == 0 && labelled).then(|| format!("η = {}", fmt(ct.eta))),
                 legend: Some("complex turning point (closest approach at Re t*)".into()),
                 ..Marker::new([k.re, k.im], MarkerShape::Triangle, COMPLEX_TP)
             });

@@ -43,6 +43,29 @@ fn locus_has_one_time_coloured_branch_per_root_and_marks_events() {
     assert!(x0 < 0.0 && x1 > 0.0);
 }
 
+/// η is printed on the turning points the bridge integrates across, and only there:
+/// a weak one (η raised above the bridge's limit here) keeps its markers, unlabelled.
+#[test]
+fn locus_labels_the_strong_turning_points_only() {
+    let mut s = sol("table1-3dof-u-mw1");
+    let limit = crate::analysis::bridge::ETA_BRIDGE;
+    assert!(s.complex_turning_points.iter().all(|c| c.eta <= limit));
+    let labels = |s: &Solution| {
+        let p = locus_plot(s, &ViewOptions::default());
+        let tp: Vec<_> = p
+            .markers
+            .iter()
+            .filter(|m| m.shape == crate::render::MarkerShape::Triangle)
+            .map(|m| m.label.is_some())
+            .collect();
+        (tp.len(), tp.iter().filter(|&&l| l).count())
+    };
+    let n = s.complex_turning_points.len();
+    assert_eq!(labels(&s), (2 * n, n));
+    s.complex_turning_points[0].eta = 2.0 * limit;
+    assert_eq!(labels(&s), (2 * n, n - 1));
+}
+
 #[test]
 fn response_view_has_a_legend_entry_for_every_curve_and_exact_range() {
     let s = sol("table1-2dof-u");
