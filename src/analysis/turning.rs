@@ -1180,13 +1180,18 @@ impl<'a, 'm> Census<'a, 'm> {
 
     /// The zeros inside the rectangle with corners lo, hi (none on its edges).
     fn count(&mut self, lo: C64, hi: C64) -> Option<i64> {
+        self.zeros(lo, hi).map(|z| z.count)
+    }
+
+    /// The zeros inside the rectangle with corners lo, hi: how many, and their sum.
+    fn zeros(&mut self, lo: C64, hi: C64) -> Option<Zeros> {
         let (b, d) = (C64::new(hi.re, lo.im), C64::new(lo.re, hi.im));
         let contour = self
             .piece(lo, b)?
             .then(self.piece(b, hi)?)
             .then(self.piece(hi, d)?)
             .then(self.piece(d, lo)?);
-        self.zeros_inside(&contour, lo, hi).map(|z| z.count)
+        self.zeros_inside(&contour, lo, hi)
     }
 
     /// Finds the zeros the count says `found` lacks in the strip (each converged
@@ -1374,30 +1379,13 @@ impl<'a, 'm> Census<'a, 'm> {
         accept: &Accept<'_>,
     ) {
         let (y0, y1) = (strip.bottom.y, strip.top.y);
-        let inside = |z: &C64| z.re > xa && z.re < xb && z.im > y0 && z.im < y1;
-        let count = zeros.count;
-        let (mut have, mut sum) = (0, C64::new(0.0, 0.0));
-        for z in found.iter().filter(|z| inside(z)) {
-            have += 1;
-            sum += z;
-        }
-        if count <= have {
+        let (lo, hi) = (C64::new(xa, y0), C64::new(xb, y1));
+        if self.settled_by_moment(lo, hi, zeros, known, found, accept) {
             return;
         }
-        if count == have + 1 {
-            // one zero short: the column's first moment less the zeros found is where
-            // it lies, to the quadrature's accuracy; Newton takes it from there
-            if let Newton::Converged(z) = self.newton_deflated(zeros.sum - sum, known) {
-                let z = if z.im < 0.0 { z.conj() } else { z };
-                if inside(&z) {
-                    accept(z, known, found);
-                    return;
-                }
-            }
-        }
+        let count = zeros.count;
         if xb - xa <= CENSUS_COLUMN {
-            let (lo, hi) = (C64::new(xa, y0), C64::new(xb, y1));
-            self.locate(lo, hi, count, known, found, accept);
+            self.locate(lo, hi, zeros, known, found, accept);
             return;
         }
         // a zero on the cut leaves no count: cut a little off the middle instead
@@ -1415,21 +1403,59 @@ impl<'a, 'm> Census<'a, 'm> {
         }
     }
 
-    /// Bisects the rectangle lo–hi, holding `count` zeros, down to cells of
-    /// [`CENSUS_CELL`], where deflated Newton runs from the centre (then the
-    /// quarter points) until the cell has its zeros.
+    /// Whether the rectangle lo–hi, holding `zeros`, needs no more search: `found`
+    /// has them all, or lacks one and the rectangle's first moment less the zeros
+    /// found placed it (to the quadrature's accuracy, ~1e-2 s on the shipped cases)
+    /// well enough for deflated Newton to converge to it inside.
+    fn settled_by_moment(
+        &mut self,
+        lo: C64,
+        hi: C64,
+        zeros: Zeros,
+        known: &mut Vec<C64>,
+        found: &mut Vec<C64>,
+        accept: &Accept<'_>,
+    ) -> bool {
+        let within = |z: &C64| z.re > lo.re && z.re < hi.re && z.im > lo.im && z.im < hi.im;
+        let (mut have, mut sum) = (0, C64::new(0.0, 0.0));
+        for z in found.iter().filter(|z| within(z)) {
+            have += 1;
+            sum += z;
+        }
+        if zeros.count <= have {
+            return true;
+        }
+        if zeros.count > have + 1 {
+            return false;
+        }
+        let Newton::Converged(z) = self.newton_deflated(zeros.sum - sum, known) else {
+            return false;
+        };
+        let z = if z.im < 0.0 { z.conj() } else { z };
+        if within(&z) {
+            accept(z, known, found);
+            return true;
+        }
+        false
+    }
+
+    /// Bisects the rectangle lo–hi, holding `zeros`, until each part is settled by
+    /// its moment ([`Self::settled_by_moment`]) or is a cell of [`CENSUS_CELL`], where
+    /// deflated Newton runs from the centre (then the quarter points) until the cell
+    /// has its zeros.
     fn locate(
         &mut self,
         lo: C64,
         hi: C64,
-        count: i64,
+        zeros: Zeros,
         known: &mut Vec<C64>,
         found: &mut Vec<C64>,
         accept: &Accept<'_>,
     ) {
+        let count = zeros.count;
         let within = |z: C64| z.re > lo.re && z.re < hi.re && z.im > lo.im && z.im < hi.im;
         let short = |found: &Vec<C64>| count > found.iter().filter(|z| within(**z)).count() as i64;
-        if !short(found) {
+        if self.settled_by_moment(lo, hi, zeros, known, found, accept) {
             return;
         }
         let (w, h) = (hi.re - lo.re, hi.im - lo.im);
@@ -1463,9 +1489,13 @@ impl<'a, 'm> Census<'a, 'm> {
                 let mid = lo.im + f * h;
                 ((lo, C64::new(hi.re, mid)), (C64::new(lo.re, mid), hi))
             };
-            if let Some(c1) = self.count(first.0, first.1) {
-                self.locate(first.0, first.1, c1, known, found, accept);
-                self.locate(second.0, second.1, count - c1, known, found, accept);
+            if let Some(z1) = self.zeros(first.0, first.1) {
+                let z2 = Zeros {
+                    count: count - z1.count,
+                    sum: zeros.sum - z1.sum,
+                };
+                self.locate(first.0, first.1, z1, known, found, accept);
+                self.locate(second.0, second.1, z2, known, found, accept);
                 return;
             }
         }
@@ -1753,11 +1783,12 @@ mod tests {
         );
     }
 
-    /// Table 1's 3-DOF θ equation on the linear law V = 5 + 2.5 t, with M_q =
+    /// Table 1's 3-DOF equations on the linear law V = 5 + 2.5 t, with M_q =
     /// −0.1 − 8 / ((V − 60)² + 16): a pole of A(t) where V = 60 ± 4i, at
-    /// t = 22 + 1.6i inside the census strip, of order 12 in det O⁶ · disc F.
-    fn complex_pole_mq() -> crate::scenario::Scenario {
+    /// t = 22 + 1.6i inside the census strip (of order 12 in det O⁶ · disc F for θ).
+    fn complex_pole_mq(output: crate::model::Output) -> crate::scenario::Scenario {
         let mut sc = shipped("table1-3dof-theta-mw1");
+        sc.output = output;
         sc.model.law = crate::model::VelocityLaw::Linear {
             v0: 5.0,
             accel: 2.5,
@@ -1769,7 +1800,7 @@ mod tests {
         sc.time.start = 0.0;
         sc.time.end = 60.0;
         sc.time.samples = 1201;
-        sc.name = "complex pole of M_q, θ".into();
+        sc.name = format!("complex pole of M_q, {}", output.name());
         sc
     }
 
@@ -1780,7 +1811,7 @@ mod tests {
     /// not reported.
     #[test]
     fn a_pole_of_a_in_the_strip_is_measured_and_counted_back() {
-        let sc = complex_pole_mq();
+        let sc = complex_pole_mq(crate::model::Output::Theta);
         let dec = Decoupler::new(&sc.model, sc.output);
         let mut census = Census::new(&dec, dec.order());
         let (lo, hi) = census.strip(0.0, 60.0).expect("the strip");
@@ -1941,7 +1972,10 @@ mod tests {
             WITH_EVENTS.iter().map(|c| shipped(c)).collect();
         cases.push(quick_tanh(crate::model::Output::W));
         cases.push(quick_tanh(crate::model::Output::Theta));
-        cases.push(complex_pole_mq());
+        // 17 zeros around and away from a pole of A(t) for θ; for u, 14, of which 13
+        // had been found before the rectangles' moments seeded Newton within cells
+        cases.push(complex_pole_mq(crate::model::Output::Theta));
+        cases.push(complex_pole_mq(crate::model::Output::U));
         for sc in &cases {
             let dec = Decoupler::new(&sc.model, sc.output);
             let t = sc.time.times();
