@@ -142,7 +142,9 @@ pub fn solve_timed(scenario: &Scenario) -> Result<(Solution, StageTimes), Analys
     lap(3);
     approx::fill(&mut sol, &samples, &integrals, &ev, &init.y0, &dec);
     lap(4);
-    sol.complex_turning_points = turning::find(&dec, &samples, &ev, &sol.t);
+    let search = turning::search(&dec, &samples, &ev, &sol.t);
+    sol.warnings.extend(search.warnings());
+    sol.complex_turning_points = search.points;
     lap(5);
     bridge::fill(&mut sol, &samples, &ev, &init, &scenario.model, &dec);
     lap(6);

@@ -923,18 +923,86 @@ fn rounding_level(gap: &[f64], j: usize) -> bool {
     !(depth > MIN_DEPTH * gap[j])
 }
 
-/// The complex turning points of a solved grid, sorted by Re t*.
+/// The complex turning points of a solved grid, sorted by Re t* ([`search`]'s).
+pub fn find(dec: &Decoupler, s: &Samples, ev: &Events, t: &[f64]) -> Vec<ComplexTurningPoint> {
+    search(dec, s, ev, t).points
+}
+
+/// Zeros the census counted but did not locate.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Unlocated {
+    pub counted: i64,
+    pub located: usize,
+    /// Its evaluation budget ran out (else Newton did not converge in their cells).
+    pub budget_spent: bool,
+}
+
+/// What [`search`] found, and what it knows it missed.
+#[derive(Clone, Debug, Default)]
+pub struct Search {
+    pub points: Vec<ComplexTurningPoint>,
+    /// The census counted more zeros in the strip than were located.
+    pub unlocated: Option<Unlocated>,
+    /// Zeros located whose η could not be computed (so not reported).
+    pub without_eta: Vec<C64>,
+}
+
+impl Search {
+    /// The warnings for what was missed, if anything.
+    pub fn warnings(&self) -> Vec<String> {
+        let mut out = Vec::new();
+        if let Some(u) = self.unlocated {
+            let missing = u.counted - u.located as i64;
+            let rest = if missing == 1 {
+                "the other one is not reported".to_string()
+            } else {
+                format!("the other {missing} are not reported")
+            };
+            let why = if u.budget_spent {
+                format!(
+                    "before its {CENSUS_BUDGET} evaluations ran out (such crowds form around \
+                     the poles of A(t), as on a very quick tanh schedule)"
+                )
+            } else {
+                "(Newton did not converge to the rest in their cells)".to_string()
+            };
+            out.push(format!(
+                "the census counts {} complex turning points (zeros of the discriminant \
+                 with {CENSUS_BOTTOM} ≤ Im t ≤ {MAX_IM} s over the window) and located {} {why}: \
+                 {rest}",
+                u.counted, u.located
+            ));
+        }
+        if !self.without_eta.is_empty() {
+            let at: Vec<String> = self
+                .without_eta
+                .iter()
+                .map(|z| format!("{:.3}{:+.3}i", z.re, z.im))
+                .collect();
+            out.push(format!(
+                "η could not be computed for the complex turning point(s) at t* = {}: \
+                 they are not reported",
+                at.join(", ")
+            ));
+        }
+        out
+    }
+}
+
+/// The complex turning points of a solved grid, sorted by Re t*, with what is known
+/// to be missing.
 ///
 /// Newton runs from every minimum's fitted seeds first; a minimum's blind seeds run
 /// only where none of its fitted seeds converged (a pair that misses coalescing by
 /// much, where the quadratic is no guide). A seed next to a zero already found is not
 /// run, and a run heading for one is stopped ([`newton_avoiding`]): each zero costs
-/// about one Newton run. The transition points count as found from the start.
-pub fn find(dec: &Decoupler, s: &Samples, ev: &Events, t: &[f64]) -> Vec<ComplexTurningPoint> {
+/// about one Newton run. The transition points count as found from the start. The
+/// [`Census`] then completes the set.
+pub fn search(dec: &Decoupler, s: &Samples, ev: &Events, t: &[f64]) -> Search {
     let n = s.n;
     let len = t.len();
     if n < 2 || len < 3 || repeated_throughout(s) {
-        return Vec::new();
+        return Search::default();
     }
     let (t0, t1) = (t[0], t[len - 1]);
     let groups = seeds(s, t);
@@ -1011,21 +1079,24 @@ pub fn find(dec: &Decoupler, s: &Samples, ev: &Events, t: &[f64]) -> Vec<Complex
             run(seed, &mut known, &mut found);
         }
     }
-    Census::new(dec, n).complete(t0, t1, &mut known, &mut found, &accept);
+    let unlocated = Census::new(dec, n).complete(t0, t1, &mut known, &mut found, &accept);
     found.sort_by(|a, b| a.re.total_cmp(&b.re));
-    found
-        .into_iter()
-        .filter_map(|z| {
-            let (eta, branches, root) =
-                strength_smooth(dec, s, t, z).or_else(|| strength(dec, s, t, z, ETA_PANELS))?;
-            Some(ComplexTurningPoint {
+    let mut out = Search {
+        unlocated,
+        ..Default::default()
+    };
+    for z in found {
+        match strength_smooth(dec, s, t, z).or_else(|| strength(dec, s, t, z, ETA_PANELS)) {
+            Some((eta, branches, root)) => out.points.push(ComplexTurningPoint {
                 t: z,
                 root,
                 eta,
                 branches,
-            })
-        })
-        .collect()
+            }),
+            None => out.without_eta.push(z),
+        }
+    }
+    out
 }
 
 /// Bottom of the census rectangle (s): zeros closer to the real axis are the sharp
@@ -1195,7 +1266,7 @@ impl<'a, 'm> Census<'a, 'm> {
     }
 
     /// Finds the zeros the count says `found` lacks in the strip (each converged
-    /// zero goes to `accept`).
+    /// zero goes to `accept`); [`Unlocated`] where some are still missing at the end.
     ///
     /// The strip's bottom and top edges are traced once, left to right, keeping
     /// every accepted point with its [`Piece`] from the line's start ([`Line`]); a
@@ -1209,27 +1280,30 @@ impl<'a, 'm> Census<'a, 'm> {
         known: &mut Vec<C64>,
         found: &mut Vec<C64>,
         accept: &Accept<'_>,
-    ) {
+    ) -> Option<Unlocated> {
         if !(t1 > t0) {
-            return;
+            return None;
         }
-        let Some((lo, hi)) = self.strip(t0, t1) else {
-            return;
-        };
+        let (lo, hi) = self.strip(t0, t1)?;
         let (x0, x1, y0, y1) = (lo.re, hi.re, lo.im, hi.im);
-        let (Some(bottom), Some(top)) = (self.trace_line(y0, x0, x1), self.trace_line(y1, x0, x1))
-        else {
-            return;
-        };
+        let bottom = self.trace_line(y0, x0, x1)?;
+        let top = self.trace_line(y1, x0, x1)?;
         let mut strip = Strip {
             bottom,
             top,
             sides: Vec::new(),
         };
-        let Some(zeros) = self.column(&mut strip, x0, x1) else {
-            return;
-        };
+        let zeros = self.column(&mut strip, x0, x1)?;
         self.locate_columns(&mut strip, x0, x1, zeros, known, found, accept);
+        let located = found
+            .iter()
+            .filter(|z| z.re > x0 && z.re < x1 && z.im > y0 && z.im < y1)
+            .count();
+        (zeros.count > located as i64).then_some(Unlocated {
+            counted: zeros.count,
+            located,
+            budget_spent: self.evals > CENSUS_BUDGET,
+        })
     }
 
     /// The census rectangle over the window [t0, t1]: Im t ∈ [[`CENSUS_BOTTOM`],
@@ -1862,6 +1936,45 @@ mod tests {
         assert!(census.count(lo, hi).is_some(), "the moved edge is walked");
         // the edge through the pole cannot be
         assert_eq!(census.count(C64::new(0.0, CENSUS_BOTTOM), hi), None);
+    }
+
+    /// What the census counts but cannot locate is said, not dropped: on the quick
+    /// tanh schedule with t_scale = 1 s from t = 0, dozens of zeros crowd the law's
+    /// poles at Re t = 0 (29 for the w equation) and the census stops short of them;
+    /// on the shipped cases nothing is missing.
+    #[test]
+    fn zeros_counted_but_not_located_are_warned_of() {
+        let mut sc = quick_tanh(crate::model::Output::W);
+        sc.model.law = crate::model::VelocityLaw::Tanh {
+            v0: 5.0,
+            v1: 150.0,
+            t_scale: 1.0,
+        };
+        sc.time.start = 0.0;
+        let dec = Decoupler::new(&sc.model, sc.output);
+        let t = sc.time.times();
+        let s = Samples::compute(&dec, &t).unwrap();
+        let ev = super::super::events::find(&dec, &s, &t);
+        let got = search(&dec, &s, &ev, &t);
+        let u = got.unlocated.expect("some are not located");
+        assert!(u.counted > u.located as i64, "{u:?}");
+        let in_strip = got.points.iter().filter(|p| p.t.im > CENSUS_BOTTOM).count();
+        assert_eq!(in_strip + got.without_eta.len(), u.located, "{u:?}");
+        let solved = crate::analysis::solve(&sc).unwrap();
+        let said = format!("the census counts {} complex turning points", u.counted);
+        assert!(
+            solved.warnings.iter().any(|w| w.contains(&said)),
+            "{:?}",
+            solved.warnings
+        );
+        for case in WITH_EVENTS {
+            let sc = shipped(case);
+            let dec = Decoupler::new(&sc.model, sc.output);
+            let t = sc.time.times();
+            let s = Samples::compute(&dec, &t).unwrap();
+            let ev = super::super::events::find(&dec, &s, &t);
+            assert!(search(&dec, &s, &ev, &t).warnings().is_empty(), "{case}");
+        }
     }
 
     /// Table 1's 3-DOF u decoupler, with the quick tanh schedule of the unseen cases
