@@ -1900,10 +1900,7 @@ mod tests {
         // a square around it alone: no zeros, once the pole is added back
         let r = C64::new(0.05, 0.05);
         assert_eq!(census.count(p - r, p + r), Some(0));
-        let t = sc.time.times();
-        let s = Samples::compute(&dec, &t).unwrap();
-        let ev = super::super::events::find(&dec, &s, &t);
-        let found = find(&dec, &s, &ev, &t);
+        let found = search_of(&sc).points;
         assert_eq!(found.len(), 17, "{found:?}");
         for z in [C64::new(15.544, 0.849), C64::new(34.943, 0.559)] {
             assert!(
@@ -1918,13 +1915,7 @@ mod tests {
     /// off them by [`POLE_MARGIN`].
     #[test]
     fn a_pole_on_the_strip_edge_moves_the_edge() {
-        let mut sc = quick_tanh(crate::model::Output::U);
-        sc.model.law = crate::model::VelocityLaw::Tanh {
-            v0: 5.0,
-            v1: 150.0,
-            t_scale: 1.0,
-        };
-        sc.time.start = 0.0;
+        let sc = quicker_tanh_from_zero(crate::model::Output::U);
         let dec = Decoupler::new(&sc.model, sc.output);
         let mut census = Census::new(&dec, dec.order());
         let (lo, hi) = census.strip(0.0, 60.0).expect("the strip");
@@ -1944,18 +1935,8 @@ mod tests {
     /// on the shipped cases nothing is missing.
     #[test]
     fn zeros_counted_but_not_located_are_warned_of() {
-        let mut sc = quick_tanh(crate::model::Output::W);
-        sc.model.law = crate::model::VelocityLaw::Tanh {
-            v0: 5.0,
-            v1: 150.0,
-            t_scale: 1.0,
-        };
-        sc.time.start = 0.0;
-        let dec = Decoupler::new(&sc.model, sc.output);
-        let t = sc.time.times();
-        let s = Samples::compute(&dec, &t).unwrap();
-        let ev = super::super::events::find(&dec, &s, &t);
-        let got = search(&dec, &s, &ev, &t);
+        let sc = quicker_tanh_from_zero(crate::model::Output::W);
+        let got = search_of(&sc);
         let u = got.unlocated.expect("some are not located");
         assert!(u.counted > u.located as i64, "{u:?}");
         let in_strip = got.points.iter().filter(|p| p.t.im > CENSUS_BOTTOM).count();
@@ -1968,13 +1949,30 @@ mod tests {
             solved.warnings
         );
         for case in WITH_EVENTS {
-            let sc = shipped(case);
-            let dec = Decoupler::new(&sc.model, sc.output);
-            let t = sc.time.times();
-            let s = Samples::compute(&dec, &t).unwrap();
-            let ev = super::super::events::find(&dec, &s, &t);
-            assert!(search(&dec, &s, &ev, &t).warnings().is_empty(), "{case}");
+            assert!(search_of(&shipped(case)).warnings().is_empty(), "{case}");
         }
+    }
+
+    /// [`search`] on a scenario's grid.
+    fn search_of(sc: &crate::scenario::Scenario) -> Search {
+        let dec = Decoupler::new(&sc.model, sc.output);
+        let t = sc.time.times();
+        let s = Samples::compute(&dec, &t).unwrap();
+        let ev = super::super::events::find(&dec, &s, &t);
+        search(&dec, &s, &ev, &t)
+    }
+
+    /// [`quick_tanh`] quicker (t_scale 1 s) and from t = 0: the law's poles at
+    /// t = iπ (k + ½) lie on the census strip's left edge.
+    fn quicker_tanh_from_zero(output: crate::model::Output) -> crate::scenario::Scenario {
+        let mut sc = quick_tanh(output);
+        sc.model.law = crate::model::VelocityLaw::Tanh {
+            v0: 5.0,
+            v1: 150.0,
+            t_scale: 1.0,
+        };
+        sc.time.start = 0.0;
+        sc
     }
 
     /// Table 1's 3-DOF u decoupler, with the quick tanh schedule of the unseen cases
