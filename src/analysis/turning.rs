@@ -1106,6 +1106,11 @@ const CENSUS_BOTTOM: f64 = 0.01;
 const CENSUS_TURN: f64 = std::f64::consts::FRAC_PI_4;
 /// The longest step along the contour (s).
 const CENSUS_STEP: f64 = 0.5;
+/// A step of the contour reaches at most this multiple of |D/D'| at its start (the
+/// distance to a lone simple zero). The end values alone had let a 0.5 s step pass
+/// 0.01 s over two zeros 0.17 s apart and read their −2π as 0: the rates at its ends
+/// nearly cancel, and so do the zeros' parts of the change in log |D|.
+const CENSUS_REACH: f64 = 1.0;
 /// Below this step (s) the contour is taken to pass through a zero: no count.
 const CENSUS_MIN_STEP: f64 = 1e-7;
 /// Evaluations the census may spend (≈ 1 µs each); beyond, it stops where it is.
@@ -1175,6 +1180,7 @@ impl<'a, 'm> Census<'a, 'm> {
         let (d, dd) = discriminant(&c.a, &c.da, self.n)?;
         let rate = dd / d;
         let log_rate = rate + (2 * self.n - 2) as f64 * c.det_rate;
+        let det_rate = c.det_rate;
         let ok = |z: C64| z.re.is_finite() && z.im.is_finite() && z != C64::new(0.0, 0.0);
         let finite = |z: C64| z.re.is_finite() && z.im.is_finite();
         (ok(d) && ok(c.det) && finite(rate) && finite(log_rate)).then_some(CensusValue {
@@ -1182,25 +1188,34 @@ impl<'a, 'm> Census<'a, 'm> {
             rate,
             log_rate,
             det: c.det,
+            det_rate,
         })
     }
 
     /// The turn of arg det O^{2n−2} · disc F over one step from `v0` to `v1` in
     /// direction `dir` (unit), of length h, or `None` if the step is too long to
-    /// tell. arg disc F is unwrapped against the trapezoid of its rate Im(D'/D dir),
-    /// which a full turn between two evaluations cannot fool (the principal value
-    /// alone had been: one edge's 5.84 rad read as −0.44); arg det O, smooth away
-    /// from its zeros, is held to [`CENSUS_TURN`] over the step with its power.
+    /// tell. The change of log disc F — its argument unwrapped against the
+    /// prediction — must agree with the trapezoid of its rate h/2 (D'/D)·dir, as a
+    /// complex number, to [`CENSUS_TURN`]; so must log det O's with its power (the
+    /// principal value alone had read one edge's 5.84 rad as −0.44). What the end
+    /// values cannot see, two zeros passed in one step, [`CENSUS_REACH`] keeps out.
     fn step_turn(&self, v0: &CensusValue, v1: &CensusValue, dir: C64, h: f64) -> Option<f64> {
         let power = (2 * self.n - 2) as f64;
-        let predicted = 0.5 * h * ((v0.rate + v1.rate) * dir).im;
-        let principal = (v1.d / v0.d).arg();
-        let turn_d = principal + TAU * ((predicted - principal) / TAU).round();
-        let turn_det = power * (v1.det / v0.det).arg();
-        let ok = (turn_d - predicted).abs() <= CENSUS_TURN
-            && predicted.abs() <= std::f64::consts::PI
-            && turn_det.abs() <= CENSUS_TURN;
-        ok.then_some(turn_d + turn_det)
+        let unwrapped = |ratio: C64, predicted: C64| {
+            let principal = ratio.arg();
+            let turn = principal + TAU * ((predicted.im - principal) / TAU).round();
+            let error = C64::new(roots::abs(ratio).ln(), turn) - predicted;
+            (turn, roots::abs(error))
+        };
+        let predicted_d = 0.5 * h * (v0.rate + v1.rate) * dir;
+        let predicted_det = 0.5 * h * (v0.det_rate + v1.det_rate) * dir;
+        let (turn_d, err_d) = unwrapped(v1.d / v0.d, predicted_d);
+        let (turn_det, err_det) = unwrapped(v1.det / v0.det, predicted_det);
+        let ok = err_d <= CENSUS_TURN
+            && predicted_d.im.abs() <= std::f64::consts::PI
+            && power * err_det <= CENSUS_TURN
+            && power * predicted_det.im.abs() <= std::f64::consts::PI;
+        ok.then_some(turn_d + power * turn_det)
     }
 
     /// Walks the segment z0 → z1 in steps short enough for [`Self::step_turn`]
@@ -1218,7 +1233,9 @@ impl<'a, 'm> Census<'a, 'm> {
         let (mut s, mut h) = (0.0, CENSUS_STEP.min(len));
         let mut total = Piece::default();
         while s < len {
-            let h_now = h.min(len - s);
+            // no farther than the nearest zero is likely to be (|D/D'|, Newton's
+            // estimate): the end values cannot see two zeros passed in one step
+            let h_now = h.min(len - s).min(CENSUS_REACH / roots::abs(v0.log_rate));
             let z = if s + h_now >= len {
                 z1
             } else {
@@ -1708,6 +1725,8 @@ struct CensusValue {
     /// (d/dt) log det O^{2n−2} · disc F.
     log_rate: C64,
     det: C64,
+    /// (d/dt) log det O.
+    det_rate: C64,
 }
 
 /// A horizontal edge of the census strip, traced once.
@@ -2037,37 +2056,61 @@ mod tests {
     }
 
     /// The census's turn along a segment against the sum of principal values over
-    /// 4000 steps (an independent count: each step turns far less than π there). On
+    /// 4000 or more steps (an independent count: each step turns far less than π). On
     /// this edge, 0.085 s above a zero of the quick tanh θ case, the principal value
     /// of one step had read 5.84 rad as −0.44, and the counts of the rectangles on
     /// either side were off by one.
+    ///
+    /// On the decelerating 3-DOF u case, a step from 58.5 to 59 s had passed 0.01 s
+    /// over two zeros (the transition points 58.661 and 58.832 s) and read their −2π
+    /// as 0, so the strip counted a zero that is none ([`CENSUS_REACH`]).
     #[test]
     fn census_turns_match_a_fine_sum_of_principal_values() {
-        let sc = quick_tanh(crate::model::Output::Theta);
-        let dec = Decoupler::new(&sc.model, sc.output);
-        let mut census = Census::new(&dec, dec.order());
-        let edges = [
-            (C64::new(2.84375, 1.505), C64::new(2.3828125, 1.505)),
-            (C64::new(2.84375, 0.01), C64::new(2.84375, 1.505)),
-            (C64::new(1.0, 3.0), C64::new(60.0, 3.0)),
+        let mut decelerating = shipped("table1-3dof-u-mw1");
+        decelerating.model.law = crate::model::VelocityLaw::Linear {
+            v0: 150.0,
+            accel: -2.5,
+        };
+        let cases = [
+            (
+                quick_tanh(crate::model::Output::Theta),
+                vec![
+                    (C64::new(2.84375, 1.505), C64::new(2.3828125, 1.505)),
+                    (C64::new(2.84375, 0.01), C64::new(2.84375, 1.505)),
+                    (C64::new(1.0, 3.0), C64::new(60.0, 3.0)),
+                ],
+            ),
+            (
+                decelerating,
+                vec![
+                    (C64::new(58.5, 0.01), C64::new(59.0, 0.01)),
+                    (C64::new(0.0, 0.01), C64::new(60.0, 0.01)),
+                ],
+            ),
         ];
-        for (z0, z1) in edges {
-            let coarse = census.piece(z0, z1).expect("no zero on the edge").dlog.im;
-            let power = (2 * dec.order() - 2) as i32;
-            let cleared = |z: C64| {
-                let c = dec.coefficients_and_det(z).unwrap();
-                discriminant(&c.a, &c.da, dec.order()).unwrap().0 * c.det.powi(power)
-            };
-            let (mut fine, mut v0) = (0.0, cleared(z0));
-            for k in 1..=4000 {
-                let v1 = cleared(z0 + (z1 - z0) * (k as f64 / 4000.0));
-                fine += (v1 / v0).arg();
-                v0 = v1;
+        for (sc, edges) in &cases {
+            let dec = Decoupler::new(&sc.model, sc.output);
+            let mut census = Census::new(&dec, dec.order());
+            for &(z0, z1) in edges {
+                let coarse = census.piece(z0, z1).expect("no zero on the edge").dlog.im;
+                let power = (2 * dec.order() - 2) as i32;
+                let cleared = |z: C64| {
+                    let c = dec.coefficients_and_det(z).unwrap();
+                    discriminant(&c.a, &c.da, dec.order()).unwrap().0 * c.det.powi(power)
+                };
+                // steps of ≤ 1.5 ms: ≤ 1 rad each for det O⁶ 0.01 s over a zero
+                let steps = 4000.max((roots::abs(z1 - z0) / 1.5e-3) as usize);
+                let (mut fine, mut v0) = (0.0, cleared(z0));
+                for k in 1..=steps {
+                    let v1 = cleared(z0 + (z1 - z0) * (k as f64 / steps as f64));
+                    fine += (v1 / v0).arg();
+                    v0 = v1;
+                }
+                assert!(
+                    (coarse - fine).abs() < 1e-9,
+                    "{z0} → {z1}: {coarse} vs {fine}"
+                );
             }
-            assert!(
-                (coarse - fine).abs() < 1e-9,
-                "{z0} → {z1}: {coarse} vs {fine}"
-            );
         }
     }
 
