@@ -1080,7 +1080,8 @@ pub fn search(dec: &Decoupler, s: &Samples, ev: &Events, t: &[f64]) -> Search {
         }
     }
     let unlocated = Census::new(dec, n).complete(t0, t1, &mut known, &mut found, &accept);
-    found.sort_by(|a, b| a.re.total_cmp(&b.re));
+    // (Re, then Im: the tanh law's periodic images share their Re t*)
+    found.sort_by(|a, b| a.re.total_cmp(&b.re).then(a.im.total_cmp(&b.im)));
     let mut out = Search {
         unlocated,
         ..Default::default()
@@ -1178,83 +1179,84 @@ impl<'a, 'm> Census<'a, 'm> {
         }
         let c = self.dec.coefficients_and_det(t)?;
         let (d, dd) = discriminant(&c.a, &c.da, self.n)?;
-        let rate = dd / d;
-        let log_rate = rate + (2 * self.n - 2) as f64 * c.det_rate;
-        let det_rate = c.det_rate;
+        let v = CensusValue {
+            d,
+            rate: dd / d,
+            det: c.det,
+            det_rate: c.det_rate,
+        };
         let ok = |z: C64| z.re.is_finite() && z.im.is_finite() && z != C64::new(0.0, 0.0);
         let finite = |z: C64| z.re.is_finite() && z.im.is_finite();
-        (ok(d) && ok(c.det) && finite(rate) && finite(log_rate)).then_some(CensusValue {
-            d,
-            rate,
-            log_rate,
-            det: c.det,
-            det_rate,
-        })
+        (ok(d) && ok(c.det) && finite(v.rate) && finite(self.log_rate(&v))).then_some(v)
     }
 
-    /// The turn of arg det O^{2n−2} · disc F over one step from `v0` to `v1` in
-    /// direction `dir` (unit), of length h, or `None` if the step is too long to
-    /// tell. The change of log disc F — its argument unwrapped against the
+    /// (d/dt) log det O^{2n−2} · disc F at a value.
+    fn log_rate(&self, v: &CensusValue) -> C64 {
+        v.rate + (2 * self.n - 2) as f64 * v.det_rate
+    }
+
+    /// The change of log det O^{2n−2} · disc F over one step from `v0` to `v1` in
+    /// direction `dir` (unit), of length h, its argument continued, or `None` if the
+    /// step is too long to tell. The change of log disc F — its argument unwrapped against the
     /// prediction — must agree with the trapezoid of its rate h/2 (D'/D)·dir, as a
     /// complex number, to [`CENSUS_TURN`]; so must log det O's with its power (the
     /// principal value alone had read one edge's 5.84 rad as −0.44). What the end
     /// values cannot see, two zeros passed in one step, [`CENSUS_REACH`] keeps out.
-    fn step_turn(&self, v0: &CensusValue, v1: &CensusValue, dir: C64, h: f64) -> Option<f64> {
+    fn step_log(&self, v0: &CensusValue, v1: &CensusValue, dir: C64, h: f64) -> Option<C64> {
         let power = (2 * self.n - 2) as f64;
+        // the change of log of `ratio`'s numerator over its denominator, continued
+        // by the prediction, and how far from it
         let unwrapped = |ratio: C64, predicted: C64| {
             let principal = ratio.arg();
             let turn = principal + TAU * ((predicted.im - principal) / TAU).round();
-            let error = C64::new(roots::abs(ratio).ln(), turn) - predicted;
-            (turn, roots::abs(error))
+            let change = C64::new(roots::abs(ratio).ln(), turn);
+            (change, roots::abs(change - predicted))
         };
         let predicted_d = 0.5 * h * (v0.rate + v1.rate) * dir;
         let predicted_det = 0.5 * h * (v0.det_rate + v1.det_rate) * dir;
-        let (turn_d, err_d) = unwrapped(v1.d / v0.d, predicted_d);
-        let (turn_det, err_det) = unwrapped(v1.det / v0.det, predicted_det);
+        let (log_d, err_d) = unwrapped(v1.d / v0.d, predicted_d);
+        let (log_det, err_det) = unwrapped(v1.det / v0.det, predicted_det);
         let ok = err_d <= CENSUS_TURN
             && predicted_d.im.abs() <= std::f64::consts::PI
             && power * err_det <= CENSUS_TURN
             && power * predicted_det.im.abs() <= std::f64::consts::PI;
-        ok.then_some(turn_d + power * turn_det)
+        ok.then_some(log_d + power * log_det)
     }
 
-    /// Walks the segment z0 → z1 in steps short enough for [`Self::step_turn`]
+    /// Walks the segment z0 → z1 in steps short enough for [`Self::step_log`]
     /// (halved where one is not, doubled up to [`CENSUS_STEP`] after one that is),
     /// handing `visit` each accepted point's distance from z0 and the [`Piece`] from
     /// z0 to it; returns the whole segment's piece.
     fn walk(&mut self, z0: C64, z1: C64, mut visit: impl FnMut(f64, Piece)) -> Option<Piece> {
         let len = roots::abs(z1 - z0);
         let dir = (z1 - z0) / len;
-        let power = (2 * self.n - 2) as f64;
-        let ln_abs = |v: &CensusValue| roots::abs(v.d).ln() + power * roots::abs(v.det).ln();
         let mut v0 = self.value(z0)?;
-        let mut ln0 = ln_abs(&v0);
         visit(0.0, Piece::default());
         let (mut s, mut h) = (0.0, CENSUS_STEP.min(len));
         let mut total = Piece::default();
         while s < len {
             // no farther than the nearest zero is likely to be (|D/D'|, Newton's
             // estimate): the end values cannot see two zeros passed in one step
-            let h_now = h.min(len - s).min(CENSUS_REACH / roots::abs(v0.log_rate));
+            let h_now = h
+                .min(len - s)
+                .min(CENSUS_REACH / roots::abs(self.log_rate(&v0)));
             let z = if s + h_now >= len {
                 z1
             } else {
                 z0 + dir * (s + h_now)
             };
             let v1 = self.value(z)?;
-            let Some(turn) = self.step_turn(&v0, &v1, dir, h_now) else {
+            let Some(dlog) = self.step_log(&v0, &v1, dir, h_now) else {
                 h = 0.5 * h_now;
                 if h < CENSUS_MIN_STEP {
                     return None;
                 }
                 continue;
             };
-            let ln1 = ln_abs(&v1);
-            let dlog = C64::new(ln1 - ln0, turn);
-            total = total.then(Piece::step(dir * h_now, dlog, v0.log_rate, v1.log_rate));
+            let (r0, r1) = (self.log_rate(&v0), self.log_rate(&v1));
+            total = total.then(Piece::step(dir * h_now, dlog, r0, r1));
             s += h_now;
             v0 = v1;
-            ln0 = ln1;
             visit(s, total);
             h = (2.0 * h_now).min(CENSUS_STEP);
         }
@@ -1519,15 +1521,30 @@ impl<'a, 'm> Census<'a, 'm> {
         if zeros.count > have + 1 {
             return false;
         }
-        let Newton::Converged(z) = self.newton_deflated(zeros.sum - sum, known) else {
+        self.newton_into(zeros.sum - sum, lo, hi, known, found, accept)
+    }
+
+    /// Deflated Newton from `seed`; a zero it converges to inside the rectangle
+    /// lo–hi (or whose conjugate lies there) goes to `accept`. Only such a zero: the
+    /// others are counted elsewhere.
+    fn newton_into(
+        &mut self,
+        seed: C64,
+        lo: C64,
+        hi: C64,
+        known: &mut Vec<C64>,
+        found: &mut Vec<C64>,
+        accept: &Accept<'_>,
+    ) -> bool {
+        let Newton::Converged(z) = self.newton_deflated(seed, known) else {
             return false;
         };
         let z = if z.im < 0.0 { z.conj() } else { z };
-        if within(&z) {
+        let inside = z.re > lo.re && z.re < hi.re && z.im > lo.im && z.im < hi.im;
+        if inside {
             accept(z, known, found);
-            return true;
         }
-        false
+        inside
     }
 
     /// Bisects the rectangle lo–hi, holding `zeros`, until each part is settled by
@@ -1559,13 +1576,7 @@ impl<'a, 'm> Census<'a, 'm> {
                 (0.75, 0.75),
             ] {
                 let seed = C64::new(lo.re + fx * w, lo.im + fy * h);
-                if let Newton::Converged(z) = self.newton_deflated(seed, known) {
-                    // only a zero of this cell: the others are counted elsewhere
-                    let z = if z.im < 0.0 { z.conj() } else { z };
-                    if within(z) {
-                        accept(z, known, found);
-                    }
-                }
+                self.newton_into(seed, lo, hi, known, found, accept);
                 if !short(found) {
                     return;
                 }
@@ -1722,8 +1733,6 @@ impl Zeros {
 struct CensusValue {
     d: C64,
     rate: C64,
-    /// (d/dt) log det O^{2n−2} · disc F.
-    log_rate: C64,
     det: C64,
     /// (d/dt) log det O.
     det_rate: C64,
@@ -1880,20 +1889,33 @@ mod tests {
     /// −0.1 − 8 / ((V − 60)² + 16): a pole of A(t) where V = 60 ± 4i, at
     /// t = 22 + 1.6i inside the census strip (of order 12 in det O⁶ · disc F for θ).
     fn complex_pole_mq(output: crate::model::Output) -> crate::scenario::Scenario {
-        let mut sc = shipped("table1-3dof-theta-mw1");
-        sc.output = output;
-        sc.model.law = crate::model::VelocityLaw::Linear {
+        let law = crate::model::VelocityLaw::Linear {
             v0: 5.0,
             accel: 2.5,
         };
+        let mut sc = variant("table1-3dof-theta-mw1", output, law, 0.0, 1201);
         *sc.model.derivatives.get_mut(crate::model::Derivative::Mq) = crate::model::Rational {
             num: vec![-369.6, 12.0, -0.1],
             den: vec![3616.0, -120.0, 1.0],
         };
-        sc.time.start = 0.0;
-        sc.time.end = 60.0;
-        sc.time.samples = 1201;
         sc.name = format!("complex pole of M_q, {}", output.name());
+        sc
+    }
+
+    /// A shipped case with another output and schedule, over [start, 60] s.
+    fn variant(
+        case: &str,
+        output: crate::model::Output,
+        law: crate::model::VelocityLaw,
+        start: f64,
+        samples: usize,
+    ) -> crate::scenario::Scenario {
+        let mut sc = shipped(case);
+        sc.output = output;
+        sc.model.law = law;
+        sc.time.start = start;
+        sc.time.end = 60.0;
+        sc.time.samples = samples;
         sc
     }
 
@@ -1997,16 +2019,12 @@ mod tests {
     /// Table 1's 3-DOF u decoupler, with the quick tanh schedule of the unseen cases
     /// (V = 5 → 150 ft/s, t_scale 2 s) and output `output`.
     fn quick_tanh(output: crate::model::Output) -> crate::scenario::Scenario {
-        let mut sc = shipped("table1-3dof-u-mw1");
-        sc.output = output;
-        sc.model.law = crate::model::VelocityLaw::Tanh {
+        let law = crate::model::VelocityLaw::Tanh {
             v0: 5.0,
             v1: 150.0,
             t_scale: 2.0,
         };
-        sc.time.start = 1.0;
-        sc.time.end = 60.0;
-        sc.time.samples = 801;
+        let mut sc = variant("table1-3dof-u-mw1", output, law, 1.0, 801);
         sc.name = format!("quick tanh, {}", output.name());
         sc
     }
