@@ -94,7 +94,9 @@ impl VelocityLaw {
     pub fn complex_poles(&self, lo: f64, hi: f64) -> Vec<C64> {
         match *self {
             VelocityLaw::Tanh { t_scale, .. } => {
-                periodic(C64::new(0.0, 0.5 * PI * t_scale), PI * t_scale, lo, hi)
+                // cosh is even: a negative t_scale (a decelerating law) has the same
+                let period = PI * t_scale.abs();
+                periodic(C64::new(0.0, 0.5 * period), period, lo, hi)
             }
             _ => Vec::new(),
         }
@@ -225,6 +227,15 @@ mod tests {
             );
         }
         assert!(laws[0].complex_poles(0.01, 3.0).is_empty());
+        let reversed = VelocityLaw::Tanh {
+            v0: 150.0,
+            v1: 5.0,
+            t_scale: -0.4,
+        };
+        assert_eq!(
+            reversed.complex_poles(0.01, 3.0),
+            laws[2].complex_poles(0.01, 3.0)
+        );
     }
 
     #[test]
