@@ -539,11 +539,12 @@ pub fn strength(
 /// Chebyshev–Lobatto intervals in u = Im t on [0, Im t*] at which the roots are solved
 /// for [`strength_smooth`] first; doubled (the old nodes are among the new) up to
 /// [`CHEB_MAX`] where the series has not converged. On table1-3dof-u-mw1 the tails at
-/// 16 were 1e-7, 1e-10, 8e-6 and 1e-13 (three of the four points go on to 32, where
-/// all are ≤ 3e-13).
-pub const CHEB_N: usize = 16;
+/// 12 are 2e-5, 2e-7, 5e-4, 2e-7 and 7e-12 (four of the five points go on to 24,
+/// where three are ≤ 3e-12 and one, 1.5e-9, goes on to 48: 5e-14). Started at 16,
+/// the series that 24 nodes settle took 32.
+pub const CHEB_N: usize = 12;
 /// The most Chebyshev–Lobatto intervals before [`strength`] takes over.
-pub const CHEB_MAX: usize = 64;
+pub const CHEB_MAX: usize = 48;
 /// The Chebyshev series of P = (k_a − k_b)²/(t* − t) is accepted when its last three
 /// coefficients are below this fraction of its largest one. Accepted series gave η
 /// within 8e-13 relative of 64 refined direct panels on all 11 shipped turning
@@ -554,8 +555,11 @@ pub const CHEB_TAIL: f64 = 1e-9;
 /// the scale √|P|max · Im t*^{3/2}: three orders below η's 1e-7, and cheap (no root
 /// solves; ~80k instructions a turning point on table1-3dof-u-mw1).
 const SMOOTH_TOL: f64 = 1e-10;
-/// Equal panels in σ the quadrature on the interpolant starts from.
-const SMOOTH_PANELS: usize = 4;
+/// Equal panels in σ the quadrature on the interpolant starts from: each is split
+/// once at least (its two halves checked against it), so 4 had cost ≥ 108
+/// evaluations of the interpolant's √ where 2 cost ≥ 54; η moved by ≤ 1.5e-13
+/// relative on the shipped and unseen cases.
+const SMOOTH_PANELS: usize = 2;
 
 /// Σ c_k T_k(s) by Clenshaw's recurrence.
 fn clenshaw(c: &[C64], s: f64) -> C64 {
@@ -656,6 +660,20 @@ fn closest_pair(r: &Roots, n: usize) -> (usize, usize) {
     best
 }
 
+/// Whether k, a zero of F_k, is a root of F too (to 1e-10 of F's terms there): a
+/// double root, not the critical point between two distinct roots (the closest pair
+/// next to t* can be another pair than the one that meets at t*).
+fn is_double_root(a: &[C64], n: usize, k: C64) -> bool {
+    let (f, _) = roots::eval_monic(a, n, k);
+    let mut scale = roots::abs(k).powi(n as i32);
+    let mut pw = 1.0;
+    for &aj in &a[..n] {
+        scale += roots::abs(aj) * pw;
+        pw *= roots::abs(k);
+    }
+    roots::abs(f) <= 1e-10 * scale
+}
+
 /// P(t*) = lim (k_a − k_b)²/(t* − t) = 8 F_t/F_kk at the double root k (from
 /// F ≈ ½ F_kk (k − k*)² + F_t (t − t*)), polished by [`roots::polish_double_root`].
 fn p_at_double_root(a: &[C64], da: &[C64], n: usize, k: C64) -> Option<C64> {
@@ -717,15 +735,29 @@ fn strength_smooth(
             prev_t = tt;
         }
         rs = next;
-        // at t* itself: the closest pair names the branches
-        let mut z = rs[1];
-        if !roots::aberth(&eq_star.a, n, &mut z) {
-            return None;
-        }
-        let rstar = roots::match_to(&rs[1], &z, n);
-        rs[0] = rstar;
-        let (a, b) = closest_pair(&rstar, n);
-        let kstar = roots::polish_double_root(&eq_star.a, n, 0.5 * (rstar[a] + rstar[b]))?;
+        // at t* itself: the closest pair names the branches, and the double root is
+        // polished from its mean at the node next to t* (y π²/4m² from it; the mean of
+        // the pair is analytic there, so it is off by ~that times dk/dt). Aberth at t*
+        // converges only linearly to the double root (~50 sweeps); it is the fallback.
+        let (mut a, mut b) = closest_pair(&rs[1], n);
+        let polished = roots::polish_double_root(&eq_star.a, n, 0.5 * (rs[1][a] + rs[1][b]))
+            .filter(|&k| is_double_root(&eq_star.a, n, k));
+        let kstar = match polished {
+            Some(k) => k,
+            None => {
+                let mut z = rs[1];
+                if !roots::aberth(&eq_star.a, n, &mut z) {
+                    return None;
+                }
+                let rstar = roots::match_to(&rs[1], &z, n);
+                (a, b) = closest_pair(&rstar, n);
+                roots::polish_double_root(&eq_star.a, n, 0.5 * (rstar[a] + rstar[b]))?
+            }
+        };
+        // (rs[0] is read only for the pair's difference there, which is 0)
+        rs[0] = rs[1];
+        rs[0][a] = kstar;
+        rs[0][b] = kstar;
         let p_star = p_at_double_root(&eq_star.a, &eq_star.da, n, kstar)?;
         let d: Vec<C64> = rs.iter().map(|r| r[a] - r[b]).collect();
         let mut p: Vec<C64> = (0..=m)
@@ -1105,8 +1137,13 @@ pub fn search(dec: &Decoupler, s: &Samples, ev: &Events, t: &[f64]) -> Search {
 const CENSUS_BOTTOM: f64 = 0.01;
 /// The most arg det O^{2n−2} disc F may turn over one accepted step of the contour.
 const CENSUS_TURN: f64 = std::f64::consts::FRAC_PI_4;
-/// The longest step along the contour (s).
-const CENSUS_STEP: f64 = 0.5;
+/// The longest step along the contour (s). The steps are bounded by
+/// [`CENSUS_REACH`] and checked by [`Census::step_log`]; this cap only keeps a step
+/// on a line far from every zero finite. At 0.5 s the top line (Im t = 3 s) took a
+/// step every 0.5 s: 308 evaluations on table1-3dof-u-mw1, now 150, with the same
+/// counts and turning points on the shipped, unseen, pole and quick-tanh cases (and
+/// more located within the budget on a quick tanh, t_scale = 1 s: 11 of 22, had 8).
+const CENSUS_STEP: f64 = 8.0;
 /// A step of the contour reaches at most this multiple of |D/D'| at its start (the
 /// distance to a lone simple zero). The end values alone had let a 0.5 s step pass
 /// 0.01 s over two zeros 0.17 s apart and read their −2π as 0: the rates at its ends
@@ -1783,6 +1820,28 @@ const SEED_SKIP: f64 = 0.05;
 mod tests {
     use super::super::fixtures::{WITH_EVENTS, double_root_residuals, monic_from_roots, shipped};
     use super::*;
+
+    /// The double-root test tells a double root, polished from the mean of the pair
+    /// that meets there, from the critical point between two distinct roots that the
+    /// same polish reaches from another pair's mean.
+    #[test]
+    fn a_double_root_is_told_from_the_critical_point_of_a_close_pair() {
+        let kd = C64::new(-0.47, 0.31);
+        // a double root, and a distinct pair 0.04 apart
+        let r = [kd, kd, C64::new(0.8, 0.0), C64::new(0.84, 0.0)];
+        let a = monic_from_roots(&r);
+        let at_double = roots::polish_double_root(&a, 4, kd + C64::new(2e-4, -3e-4))
+            .expect("polish converges to the double root");
+        assert!((at_double - kd).norm() < 1e-12, "polished to {at_double}");
+        assert!(is_double_root(&a, 4, at_double));
+        let critical = roots::polish_double_root(&a, 4, C64::new(0.82, 0.0))
+            .expect("polish converges to the critical point");
+        assert!((critical - kd).norm() > 1.0, "reached {critical}");
+        assert!(
+            !is_double_root(&a, 4, critical),
+            "{critical} taken for a double root"
+        );
+    }
 
     #[test]
     fn sylvester_discriminant_equals_the_product_of_root_differences() {
