@@ -141,10 +141,24 @@ fn nearest_branch(raw: f64, target: f64) -> f64 {
 /// steps of the shipped cases are far smaller) instead of from the principal atan2.
 const SMALL_TURN: f64 = 1.0 / 16.0;
 
+/// x + x³ Σ c_m x^{2m} (m = 0 … 6), the odd series of [`atan_small`] and
+/// [`atanh_small`]. The polynomial in y = x² is evaluated by Estrin's scheme
+/// (dependency depth 4 instead of Horner's 7: this runs for every branch at every
+/// sample).
+#[inline]
+fn odd_series(x: f64, c: &[f64; 7]) -> f64 {
+    let y = x * x;
+    let y2 = y * y;
+    let y4 = y2 * y2;
+    let p01 = c[0] + c[1] * y;
+    let p23 = c[2] + c[3] * y;
+    let p45 = c[4] + c[5] * y;
+    let p = (p01 + y2 * p23) + y4 * (p45 + y2 * c[6]);
+    x + x * y * p
+}
+
 /// atan x for |x| ≤ [`SMALL_TURN`]: the Taylor series to x^15, truncation
-/// x^17/17 ≤ 5e-21 |x| (below the rounding of the sum), odd like atan. The
-/// polynomial in y = x² is evaluated by Estrin's scheme (dependency depth 4 instead
-/// of Horner's 7: this runs for every branch at every sample).
+/// x^17/17 ≤ 5e-21 |x| (below the rounding of the sum), odd like atan.
 #[inline]
 fn atan_small(x: f64) -> f64 {
     const C: [f64; 7] = [
@@ -156,14 +170,23 @@ fn atan_small(x: f64) -> f64 {
         1.0 / 13.0,
         -1.0 / 15.0,
     ];
-    let y = x * x;
-    let y2 = y * y;
-    let y4 = y2 * y2;
-    let p01 = C[0] + C[1] * y;
-    let p23 = C[2] + C[3] * y;
-    let p45 = C[4] + C[5] * y;
-    let p = (p01 + y2 * p23) + y4 * (p45 + y2 * C[6]);
-    x + x * y * p
+    odd_series(x, &C)
+}
+
+/// atanh x for |x| ≤ [`SMALL_TURN`]: the same series with every sign +, truncation
+/// below x^17/17 · 1.004 ≤ 5e-21 |x|.
+#[inline]
+fn atanh_small(x: f64) -> f64 {
+    const C: [f64; 7] = [
+        1.0 / 3.0,
+        1.0 / 5.0,
+        1.0 / 7.0,
+        1.0 / 9.0,
+        1.0 / 11.0,
+        1.0 / 13.0,
+        1.0 / 15.0,
+    ];
+    odd_series(x, &C)
 }
 
 /// Ln F_k at every sample, continued sample to sample. The argument is carried by
@@ -203,12 +226,24 @@ fn unwrap_ln_fk(s: &Samples, ev: &Events, t: &[f64]) -> Vec<Row> {
         let mut res = [0.0f64; MAX_ORDER];
         for i in 0..n {
             let fk = p[i].fk;
-            if !(finite(fk) && fk.norm_sqr() > 0.0) {
+            let fk2 = fk.norm_sqr();
+            if !(finite(fk) && fk2 > 0.0) {
                 continue;
             }
-            let re = match pair(i) {
-                Some(m) if res[m] != 0.0 => res[m],
-                _ => 0.5 * fk.norm_sqr().ln(),
+            let re = match (pair(i), prev[i]) {
+                (Some(m), _) if res[m] != 0.0 => res[m],
+                // ln|F_k| continued like the argument: ½ ln(|F_k|²/|F_k,prev|²) =
+                // atanh x, x = (|F_k|² − |F_k,prev|²)/(|F_k|² + |F_k,prev|²)
+                (_, Some((_, lp, fkp))) => {
+                    let fkp2 = fkp.norm_sqr();
+                    let x = (fk2 - fkp2) / (fk2 + fkp2);
+                    if x.abs() <= SMALL_TURN {
+                        lp.re + atanh_small(x)
+                    } else {
+                        0.5 * fk2.ln()
+                    }
+                }
+                _ => 0.5 * fk2.ln(),
             };
             res[i] = re;
             let im = match prev[i] {
@@ -940,21 +975,29 @@ mod tests {
         }
     }
 
+    /// Both series against the library on their whole range.
     #[test]
-    fn atan_small_matches_atan() {
-        let mut worst = 0.0f64;
-        for k in -1000..=1000 {
-            let x = SMALL_TURN * f64::from(k) / 1000.0;
-            worst = worst.max((atan_small(x) - x.atan()).abs());
+    fn atan_and_atanh_series_match_the_library() {
+        let series: [(fn(f64) -> f64, fn(f64) -> f64, &str); 2] = [
+            (atan_small, f64::atan, "atan"),
+            (atanh_small, f64::atanh, "atanh"),
+        ];
+        for (small, exact, name) in series {
+            let mut worst = 0.0f64;
+            for k in -1000..=1000 {
+                let x = SMALL_TURN * f64::from(k) / 1000.0;
+                worst = worst.max((small(x) - exact(x)).abs());
+            }
+            assert!(
+                worst <= 2.0 * f64::EPSILON * SMALL_TURN,
+                "off {name} by {worst:.1e}"
+            );
         }
-        assert!(
-            worst <= 2.0 * f64::EPSILON * SMALL_TURN,
-            "off atan by {worst:.1e}"
-        );
     }
 
-    /// The continued argument of F_k stays on the principal one modulo 2π at every
-    /// sample (the turns summed step by step do not drift off it).
+    /// The continued Ln F_k stays on the principal one (its argument modulo 2π) at
+    /// every sample: the turns and the modulus ratios summed step by step do not
+    /// drift off it.
     #[test]
     fn continued_arg_fk_is_the_principal_one_mod_2pi() {
         for name in [
@@ -968,7 +1011,7 @@ mod tests {
             let s = Samples::compute(&dec, &t).expect("samples");
             let ev = super::super::events::find(&dec, &s, &t);
             let ln = unwrap_ln_fk(&s, &ev, &t);
-            let mut worst = 0.0f64;
+            let (mut worst, mut worst_abs) = (0.0f64, 0.0f64);
             let mut count = 0;
             for (j, row) in ln.iter().enumerate() {
                 let Some(p) = &s.partials[j] else { continue };
@@ -977,17 +1020,25 @@ mod tests {
                     let fk = p[i].fk;
                     let off = (v.im - fk.im.atan2(fk.re)) / TAU;
                     worst = worst.max((off - off.round()).abs() * TAU);
-                    assert!((v.re - 0.5 * fk.norm_sqr().ln()).abs() <= 1e-15 * v.re.abs().max(1.0));
+                    worst_abs = worst_abs.max((v.re - 0.5 * fk.norm_sqr().ln()).abs());
                     count += 1;
                 }
             }
             println!(
-                "{name}: continued arg F_k vs principal mod 2π: {worst:.1e} rad over {count} values"
+                "{name}: continued Ln F_k vs principal: arg (mod 2π) {worst:.1e} rad, \
+                 ln|F_k| {worst_abs:.1e} over {count} values"
             );
             assert!(count > 1000, "{name}: {count} values");
+            // each step adds a rounding (~1e-16) to the continued values: 2000 steps
+            // drift by ~1e-14, and 1e-12 leaves room without hiding a wrong step
+            // (a wrong turn is ≥ 2π, a wrong ratio's atanh ≥ 1e-5 on these grids)
             assert!(
                 worst < 1e-12,
                 "{name}: continued arg off the principal by {worst:.1e} rad"
+            );
+            assert!(
+                worst_abs < 1e-12,
+                "{name}: continued ln|F_k| off ½ ln|F_k|² by {worst_abs:.1e}"
             );
         }
     }
