@@ -70,7 +70,18 @@ fn every_view_of_three_paper_scenarios_matches_its_snapshot() {
             }
         }
     }
-    assert!(failures.is_empty(), "{}", failures.join("\n"));
+    // the rasterizer's build shows in the pixels (Mesa 22.3.6's deb12u1 llvmpipe drew
+    // the surface's grid lines ~20k pixels off its deb12u2): name it with the failure
+    let info = r.adapter_info();
+    assert!(
+        failures.is_empty(),
+        "rendered on {} ({:?}, {} {}):\n{}",
+        info.name,
+        info.backend,
+        info.driver,
+        info.driver_info,
+        failures.join("\n")
+    );
 }
 
 fn rgb_dist(a: [u8; 4], b: [u8; 3]) -> i32 {
