@@ -361,10 +361,19 @@ pub fn integrate(dec: &Decoupler, s: &Samples, ev: &Events, t: &[f64]) -> Integr
             }
             Some(EventRef::Transition(e)) => {
                 let tr = &ev.transitions[e];
-                let (a, b) = tr.point.branches;
-                if j == tr.window.0 {
-                    for i in [a, b] {
-                        ln_g[i] = ln_a[i].zip(out.ln_fk[j][i]).map(|(la, lf)| la + 0.5 * lf);
+                // every pair whose window holds the interval carries ln γ, also where
+                // another transition's is the nearer (two in one grid step)
+                let mut carried = [false; MAX_ORDER];
+                for other in &ev.transitions {
+                    if events::holds(other.window, j) {
+                        let (a, b) = other.point.branches;
+                        for i in [a, b] {
+                            carried[i] = true;
+                            if ln_g[i].is_none() {
+                                ln_g[i] =
+                                    ln_a[i].zip(out.ln_fk[j][i]).map(|(la, lf)| la + 0.5 * lf);
+                            }
+                        }
                     }
                 }
                 let rule = rule_for(t[j], t[j + 1], tr.point.t, h);
@@ -372,7 +381,7 @@ pub fn integrate(dec: &Decoupler, s: &Samples, ev: &Events, t: &[f64]) -> Integr
                 for i in 0..n {
                     let (dk, da, dg) = d.map(|d| d[i]).unwrap_or((None, None, None));
                     tau[i] = tau[i].zip(dk).map(|(x, y)| x + y);
-                    if i == a || i == b {
+                    if carried[i] {
                         ln_g[i] = ln_g[i].zip(dg).map(|(x, y)| x + y);
                         ln_a[i] = ln_g[i]
                             .zip(out.ln_fk[j + 1][i])
@@ -382,14 +391,19 @@ pub fn integrate(dec: &Decoupler, s: &Samples, ev: &Events, t: &[f64]) -> Integr
                     }
                 }
                 store(&mut out, j + 1, &tau, &ln_a);
-                // leave the window: if ln A at its edge is missing, carry ln γ
-                if j + 1 == tr.window.1 {
-                    for i in [a, b] {
-                        if ln_a[i].is_none() {
-                            ln_a[i] = ln_g[i].zip(out.ln_fk[j + 1][i]).map(|(g, f)| g - 0.5 * f);
-                        }
-                        ln_g[i] = None;
+                // leave the window: if ln A at its edge is missing, carry ln γ; a branch
+                // still in another pair's window keeps carrying it
+                let still: Vec<usize> = ev
+                    .transitions
+                    .iter()
+                    .filter(|o| events::holds(o.window, j + 1))
+                    .flat_map(|o| [o.point.branches.0, o.point.branches.1])
+                    .collect();
+                for i in (0..n).filter(|i| carried[*i] && !still.contains(i)) {
+                    if ln_a[i].is_none() {
+                        ln_a[i] = ln_g[i].zip(out.ln_fk[j + 1][i]).map(|(g, f)| g - 0.5 * f);
                     }
+                    ln_g[i] = None;
                 }
             }
             Some(EventRef::Singular(e)) => {

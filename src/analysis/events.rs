@@ -4,7 +4,7 @@
 
 use super::decouple::{Decoupler, MAX_ORDER};
 use super::roots::{self, Roots};
-use super::samples::{Point, Samples, point_at};
+use super::samples::{Point, RealnessStep, Samples, point_at, realness_step};
 use super::solution::{RootBranch, SingularPoint, TransitionPoint};
 use num_complex::Complex64 as C64;
 
@@ -48,6 +48,8 @@ impl Events {
 pub struct Events {
     pub transitions: Vec<Transition>,
     pub singulars: Vec<SingularEvent>,
+    /// What the user should know about the events found (for the solution's warnings).
+    pub warnings: Vec<String>,
 }
 
 impl Events {
@@ -183,12 +185,39 @@ pub fn find(dec: &Decoupler, s: &Samples, t: &[f64]) -> Events {
             j += 1;
             continue;
         }
-        if let Some(pair) = roots::realness_change(&ra, &rb, n)
-            && let Some(tp) = refine_transition(dec, s, t, j, pair)
+        if let Some(res) = s.resolved.iter().find(|r| r.j == j) {
+            // two transition points or more in the step: each on its part of the path
+            let mut from = (t[j], ra);
+            for &(x, r) in &res.path {
+                if let RealnessStep::Single(a, b) = realness_step(&from.1, &r, n)
+                    && let Some(tp) = refine_transition(dec, n, from, (x, r), (a, b))
+                {
+                    trans.push(tp);
+                }
+                from = (x, r);
+            }
+        } else if let Some(pair) = roots::realness_change(&ra, &rb, n)
+            && let Some(tp) = refine_transition(dec, n, (t[j], ra), (t[j + 1], rb), pair)
         {
             trans.push(tp);
         }
         j += 1;
+    }
+    // transition points closer together than a grid step
+    for w in trans.windows(2) {
+        let (ta, tb) = (w[0].0.t, w[1].0.t);
+        if tb - ta < h {
+            ev.warnings.push(format!(
+                "the transition points at t = {ta:.6} s and {tb:.6} s are {:.1e} s apart, \
+                 closer than the grid step h = {h:.1e} s: the roots are followed between \
+                 them on finer steps, but the clocks and amplitudes across that step are \
+                 integrated as for one of them (the other's √ behaviour unresolved, and \
+                 the approximations after it less accurate); more samples (h below \
+                 {:.1e} s) separate them",
+                tb - ta,
+                tb - ta
+            ));
+        }
     }
 
     // --- windows ------------------------------------------------------------------
@@ -248,17 +277,13 @@ pub fn find(dec: &Decoupler, s: &Samples, t: &[f64]) -> Events {
 /// conjugate pair) with the roots at each trial time; then the double root.
 fn refine_transition(
     dec: &Decoupler,
-    s: &Samples,
-    t: &[f64],
-    j: usize,
+    n: usize,
+    (t0, ra): (f64, Roots),
+    (t1, rb): (f64, Roots),
     pair: (usize, usize),
 ) -> Option<(TransitionPoint, Roots)> {
-    let ra = s.roots[j]?;
-    let rb = s.roots[j + 1]?;
     let (a, b) = pair;
     let d2 = |r: &Roots| ((r[a] - r[b]) * (r[a] - r[b])).re;
-    let n = s.n;
-    let (t0, t1) = (t[j], t[j + 1]);
     let mut last: Option<Point> = None;
     let pred_at = |x: f64| -> Roots {
         let w = (x - t0) / (t1 - t0);

@@ -126,6 +126,7 @@ pub fn solve_timed(scenario: &Scenario) -> Result<(Solution, StageTimes), Analys
     let samples = samples::Samples::compute(&dec, &sol.t)?;
     lap(0);
     let ev = events::find(&dec, &samples, &sol.t);
+    sol.warnings.extend(ev.warnings.iter().cloned());
     lap(1);
     let integrals = clocks::integrate(&dec, &samples, &ev, &sol.t);
     lap(2);

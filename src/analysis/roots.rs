@@ -200,24 +200,26 @@ const PERMS3: [[usize; 3]; 6] = [
 /// Reorders `found` so that found[i] is the root nearest branch prediction `pred[i]`
 /// in total chordal distance.
 pub fn match_to(pred: &[C64], found: &[C64], n: usize) -> Roots {
+    let p = matching(pred, found, n);
     let mut out = [C64::new(0.0, 0.0); MAX_ORDER];
-    if let Some(p) = unambiguous(pred, found, n) {
-        for i in 0..n {
-            out[i] = found[p[i]];
-        }
-        return out;
+    for i in 0..n {
+        out[i] = found[p[i]];
     }
+    out
+}
+
+/// The assignment of [`match_to`]: found[p[i]] is the root that continues branch i.
+pub fn matching(pred: &[C64], found: &[C64], n: usize) -> [usize; MAX_ORDER] {
+    if let Some(p) = unambiguous(pred, found, n) {
+        return p;
+    }
+    let mut out = [0, 1, 2, 3];
     match n {
-        1 => out[0] = found[0],
         2 => {
             let d0 = chordal(pred[0], found[0]) + chordal(pred[1], found[1]);
             let d1 = chordal(pred[0], found[1]) + chordal(pred[1], found[0]);
-            if d0 <= d1 {
-                out[0] = found[0];
-                out[1] = found[1];
-            } else {
-                out[0] = found[1];
-                out[1] = found[0];
+            if d1 < d0 {
+                out = [1, 0, 2, 3];
             }
         }
         3 => {
@@ -228,11 +230,9 @@ pub fn match_to(pred: &[C64], found: &[C64], n: usize) -> Roots {
                     best = (d, pi);
                 }
             }
-            for i in 0..3 {
-                out[i] = found[PERMS3[best.1][i]];
-            }
+            out[..3].copy_from_slice(&PERMS3[best.1]);
         }
-        _ => {
+        4 => {
             let mut cost = [[0.0; MAX_ORDER]; MAX_ORDER];
             for i in 0..n {
                 for j in 0..n {
@@ -242,10 +242,9 @@ pub fn match_to(pred: &[C64], found: &[C64], n: usize) -> Roots {
             let mut best = (f64::INFINITY, [0usize, 1, 2, 3]);
             let mut p = [0usize, 1, 2, 3];
             permute(&mut p, 0, &cost, &mut best);
-            for i in 0..n {
-                out[i] = found[best.1[i]];
-            }
+            out = best.1;
         }
+        _ => {}
     }
     out
 }

@@ -12,6 +12,98 @@ pub struct Samples {
     pub eq: Vec<Option<EquationPoint<f64>>>,
     pub roots: Vec<Option<Roots>>,
     pub partials: Vec<Option<[Partials; MAX_ORDER]>>,
+    /// The grid steps that hold more than one transition point, followed on finer
+    /// steps ([`Resolved`]), in grid order.
+    pub resolved: Vec<Resolved>,
+}
+
+/// A grid step [t_j, t_{j+1}] across which the roots change between real and complex
+/// other than by one transition point — two transition points closer than the step
+/// (a complex pair lands on the real axis and one of its roots leaves it at once
+/// with a third) — with the roots followed through it on finer steps, so that each
+/// step of `path` holds at most one transition. The grid's branch order from t_{j+1}
+/// on is the followed one.
+#[derive(Clone, Debug)]
+pub struct Resolved {
+    pub j: usize,
+    /// (t, roots), branch-ordered, from t_j to t_{j+1} (the grid's own roots at both).
+    pub path: Vec<(f64, Roots)>,
+}
+
+/// How the roots change between real and complex from one instant to the next.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum RealnessStep {
+    /// No root changes.
+    Same,
+    /// One transition point: branches a and b are real on one side and an exact
+    /// conjugate pair on the other.
+    Single(usize, usize),
+    /// Anything else: more than one transition point in between.
+    Unclear,
+}
+
+pub fn realness_step(ra: &Roots, rb: &Roots, n: usize) -> RealnessStep {
+    let real = |z: C64| z.im == 0.0;
+    if (0..n).all(|i| real(ra[i]) == real(rb[i])) {
+        return RealnessStep::Same;
+    }
+    let Some((a, b)) = roots::realness_change(ra, rb, n) else {
+        return RealnessStep::Unclear;
+    };
+    let (re_side, im_side) = if real(ra[a]) { (ra, rb) } else { (rb, ra) };
+    if real(re_side[a]) && real(re_side[b]) && im_side[a] == im_side[b].conj() {
+        RealnessStep::Single(a, b)
+    } else {
+        RealnessStep::Unclear
+    }
+}
+
+/// Parts a step is cut into where its realness change is [`RealnessStep::Unclear`].
+const RESOLVE_PARTS: usize = 8;
+/// Levels of cutting: down to h/8⁴ (7e-6 s on a 0.03 s grid; the closest pair of
+/// transition points met, on a 3-DOF w case with a resonant M_q, is 9e-4 s apart).
+const RESOLVE_DEPTH: u32 = 4;
+
+/// The roots followed from (t0, r0) to t1 in [`RESOLVE_PARTS`] steps, each step
+/// whose realness change is unclear cut again, down to [`RESOLVE_DEPTH`] levels:
+/// the path after t0, ending at t1, or `None` where a root solve fails or a step
+/// stays unclear at the last level.
+fn follow_fine(
+    dec: &Decoupler,
+    n: usize,
+    (t0, r0): (f64, Roots),
+    t1: f64,
+    depth: u32,
+) -> Option<Vec<(f64, Roots)>> {
+    let mut path = Vec::new();
+    let (mut x, mut r) = (t0, r0);
+    for k in 1..=RESOLVE_PARTS {
+        let xk = if k == RESOLVE_PARTS {
+            t1
+        } else {
+            t0 + (t1 - t0) * k as f64 / RESOLVE_PARTS as f64
+        };
+        let rk = point_at(dec, xk, &r)?.roots;
+        if realness_step(&r, &rk, n) == RealnessStep::Unclear {
+            if depth == 0 {
+                return None;
+            }
+            path.extend(follow_fine(dec, n, (x, r), xk, depth - 1)?);
+        } else {
+            path.push((xk, rk));
+        }
+        (x, r) = *path.last()?;
+    }
+    Some(path)
+}
+
+/// The orientation rule of [`Samples::orient_transitions`] at one transition
+/// between `ra` and `rb`: whether branches a and b must trade columns after it.
+fn breaks_orientation(ra: &Roots, rb: &Roots, (a, b): (usize, usize)) -> bool {
+    let (re_side, im_side) = if ra[a].im == 0.0 { (ra, rb) } else { (rb, ra) };
+    let larger = if re_side[a].re >= re_side[b].re { a } else { b };
+    let upper = if im_side[a].im > 0.0 { a } else { b };
+    larger != upper
 }
 
 /// Everything at one instant off the grid.
@@ -154,8 +246,9 @@ impl Samples {
             eq: eqs,
             roots: rts,
             partials: parts,
+            resolved: Vec::new(),
         };
-        samples.orient_transitions();
+        samples.orient_transitions(dec, t);
         Ok(samples)
     }
 
@@ -171,26 +264,67 @@ impl Samples {
     /// either direction. A branch that breaks the rule trades columns with its
     /// partner from the sample after the transition to the end of the grid, so every
     /// branch stays continuous.
-    fn orient_transitions(&mut self) {
+    ///
+    /// A step whose realness change is unclear (two transition points in it) is
+    /// followed on finer steps ([`Resolved`]), the rule applied at each transition on
+    /// the way, and the grid's branches from t_{j+1} on are put in the followed order.
+    fn orient_transitions(&mut self, dec: &Decoupler, t: &[f64]) {
         let n = self.n;
         let len = self.roots.len();
         for j in 0..len.saturating_sub(1) {
             let (Some(ra), Some(rb)) = (self.roots[j], self.roots[j + 1]) else {
                 continue;
             };
-            let Some((a, b)) = roots::realness_change(&ra, &rb, n) else {
-                continue;
-            };
-            let real = |z: C64| z.im == 0.0;
-            // (the real side, the complex side) of the transition
-            let (re_side, im_side) = if real(ra[a]) { (ra, rb) } else { (rb, ra) };
-            if !(real(re_side[b]) && im_side[a] == im_side[b].conj()) {
-                continue;
+            match realness_step(&ra, &rb, n) {
+                RealnessStep::Same => {}
+                RealnessStep::Single(a, b) => {
+                    if breaks_orientation(&ra, &rb, (a, b)) {
+                        self.swap_from(j + 1, a, b);
+                    }
+                }
+                RealnessStep::Unclear => {
+                    let Some(mut path) = follow_fine(dec, n, (t[j], ra), t[j + 1], RESOLVE_DEPTH)
+                    else {
+                        continue;
+                    };
+                    // the rule at each transition on the path
+                    let mut prev = ra;
+                    for m in 0..path.len() {
+                        if let RealnessStep::Single(a, b) = realness_step(&prev, &path[m].1, n)
+                            && breaks_orientation(&prev, &path[m].1, (a, b))
+                        {
+                            for step in &mut path[m..] {
+                                step.1.swap(a, b);
+                            }
+                        }
+                        prev = path[m].1;
+                    }
+                    // the grid's roots at t_{j+1} in the followed order
+                    let Some(end) = path.last_mut() else { continue };
+                    let order = roots::matching(&end.1, &rb, n);
+                    self.permute_from(j + 1, &order);
+                    end.1 = self.roots[j + 1].unwrap_or(end.1);
+                    self.resolved.push(Resolved { j, path });
+                }
             }
-            let larger = if re_side[a].re >= re_side[b].re { a } else { b };
-            let upper = if im_side[a].im > 0.0 { a } else { b };
-            if larger != upper {
-                self.swap_from(j + 1, a, b);
+        }
+    }
+
+    /// Column i takes column `order[i]`'s values at samples `from..`.
+    fn permute_from(&mut self, from: usize, order: &[usize; MAX_ORDER]) {
+        let n = self.n;
+        for j in from..self.roots.len() {
+            if let Some(r) = self.roots[j].as_mut() {
+                let old = *r;
+                for i in 0..n {
+                    r[i] = old[order[i]];
+                }
+            }
+            if let Some(p) = self.partials[j].as_mut() {
+                let old = *p;
+                for i in 0..n {
+                    p[i] = old[order[i]];
+                }
             }
         }
     }

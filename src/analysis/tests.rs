@@ -675,13 +675,15 @@ fn an_exact_response_that_blows_up_stops_with_a_warning() {
     assert!(v["state"]["w"][reached].is_null() && v["state"]["w"][reached - 1].is_number());
 }
 
-/// A transition in 0.1 s (V = 150 tanh(t / 0.05)): three transition points and a
-/// singular point within 0.25 s, and the composite's amplitude of one branch cannot
-/// be carried past them. The composite is then null for the rest of the window —
-/// which a warning must say, with where and why (it used to be silent). The shipped
-/// cases, whose only nulls are next to singular points, get no such warning.
+/// A transition in 0.1 s (V = 150 tanh(t / 0.05)): four transition points, two of
+/// them 1.7e-3 s apart inside one 0.015 s grid step, and a singular point, all within
+/// 0.25 s. Before that step was followed on finer steps, the grid saw three
+/// transition points (one of them 2e-3 s off), the amplitude of one branch was lost
+/// at the step and the composite was null for the rest of the window (1995 of 2001
+/// samples). Now the four are found where a 1e-5 s grid finds them (to 1e-6 s) and
+/// the composite is null only next to the singular point.
 #[test]
-fn an_approximation_null_past_the_events_says_so() {
+fn a_quick_transition_s_amplitudes_are_carried_through_it() {
     use Derivative::*;
     let mut d = Derivatives::default();
     for (k, num) in [
@@ -700,40 +702,30 @@ fn an_approximation_null_past_the_events_says_so() {
             den: vec![10.0, 1.0],
         },
     );
-    let s = scenario(
-        Dof::Three,
-        Output::Theta,
-        VelocityLaw::Tanh {
-            v0: 0.0,
-            v1: 150.0,
-            t_scale: 0.05,
-        },
-        d,
-        (0.0, 30.0, 2001),
-        InitialCondition::State([0.0, 0.0, 0.01, 0.0]),
-    );
-    let sol = solve(&s).expect("solves");
-    let nulls = sol
-        .responses
-        .composite
-        .iter()
-        .filter(|y| y.is_none())
-        .count();
-    assert!(
-        nulls > 1000,
-        "the case no longer shows the problem ({nulls} nulls)"
-    );
-    let w = sol
-        .warnings
-        .iter()
-        .find(|w| w.starts_with("the composite approximation is null at"))
-        .unwrap_or_else(|| panic!("no warning in {:?}", sol.warnings));
-    assert!(
-        w.contains("amplitude of branch") && w.contains(" s: "),
-        "{w}"
-    );
-    // its count: the nulls other than those next to the singular point (expected
-    // there, and not the warning's), counted here from the response itself
+    let case = |end: f64, samples: usize| {
+        let s = scenario(
+            Dof::Three,
+            Output::Theta,
+            VelocityLaw::Tanh {
+                v0: 0.0,
+                v1: 150.0,
+                t_scale: 0.05,
+            },
+            d.clone(),
+            (0.0, end, samples),
+            InitialCondition::State([0.0, 0.0, 0.01, 0.0]),
+        );
+        solve(&s).expect("solves")
+    };
+    let sol = case(30.0, 2001);
+    let fine = case(0.3, 30001);
+    let times = |s: &Solution| -> Vec<f64> { s.transition_points.iter().map(|p| p.t).collect() };
+    let (found, truth) = (times(&sol), times(&fine));
+    assert_eq!(found.len(), 4, "{found:?}");
+    assert_eq!(truth.len(), 4, "{truth:?}");
+    for (a, b) in found.iter().zip(&truth) {
+        assert!((a - b).abs() < 1e-6, "{found:?} against {truth:?}");
+    }
     let h = sol.t[1] - sol.t[0];
     let ts = sol.singular_points[0].t;
     let unexplained = sol
@@ -742,9 +734,69 @@ fn an_approximation_null_past_the_events_says_so() {
         .zip(&sol.responses.composite)
         .filter(|(t, y)| y.is_none() && (*t - ts).abs() >= approx::SINGULAR_NULL_STEPS * h)
         .count();
+    assert_eq!(unexplained, 0, "{:?}", sol.warnings);
+    assert!(!warns(&sol, "could not be carried"), "{:?}", sol.warnings);
+}
+
+/// An amplitude that cannot be carried past some instant (removed here past 10 s, as
+/// the quick transition above lost one before its grid step was resolved) makes the
+/// sums that need it null from there, and a warning must say so, with where, why and
+/// how many samples (it used to be silent). The shipped cases get no such warning.
+#[test]
+fn an_approximation_null_past_the_events_says_so() {
+    let sc = shipped("table1-3dof-u-mw1");
+    let dec = decouple::Decoupler::new(&sc.model, sc.output);
+    let t = sc.time.times();
+    let s = samples::Samples::compute(&dec, &t).expect("samples");
+    let ev = events::find(&dec, &s, &t);
+    let mut ig = clocks::integrate(&dec, &s, &ev, &t);
+    let cut = t
+        .iter()
+        .position(|&x| x >= 10.0)
+        .expect("10 s in the window");
+    for row in &mut ig.ln_a[cut..] {
+        row[1] = None;
+    }
+    let init = exact::initial_state(&sc, &dec).expect("initial state");
+    let mut sol = Solution {
+        t: t.clone(),
+        ..Default::default()
+    };
+    approx::fill(&mut sol, &s, &ig, &ev, &init.y0, &dec);
+    let h = t[1] - t[0];
+    let ts = ev
+        .singular_points()
+        .next()
+        .expect("a singular point")
+        .point
+        .t;
+    let unexplained = t
+        .iter()
+        .zip(&sol.responses.composite)
+        .filter(|(t, y)| y.is_none() && (*t - ts).abs() >= approx::SINGULAR_NULL_STEPS * h)
+        .count();
     assert!(
-        w.contains(&format!("null at {unexplained} samples from")),
+        unexplained > 1000,
+        "the cut left {unexplained} nulls of the composite"
+    );
+    let w = sol
+        .warnings
+        .iter()
+        .find(|w| w.starts_with("the composite approximation is null at"))
+        .unwrap_or_else(|| panic!("no warning in {:?}", sol.warnings));
+    assert!(
+        w.contains("amplitude of branch 1")
+            && w.contains(&format!(
+                "null at {unexplained} samples from t = {:.6} s",
+                t[cut]
+            )),
         "{w}"
+    );
+    // the fast sum needs no amplitude: null only next to the singular point
+    assert!(
+        t.iter()
+            .zip(&sol.responses.fast)
+            .all(|(t, y)| y.is_some() || (*t - ts).abs() < approx::SINGULAR_NULL_STEPS * h)
     );
     for name in [
         "table1-2dof-u",
@@ -1055,4 +1107,73 @@ fn a_window_started_at_a_transition_point_is_warned_about() {
             sol.warnings
         );
     }
+}
+
+/// Two transition points 8.8e-4 s apart, in one step of a 0.03 s and of a 0.015 s
+/// grid: a complex pair lands on the real axis at 6.8864 s and one of its roots
+/// leaves it with a third at 6.8873 s (3-DOF w, the paper's schedule, M_q with a
+/// resonance at V = 60 ± 4i ft/s). Across that step the realness pattern changes
+/// without a conjugate pair on either side; before, each grid reported one
+/// transition point at a grid sample (6.8705 s, 6.8853 s), missed the other, paired
+/// different branches after it, and the two grids' clocks differed by 56. Now both
+/// are found on either grid, to 1e-6 s of a 1e-4 s grid on which they lie apart (the
+/// refinement reaches ~1e-14 s: the tolerance is the issue's), with the same
+/// branches, clocks that agree between the grids to 1e-7 (9e-9 measured: the coarser
+/// grid's quadrature error), and a warning that names them.
+#[test]
+fn two_transition_points_in_one_grid_step_are_both_found() {
+    let mut derivatives = shipped("table1-3dof-u-mw1").model.derivatives;
+    *derivatives.get_mut(Derivative::Mq) = Rational {
+        num: vec![-369.6, 12.0, -0.1],
+        den: vec![3616.0, -120.0, 1.0],
+    };
+    let case = |start: f64, end: f64, samples: usize| {
+        let sc = scenario(
+            Dof::Three,
+            Output::W,
+            PAPER_LAW,
+            derivatives.clone(),
+            (start, end, samples),
+            InitialCondition::Output(vec![0.0, 1.0, 0.0, 0.0]),
+        );
+        solve(&sc).expect("solves")
+    };
+    let fine = case(6.8, 7.1, 3001);
+    let truth: Vec<f64> = fine.transition_points.iter().map(|p| p.t).collect();
+    assert_eq!(truth.len(), 4, "fine grid: {truth:?}");
+    // apart on the fine grid (h = 1e-4 s), within one step of the coarse ones
+    assert!(truth[1] - truth[0] < 1e-3 && truth[1] - truth[0] > 2e-4);
+    let coarse = [case(1.0, 60.0, 2001), case(1.0, 60.0, 4001)];
+    for sol in &coarse {
+        let found: Vec<f64> = sol.transition_points.iter().map(|p| p.t).collect();
+        for &tc in &truth[..2] {
+            let nearest = found
+                .iter()
+                .map(|&x| (x - tc).abs())
+                .fold(f64::INFINITY, f64::min);
+            assert!(nearest < 1e-6, "{tc} found {nearest:.1e} s off: {found:?}");
+        }
+        assert!(
+            warns(sol, "6.886399 s and 6.887283 s"),
+            "no warning: {:?}",
+            sol.warnings
+        );
+    }
+    let branches = |sol: &Solution| -> Vec<(usize, usize)> {
+        sol.transition_points.iter().map(|p| p.branches).collect()
+    };
+    assert_eq!(branches(&coarse[0]), branches(&coarse[1]));
+    let mut worst = 0.0f64;
+    for (j, row) in coarse[0].clocks.iter().enumerate() {
+        let other = &coarse[1].clocks[2 * j];
+        for i in 0..coarse[0].order {
+            if let (Some(Some(a)), Some(Some(b))) = (row.get(i).copied(), other.get(i).copied()) {
+                worst = worst.max((a - b).norm() / a.norm().max(1.0));
+            }
+        }
+    }
+    assert!(
+        worst < 1e-7,
+        "clocks differ between the grids by {worst:.1e}"
+    );
 }
