@@ -992,7 +992,8 @@ mod tests {
     /// Both series against the library on their whole range.
     #[test]
     fn atan_and_atanh_series_match_the_library() {
-        let series: [(fn(f64) -> f64, fn(f64) -> f64, &str); 2] = [
+        type Function = fn(f64) -> f64;
+        let series: [(Function, Function, &str); 2] = [
             (atan_small, f64::atan, "atan"),
             (atanh_small, f64::atanh, "atanh"),
         ];

@@ -64,35 +64,133 @@ const RESOLVE_PARTS: usize = 8;
 /// transition points met, on a 3-DOF w case with a resonant M_q, is 9e-4 s apart).
 const RESOLVE_DEPTH: u32 = 4;
 
+/// Whether a pair's squared gap f = (k_a − k_b)² may change sign twice inside a step
+/// whose ends show no change (a pair that turns real and back, or complex and back,
+/// within the step: two transition points the ends cannot see). f is real for a real
+/// pair and for a conjugate pair, analytic while the pair stays apart from the other
+/// roots (it is a symmetric function of the pair, ∝ t − t_c through a transition),
+/// and f' = 2 (k_a − k_b)(k_a' − k_b') is exact from k' = −F_t/F_k: its cubic
+/// Hermite interpolant on the step dips through zero where f does, unless the two
+/// zeros are so close that the dip, ~f'' g²/8 for zeros g apart, is below the
+/// cubic's error ~h⁴ f⁗/384. A cubic that heads away from zero at both ends (f and
+/// f' of one sign at t_j, of opposite signs at t_{j+1}) cannot reach it with its two
+/// turning points: that test settles most steps without the cubic's minimum.
+fn hidden_crossing(ra: &Roots, da: &Roots, rb: &Roots, db: &Roots, h: f64, n: usize) -> bool {
+    with_order!(n, N => hidden_crossing_n::<N>(ra, da, rb, db, h))
+}
+
+/// [`hidden_crossing`] for order N, in real arithmetic: for a real pair x_a, x_b,
+/// f = (x_a − x_b)²; for a conjugate pair y ± … with Im k_a = y, f = −4y².
+#[inline]
+fn hidden_crossing_n<const N: usize>(
+    ra: &Roots,
+    da: &Roots,
+    rb: &Roots,
+    db: &Roots,
+    h: f64,
+) -> bool {
+    for a in 0..N {
+        for b in a + 1..N {
+            // (f, f'·h) at both ends, for a pair of one kind at both
+            let (f0, g0, f1, g1) = if ra[a].im == 0.0 && ra[b].im == 0.0 {
+                if !(rb[a].im == 0.0 && rb[b].im == 0.0) {
+                    continue;
+                }
+                let (x0, x1) = (ra[a].re - ra[b].re, rb[a].re - rb[b].re);
+                (
+                    x0 * x0,
+                    2.0 * x0 * (da[a].re - da[b].re) * h,
+                    x1 * x1,
+                    2.0 * x1 * (db[a].re - db[b].re) * h,
+                )
+            } else if ra[a].im != 0.0 && ra[a] == ra[b].conj() {
+                if !(rb[a].im != 0.0 && rb[a] == rb[b].conj()) {
+                    continue;
+                }
+                let (y0, y1) = (ra[a].im, rb[a].im);
+                (
+                    -4.0 * y0 * y0,
+                    -8.0 * y0 * da[a].im * h,
+                    -4.0 * y1 * y1,
+                    -8.0 * y1 * db[a].im * h,
+                )
+            } else {
+                continue;
+            };
+            // heading away from zero at both ends (or not finite): no crossing; and
+            // p ≥ min(f0, f1) − (4/27)(|g0| + |g1|) on [0, 1] (the Hermite basis)
+            if !(f0 * g0 < 0.0 || f1 * g1 > 0.0)
+                || f0.abs().min(f1.abs()) > (4.0 / 27.0) * (g0.abs() + g1.abs())
+            {
+                continue;
+            }
+            if cubic_crosses(f0, g0, f1, g1) {
+                return true;
+            }
+        }
+    }
+    false
+}
+
+/// Whether the cubic Hermite interpolant p on [0, 1] with p(0) = f0, p'(0) = g0,
+/// p(1) = f1, p'(1) = g1 (f0, f1 of one sign) takes the other sign inside.
+fn cubic_crosses(f0: f64, g0: f64, f1: f64, g1: f64) -> bool {
+    if !(f0 * f1 > 0.0 && g0.is_finite() && g1.is_finite()) {
+        return false;
+    }
+    // p(s) = f0 + g0 s + c2 s² + c3 s³
+    let c2 = -3.0 * f0 - 2.0 * g0 + 3.0 * f1 - g1;
+    let c3 = 2.0 * f0 + g0 - 2.0 * f1 + g1;
+    let p = |s: f64| f0 + s * (g0 + s * (c2 + s * c3));
+    // its turning points: p'(s) = g0 + 2 c2 s + 3 c3 s² = 0
+    let (qa, qb, qc) = (3.0 * c3, 2.0 * c2, g0);
+    let mut turns = [f64::NAN; 2];
+    if qa == 0.0 {
+        turns[0] = -qc / qb;
+    } else {
+        let disc = qb * qb - 4.0 * qa * qc;
+        if disc >= 0.0 {
+            let r = disc.sqrt();
+            turns = [(-qb - r) / (2.0 * qa), (-qb + r) / (2.0 * qa)];
+        }
+    }
+    turns.iter().any(|&s| s > 0.0 && s < 1.0 && p(s) * f0 < 0.0)
+}
+
 /// The roots followed from (t0, r0) to t1 in [`RESOLVE_PARTS`] steps, each step
-/// whose realness change is unclear cut again, down to [`RESOLVE_DEPTH`] levels:
-/// the path after t0, ending at t1, or `None` where a root solve fails or a step
-/// stays unclear at the last level.
+/// whose realness change is unclear, or whose ends may hide two transitions
+/// ([`hidden_crossing`]), cut again, down to [`RESOLVE_DEPTH`] levels: the path after
+/// t0 with the rates dk/dt at each instant, ending at t1, or `None` where a root
+/// solve fails or a step stays unclear at the last level.
 fn follow_fine(
     dec: &Decoupler,
     n: usize,
-    (t0, r0): (f64, Roots),
+    start: (f64, Roots, Roots),
     t1: f64,
     depth: u32,
-) -> Option<Vec<(f64, Roots)>> {
+) -> Option<Vec<(f64, Roots, Roots)>> {
+    let t0 = start.0;
+    let part = (t1 - t0) / RESOLVE_PARTS as f64;
     let mut path = Vec::new();
-    let (mut x, mut r) = (t0, r0);
+    let mut from = start;
     for k in 1..=RESOLVE_PARTS {
         let xk = if k == RESOLVE_PARTS {
             t1
         } else {
-            t0 + (t1 - t0) * k as f64 / RESOLVE_PARTS as f64
+            t0 + part * k as f64
         };
-        let rk = point_at(dec, xk, &r)?.roots;
-        if realness_step(&r, &rk, n) == RealnessStep::Unclear {
+        let p = point_at(dec, xk, &from.1)?;
+        let to = (xk, p.roots, rates(&p.partials, n));
+        let unclear = realness_step(&from.1, &to.1, n) == RealnessStep::Unclear;
+        if unclear || (depth > 0 && hidden_crossing(&from.1, &from.2, &to.1, &to.2, part, n)) {
             if depth == 0 {
                 return None;
             }
-            path.extend(follow_fine(dec, n, (x, r), xk, depth - 1)?);
+            path.extend(follow_fine(dec, n, from, xk, depth - 1)?);
         } else {
-            path.push((xk, rk));
+            path.push(to);
         }
-        (x, r) = *path.last()?;
+        from = *path.last()?;
     }
     Some(path)
 }
@@ -208,6 +306,8 @@ impl Samples {
         let mut prev_h = f64::NAN;
         // the equations first, four samples at a time; the roots then follow in order
         let equations = dec.at_all(t);
+        // steps whose ends may hide two transition points ([`hidden_crossing`])
+        let mut hidden: Vec<usize> = Vec::new();
         for (&tj, eq) in t.iter().zip(equations) {
             let Ok(e) = eq else {
                 eqs.push(None);
@@ -233,6 +333,14 @@ impl Samples {
             let p = partials_all(&e, &r);
             history.rotate_right(1);
             history[0] = rates(&p, n);
+            // the step from the previous sample, if it has roots: two transitions in it
+            // that its ends do not show? (the rates are at hand here)
+            if let Some(rp) = &prev
+                && rts.last().is_some_and(|x: &Option<Roots>| x.is_some())
+                && hidden_crossing(rp, &history[1], &r, &history[0], h, n)
+            {
+                hidden.push(rts.len() - 1);
+            }
             depth = (depth + 1).min(AB_ORDER);
             prev_h = if prev.is_some() { h } else { f64::NAN };
             prev = Some(r);
@@ -248,7 +356,7 @@ impl Samples {
             partials: parts,
             resolved: Vec::new(),
         };
-        samples.orient_transitions(dec, t);
+        samples.orient_transitions(dec, t, &hidden);
         Ok(samples)
     }
 
@@ -268,46 +376,73 @@ impl Samples {
     /// A step whose realness change is unclear (two transition points in it) is
     /// followed on finer steps ([`Resolved`]), the rule applied at each transition on
     /// the way, and the grid's branches from t_{j+1} on are put in the followed order.
-    fn orient_transitions(&mut self, dec: &Decoupler, t: &[f64]) {
+    fn orient_transitions(&mut self, dec: &Decoupler, t: &[f64], hidden: &[usize]) {
         let n = self.n;
         let len = self.roots.len();
         for j in 0..len.saturating_sub(1) {
             let (Some(ra), Some(rb)) = (self.roots[j], self.roots[j + 1]) else {
                 continue;
             };
+            let Some(pa) = &self.partials[j] else {
+                continue;
+            };
             match realness_step(&ra, &rb, n) {
-                RealnessStep::Same => {}
+                RealnessStep::Same => {
+                    // (the test is symmetric in the branches: the swaps before this
+                    // step, made at both of its ends, leave its answer as it was)
+                    if hidden.binary_search(&j).is_ok() {
+                        let da = rates(pa, n);
+                        self.resolve_step(dec, t, j, da);
+                    }
+                }
                 RealnessStep::Single(a, b) => {
                     if breaks_orientation(&ra, &rb, (a, b)) {
                         self.swap_from(j + 1, a, b);
                     }
                 }
                 RealnessStep::Unclear => {
-                    let Some(mut path) = follow_fine(dec, n, (t[j], ra), t[j + 1], RESOLVE_DEPTH)
-                    else {
-                        continue;
-                    };
-                    // the rule at each transition on the path
-                    let mut prev = ra;
-                    for m in 0..path.len() {
-                        if let RealnessStep::Single(a, b) = realness_step(&prev, &path[m].1, n)
-                            && breaks_orientation(&prev, &path[m].1, (a, b))
-                        {
-                            for step in &mut path[m..] {
-                                step.1.swap(a, b);
-                            }
-                        }
-                        prev = path[m].1;
-                    }
-                    // the grid's roots at t_{j+1} in the followed order
-                    let Some(end) = path.last_mut() else { continue };
-                    let order = roots::matching(&end.1, &rb, n);
-                    self.permute_from(j + 1, &order);
-                    end.1 = self.roots[j + 1].unwrap_or(end.1);
-                    self.resolved.push(Resolved { j, path });
+                    let da = rates(pa, n);
+                    self.resolve_step(dec, t, j, da);
                 }
             }
         }
+    }
+
+    /// Follows grid step j on finer steps ([`follow_fine`]): where the path holds a
+    /// transition point, the orientation rule at each, the grid's branches from
+    /// t_{j+1} on in the followed order, and the path kept ([`Resolved`]).
+    fn resolve_step(&mut self, dec: &Decoupler, t: &[f64], j: usize, da: Roots) {
+        let n = self.n;
+        let (Some(ra), Some(rb)) = (self.roots[j], self.roots[j + 1]) else {
+            return;
+        };
+        let Some(fine) = follow_fine(dec, n, (t[j], ra, da), t[j + 1], RESOLVE_DEPTH) else {
+            return;
+        };
+        let mut path: Vec<(f64, Roots)> = fine.into_iter().map(|(x, r, _)| (x, r)).collect();
+        // the rule at each transition on the path
+        let mut prev = ra;
+        let mut transitions = 0;
+        for m in 0..path.len() {
+            if let RealnessStep::Single(a, b) = realness_step(&prev, &path[m].1, n) {
+                transitions += 1;
+                if breaks_orientation(&prev, &path[m].1, (a, b)) {
+                    for step in &mut path[m..] {
+                        step.1.swap(a, b);
+                    }
+                }
+            }
+            prev = path[m].1;
+        }
+        if transitions == 0 {
+            return;
+        }
+        // the grid's roots at t_{j+1} in the followed order
+        let Some(end) = path.last_mut() else { return };
+        let order = roots::matching(&end.1, &rb, n);
+        self.permute_from(j + 1, &order);
+        end.1 = self.roots[j + 1].unwrap_or(end.1);
+        self.resolved.push(Resolved { j, path });
     }
 
     /// Column i takes column `order[i]`'s values at samples `from..`.
@@ -373,6 +508,23 @@ fn predict_n<const N: usize>(r: &Roots, dk: &Roots, h: f64) -> Roots {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The cubic test on quadratics, which the cubic Hermite interpolant reproduces:
+    /// (s − 0.4)(s − 0.6) dips through zero, s² − s + 0.26 stays above it by 0.01,
+    /// and the negative of each (a conjugate pair's −4 (Im k)²) the same.
+    #[test]
+    fn the_cubic_test_sees_a_dip_through_zero_between_the_ends() {
+        // (f0, f0', f1, f1') of s² − s + c
+        let quad = |c: f64| (c, -1.0, c, 1.0);
+        for sign in [1.0, -1.0] {
+            let (f0, g0, f1, g1) = quad(0.24);
+            assert!(cubic_crosses(sign * f0, sign * g0, sign * f1, sign * g1));
+            let (f0, g0, f1, g1) = quad(0.26);
+            assert!(!cubic_crosses(sign * f0, sign * g0, sign * f1, sign * g1));
+        }
+        // ends of opposite signs are a transition, not a hidden pair of them
+        assert!(!cubic_crosses(0.1, -1.0, -0.1, -1.0));
+    }
 
     /// Adams–Bashforth of order q integrates a polynomial k(t) of degree q exactly:
     /// k(t₀ + h) = k(t₀) + h Σ β_m k'(t₀ − m h). A wrong coefficient or a history

@@ -1109,6 +1109,41 @@ fn a_window_started_at_a_transition_point_is_warned_about() {
     }
 }
 
+/// The 3-DOF w case with the paper's schedule and M_q = −0.1 − c/((V − 60)² + 16)
+/// (a resonance at V = 60 ± 4i ft/s), solved over (start, end, samples): its roots
+/// cross the real axis in tight pairs near 6–7 s.
+fn resonant_mq_w(c: f64) -> impl Fn(f64, f64, usize) -> Solution {
+    let mut derivatives = shipped("table1-3dof-u-mw1").model.derivatives;
+    *derivatives.get_mut(Derivative::Mq) = Rational {
+        num: vec![-361.6 - c, 12.0, -0.1],
+        den: vec![3616.0, -120.0, 1.0],
+    };
+    move |start: f64, end: f64, samples: usize| {
+        let sc = scenario(
+            Dof::Three,
+            Output::W,
+            PAPER_LAW,
+            derivatives.clone(),
+            (start, end, samples),
+            InitialCondition::Output(vec![0.0, 1.0, 0.0, 0.0]),
+        );
+        solve(&sc).expect("solves")
+    }
+}
+
+/// Every time of `truth` has a transition point of `sol` within 1e-6 s (the issue's
+/// bound; the refinement reaches ~1e-14 s).
+fn assert_transitions_found(sol: &Solution, truth: &[f64]) {
+    let found: Vec<f64> = sol.transition_points.iter().map(|p| p.t).collect();
+    for &tc in truth {
+        let nearest = found
+            .iter()
+            .map(|&x| (x - tc).abs())
+            .fold(f64::INFINITY, f64::min);
+        assert!(nearest < 1e-6, "{tc} found {nearest:.1e} s off: {found:?}");
+    }
+}
+
 /// Two transition points 8.8e-4 s apart, in one step of a 0.03 s and of a 0.015 s
 /// grid: a complex pair lands on the real axis at 6.8864 s and one of its roots
 /// leaves it with a third at 6.8873 s (3-DOF w, the paper's schedule, M_q with a
@@ -1122,22 +1157,7 @@ fn a_window_started_at_a_transition_point_is_warned_about() {
 /// grid's quadrature error), and a warning that names them.
 #[test]
 fn two_transition_points_in_one_grid_step_are_both_found() {
-    let mut derivatives = shipped("table1-3dof-u-mw1").model.derivatives;
-    *derivatives.get_mut(Derivative::Mq) = Rational {
-        num: vec![-369.6, 12.0, -0.1],
-        den: vec![3616.0, -120.0, 1.0],
-    };
-    let case = |start: f64, end: f64, samples: usize| {
-        let sc = scenario(
-            Dof::Three,
-            Output::W,
-            PAPER_LAW,
-            derivatives.clone(),
-            (start, end, samples),
-            InitialCondition::Output(vec![0.0, 1.0, 0.0, 0.0]),
-        );
-        solve(&sc).expect("solves")
-    };
+    let case = resonant_mq_w(8.0);
     let fine = case(6.8, 7.1, 3001);
     let truth: Vec<f64> = fine.transition_points.iter().map(|p| p.t).collect();
     assert_eq!(truth.len(), 4, "fine grid: {truth:?}");
@@ -1145,14 +1165,7 @@ fn two_transition_points_in_one_grid_step_are_both_found() {
     assert!(truth[1] - truth[0] < 1e-3 && truth[1] - truth[0] > 2e-4);
     let coarse = [case(1.0, 60.0, 2001), case(1.0, 60.0, 4001)];
     for sol in &coarse {
-        let found: Vec<f64> = sol.transition_points.iter().map(|p| p.t).collect();
-        for &tc in &truth[..2] {
-            let nearest = found
-                .iter()
-                .map(|&x| (x - tc).abs())
-                .fold(f64::INFINITY, f64::min);
-            assert!(nearest < 1e-6, "{tc} found {nearest:.1e} s off: {found:?}");
-        }
+        assert_transitions_found(sol, &truth[..2]);
         assert!(
             warns(sol, "6.886399 s and 6.887283 s"),
             "no warning: {:?}",
@@ -1175,5 +1188,34 @@ fn two_transition_points_in_one_grid_step_are_both_found() {
     assert!(
         worst < 1e-7,
         "clocks differ between the grids by {worst:.1e}"
+    );
+}
+
+/// A complex pair that lands on the real axis at 6.6656 s and leaves it again at
+/// 6.6783 s, both inside one 0.0295 s grid step (the resonant case with c = 1.343): the step's ends
+/// show the same realness, so nothing at the samples tells, and both points had been
+/// missed. The squared gap (k_a − k_b)² of the pair, analytic through both, dips
+/// through zero between the samples; its cubic Hermite interpolant from the exact
+/// k' says so, the step is followed on finer steps, and both points are found where
+/// a 1e-4 s grid finds them (to 1e-6 s), with the warning.
+#[test]
+fn a_pair_that_turns_real_and_back_within_one_grid_step_is_found() {
+    let case = resonant_mq_w(1.343);
+    let truth: Vec<f64> = case(6.6, 6.75, 1501)
+        .transition_points
+        .iter()
+        .map(|p| p.t)
+        .collect();
+    assert_eq!(truth.len(), 2, "fine grid: {truth:?}");
+    let sol = case(1.0, 60.0, 2001);
+    let h = sol.t[1] - sol.t[0];
+    // one grid step holds both
+    let step = |x: f64| ((x - sol.t[0]) / h).floor();
+    assert_eq!(step(truth[0]), step(truth[1]), "{truth:?}");
+    assert_transitions_found(&sol, &truth);
+    assert!(
+        warns(&sol, &format!("{:.6} s and {:.6} s", truth[0], truth[1])),
+        "{:?}",
+        sol.warnings
     );
 }
