@@ -17,12 +17,14 @@ pub struct Samples {
     pub resolved: Vec<Resolved>,
 }
 
-/// A grid step [t_j, t_{j+1}] across which the roots change between real and complex
-/// other than by one transition point — two transition points closer than the step
-/// (a complex pair lands on the real axis and one of its roots leaves it at once
-/// with a third) — with the roots followed through it on finer steps, so that each
-/// step of `path` holds at most one transition. The grid's branch order from t_{j+1}
-/// on is the followed one.
+/// A grid step [t_j, t_{j+1}] that holds two transition points or more, with the
+/// roots followed through it on finer steps, so that each step of `path` holds at
+/// most one. Seen either because the roots change between real and complex across
+/// it other than by one pair ([`RealnessStep::Unclear`]: a complex pair lands on the
+/// real axis and one of its roots leaves it at once with a third), or because a
+/// pair's squared gap dips through zero between its ends ([`hidden_crossing`]: a
+/// pair real, or complex, only inside the step). The grid's branch order from
+/// t_{j+1} on is the followed one.
 #[derive(Clone, Debug)]
 pub struct Resolved {
     pub j: usize,
@@ -58,7 +60,8 @@ pub fn realness_step(ra: &Roots, rb: &Roots, n: usize) -> RealnessStep {
     }
 }
 
-/// Parts a step is cut into where its realness change is [`RealnessStep::Unclear`].
+/// Parts a step is cut into where it holds two transition points or more
+/// ([`Resolved`]).
 const RESOLVE_PARTS: usize = 8;
 /// Levels of cutting: down to h/8⁴ (7e-6 s on a 0.03 s grid; the closest pair of
 /// transition points met, on a 3-DOF w case with a resonant M_q, is 9e-4 s apart).
