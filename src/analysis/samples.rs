@@ -411,9 +411,9 @@ impl Samples {
         }
     }
 
-    /// Follows grid step j on finer steps ([`follow_fine`]): where the path holds a
-    /// transition point, the orientation rule at each, the grid's branches from
-    /// t_{j+1} on in the followed order, and the path kept ([`Resolved`]).
+    /// Follows grid step j on finer steps ([`follow_fine`]): the orientation rule at
+    /// each transition point on the path, the grid's branches from t_{j+1} on in the
+    /// followed order, and the path kept ([`Resolved`]) where it holds a transition.
     fn resolve_step(&mut self, dec: &Decoupler, t: &[f64], j: usize, da: Roots) {
         let n = self.n;
         let (Some(ra), Some(rb)) = (self.roots[j], self.roots[j + 1]) else {
@@ -437,15 +437,17 @@ impl Samples {
             }
             prev = path[m].1;
         }
-        if transitions == 0 {
-            return;
-        }
-        // the grid's roots at t_{j+1} in the followed order
+        // the grid's roots at t_{j+1} in the followed order: also where the path holds
+        // no transition, as where the grid's matching had swapped a real root with
+        // one of a complex pair passing it (a complex turning point 0.003 s off the
+        // axis, η = 9e-6, on a 0.059 s grid): the swap had read as a transition
         let Some(end) = path.last_mut() else { return };
         let order = roots::matching(&end.1, &rb, n);
         self.permute_from(j + 1, &order);
         end.1 = self.roots[j + 1].unwrap_or(end.1);
-        self.resolved.push(Resolved { j, path });
+        if transitions > 0 {
+            self.resolved.push(Resolved { j, path });
+        }
     }
 
     /// Column i takes column `order[i]`'s values at samples `from..`.

@@ -1219,3 +1219,57 @@ fn a_pair_that_turns_real_and_back_within_one_grid_step_is_found() {
         sol.warnings
     );
 }
+
+/// A real root passes through a complex pair (a complex turning point 0.0033 s off
+/// the axis at 24.959 s, η = 9e-6) on a 0.059 s grid. The roots move by about their
+/// separation within the step, and the grid's matching swapped the real root with one
+/// of the pair: the swap read as a transition point at 24.9667 s that no finer grid
+/// has, and the branches after it were paired differently from a finer grid's. The
+/// step's realness change is unclear (no conjugate pair on either side), so it is
+/// followed on finer steps, which put the grid's branches back in order even though
+/// the path holds no transition. The transition points are then those of a 20× finer
+/// grid (to 1e-6 s), with no other.
+#[test]
+fn a_real_root_passing_a_complex_pair_is_not_a_transition_point() {
+    use Derivative::*;
+    let mut d = Derivatives::default();
+    for (k, num) in [
+        (Xu, vec![-0.11122903037321302]),
+        (Zw, vec![-0.14971365564510047, -0.002648496556847402]),
+        (Mq, vec![-0.05373187298005965, -0.0034767852247039833]),
+        (Mu, vec![0.016454289329934133, -0.00014733117420658457]),
+        (
+            Mw,
+            vec![0.0, 0.00012330267784806803, -1.0438296863929858e-06],
+        ),
+    ] {
+        d.set(k, Rational::polynomial(num));
+    }
+    d.set(
+        Zu,
+        Rational {
+            num: vec![0.0, -0.15567130244948518],
+            den: vec![10.0, 1.0],
+        },
+    );
+    let case = |samples: usize| {
+        let s = scenario(
+            Dof::Three,
+            Output::W,
+            VelocityLaw::Linear {
+                v0: 0.0,
+                accel: 4.0,
+            },
+            d.clone(),
+            (1.0, 60.0, samples),
+            InitialCondition::Output(vec![0.0, 0.0, 0.0, 1.0]),
+        );
+        solve(&s).expect("solves")
+    };
+    let times = |s: &Solution| -> Vec<f64> { s.transition_points.iter().map(|p| p.t).collect() };
+    let coarse = case(1001);
+    let truth = times(&case(20001));
+    assert_eq!(truth.len(), 4, "{truth:?}");
+    assert_eq!(times(&coarse).len(), truth.len(), "{:?}", times(&coarse));
+    assert_transitions_found(&coarse, &truth);
+}
