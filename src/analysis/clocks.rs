@@ -363,17 +363,10 @@ pub fn integrate(dec: &Decoupler, s: &Samples, ev: &Events, t: &[f64]) -> Integr
                 let tr = &ev.transitions[e];
                 // every pair whose window holds the interval carries ln γ, also where
                 // another transition's is the nearer (two in one grid step)
-                let mut carried = [false; MAX_ORDER];
-                for other in &ev.transitions {
-                    if events::holds(other.window, j) {
-                        let (a, b) = other.point.branches;
-                        for i in [a, b] {
-                            carried[i] = true;
-                            if ln_g[i].is_none() {
-                                ln_g[i] =
-                                    ln_a[i].zip(out.ln_fk[j][i]).map(|(la, lf)| la + 0.5 * lf);
-                            }
-                        }
+                let carried = pairs_in_windows(ev, j);
+                for i in (0..n).filter(|&i| carried[i]) {
+                    if ln_g[i].is_none() {
+                        ln_g[i] = ln_a[i].zip(out.ln_fk[j][i]).map(|(la, lf)| la + 0.5 * lf);
                     }
                 }
                 let rule = rule_for(t[j], t[j + 1], tr.point.t, h);
@@ -393,13 +386,8 @@ pub fn integrate(dec: &Decoupler, s: &Samples, ev: &Events, t: &[f64]) -> Integr
                 store(&mut out, j + 1, &tau, &ln_a);
                 // leave the window: if ln A at its edge is missing, carry ln γ; a branch
                 // still in another pair's window keeps carrying it
-                let still: Vec<usize> = ev
-                    .transitions
-                    .iter()
-                    .filter(|o| events::holds(o.window, j + 1))
-                    .flat_map(|o| [o.point.branches.0, o.point.branches.1])
-                    .collect();
-                for i in (0..n).filter(|i| carried[*i] && !still.contains(i)) {
+                let still = pairs_in_windows(ev, j + 1);
+                for i in (0..n).filter(|&i| carried[i] && !still[i]) {
                     if ln_a[i].is_none() {
                         ln_a[i] = ln_g[i].zip(out.ln_fk[j + 1][i]).map(|(g, f)| g - 0.5 * f);
                     }
@@ -429,6 +417,21 @@ pub fn integrate(dec: &Decoupler, s: &Samples, ev: &Events, t: &[f64]) -> Integr
         }
     }
     out
+}
+
+/// The branches of the transitions whose windows hold interval j (the pairs that
+/// carry ln γ there).
+fn pairs_in_windows(ev: &Events, j: usize) -> [bool; MAX_ORDER] {
+    let mut pairs = [false; MAX_ORDER];
+    for tr in ev
+        .transitions
+        .iter()
+        .filter(|tr| events::holds(tr.window, j))
+    {
+        pairs[tr.point.branches.0] = true;
+        pairs[tr.point.branches.1] = true;
+    }
+    pairs
 }
 
 /// Largest estimated error of the Hermite rule on one interval (absolute, in τ)

@@ -187,6 +187,7 @@ pub fn find(dec: &Decoupler, s: &Samples, t: &[f64]) -> Events {
         }
         if let Some(res) = s.resolved.iter().find(|r| r.j == j) {
             // two transition points or more in the step: each on its part of the path
+            let first = trans.len();
             let mut from = (t[j], ra);
             for &(x, r) in &res.path {
                 if let RealnessStep::Single(a, b) = realness_step(&from.1, &r, n)
@@ -196,28 +197,25 @@ pub fn find(dec: &Decoupler, s: &Samples, t: &[f64]) -> Events {
                 }
                 from = (x, r);
             }
+            if let [(p, _), .., (q, _)] = &trans[first..] {
+                let (ta, tb) = (p.t, q.t);
+                ev.warnings.push(format!(
+                    "the transition points at t = {ta:.6} s and {tb:.6} s are {:.1e} s apart, \
+                     inside one grid step (h = {h:.1e} s): the roots are followed between \
+                     them on finer steps, but the clocks and amplitudes across that step \
+                     are integrated as for one of them (the other's √ behaviour \
+                     unresolved, and the approximations after it less accurate); more \
+                     samples (h below {:.1e} s) separate them",
+                    tb - ta,
+                    tb - ta
+                ));
+            }
         } else if let Some(pair) = roots::realness_change(&ra, &rb, n)
             && let Some(tp) = refine_transition(dec, n, (t[j], ra), (t[j + 1], rb), pair)
         {
             trans.push(tp);
         }
         j += 1;
-    }
-    // transition points closer together than a grid step
-    for w in trans.windows(2) {
-        let (ta, tb) = (w[0].0.t, w[1].0.t);
-        if tb - ta < h {
-            ev.warnings.push(format!(
-                "the transition points at t = {ta:.6} s and {tb:.6} s are {:.1e} s apart, \
-                 closer than the grid step h = {h:.1e} s: the roots are followed between \
-                 them on finer steps, but the clocks and amplitudes across that step are \
-                 integrated as for one of them (the other's √ behaviour unresolved, and \
-                 the approximations after it less accurate); more samples (h below \
-                 {:.1e} s) separate them",
-                tb - ta,
-                tb - ta
-            ));
-        }
     }
 
     // --- windows ------------------------------------------------------------------

@@ -51,21 +51,6 @@ pub const WITH_EVENTS: [&str; 4] = [
     "table1-3dof-u-mw2",
 ];
 
-/// |F| and |F_k| of the monic F (coefficients `a`) at k, each relative to the size
-/// of F's terms Σ |a_j| |k|^j (with a_n = 1): both at rounding level at a double root.
-pub fn double_root_residuals(
-    a: &[num_complex::Complex64],
-    n: usize,
-    k: num_complex::Complex64,
-) -> (f64, f64) {
-    let (f, fk) = super::roots::eval_monic(a, n, k);
-    let mut scale = k.norm().powi(n as i32);
-    for (j, aj) in a[..n].iter().enumerate() {
-        scale += aj.norm() * k.norm().powi(j as i32);
-    }
-    (f.norm() / scale, fk.norm() / scale)
-}
-
 /// a₀ … a_{n−1} of the monic polynomial Π (k − r_i), ascending (the leading 1 left
 /// out, as the solvers take it).
 pub fn monic_from_roots(r: &[num_complex::Complex64]) -> Vec<num_complex::Complex64> {

@@ -38,6 +38,17 @@ pub fn eval_monic(a: &[C64], n: usize, z: C64) -> (C64, C64) {
     (p, dp)
 }
 
+/// |F| and |F_k| of the monic F (coefficients `a`) at k, each relative to the size
+/// of F's terms Σ |a_j| |k|^j (with a_n = 1): both at rounding level at a double root.
+pub fn double_root_residuals(a: &[C64], n: usize, k: C64) -> (f64, f64) {
+    let (f, fk) = eval_monic(a, n, k);
+    let mut scale = k.norm().powi(n as i32);
+    for (j, aj) in a[..n].iter().enumerate() {
+        scale += aj.norm() * k.norm().powi(j as i32);
+    }
+    (f.norm() / scale, fk.norm() / scale)
+}
+
 /// Simultaneous root iteration from `z` (updated in place). Returns false if it did
 /// not converge within the sweep limit.
 pub fn aberth(a: &[C64], n: usize, z: &mut [C64]) -> bool {

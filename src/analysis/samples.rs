@@ -376,9 +376,9 @@ impl Samples {
     /// partner from the sample after the transition to the end of the grid, so every
     /// branch stays continuous.
     ///
-    /// A step whose realness change is unclear (two transition points in it) is
-    /// followed on finer steps ([`Resolved`]), the rule applied at each transition on
-    /// the way, and the grid's branches from t_{j+1} on are put in the followed order.
+    /// A step that may hold two transition points — its realness change unclear, or
+    /// `hidden` (from [`hidden_crossing`]) — is followed on finer steps
+    /// ([`Self::resolve_step`]).
     fn orient_transitions(&mut self, dec: &Decoupler, t: &[f64], hidden: &[usize]) {
         let n = self.n;
         let len = self.roots.len();
@@ -386,16 +386,12 @@ impl Samples {
             let (Some(ra), Some(rb)) = (self.roots[j], self.roots[j + 1]) else {
                 continue;
             };
-            let Some(pa) = &self.partials[j] else {
-                continue;
-            };
             match realness_step(&ra, &rb, n) {
                 RealnessStep::Same => {
                     // (the test is symmetric in the branches: the swaps before this
                     // step, made at both of its ends, leave its answer as it was)
                     if hidden.binary_search(&j).is_ok() {
-                        let da = rates(pa, n);
-                        self.resolve_step(dec, t, j, da);
+                        self.resolve_step(dec, t, j);
                     }
                 }
                 RealnessStep::Single(a, b) => {
@@ -403,10 +399,7 @@ impl Samples {
                         self.swap_from(j + 1, a, b);
                     }
                 }
-                RealnessStep::Unclear => {
-                    let da = rates(pa, n);
-                    self.resolve_step(dec, t, j, da);
-                }
+                RealnessStep::Unclear => self.resolve_step(dec, t, j),
             }
         }
     }
@@ -414,11 +407,13 @@ impl Samples {
     /// Follows grid step j on finer steps ([`follow_fine`]): the orientation rule at
     /// each transition point on the path, the grid's branches from t_{j+1} on in the
     /// followed order, and the path kept ([`Resolved`]) where it holds a transition.
-    fn resolve_step(&mut self, dec: &Decoupler, t: &[f64], j: usize, da: Roots) {
+    fn resolve_step(&mut self, dec: &Decoupler, t: &[f64], j: usize) {
         let n = self.n;
-        let (Some(ra), Some(rb)) = (self.roots[j], self.roots[j + 1]) else {
+        let (Some(ra), Some(rb), Some(pa)) = (self.roots[j], self.roots[j + 1], &self.partials[j])
+        else {
             return;
         };
+        let da = rates(pa, n);
         let Some(fine) = follow_fine(dec, n, (t[j], ra, da), t[j + 1], RESOLVE_DEPTH) else {
             return;
         };
@@ -471,14 +466,9 @@ impl Samples {
 
     /// Branches a and b trade columns at samples `from..`.
     fn swap_from(&mut self, from: usize, a: usize, b: usize) {
-        for j in from..self.roots.len() {
-            if let Some(r) = self.roots[j].as_mut() {
-                r.swap(a, b);
-            }
-            if let Some(p) = self.partials[j].as_mut() {
-                p.swap(a, b);
-            }
-        }
+        let mut order = [0, 1, 2, 3];
+        order.swap(a, b);
+        self.permute_from(from, &order);
     }
 
     pub fn point(&self, j: usize) -> Option<Point> {

@@ -275,7 +275,7 @@ fn transition_points_are_double_roots_to_rounding() {
                 .iter()
                 .map(|&x| num_complex::Complex64::new(x, 0.0))
                 .collect();
-            let (f, fk) = super::fixtures::double_root_residuals(&a, e.n, tp.root);
+            let (f, fk) = roots::double_root_residuals(&a, e.n, tp.root);
             // F at t_c moves by F_t times t_c's own error (~1e-15 s)
             assert!(f <= 1e-13, "{case} t_c {}: |F| = {f} of the scale", tp.t);
             assert!(
@@ -675,6 +675,22 @@ fn an_exact_response_that_blows_up_stops_with_a_warning() {
     assert!(v["state"]["w"][reached].is_null() && v["state"]["w"][reached - 1].is_number());
 }
 
+/// Derivatives shaped like Table 1's: the given polynomials in V, and Z_u = z V/(10 + V).
+fn table1_shaped(polynomials: &[(Derivative, &[f64])], z: f64) -> Derivatives {
+    let mut d = Derivatives::default();
+    for &(k, num) in polynomials {
+        d.set(k, Rational::polynomial(num.to_vec()));
+    }
+    d.set(
+        Derivative::Zu,
+        Rational {
+            num: vec![0.0, z],
+            den: vec![10.0, 1.0],
+        },
+    );
+    d
+}
+
 /// A transition in 0.1 s (V = 150 tanh(t / 0.05)): four transition points, two of
 /// them 1.7e-3 s apart inside one 0.015 s grid step, and a singular point, all within
 /// 0.25 s. Before that step was followed on finer steps, the grid saw three
@@ -685,22 +701,15 @@ fn an_exact_response_that_blows_up_stops_with_a_warning() {
 #[test]
 fn a_quick_transition_s_amplitudes_are_carried_through_it() {
     use Derivative::*;
-    let mut d = Derivatives::default();
-    for (k, num) in [
-        (Xu, vec![-0.2]),
-        (Zw, vec![-0.1, -0.004]),
-        (Mq, vec![-0.1, -0.0034]),
-        (Mu, vec![0.015, -0.0001]),
-        (Mw, vec![-0.005, 0.0, -6.6667e-7]),
-    ] {
-        d.set(k, Rational::polynomial(num));
-    }
-    d.set(
-        Zu,
-        Rational {
-            num: vec![0.0, -0.25],
-            den: vec![10.0, 1.0],
-        },
+    let d = table1_shaped(
+        &[
+            (Xu, &[-0.2]),
+            (Zw, &[-0.1, -0.004]),
+            (Mq, &[-0.1, -0.0034]),
+            (Mu, &[0.015, -0.0001]),
+            (Mw, &[-0.005, 0.0, -6.6667e-7]),
+        ],
+        -0.25,
     );
     let case = |end: f64, samples: usize| {
         let s = scenario(
@@ -1232,25 +1241,15 @@ fn a_pair_that_turns_real_and_back_within_one_grid_step_is_found() {
 #[test]
 fn a_real_root_passing_a_complex_pair_is_not_a_transition_point() {
     use Derivative::*;
-    let mut d = Derivatives::default();
-    for (k, num) in [
-        (Xu, vec![-0.11122903037321302]),
-        (Zw, vec![-0.14971365564510047, -0.002648496556847402]),
-        (Mq, vec![-0.05373187298005965, -0.0034767852247039833]),
-        (Mu, vec![0.016454289329934133, -0.00014733117420658457]),
-        (
-            Mw,
-            vec![0.0, 0.00012330267784806803, -1.0438296863929858e-06],
-        ),
-    ] {
-        d.set(k, Rational::polynomial(num));
-    }
-    d.set(
-        Zu,
-        Rational {
-            num: vec![0.0, -0.15567130244948518],
-            den: vec![10.0, 1.0],
-        },
+    let d = table1_shaped(
+        &[
+            (Xu, &[-0.11122903037321302]),
+            (Zw, &[-0.14971365564510047, -0.002648496556847402]),
+            (Mq, &[-0.05373187298005965, -0.0034767852247039833]),
+            (Mu, &[0.016454289329934133, -0.00014733117420658457]),
+            (Mw, &[0.0, 0.00012330267784806803, -1.0438296863929858e-06]),
+        ],
+        -0.15567130244948518,
     );
     let case = |samples: usize| {
         let s = scenario(

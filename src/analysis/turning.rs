@@ -664,14 +664,7 @@ fn closest_pair(r: &Roots, n: usize) -> (usize, usize) {
 /// double root, not the critical point between two distinct roots (the closest pair
 /// next to t* can be another pair than the one that meets at t*).
 fn is_double_root(a: &[C64], n: usize, k: C64) -> bool {
-    let (f, _) = roots::eval_monic(a, n, k);
-    let mut scale = roots::abs(k).powi(n as i32);
-    let mut pw = 1.0;
-    for &aj in &a[..n] {
-        scale += roots::abs(aj) * pw;
-        pw *= roots::abs(k);
-    }
-    roots::abs(f) <= 1e-10 * scale
+    roots::double_root_residuals(a, n, k).0 <= 1e-10
 }
 
 /// P(t*) = lim (k_a − k_b)²/(t* − t) = 8 F_t/F_kk at the double root k (from
@@ -1818,7 +1811,7 @@ const SEED_SKIP: f64 = 0.05;
 
 #[cfg(test)]
 mod tests {
-    use super::super::fixtures::{WITH_EVENTS, double_root_residuals, monic_from_roots, shipped};
+    use super::super::fixtures::{WITH_EVENTS, monic_from_roots, shipped};
     use super::*;
 
     /// The double-root test tells a double root, polished from the mean of the pair
@@ -2263,7 +2256,7 @@ mod tests {
                 // and k* is a double root at t*: F and F_k vanish there relative to
                 // the size of their terms (the rounding of t* moves F by ~F_t 1e-15)
                 let eq = dec.at::<C64>(p.t).unwrap();
-                let (f, fk) = double_root_residuals(&eq.a, eq.n, k);
+                let (f, fk) = roots::double_root_residuals(&eq.a, eq.n, k);
                 assert!(f <= 1e-13, "{case} {}: |F| = {f} of the scale", p.t);
                 assert!(fk <= 1e-12, "{case} {}: |F_k| = {fk} of the scale", p.t);
                 assert_eq!(p.root, k);
