@@ -370,7 +370,10 @@ pub fn integrate(dec: &Decoupler, s: &Samples, ev: &Events, t: &[f64]) -> Integr
                     }
                 }
                 let rule = rule_for(t[j], t[j + 1], tr.point.t, h);
-                let d = sigma_interval(dec, s, t, j, tr, rule);
+                let d = near_coalescence(s, &ring, j, h, tr.point.branches)
+                    .then(|| sigma_adaptive(dec, s, t, j, tr))
+                    .flatten()
+                    .or_else(|| sigma_interval(dec, s, t, j, tr, rule));
                 for i in 0..n {
                     let (dk, da, dg) = d.map(|d| d[i]).unwrap_or((None, None, None));
                     tau[i] = tau[i].zip(dk).map(|(x, y)| x + y);
@@ -540,35 +543,63 @@ const ADAPTIVE_DEPTH: u32 = 12;
 /// shipped cases 1.
 const ADAPTIVE_BISECTIONS: u32 = 64;
 
-/// One end of a piece of an interval that the grid does not resolve: its time, the
-/// branch-ordered roots and their rates k' = −F_t/F_k.
+/// The variable a piece of an interval is integrated in: t itself, or, in a
+/// transition's window, σ with t = t_c + side·σ² (σ ≥ 0, side the piece's side of
+/// t_c), in which the integrands are smooth through the √(t − t_c) of the pair.
+#[derive(Clone, Copy)]
+enum Param {
+    Time,
+    Sigma { tc: f64, side: f64 },
+}
+
+impl Param {
+    fn t(self, x: f64) -> f64 {
+        match self {
+            Param::Time => x,
+            Param::Sigma { tc, side } => tc + side * x * x,
+        }
+    }
+
+    /// dt/dx.
+    fn dt(self, x: f64) -> f64 {
+        match self {
+            Param::Time => 1.0,
+            Param::Sigma { side, .. } => 2.0 * side * x,
+        }
+    }
+}
+
+/// One end of a piece of an interval that the grid does not resolve: its place x
+/// in the piece's [`Param`], the branch-ordered roots and their rates dk/dx
+/// (k' = −F_t/F_k times dt/dx).
 #[derive(Clone, Copy)]
 struct Knot {
-    t: f64,
+    x: f64,
     k: Roots,
     dk: Roots,
 }
 
 impl Knot {
-    fn new(t: f64, k: Roots, p: &[Partials; MAX_ORDER], n: usize) -> Self {
-        Knot {
-            t,
-            k,
-            dk: rates(p, n),
+    fn new(param: Param, x: f64, k: Roots, p: &[Partials; MAX_ORDER], n: usize) -> Self {
+        let mut dk = rates(p, n);
+        let dt = param.dt(x);
+        for d in &mut dk[..n] {
+            *d *= dt;
         }
+        Knot { x, k, dk }
     }
 
-    /// The roots at the fraction x of the piece [a, b], by cubic Hermite
+    /// The roots at the fraction u of the piece [a, b], by cubic Hermite
     /// interpolation of both ends' values and rates (by linear interpolation where a
     /// rate is not finite): the predictions the root solver matches branches to.
-    fn predict(a: &Knot, b: &Knot, x: f64, n: usize) -> Roots {
-        let h = b.t - a.t;
-        let (x2, x3) = (x * x, x * x * x);
+    fn predict(a: &Knot, b: &Knot, u: f64, n: usize) -> Roots {
+        let h = b.x - a.x;
+        let (u2, u3) = (u * u, u * u * u);
         let (h00, h10, h01, h11) = (
-            2.0 * x3 - 3.0 * x2 + 1.0,
-            x3 - 2.0 * x2 + x,
-            -2.0 * x3 + 3.0 * x2,
-            x3 - x2,
+            2.0 * u3 - 3.0 * u2 + 1.0,
+            u3 - 2.0 * u2 + u,
+            -2.0 * u3 + 3.0 * u2,
+            u3 - u2,
         );
         let mut p = a.k;
         for i in 0..n {
@@ -576,42 +607,59 @@ impl Knot {
             p[i] = if finite(cubic) {
                 cubic
             } else {
-                a.k[i] + (b.k[i] - a.k[i]) * x
+                a.k[i] + (b.k[i] - a.k[i]) * u
             };
         }
         p
     }
 }
 
-/// (Σ w h k_i, Σ w h d ln A_i/dt) per branch over one piece.
-type PieceSums = ([C64; MAX_ORDER], [C64; MAX_ORDER]);
+/// (∫ k_i, ∫ d ln A_i/dt, ∫ d ln γ_i/dt) per branch over one piece.
+type PieceSums = [[C64; MAX_ORDER]; 3];
 
-/// 5-point Gauss–Legendre over the piece [a, b], the roots solved at its nodes from
-/// the Hermite predictions.
-fn gauss5_piece(dec: &Decoupler, a: &Knot, b: &Knot, n: usize) -> Option<PieceSums> {
-    let h = b.t - a.t;
-    let mut sums = (
-        [C64::new(0.0, 0.0); MAX_ORDER],
-        [C64::new(0.0, 0.0); MAX_ORDER],
-    );
-    for (x, &w) in GAUSS5.x.iter().zip(GAUSS5.w) {
-        let p = point_at(dec, a.t + x * h, &Knot::predict(a, b, *x, n))?;
+/// 5-point Gauss–Legendre over the piece [a, b] (in `param`), the roots solved at
+/// its nodes from the Hermite predictions.
+fn gauss5_piece(dec: &Decoupler, param: Param, a: &Knot, b: &Knot, n: usize) -> Option<PieceSums> {
+    let h = b.x - a.x;
+    let mut sums = [[C64::new(0.0, 0.0); MAX_ORDER]; 3];
+    for (u, &w) in GAUSS5.x.iter().zip(GAUSS5.w) {
+        let x = a.x + u * h;
+        let p = point_at(dec, param.t(x), &Knot::predict(a, b, *u, n))?;
+        let jac = w * h * param.dt(x);
         for i in 0..n {
-            sums.0[i] += w * h * p.roots[i];
-            sums.1[i] += w * h * g_amp_of(&p.partials[i]);
+            let q = &p.partials[i];
+            sums[0][i] += jac * p.roots[i];
+            sums[1][i] += jac * g_amp_of(q);
+            sums[2][i] += jac * g_gamma_of(q);
         }
     }
     Some(sums)
 }
 
+/// [`gauss5_piece`] on [a, b], then on its halves, bisecting where they disagree by
+/// more than the piece's share of [`ADAPTIVE_TOL`]: the sums over [a, b]. Each
+/// bisection point is solved from the cubic Hermite prediction of its piece's ends,
+/// so branches keep their order through a near-miss that linear predictions would
+/// confuse. `None` without a solution at some node; at the depth limit or out of
+/// [`ADAPTIVE_BISECTIONS`] without agreement the best estimate is kept.
+fn adaptive_sums(dec: &Decoupler, param: Param, a: &Knot, b: &Knot, n: usize) -> Option<PieceSums> {
+    let whole = gauss5_piece(dec, param, a, b, n)?;
+    let mut acc = [[C64::new(0.0, 0.0); MAX_ORDER]; 3];
+    let mut budget = ADAPTIVE_BISECTIONS;
+    let mut piece = Piece {
+        dec,
+        param,
+        n,
+        budget: &mut budget,
+        acc: &mut acc,
+    };
+    piece.bisect(a, b, whole, ADAPTIVE_TOL, ADAPTIVE_DEPTH)?;
+    Some(acc)
+}
+
 /// (Δτ, Δ ln A) over [t_j, t_{j+1}] where the grid does not resolve k (a pole just
-/// outside the window, a near-miss of two roots a little off the real axis): 5-point
-/// Gauss–Legendre on the whole, then on the halves, bisecting where they disagree
-/// by more than the piece's share of [`ADAPTIVE_TOL`]. Each bisection point is solved
-/// from the cubic Hermite prediction of its piece's ends, so branches keep their
-/// order through a near-miss that the grid's linear predictions would confuse.
-/// Without a solution at some node the plain rule is used; at the depth limit or
-/// out of [`ADAPTIVE_BISECTIONS`] without agreement the best estimate is kept.
+/// outside the window, a near-miss of two roots a little off the real axis), by
+/// [`adaptive_sums`] in t. Without a solution at some node the plain rule is used.
 fn adaptive_interval(dec: &Decoupler, s: &Samples, t: &[f64], j: usize) -> Option<Deltas> {
     let n = s.n;
     let (Some(ra), Some(pa), Some(rb), Some(pb)) =
@@ -619,28 +667,9 @@ fn adaptive_interval(dec: &Decoupler, s: &Samples, t: &[f64], j: usize) -> Optio
     else {
         return gl_interval(dec, s, t, j, None, &GAUSS5);
     };
-    let a = Knot::new(t[j], ra, &pa, n);
-    let b = Knot::new(t[j + 1], rb, &pb, n);
-    let refined = gauss5_piece(dec, &a, &b, n).and_then(|whole| {
-        let mut acc = (
-            [C64::new(0.0, 0.0); MAX_ORDER],
-            [C64::new(0.0, 0.0); MAX_ORDER],
-        );
-        let mut budget = ADAPTIVE_BISECTIONS;
-        bisect(
-            dec,
-            &a,
-            &b,
-            whole,
-            ADAPTIVE_TOL,
-            ADAPTIVE_DEPTH,
-            &mut budget,
-            n,
-            &mut acc,
-        )?;
-        Some(acc)
-    });
-    let Some((dk, da)) = refined else {
+    let a = Knot::new(Param::Time, t[j], ra, &pa, n);
+    let b = Knot::new(Param::Time, t[j + 1], rb, &pb, n);
+    let Some([dk, da, _]) = adaptive_sums(dec, Param::Time, &a, &b, n) else {
         return gl_interval(dec, s, t, j, None, &GAUSS5);
     };
     let mut out: Deltas = [(None, None, None); MAX_ORDER];
@@ -654,40 +683,43 @@ fn adaptive_interval(dec: &Decoupler, s: &Samples, t: &[f64], j: usize) -> Optio
     Some(out)
 }
 
-/// Adds to `acc` the integral over [a, b], of which `whole` is the one-piece
-/// estimate (see [`adaptive_interval`]).
-fn bisect(
-    dec: &Decoupler,
-    a: &Knot,
-    b: &Knot,
-    whole: PieceSums,
-    tol: f64,
-    depth: u32,
-    budget: &mut u32,
+/// The state of one [`adaptive_sums`]: where the sums go and what is left to spend.
+struct Piece<'a, 'm> {
+    dec: &'a Decoupler<'m>,
+    param: Param,
     n: usize,
-    acc: &mut PieceSums,
-) -> Option<()> {
-    *budget = budget.saturating_sub(1);
-    let tm = 0.5 * (a.t + b.t);
-    let pm = point_at(dec, tm, &Knot::predict(a, b, 0.5, n))?;
-    let m = Knot::new(tm, pm.roots, &pm.partials, n);
-    let left = gauss5_piece(dec, a, &m, n)?;
-    let right = gauss5_piece(dec, &m, b, n)?;
-    let mut diff = 0.0f64;
-    for i in 0..n {
-        diff = diff
-            .max((left.0[i] + right.0[i] - whole.0[i]).norm())
-            .max((left.1[i] + right.1[i] - whole.1[i]).norm());
-    }
-    if diff <= tol || depth == 0 || *budget == 0 || !diff.is_finite() {
-        for i in 0..n {
-            acc.0[i] += left.0[i] + right.0[i];
-            acc.1[i] += left.1[i] + right.1[i];
+    budget: &'a mut u32,
+    acc: &'a mut PieceSums,
+}
+
+impl Piece<'_, '_> {
+    /// Adds to the sums the integral over [a, b], of which `whole` is the one-piece
+    /// estimate.
+    fn bisect(&mut self, a: &Knot, b: &Knot, whole: PieceSums, tol: f64, depth: u32) -> Option<()> {
+        let n = self.n;
+        *self.budget = self.budget.saturating_sub(1);
+        let xm = 0.5 * (a.x + b.x);
+        let pm = point_at(self.dec, self.param.t(xm), &Knot::predict(a, b, 0.5, n))?;
+        let m = Knot::new(self.param, xm, pm.roots, &pm.partials, n);
+        let left = gauss5_piece(self.dec, self.param, a, &m, n)?;
+        let right = gauss5_piece(self.dec, self.param, &m, b, n)?;
+        let mut diff = 0.0f64;
+        for (c, w) in whole.iter().enumerate() {
+            for i in 0..n {
+                diff = diff.max((left[c][i] + right[c][i] - w[i]).norm());
+            }
         }
-        return Some(());
+        if diff <= tol || depth == 0 || *self.budget == 0 || !diff.is_finite() {
+            for c in 0..3 {
+                for i in 0..n {
+                    self.acc[c][i] += left[c][i] + right[c][i];
+                }
+            }
+            return Some(());
+        }
+        self.bisect(a, &m, left, 0.5 * tol, depth - 1)?;
+        self.bisect(&m, b, right, 0.5 * tol, depth - 1)
     }
-    bisect(dec, a, &m, left, 0.5 * tol, depth - 1, budget, n, acc)?;
-    bisect(dec, &m, b, right, 0.5 * tol, depth - 1, budget, n, acc)
 }
 
 /// τ and ln A advanced by an interval's (Δτ, Δ ln A); a missing Δ (or interval)
@@ -895,6 +927,120 @@ fn sigma_interval(
     for i in 0..n {
         let f = |z: C64| Some(z).filter(|z| finite(*z));
         out[i] = (f(acc[i][0]), f(acc[i][1]), f(acc[i][2]));
+    }
+    Some(out)
+}
+
+/// How close (in steps) to a window's interval a zero of another pair's
+/// (k_a − k_b)² must come for [`near_coalescence`].
+const NEAR_STEPS: f64 = 0.3;
+
+/// Whether two branches other than the transition's `pair` may coalesce within
+/// [`NEAR_STEPS`] of the window's interval [t_j, t_{j+1}] in complex t: a complex
+/// turning point so close to the real axis that the window's fixed rules, whose
+/// nodes are a fraction of a step apart, do not resolve k there. (On a 0.059 s grid
+/// a real root passing a complex pair 0.0033 s off the axis, inside a transition's
+/// window, left every later clock 7e-6 off a finer grid's.) The test is on the cubic
+/// Hermite interpolant p(u), u ∈ [0, 1], of each pair's (k_a − k_b)², which is
+/// analytic there and about linear near its zero (the rates are the exact k'): a
+/// zero within δ of u shows as |p(u)| ≤ δ |p'(u)|, checked at u = 0, ¼, …, 1 (the
+/// nearest check point is within ⅛ of the zero's real part). Most pairs are settled
+/// by bounds from the Hermite basis: |p| ≥ dist(0, [p(0), p(1)]) − 4/27 (|p'(0)| +
+/// |p'(1)|) and |p'| ≤ 1.5 |p(1) − p(0)| + |p'(0)| + |p'(1)| on [0, 1].
+fn near_coalescence(
+    s: &Samples,
+    ring: &[GridRow; 4],
+    j: usize,
+    h: f64,
+    pair: (usize, usize),
+) -> bool {
+    let n = s.n;
+    let (Some(ra), Some(rb)) = (s.roots[j], s.roots[j + 1]) else {
+        return false;
+    };
+    // k' = −F_t/F_k, from the grid rows
+    let (qa, qb) = (&ring[j & 3].q, &ring[(j + 1) & 3].q);
+    for a in 0..n {
+        for b in a + 1..n {
+            if (a, b) == pair || (b, a) == pair {
+                continue;
+            }
+            let (e0, e1) = (ra[a] - ra[b], rb[a] - rb[b]);
+            let (f0, f1) = (e0 * e0, e1 * e1);
+            let (g0, g1) = (
+                -2.0 * h * e0 * (qa[a] - qa[b]),
+                -2.0 * h * e1 * (qb[a] - qb[b]),
+            );
+            if !(finite(g0) && finite(g1)) {
+                continue;
+            }
+            let basis = (4.0 / 27.0) * (g0.norm() + g1.norm());
+            let slope = 1.5 * (f1 - f0).norm() + g0.norm() + g1.norm();
+            if segment_distance(f0, f1) - basis > NEAR_STEPS * slope {
+                continue;
+            }
+            let (c2, c3) = (3.0 * (f1 - f0) - 2.0 * g0 - g1, 2.0 * (f0 - f1) + g0 + g1);
+            for u in [0.0, 0.25, 0.5, 0.75, 1.0] {
+                let p = f0 + u * (g0 + u * (c2 + u * c3));
+                let dp = g0 + u * (2.0 * c2 + 3.0 * u * c3);
+                if p.norm() <= NEAR_STEPS * dp.norm() {
+                    return true;
+                }
+            }
+        }
+    }
+    false
+}
+
+/// The distance from 0 to the segment [p, q] of the complex plane.
+fn segment_distance(p: C64, q: C64) -> f64 {
+    let d = q - p;
+    let l2 = d.norm_sqr();
+    if !(l2 > 0.0) {
+        return p.norm();
+    }
+    let u = (-(p.re * d.re + p.im * d.im) / l2).clamp(0.0, 1.0);
+    (p + d * u).norm()
+}
+
+/// (Δτ, Δ ln A, Δ ln γ) over a window's interval [t_j, t_{j+1}] that does not hold
+/// t_c, by [`adaptive_sums`] in σ (t = t_c ± σ²): where [`near_coalescence`] finds
+/// the fixed rule unable to resolve k. `None` for the interval that holds t_c (its
+/// two pieces keep the fixed rule) or where a node has no solution.
+fn sigma_adaptive(
+    dec: &Decoupler,
+    s: &Samples,
+    t: &[f64],
+    j: usize,
+    tr: &Transition,
+) -> Option<Deltas> {
+    let n = s.n;
+    let tc = tr.point.t;
+    let (ta, tb) = (t[j], t[j + 1]);
+    if ta < tc && tc < tb {
+        return None;
+    }
+    let side = if 0.5 * (ta + tb) >= tc { 1.0 } else { -1.0 };
+    let param = Param::Sigma { tc, side };
+    let a = Knot::new(
+        param,
+        (ta - tc).abs().sqrt(),
+        s.roots[j]?,
+        &s.partials[j]?,
+        n,
+    );
+    let b = Knot::new(
+        param,
+        (tb - tc).abs().sqrt(),
+        s.roots[j + 1]?,
+        &s.partials[j + 1]?,
+        n,
+    );
+    let [dk, da, dg] = adaptive_sums(dec, param, &a, &b, n)?;
+    let mut out: Deltas = [(None, None, None); MAX_ORDER];
+    for i in 0..n {
+        let f = |z: C64| Some(z).filter(|z| finite(*z));
+        out[i] = (f(dk[i]), f(da[i]), f(dg[i]));
     }
     Some(out)
 }

@@ -1240,6 +1240,17 @@ fn a_pair_that_turns_real_and_back_within_one_grid_step_is_found() {
 /// grid (to 1e-6 s), with no other.
 #[test]
 fn a_real_root_passing_a_complex_pair_is_not_a_transition_point() {
+    let times = |s: &Solution| -> Vec<f64> { s.transition_points.iter().map(|p| p.t).collect() };
+    let coarse = real_root_past_complex_pair(1001);
+    let truth = times(&real_root_past_complex_pair(20001));
+    assert_eq!(truth.len(), 4, "{truth:?}");
+    assert_eq!(times(&coarse).len(), truth.len(), "{:?}", times(&coarse));
+    assert_transitions_found(&coarse, &truth);
+}
+
+/// The case above on `samples`: 3-DOF w, V = 4t from t = 1 s to 60 s, a real root
+/// passing a complex pair at t ≈ 24.96 s, 0.18 s before the pair's transition point.
+fn real_root_past_complex_pair(samples: usize) -> Solution {
     use Derivative::*;
     let d = table1_shaped(
         &[
@@ -1251,24 +1262,32 @@ fn a_real_root_passing_a_complex_pair_is_not_a_transition_point() {
         ],
         -0.15567130244948518,
     );
-    let case = |samples: usize| {
-        let s = scenario(
-            Dof::Three,
-            Output::W,
-            VelocityLaw::Linear {
-                v0: 0.0,
-                accel: 4.0,
-            },
-            d.clone(),
-            (1.0, 60.0, samples),
-            InitialCondition::Output(vec![0.0, 0.0, 0.0, 1.0]),
-        );
-        solve(&s).expect("solves")
-    };
-    let times = |s: &Solution| -> Vec<f64> { s.transition_points.iter().map(|p| p.t).collect() };
-    let coarse = case(1001);
-    let truth = times(&case(20001));
-    assert_eq!(truth.len(), 4, "{truth:?}");
-    assert_eq!(times(&coarse).len(), truth.len(), "{:?}", times(&coarse));
-    assert_transitions_found(&coarse, &truth);
+    let s = scenario(
+        Dof::Three,
+        Output::W,
+        VelocityLaw::Linear {
+            v0: 0.0,
+            accel: 4.0,
+        },
+        d,
+        (1.0, 60.0, samples),
+        InitialCondition::Output(vec![0.0, 0.0, 0.0, 1.0]),
+    );
+    solve(&s).expect("solves")
+}
+
+/// The same near-miss seen by the clocks: it lies inside the window of the pair's
+/// transition point (3 steps before it on a 0.059 s grid), where the fixed Gauss
+/// rules in σ had no error control: the clocks were 7.4e-6 off a 4× finer grid's
+/// from there on. The interval is now found by the cubic of (k_a − k_b)² and
+/// bisected: 1.7e-8 against a 16× finer grid (whose own error is ~3e-9), bound 1e-7
+/// against the 4× finer one.
+#[test]
+fn a_near_miss_inside_a_transition_window_is_integrated_adaptively() {
+    let (coarse, fine) = (
+        real_root_past_complex_pair(1001),
+        real_root_past_complex_pair(4001),
+    );
+    let (e, t) = clock_disagreement(&coarse, &fine);
+    assert!(e <= 1e-7, "clocks differ by {e:.2e} at t = {t}");
 }
