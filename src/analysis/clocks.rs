@@ -370,10 +370,10 @@ pub fn integrate(dec: &Decoupler, s: &Samples, ev: &Events, t: &[f64]) -> Integr
                     }
                 }
                 let rule = rule_for(t[j], t[j + 1], tr.point.t, h);
-                let d = near_coalescence(s, &ring, j, h, tr.point.branches)
+                let d = near_coalescence(s, &ring, ev, t, j, None)
                     .then(|| sigma_adaptive(dec, s, t, j, tr))
                     .flatten()
-                    .or_else(|| sigma_interval(dec, s, t, j, tr, rule));
+                    .or_else(|| sigma_interval(dec, s, ev, t, j, tr, rule));
                 for i in 0..n {
                     let (dk, da, dg) = d.map(|d| d[i]).unwrap_or((None, None, None));
                     tau[i] = tau[i].zip(dk).map(|(x, y)| x + y);
@@ -400,7 +400,10 @@ pub fn integrate(dec: &Decoupler, s: &Samples, ev: &Events, t: &[f64]) -> Integr
             Some(EventRef::Singular(e)) => {
                 let sp = &ev.singulars[e];
                 let rule = rule_for(t[j], t[j + 1], sp.point.t, h);
-                let d = gl_interval(dec, s, t, j, Some(sp), rule);
+                let d = near_coalescence(s, &ring, ev, t, j, Some((sp.point.branch, sp.point.t)))
+                    .then(|| singular_adaptive(dec, s, t, j, sp))
+                    .flatten()
+                    .or_else(|| gl_interval(dec, s, t, j, Some(sp), rule));
                 add_deltas(&d, n, &mut tau, &mut ln_a);
                 // inside a transition's window too: its pair's ln γ follows
                 // from ln A = ln γ − ½ Ln F_k
@@ -455,7 +458,9 @@ const HERMITE_TOL: f64 = 2e-9;
 /// h/24 (−k₋₁ + 13k₀ + 13k₁ − k₂), whose error constant is 11/720 to the Hermite
 /// rule's 1/720 (both times h⁵ k⁗, opposite signs), the difference is 12× the
 /// Hermite error; one-sided at the grid's ends, against h/24 (9k₀ + 19k₁ − 5k₂ + k₃)
-/// (19/720), 20×. `false` where the stencil lacks a sample.
+/// (19/720), 20×, or its mirror h/24 (k₋₂ − 5k₋₁ + 19k₀ + 9k₁) on the last interval
+/// (which had no check: a transition point 1.4 steps before the grid's end left its
+/// clock 8e-7 off). `false` where the stencil lacks a sample.
 #[inline]
 fn unresolved(s: &Samples, j: usize, i: usize, h: f64, dk: C64) -> bool {
     let k = |m: usize| s.roots.get(m).and_then(|r| r.as_ref()).map(|r| r[i]);
@@ -466,7 +471,11 @@ fn unresolved(s: &Samples, j: usize, i: usize, h: f64, dk: C64) -> bool {
         (Some(km), Some(k2)) => (h / 24.0 * (-km + 13.0 * k0 + 13.0 * k1 - k2), 12.0),
         _ => match (k(j + 2), k(j + 3)) {
             (Some(k2), Some(k3)) => (h / 24.0 * (9.0 * k0 + 19.0 * k1 - 5.0 * k2 + k3), 20.0),
-            _ => return false,
+            // the grid's last interval: the mirror rule
+            _ => match (j.checked_sub(2).and_then(k), j.checked_sub(1).and_then(k)) {
+                (Some(kmm), Some(km)) => (h / 24.0 * (kmm - 5.0 * km + 19.0 * k0 + 9.0 * k1), 20.0),
+                _ => return false,
+            },
         },
     };
     let bound = ratio * HERMITE_TOL;
@@ -617,42 +626,32 @@ impl Knot {
 /// (∫ k_i, ∫ d ln A_i/dt, ∫ d ln γ_i/dt) per branch over one piece.
 type PieceSums = [[C64; MAX_ORDER]; 3];
 
-/// 5-point Gauss–Legendre over the piece [a, b] (in `param`), the roots solved at
-/// its nodes from the Hermite predictions.
-fn gauss5_piece(dec: &Decoupler, param: Param, a: &Knot, b: &Knot, n: usize) -> Option<PieceSums> {
-    let h = b.x - a.x;
-    let mut sums = [[C64::new(0.0, 0.0); MAX_ORDER]; 3];
-    for (u, &w) in GAUSS5.x.iter().zip(GAUSS5.w) {
-        let x = a.x + u * h;
-        let p = point_at(dec, param.t(x), &Knot::predict(a, b, *u, n))?;
-        let jac = w * h * param.dt(x);
-        for i in 0..n {
-            let q = &p.partials[i];
-            sums[0][i] += jac * p.roots[i];
-            sums[1][i] += jac * g_amp_of(q);
-            sums[2][i] += jac * g_gamma_of(q);
-        }
-    }
-    Some(sums)
-}
-
-/// [`gauss5_piece`] on [a, b], then on its halves, bisecting where they disagree by
-/// more than the piece's share of [`ADAPTIVE_TOL`]: the sums over [a, b]. Each
-/// bisection point is solved from the cubic Hermite prediction of its piece's ends,
-/// so branches keep their order through a near-miss that linear predictions would
-/// confuse. `None` without a solution at some node; at the depth limit or out of
-/// [`ADAPTIVE_BISECTIONS`] without agreement the best estimate is kept.
-fn adaptive_sums(dec: &Decoupler, param: Param, a: &Knot, b: &Knot, n: usize) -> Option<PieceSums> {
-    let whole = gauss5_piece(dec, param, a, b, n)?;
+/// [`Piece::gauss5`] on [a, b], then on its halves, bisecting where they disagree by
+/// more than the piece's share of [`ADAPTIVE_TOL`]: the sums over [a, b], less the
+/// `pole` parts ρ/(t − t_s) of a singular point outside it (its window's integrands).
+/// Each bisection point is solved from the cubic Hermite prediction of its piece's
+/// ends, so branches keep their order through a near-miss that linear predictions
+/// would confuse. `None` without a solution at some node; at the depth limit or out
+/// of [`ADAPTIVE_BISECTIONS`] without agreement the best estimate is kept.
+fn adaptive_sums(
+    dec: &Decoupler,
+    param: Param,
+    pole: Option<&SingularEvent>,
+    a: &Knot,
+    b: &Knot,
+    n: usize,
+) -> Option<PieceSums> {
     let mut acc = [[C64::new(0.0, 0.0); MAX_ORDER]; 3];
     let mut budget = ADAPTIVE_BISECTIONS;
     let mut piece = Piece {
         dec,
         param,
+        pole,
         n,
         budget: &mut budget,
         acc: &mut acc,
     };
+    let whole = piece.gauss5(a, b)?;
     piece.bisect(a, b, whole, ADAPTIVE_TOL, ADAPTIVE_DEPTH)?;
     Some(acc)
 }
@@ -669,7 +668,7 @@ fn adaptive_interval(dec: &Decoupler, s: &Samples, t: &[f64], j: usize) -> Optio
     };
     let a = Knot::new(Param::Time, t[j], ra, &pa, n);
     let b = Knot::new(Param::Time, t[j + 1], rb, &pb, n);
-    let Some([dk, da, _]) = adaptive_sums(dec, Param::Time, &a, &b, n) else {
+    let Some([dk, da, _]) = adaptive_sums(dec, Param::Time, None, &a, &b, n) else {
         return gl_interval(dec, s, t, j, None, &GAUSS5);
     };
     let mut out: Deltas = [(None, None, None); MAX_ORDER];
@@ -683,16 +682,45 @@ fn adaptive_interval(dec: &Decoupler, s: &Samples, t: &[f64], j: usize) -> Optio
     Some(out)
 }
 
-/// The state of one [`adaptive_sums`]: where the sums go and what is left to spend.
+/// The state of one [`adaptive_sums`]: what is integrated, where the sums go and
+/// what is left to spend.
 struct Piece<'a, 'm> {
     dec: &'a Decoupler<'m>,
     param: Param,
+    pole: Option<&'a SingularEvent>,
     n: usize,
     budget: &'a mut u32,
     acc: &'a mut PieceSums,
 }
 
 impl Piece<'_, '_> {
+    /// 5-point Gauss–Legendre over the piece [a, b], the roots solved at its nodes
+    /// from the Hermite predictions.
+    fn gauss5(&self, a: &Knot, b: &Knot) -> Option<PieceSums> {
+        let n = self.n;
+        let h = b.x - a.x;
+        let mut sums = [[C64::new(0.0, 0.0); MAX_ORDER]; 3];
+        for (u, &w) in GAUSS5.x.iter().zip(GAUSS5.w) {
+            let x = a.x + u * h;
+            let tn = self.param.t(x);
+            let p = point_at(self.dec, tn, &Knot::predict(a, b, *u, n))?;
+            let jac = w * h * self.param.dt(x);
+            for i in 0..n {
+                let q = &p.partials[i];
+                let (mut k, mut g) = (p.roots[i], g_amp_of(q));
+                if let Some(sp) = self.pole {
+                    let r = 1.0 / (tn - sp.point.t);
+                    k -= sp.res_k[i] * r;
+                    g -= sp.res_lna[i] * r;
+                }
+                sums[0][i] += jac * k;
+                sums[1][i] += jac * g;
+                sums[2][i] += jac * g_gamma_of(q);
+            }
+        }
+        Some(sums)
+    }
+
     /// Adds to the sums the integral over [a, b], of which `whole` is the one-piece
     /// estimate.
     fn bisect(&mut self, a: &Knot, b: &Knot, whole: PieceSums, tol: f64, depth: u32) -> Option<()> {
@@ -701,8 +729,8 @@ impl Piece<'_, '_> {
         let xm = 0.5 * (a.x + b.x);
         let pm = point_at(self.dec, self.param.t(xm), &Knot::predict(a, b, 0.5, n))?;
         let m = Knot::new(self.param, xm, pm.roots, &pm.partials, n);
-        let left = gauss5_piece(self.dec, self.param, a, &m, n)?;
-        let right = gauss5_piece(self.dec, self.param, &m, b, n)?;
+        let left = self.gauss5(a, &m)?;
+        let right = self.gauss5(&m, b)?;
         let mut diff = 0.0f64;
         for (c, w) in whole.iter().enumerate() {
             for i in 0..n {
@@ -866,30 +894,155 @@ fn gl_interval(
     Some(out)
 }
 
-/// Gauss quadrature ([`Rule`]) in σ, t = t_c ± σ², on the part(s) of
-/// [t_j, t_{j+1}] on each side of t_c. Returns (Δτ, Δ ln A, Δ ln γ) per branch.
-/// A rule with `ends` needs t_c outside the interval (its endpoints are samples).
+/// The most transition points one grid interval is split at (more fall back to the
+/// nearer event's split alone).
+const MAX_SPLITS: usize = 4;
+
+/// One piece of a window's interval for [`sigma_interval`]: [p, q] with the roots at
+/// both ends, integrated in σ about `tc` (one of its ends, or the window's event).
+#[derive(Clone, Copy)]
+struct SigmaPiece {
+    p: f64,
+    kp: Roots,
+    q: f64,
+    kq: Roots,
+    tc: f64,
+}
+
+/// The pieces of [t_j, t_{j+1}] for [`sigma_interval`]: the whole, about the
+/// window's t_c, where no transition point lies inside; else cut at each transition
+/// point t_c,m inside and half-way between neighbouring ones, every piece about the
+/// t_c,m at one of its ends, so that each √(t − t_c,m) sits at a piece's end where
+/// σ smooths it. (Two points 9e-4 s apart in one step had left the second √ inside a
+/// piece: the clocks 1e-5 off a finer grid's.) The roots half-way are solved from the
+/// path the step was followed on ([`Samples::resolved`]); `None` where that fails.
+fn sigma_pieces(
+    dec: &Decoupler,
+    s: &Samples,
+    ev: &Events,
+    t: &[f64],
+    j: usize,
+    tr: &Transition,
+) -> Option<([SigmaPiece; 2 * MAX_SPLITS], usize)> {
+    let (ta, tb) = (t[j], t[j + 1]);
+    let (ra, rb) = (s.roots[j]?, s.roots[j + 1]?);
+    let whole = SigmaPiece {
+        p: ta,
+        kp: ra,
+        q: tb,
+        kq: rb,
+        tc: tr.point.t,
+    };
+    let mut pieces = [whole; 2 * MAX_SPLITS];
+    let mut inside: [&Transition; MAX_SPLITS] = [tr; MAX_SPLITS];
+    let mut count = 0;
+    for e in ev
+        .transitions
+        .iter()
+        .filter(|e| ta < e.point.t && e.point.t < tb)
+    {
+        if count == MAX_SPLITS {
+            count = 0;
+            break;
+        }
+        inside[count] = e;
+        count += 1;
+    }
+    let inside = &mut inside[..count];
+    inside.sort_by(|x, y| x.point.t.total_cmp(&y.point.t));
+    if count > 1
+        && let Some(split) = split_at_all(dec, s, j, (ta, ra), (tb, rb), inside)
+    {
+        return Some(split);
+    }
+    // none inside, one, too many, or no roots half-way: the window's own t_c
+    if !(ta < tr.point.t && tr.point.t < tb) {
+        return Some((pieces, 1));
+    }
+    pieces[0] = SigmaPiece {
+        q: tr.point.t,
+        kq: tr.roots_at,
+        ..whole
+    };
+    pieces[1] = SigmaPiece {
+        p: tr.point.t,
+        kp: tr.roots_at,
+        ..whole
+    };
+    Some((pieces, 2))
+}
+
+/// [`sigma_pieces`] cut at every transition point `inside` (in order) and half-way
+/// between them.
+fn split_at_all(
+    dec: &Decoupler,
+    s: &Samples,
+    j: usize,
+    (ta, ra): (f64, Roots),
+    (tb, rb): (f64, Roots),
+    inside: &[&Transition],
+) -> Option<([SigmaPiece; 2 * MAX_SPLITS], usize)> {
+    let path = &s.resolved.iter().find(|r| r.j == j)?.path;
+    let mut pieces = [SigmaPiece {
+        p: ta,
+        kp: ra,
+        q: tb,
+        kq: rb,
+        tc: ta,
+    }; 2 * MAX_SPLITS];
+    let (mut p, mut kp) = (ta, ra);
+    let mut m = 0;
+    for (c, e) in inside.iter().enumerate() {
+        let tc = e.point.t;
+        pieces[m] = SigmaPiece {
+            p,
+            kp,
+            q: tc,
+            kq: e.roots_at,
+            tc,
+        };
+        let (q, kq) = match inside.get(c + 1) {
+            None => (tb, rb),
+            Some(next) => {
+                let half = 0.5 * (tc + next.point.t);
+                // the followed path's nearest point predicts the roots half-way
+                let pred = path
+                    .iter()
+                    .min_by(|x, y| (x.0 - half).abs().total_cmp(&(y.0 - half).abs()))?
+                    .1;
+                (half, point_at(dec, half, &pred)?.roots)
+            }
+        };
+        pieces[m + 1] = SigmaPiece {
+            p: tc,
+            kp: e.roots_at,
+            q,
+            kq,
+            tc,
+        };
+        m += 2;
+        (p, kp) = (q, kq);
+    }
+    Some((pieces, m))
+}
+
+/// Gauss quadrature ([`Rule`]) in σ, t = t_c ± σ², on the pieces of [t_j, t_{j+1}]
+/// ([`sigma_pieces`]). Returns (Δτ, Δ ln A, Δ ln γ) per branch. A rule with `ends`
+/// needs the interval whole, about a t_c outside it (its endpoints are samples).
 fn sigma_interval(
     dec: &Decoupler,
     s: &Samples,
+    ev: &Events,
     t: &[f64],
     j: usize,
     tr: &Transition,
     rule: &Rule,
 ) -> Option<Deltas> {
     let n = s.n;
-    let tc = tr.point.t;
-    let (ta, tb) = (t[j], t[j + 1]);
-    let ra = s.roots[j]?;
-    let rb = s.roots[j + 1]?;
-    let split = ta < tc && tc < tb;
-    let rule = if split { &GAUSS5 } else { rule };
-    let mut pieces: [(f64, Roots, f64, Roots); 2] = [(ta, ra, tb, rb); 2];
-    if split {
-        pieces = [(ta, ra, tc, tr.roots_at), (tc, tr.roots_at, tb, rb)];
-    }
+    let (pieces, count) = sigma_pieces(dec, s, ev, t, j, tr)?;
+    let rule = if count > 1 { &GAUSS5 } else { rule };
     let mut acc = [[C64::new(0.0, 0.0); 3]; MAX_ORDER];
-    for &(p, kp, q, kq) in &pieces[..if split { 2 } else { 1 }] {
+    for &SigmaPiece { p, kp, q, kq, tc } in &pieces[..count] {
         let mid = 0.5 * (p + q);
         let side = if mid >= tc { 1.0 } else { -1.0 };
         let sp = (p - tc).abs().sqrt();
@@ -931,29 +1084,44 @@ fn sigma_interval(
     Some(out)
 }
 
-/// How close (in steps) to a window's interval a zero of another pair's
-/// (k_a − k_b)² must come for [`near_coalescence`].
-const NEAR_STEPS: f64 = 0.3;
+/// How close (in steps) to a window's interval a zero of a pair's (k_a − k_b)²
+/// must come for [`near_coalescence`].
+const NEAR_STEPS: f64 = 1.0;
 
-/// Whether two branches other than the transition's `pair` may coalesce within
-/// [`NEAR_STEPS`] of the window's interval [t_j, t_{j+1}] in complex t: a complex
-/// turning point so close to the real axis that the window's fixed rules, whose
-/// nodes are a fraction of a step apart, do not resolve k there. (On a 0.059 s grid
-/// a real root passing a complex pair 0.0033 s off the axis, inside a transition's
-/// window, left every later clock 7e-6 off a finer grid's.) The test is on the cubic
-/// Hermite interpolant p(u), u ∈ [0, 1], of each pair's (k_a − k_b)², which is
-/// analytic there and about linear near its zero (the rates are the exact k'): a
-/// zero within δ of u shows as |p(u)| ≤ δ |p'(u)|, checked at u = 0, ¼, …, 1 (the
-/// nearest check point is within ⅛ of the zero's real part). Most pairs are settled
-/// by bounds from the Hermite basis: |p| ≥ dist(0, [p(0), p(1)]) − 4/27 (|p'(0)| +
-/// |p'(1)|) and |p'| ≤ 1.5 |p(1) − p(0)| + |p'(0)| + |p'(1)| on [0, 1].
+/// Whether two branches may coalesce within [`NEAR_STEPS`] of the window's interval
+/// [t_j, t_{j+1}] in complex t: a complex turning point so close to the real axis
+/// that the window's fixed rules, whose nodes are a fraction of a step apart, do not
+/// resolve k there. (On a 0.059 s grid a real root passing a complex pair 0.0033 s
+/// off the axis, inside a transition's window, left every later clock 7e-6 off a
+/// finer grid's; the transition's own pair can have one too, 0.014 s off the axis
+/// and 0.8 s before its transition point on a quick tanh schedule.) The test is on
+/// the cubic Hermite interpolant p(u), u ∈ [0, 1], of each pair's (k_a − k_b)²,
+/// which is analytic there and about linear near its zero (the rates are the exact
+/// k'): a zero within δ of u shows as |p(u)| ≤ δ |p'(u)|, checked at u = 0, ¼, …, 1
+/// (the nearest check point is within ⅛ of the zero's real part). Not tested: a
+/// pair within [`NEAR_STEPS`] + 1 steps of one of its own transition points (that
+/// point is the zero, and σ smooths it), and the pairs of a `pole` branch (its
+/// branch and t_s) as near t_s (their cubic does not follow k ~ ρ/(t − t_s); on
+/// Table 1's 3-DOF u case they flagged the five intervals around t_s). Most pairs are
+/// settled by bounds from the Hermite basis: |p| ≥ dist(0, [p(0), p(1)]) − 4/27
+/// (|p'(0)| + |p'(1)|) and |p'| ≤ 1.5 |p(1) − p(0)| + |p'(0)| + |p'(1)| on [0, 1].
 fn near_coalescence(
     s: &Samples,
     ring: &[GridRow; 4],
+    ev: &Events,
+    t: &[f64],
     j: usize,
-    h: f64,
-    pair: (usize, usize),
+    pole: Option<(usize, f64)>,
 ) -> bool {
+    let h = t[j + 1] - t[j];
+    let reach = (NEAR_STEPS + 1.0) * h;
+    let own_point_near = |a: usize, b: usize| {
+        ev.transitions.iter().any(|tr| {
+            let (x, y) = tr.point.branches;
+            let tc = tr.point.t;
+            ((x, y) == (a, b) || (y, x) == (a, b)) && t[j] - reach <= tc && tc <= t[j + 1] + reach
+        })
+    };
     let n = s.n;
     let (Some(ra), Some(rb)) = (s.roots[j], s.roots[j + 1]) else {
         return false;
@@ -962,7 +1130,10 @@ fn near_coalescence(
     let (qa, qb) = (&ring[j & 3].q, &ring[(j + 1) & 3].q);
     for a in 0..n {
         for b in a + 1..n {
-            if (a, b) == pair || (b, a) == pair {
+            let pole_near = pole.is_some_and(|(p, ts)| {
+                (p == a || p == b) && t[j] - reach <= ts && ts <= t[j + 1] + reach
+            });
+            if pole_near || own_point_near(a, b) {
                 continue;
             }
             let (e0, e1) = (ra[a] - ra[b], rb[a] - rb[b]);
@@ -974,8 +1145,9 @@ fn near_coalescence(
             if !(finite(g0) && finite(g1)) {
                 continue;
             }
-            let basis = (4.0 / 27.0) * (g0.norm() + g1.norm());
-            let slope = 1.5 * (f1 - f0).norm() + g0.norm() + g1.norm();
+            let (ag0, ag1) = (roots::abs(g0), roots::abs(g1));
+            let basis = (4.0 / 27.0) * (ag0 + ag1);
+            let slope = 1.5 * roots::abs(f1 - f0) + ag0 + ag1;
             if segment_distance(f0, f1) - basis > NEAR_STEPS * slope {
                 continue;
             }
@@ -983,7 +1155,7 @@ fn near_coalescence(
             for u in [0.0, 0.25, 0.5, 0.75, 1.0] {
                 let p = f0 + u * (g0 + u * (c2 + u * c3));
                 let dp = g0 + u * (2.0 * c2 + 3.0 * u * c3);
-                if p.norm() <= NEAR_STEPS * dp.norm() {
+                if p.norm_sqr() <= NEAR_STEPS * NEAR_STEPS * dp.norm_sqr() {
                     return true;
                 }
             }
@@ -997,10 +1169,10 @@ fn segment_distance(p: C64, q: C64) -> f64 {
     let d = q - p;
     let l2 = d.norm_sqr();
     if !(l2 > 0.0) {
-        return p.norm();
+        return roots::abs(p);
     }
     let u = (-(p.re * d.re + p.im * d.im) / l2).clamp(0.0, 1.0);
-    (p + d * u).norm()
+    roots::abs(p + d * u)
 }
 
 /// (Δτ, Δ ln A, Δ ln γ) over a window's interval [t_j, t_{j+1}] that does not hold
@@ -1036,11 +1208,46 @@ fn sigma_adaptive(
         &s.partials[j + 1]?,
         n,
     );
-    let [dk, da, dg] = adaptive_sums(dec, param, &a, &b, n)?;
+    let [dk, da, dg] = adaptive_sums(dec, param, None, &a, &b, n)?;
     let mut out: Deltas = [(None, None, None); MAX_ORDER];
     for i in 0..n {
         let f = |z: C64| Some(z).filter(|z| finite(*z));
         out[i] = (f(dk[i]), f(da[i]), f(dg[i]));
+    }
+    Some(out)
+}
+
+/// (Δτ, Δ ln A) over a singular point's window interval [t_j, t_{j+1}] that does not
+/// hold t_s, by [`adaptive_sums`] in t on the integrands less their pole parts, which
+/// are added back integrated exactly (as [`gl_interval`] does): where
+/// [`near_coalescence`] finds the fixed rule unable to resolve k (a windows reaches
+/// up to [`events::WINDOW_STEPS`] steps, and a near-miss 0.7 steps off the axis 0.35 s
+/// after a singular point had left the clocks 1.8e-7 off). `None` for the interval
+/// that holds t_s or where a node has no solution.
+fn singular_adaptive(
+    dec: &Decoupler,
+    s: &Samples,
+    t: &[f64],
+    j: usize,
+    sp: &SingularEvent,
+) -> Option<Deltas> {
+    let n = s.n;
+    let (ta, tb, ts) = (t[j], t[j + 1], sp.point.t);
+    if ta <= ts && ts <= tb {
+        return None;
+    }
+    let a = Knot::new(Param::Time, ta, s.roots[j]?, &s.partials[j]?, n);
+    let b = Knot::new(Param::Time, tb, s.roots[j + 1]?, &s.partials[j + 1]?, n);
+    let [dk, da, _] = adaptive_sums(dec, Param::Time, Some(sp), &a, &b, n)?;
+    let log = ((tb - ts) / (ta - ts)).abs().ln();
+    let mut out: Deltas = [(None, None, None); MAX_ORDER];
+    for i in 0..n {
+        let f = |z: C64| Some(z).filter(|z| finite(*z));
+        out[i] = (
+            f(dk[i] + sp.res_k[i] * log),
+            f(da[i] + sp.res_lna[i] * log),
+            None,
+        );
     }
     Some(out)
 }
@@ -1109,7 +1316,7 @@ mod tests {
                 far += 1;
                 let run = |rule: &Rule| match ev.window_of(j, &t) {
                     Some(EventRef::Transition(e)) => {
-                        sigma_interval(&dec, &s, &t, j, &ev.transitions[e], rule).unwrap()
+                        sigma_interval(&dec, &s, &ev, &t, j, &ev.transitions[e], rule).unwrap()
                     }
                     Some(EventRef::Singular(e)) => {
                         gl_interval(&dec, &s, &t, j, Some(&ev.singulars[e]), rule).unwrap()

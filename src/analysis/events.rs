@@ -201,11 +201,11 @@ pub fn find(dec: &Decoupler, s: &Samples, t: &[f64]) -> Events {
                 let (ta, tb) = (p.t, q.t);
                 ev.warnings.push(format!(
                     "the transition points at t = {ta:.6} s and {tb:.6} s are {:.1e} s apart, \
-                     inside one grid step (h = {h:.1e} s): the roots are followed between \
-                     them on finer steps, but the clocks and amplitudes across that step \
-                     are integrated as for one of them (the other's √ behaviour \
-                     unresolved, and the approximations after it less accurate); more \
-                     samples (h below {:.1e} s) separate them",
+                     inside one grid step (h = {h:.1e} s): both were found by following \
+                     the roots on finer steps, and the clocks are integrated piece by \
+                     piece between them, but the sampled roots, the locus and the \
+                     responses do not show what happens between them; more samples \
+                     (h below {:.1e} s) separate them",
                     tb - ta,
                     tb - ta
                 ));
@@ -225,16 +225,22 @@ pub fn find(dec: &Decoupler, s: &Samples, t: &[f64]) -> Events {
         .chain(trans.iter().map(|x: &(TransitionPoint, Roots)| x.0.t))
         .collect();
     all.sort_by(f64::total_cmp);
+    // each side reaches WINDOW_STEPS steps, or 0.45 of the way to the next event on
+    // that side (a side with no event near is not cut short by one on the other: a
+    // window cut to 1.3 steps past a transition point 0.059 s after another had left
+    // the grid's last interval, 1.4 steps past it, to the grid rules, 8e-7 off)
     let window = |te: f64| -> (usize, usize) {
-        let mut w = WINDOW_STEPS * h;
+        let (mut before, mut after) = (WINDOW_STEPS * h, WINDOW_STEPS * h);
         for &o in &all {
-            if o != te {
-                w = w.min(0.45 * (o - te).abs());
+            if o < te {
+                before = before.min(0.45 * (te - o));
+            } else if o > te {
+                after = after.min(0.45 * (o - te));
             }
         }
-        let w = w.max(1.0 * h);
-        let lo = ((te - w - t[0]) / h).floor().max(0.0) as usize;
-        let hi = (((te + w - t[0]) / h).ceil() as usize).min(len - 1);
+        let (before, after) = (before.max(h), after.max(h));
+        let lo = ((te - before - t[0]) / h).floor().max(0.0) as usize;
+        let hi = (((te + after - t[0]) / h).ceil() as usize).min(len - 1);
         (lo.min(len - 1), hi)
     };
     for (p, roots_at) in trans {

@@ -911,12 +911,15 @@ fn mw1_on(start: f64, end: f64, samples: usize) -> Solution {
 }
 
 /// The largest |τ_coarse − τ_fine| / max(1, |τ_fine|) over the coarse grid's samples
-/// (the fine grid has 4× the steps, so sample j is its sample 4j), and where.
+/// (the fine grid has m× the steps on the same window, so sample j is its sample
+/// mj), and where.
 fn clock_disagreement(coarse: &Solution, fine: &Solution) -> (f64, f64) {
+    let m = (fine.len() - 1) / (coarse.len() - 1);
+    assert_eq!(m * (coarse.len() - 1), fine.len() - 1, "nested grids");
     let mut worst = (0.0f64, 0.0);
     for (j, row) in coarse.clocks.iter().enumerate() {
         for (c, x) in row.iter().enumerate() {
-            if let (Some(x), Some(y)) = (x, fine.clocks[4 * j][c]) {
+            if let (Some(x), Some(y)) = (x, fine.clocks[m * j][c]) {
                 let e = (x - y).norm() / y.norm().max(1.0);
                 if e > worst.0 {
                     worst = (e, coarse.t[j]);
@@ -944,8 +947,12 @@ fn an_unresolved_root_is_integrated_at_solved_nodes() {
 /// equation: two roots pass within ~0.1 of each other at t ≈ 1.18 s (a complex
 /// turning point 0.014 s off the real axis), inside one step of a 0.074 s grid. One
 /// 5-point Gauss rule over that interval left the clocks 6.8e-6 off a 4× finer
-/// grid's; bisecting where the halves disagree brings it to 6e-9 (bound: the
-/// issue's 1e-8 relative).
+/// grid's; bisecting where the halves disagree brings it to 8.4e-9 against a 16×
+/// finer grid (bound: the 1e-8 relative). (A 4× finer grid is itself
+/// 1.3e-8 off: each of its regular intervals is held to `HERMITE_TOL`, 2e-9, and a
+/// few next to the near-miss come close to it.) The interval lies in the window of
+/// the pair's own transition point, 0.8 s later, where the cubic of (k_a − k_b)²
+/// finds it.
 #[test]
 fn a_near_miss_inside_one_step_is_integrated_adaptively() {
     let on = |samples: usize| {
@@ -964,9 +971,45 @@ fn a_near_miss_inside_one_step_is_integrated_adaptively() {
         s.initial = InitialCondition::State([1.0, 0.5, 0.01, 0.0]);
         solve(&s).expect("solves")
     };
-    let (coarse, fine) = (on(801), on(3201));
+    let (coarse, fine) = (on(801), on(12801));
     let (e, t) = clock_disagreement(&coarse, &fine);
     assert!(e <= CLOCK_REL, "clocks differ by {e:.2e} at t = {t}");
+}
+
+/// Table 1's 3-DOF θ equation on a quick tanh schedule (V = 150 tanh t ft/s): two
+/// roots pass 0.011 s off the real axis at t ≈ 0.683 s, 0.72 steps of a 0.015 s grid,
+/// inside the window of the singular point at 0.327 s. The window's fixed rule
+/// there left the clocks 2.0e-7 off an 8× finer grid's; the interval, found by the
+/// cubic of (k_a − k_b)², is now bisected on the integrands less their pole parts:
+/// bound 1e-7, measured 4.9e-8, all of it from the first interval (a complex pair
+/// that turns fast towards its transition point 0.072 s after the start; the window
+/// rule there is 4.4e-8 off, the rest of the grid within 1e-8).
+#[test]
+fn a_near_miss_inside_a_singular_points_window_is_integrated_adaptively() {
+    let on = |samples: usize| {
+        let mut s = shipped("table1-3dof-theta-mw1");
+        s.model.law = VelocityLaw::Tanh {
+            v0: 0.0,
+            v1: 150.0,
+            t_scale: 1.0,
+        };
+        s.time = TimeGrid {
+            start: 0.0,
+            end: 3.0,
+            samples,
+        };
+        s.initial = InitialCondition::Output(vec![0.0, 1.0, 0.0, 0.0]);
+        solve(&s).expect("solves")
+    };
+    let (coarse, fine) = (on(201), on(1601));
+    assert_eq!(
+        coarse.singular_points.len(),
+        2,
+        "{:?}",
+        coarse.singular_points
+    );
+    let (e, t) = clock_disagreement(&coarse, &fine);
+    assert!(e <= 1e-7, "clocks differ by {e:.2e} at t = {t}");
 }
 
 /// Table 1's 3-DOF θ case on a 0.6 s grid (101 samples): the windows of the
@@ -1198,6 +1241,40 @@ fn two_transition_points_in_one_grid_step_are_both_found() {
         worst < 1e-7,
         "clocks differ between the grids by {worst:.1e}"
     );
+}
+
+/// The clocks across that step. Each of its pieces is integrated in σ about the
+/// transition point at one of its ends, with the roots half-way between the points
+/// solved from the followed path; before, the step was integrated in σ about the
+/// nearer point alone, the other's √ left inside a Gauss piece, and the clocks came
+/// out 1e-5 off (relative) on every grid that keeps the two in one step. Here a
+/// 0.01 s grid on [6.8, 7.1] against a 1e-4 s grid that separates them: agreement
+/// to 1e-8 relative, the quadrature bound (measured 2e-9; 1.45e-5 on the old
+/// code).
+#[test]
+fn clocks_across_two_transition_points_in_one_step_match_a_grid_that_separates_them() {
+    let case = resonant_mq_w(8.0);
+    let (coarse, fine) = (case(6.8, 7.1, 31), case(6.8, 7.1, 3001));
+    assert_eq!(coarse.transition_points.len(), fine.transition_points.len());
+    let (e, t) = clock_disagreement(&coarse, &fine);
+    assert!(e <= 1e-8, "clocks differ by {e:.2e} at t = {t}");
+}
+
+/// The same case on a 0.02 s grid whose last interval, [7.08, 7.1], starts 1.4
+/// steps after the transition point at 7.0525 s, which is 0.059 s after another. Its
+/// window had been cut to 1.3 steps on both sides (0.45 of the way to the other
+/// point, also on the side where there is none), and the grid rules' check of the
+/// last interval had no stencil: the Hermite rule took k ~ √(t − t_c) there and the
+/// clocks ended 8.3e-7 off a 1e-4 s grid's. Each side of a window is now cut only by
+/// an event on that side, and the last interval is checked by the mirrored
+/// one-sided rule: bound 5e-8 (measured 1.8e-8, from the 0.02 s step that holds two
+/// transition points).
+#[test]
+fn a_transition_point_just_before_the_grids_end_is_integrated_in_its_window() {
+    let case = resonant_mq_w(8.0);
+    let (coarse, fine) = (case(6.8, 7.1, 16), case(6.8, 7.1, 3001));
+    let (e, t) = clock_disagreement(&coarse, &fine);
+    assert!(e <= 5e-8, "clocks differ by {e:.2e} at t = {t}");
 }
 
 /// A complex pair that lands on the real axis at 6.6656 s and leaves it again at
