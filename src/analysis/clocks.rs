@@ -417,6 +417,11 @@ pub fn integrate(dec: &Decoupler, s: &Samples, ev: &Events, t: &[f64]) -> Integr
                         }
                     }
                 }
+                if sp.complex_exponents && t[j] <= sp.point.t && sp.point.t <= t[j + 1] {
+                    // not carried past it (see the event's warning)
+                    tau = [None; MAX_ORDER];
+                    ln_a = [None; MAX_ORDER];
+                }
                 store(&mut out, j + 1, &tau, &ln_a);
                 withdraw_at_singular(&mut out, j + 1, t, sp);
             }
@@ -838,15 +843,33 @@ fn gl_interval(
     let base: Roots = ra.or(rb)?;
     let mut acc_k = [C64::new(0.0, 0.0); MAX_ORDER];
     let mut acc_a = [C64::new(0.0, 0.0); MAX_ORDER];
-    for (node, (x, &w)) in rule.x.iter().zip(rule.w).enumerate() {
+    // the interval that holds t_s in two pieces, so that no node falls on it (the
+    // middle node of a step centred on a double zero of det O did, and the clocks
+    // stopped there)
+    let split = sing.map(|sp| sp.point.t).filter(|&ts| ta < ts && ts < tb);
+    let rule = if split.is_some() { &GAUSS5 } else { rule };
+    let pieces = match split {
+        Some(ts) => [(ta, ts), (ts, tb)],
+        None => [(ta, tb); 2],
+    };
+    let nodes = pieces[..if split.is_some() { 2 } else { 1 }]
+        .iter()
+        .flat_map(|&(p, q)| {
+            rule.x
+                .iter()
+                .zip(rule.w)
+                .enumerate()
+                .map(move |(node, (x, w))| (node, p + x * (q - p), w * (q - p)))
+        });
+    for (node, tn, wh) in nodes {
         let (tn, roots, partials) = match rule.sample(node, j) {
             Some(js) => (t[js], s.roots[js]?, s.partials[js]?),
             None => {
-                let tn = ta + x * h;
+                let x = (tn - ta) / h;
                 let mut pred = base;
                 for i in 0..n {
                     pred[i] = match (ra, rb) {
-                        (Some(a), Some(b)) => a[i] + (b[i] - a[i]) * *x,
+                        (Some(a), Some(b)) => a[i] + (b[i] - a[i]) * x,
                         _ => base[i],
                     };
                 }
@@ -870,8 +893,8 @@ fn gl_interval(
                 k -= sp.res_k[i] / d;
                 ga -= sp.res_lna[i] / d;
             }
-            acc_k[i] += w * h * k;
-            acc_a[i] += w * h * ga;
+            acc_k[i] += wh * k;
+            acc_a[i] += wh * ga;
         }
     }
     let mut out: Deltas = [(None, None, None); MAX_ORDER];

@@ -28,6 +28,11 @@ pub struct SingularEvent {
     pub window: (usize, usize),
     /// Residues of k_i, d ln A_i/dt and d ln F_k/dt at t_s, per branch.
     pub res_k: [f64; MAX_ORDER],
+    /// Two branches pass through infinity as a conjugate pair, k ≈ (ρ ± iμ)/(t − t_s)
+    /// (the equation's exponents at t_s are complex: a triple zero of det O where a
+    /// derivative crosses zero, say): e^τ ~ |t − t_s|^{ρ ± iμ} turns infinitely often
+    /// there, and the clocks and amplitudes are not carried past it.
+    pub complex_exponents: bool,
     pub res_lna: [f64; MAX_ORDER],
     pub res_lnfk: [f64; MAX_ORDER],
     /// t_s lies in the window. One just outside it (within [`WINDOW_STEPS`] of an
@@ -171,6 +176,8 @@ pub fn find(dec: &Decoupler, s: &Samples, t: &[f64]) -> Events {
     if len > 1 && det[len - 1] == 0.0 {
         sing_times.push(t[len - 1]);
     }
+    sing_times.extend(touching_zeros(dec, &det, t));
+    sing_times.sort_by(f64::total_cmp);
     sing_times.dedup_by(|a, b| (*a - *b).abs() < 1e-12);
 
     // --- transition points: the number of real roots changes -------------------
@@ -270,11 +277,67 @@ pub fn find(dec: &Decoupler, s: &Samples, t: &[f64]) -> Events {
     }
     for ts in sing_times {
         let w = window(ts);
-        if let Some(e) = singular_event(dec, s, t, ts, w) {
-            ev.singulars.push(e);
+        match singular_event(dec, s, t, ts, w) {
+            Some(e) => {
+                if e.complex_exponents && e.in_window {
+                    ev.warnings.push(format!(
+                        "at the singular point t = {ts:.6} s two roots have a pole as a \
+                         conjugate pair, k ≈ (ρ ± iμ)/(t − t_s) (the equation's exponents \
+                         there are complex, as where det O has a double or triple zero): e^τ \
+                         turns without bound as t → t_s, so the clocks, amplitudes and \
+                         multiple-scales approximations are not carried past it (null from \
+                         there)"
+                    ));
+                }
+                ev.singulars.push(e);
+            }
+            None if t.first().is_some_and(|&a| a <= ts) && t.last().is_some_and(|&b| ts <= b) => {
+                ev.warnings.push(format!(
+                    "det O vanishes at t = {ts:.6} s (a singular point of the decoupled \
+                     equation), but no roots could be solved next to it to measure its \
+                     residues: it is not reported, and the clocks and approximations past \
+                     it are not to be trusted"
+                ));
+            }
+            None => {}
         }
     }
     ev
+}
+
+/// Zeros of det O of even order, which it touches without changing sign (a
+/// derivative like M_u = 1e-6 (V − 75)² that touches zero makes det O ~ (t − t_s)²;
+/// the sign-change scan saw it only where a sample fell on t_s, so the singular point
+/// came and went with the grid). Every local minimum of |det O / Hadamard| on the
+/// grid whose parabola through its three samples dips to a tenth of it or through
+/// zero is refined by Illinois on the sign of d det O/dt ([`Decoupler::det_slope`],
+/// exact) and kept where det O / Hadamard is below the singular threshold there.
+/// (Values alone would locate a double zero only to ~√ε of the time scale.)
+fn touching_zeros(dec: &Decoupler, det: &[f64], t: &[f64]) -> Vec<f64> {
+    let mut out = Vec::new();
+    for j in 1..det.len().saturating_sub(1) {
+        let (a, b, c) = (det[j - 1], det[j], det[j + 1]);
+        if b == 0.0 || a.signum() != b.signum() || c.signum() != b.signum() {
+            continue;
+        }
+        if !(b.abs() < a.abs() && b.abs() <= c.abs()) {
+            continue;
+        }
+        let curvature = a - 2.0 * b + c;
+        let vertex = b - (c - a) * (c - a) / (8.0 * curvature);
+        if !(vertex.abs() < 0.1 * b.abs() || vertex.signum() != b.signum()) {
+            continue;
+        }
+        let (s0, s1) = (dec.det_slope(t[j - 1]), dec.det_slope(t[j + 1]));
+        if !(s0.signum() != s1.signum() && s0.is_finite() && s1.is_finite()) {
+            continue;
+        }
+        let ts = illinois(t[j - 1], s0, t[j + 1], s1, |x| dec.det_slope(x));
+        if dec.det_rel(ts).abs() < super::decouple::SINGULAR_REL_DET {
+            out.push(ts);
+        }
+    }
+    out
 }
 
 /// Bisection on the sign of (k_a − k_b)² (positive for a real pair, negative for a
@@ -353,9 +416,11 @@ fn singular_event(
         point_at(dec, x, &pred)
     };
     // δ from 1e-5 h up: where det O has a higher-order zero (det ~ (t − t_s)³ at V = 0
-    // in hover) the decoupling refuses the nearest offsets
+    // in hover) the decoupling refuses the nearest offsets; up to h/2 (a triple zero
+    // with det O / Hadamard ~ 2e-6 (t − t_s)³ is refused out to 0.01 h on a 0.05 s
+    // grid, and the point had been dropped)
     let mut sides = (None, None);
-    for scale in [1e-5, 1e-4, 1e-3, 1e-2] {
+    for scale in [1e-5, 1e-4, 1e-3, 1e-2, 1e-1, 0.5] {
         let delta = scale * h.max(1e-3);
         let pm = before
             .zip(rb)
@@ -378,6 +443,7 @@ fn singular_event(
     let mut res_k = [0.0; MAX_ORDER];
     let mut res_lna = [0.0; MAX_ORDER];
     let mut res_lnfk = [0.0; MAX_ORDER];
+    let mut complex_exponents = false;
     for i in 0..n {
         let q = |p: &Point| {
             let pa = p.partials[i];
@@ -391,15 +457,20 @@ fn singular_event(
         // (an end of the window where neither offset decouples: no residues, but
         // nothing is carried across it either)
         let mut sum = [0.0; 3];
+        let mut im_k = 0.0f64;
         let mut count = 0.0f64;
         for (p, d) in [&pm, &pp].into_iter().flatten() {
             let (k, g, l) = q(p);
             for (acc, x) in sum.iter_mut().zip([k, g, l]) {
                 *acc += d * x.re;
             }
+            // per side: the pair may trade columns across t_s
+            im_k = im_k.max((d * k.im).abs());
             count += 1.0;
         }
         let count = count.max(1.0);
+        // a real pole branch has Im (t − t_s) k → 0 (O(δ) from the regular part)
+        complex_exponents |= im_k > COMPLEX_RESIDUE;
         res_k[i] = snap(sum[0] / count);
         res_lna[i] = snap(sum[1] / count);
         res_lnfk[i] = snap(sum[2] / count);
@@ -415,8 +486,15 @@ fn singular_event(
         res_k,
         res_lna,
         res_lnfk,
+        complex_exponents,
     })
 }
+
+/// |Im (t − t_s) k| at t_s − δ or t_s + δ above which a branch's residue is complex
+/// ([`SingularEvent::complex_exponents`]): a regular branch leaves δ |Im k| there
+/// (δ is 1e-5 h where the decoupling allows it, h/2 at most), a real pole branch
+/// O(δ²); the triple zero of det O that showed it has Im ρ = ±0.87.
+const COMPLEX_RESIDUE: f64 = 0.05;
 
 /// Residues of apparent singularities are multiples of ½; snap numerical noise.
 fn snap(x: f64) -> f64 {

@@ -1368,3 +1368,100 @@ fn a_near_miss_inside_a_transition_window_is_integrated_adaptively() {
     let (e, t) = clock_disagreement(&coarse, &fine);
     assert!(e <= 1e-7, "clocks differ by {e:.2e} at t = {t}");
 }
+
+/// `d` on V = 2.5 t ft/s over [0, 60] s with `samples`, from y' = 1 (the others 0).
+fn on_ramp(dof: Dof, output: Output, d: &Derivatives, samples: usize) -> Solution {
+    let mut s = scenario(
+        dof,
+        output,
+        VelocityLaw::Linear {
+            v0: 0.0,
+            accel: 2.5,
+        },
+        d.clone(),
+        (0.0, 60.0, samples),
+        InitialCondition::Output(vec![]),
+    );
+    let mut y0 = vec![0.0; s.order()];
+    y0[1] = 1.0;
+    s.initial = InitialCondition::Output(y0);
+    solve(&s).expect("solves")
+}
+
+/// 2-DOF θ with M_u = 1e-6 (V − 75)², which touches zero at V = 75 ft/s (t = 30 s
+/// on V = 2.5t): det O ∝ M_u has a double zero there and does not change sign. The
+/// sign-change scan had found it only on a grid with a sample on t = 30 (1201
+/// samples, 0.05 s), and on 1200 samples reported no singular point while the
+/// coefficients blew up. Now both grids report it, refined on the sign of d det O/dt
+/// to 1e-9 s of 30 (the bound), with its residue 2 (an apparent
+/// singularity: det O ~ (t − 30)²), and carry the approximations through it
+/// (non-null but for the samples next to it).
+#[test]
+fn a_double_zero_of_det_o_is_a_singular_point_on_any_grid() {
+    use Derivative::*;
+    let mut d = Derivatives::default();
+    d.set(Xu, Rational::constant(-0.2));
+    d.set(Zw, Rational::polynomial(vec![-0.1, -0.004]));
+    d.set(Mq, Rational::polynomial(vec![-0.1, -0.0034]));
+    d.set(Mu, Rational::polynomial(vec![0.005625, -1.5e-4, 1e-6]));
+    for samples in [1200, 1201] {
+        let sol = on_ramp(Dof::Two, Output::Theta, &d, samples);
+        let sp = &sol.singular_points;
+        assert_eq!(sp.len(), 1, "{samples} samples: {sp:?}");
+        assert!((sp[0].t - 30.0).abs() < 1e-9, "{samples} samples: {sp:?}");
+        assert_eq!(sp[0].residue, 2.0, "{samples} samples: {sp:?}");
+        let nulls = sol
+            .responses
+            .composite
+            .iter()
+            .filter(|y| y.is_none())
+            .count();
+        assert!(
+            nulls <= 3,
+            "{samples} samples: composite null at {nulls} samples"
+        );
+    }
+}
+
+/// 3-DOF θ with M_w = 0.002 − 4e-5 V, which crosses zero at V = 50 ft/s (t = 20 s):
+/// det O has a triple zero there, and two roots pass through infinity as a
+/// conjugate pair, k ≈ (1.5 ± 0.87i)/(t − 20) (complex exponents). That point had
+/// been dropped (no offset within 0.01 h of it decoupled, so no residues were
+/// measured) and, on a grid with no sample on it, the clocks carried across it with
+/// only the real part of the pole taken out. Now it is reported on both grids, with
+/// a warning that the approximations are not carried past it, and they are null
+/// from there on both.
+#[test]
+fn a_singular_point_with_complex_exponents_stops_the_approximations_with_a_warning() {
+    use Derivative::*;
+    let mut d = Derivatives::default();
+    d.set(Xu, Rational::polynomial(vec![-0.2, 0.002]));
+    d.set(Zw, Rational::polynomial(vec![-0.1, -0.004]));
+    d.set(Mq, Rational::polynomial(vec![0.05, -0.002]));
+    d.set(Mu, Rational::polynomial(vec![0.01, -0.0002]));
+    d.set(Zu, Rational::polynomial(vec![0.0, -0.02]));
+    d.set(Mw, Rational::polynomial(vec![0.002, -4e-5]));
+    for samples in [1200, 1201] {
+        let sol = on_ramp(Dof::Three, Output::Theta, &d, samples);
+        let sp = &sol.singular_points;
+        assert_eq!(sp.len(), 1, "{samples} samples: {sp:?}");
+        // a triple zero is flat: located to ~1e-4 s by its sign change
+        assert!((sp[0].t - 20.0).abs() < 1e-3, "{samples} samples: {sp:?}");
+        assert!(
+            warns(&sol, "complex"),
+            "{samples} samples: {:?}",
+            sol.warnings
+        );
+        for (j, y) in sol.responses.composite.iter().enumerate() {
+            let t = sol.t[j];
+            if t > 20.1 {
+                assert!(
+                    y.is_none(),
+                    "{samples} samples: composite at t = {t}: {y:?}"
+                );
+            } else if t < 19.9 {
+                assert!(y.is_some(), "{samples} samples: composite null at t = {t}");
+            }
+        }
+    }
+}

@@ -371,6 +371,16 @@ impl<'m> Decoupler<'m> {
         with_order!(self.order(), N => go::<N, { N + 1 }>(self, t))
     }
 
+    /// d det O / dt at real t, as det O · d ln det O/dt from the elimination's exact
+    /// rates: the vanishing pivot's value cancels from the product, so it stays
+    /// accurate next to a zero of det O (where d ln det O/dt alone blows up). 0 where
+    /// det O is exactly zero. Its sign change locates a zero of det O of even order,
+    /// which det O itself touches without one ([`super::events`]).
+    pub fn det_slope(&self, t: f64) -> f64 {
+        self.coefficients_and_det(C64::new(t, 0.0))
+            .map_or(0.0, |c| (c.det * c.det_rate).re)
+    }
+
     /// The coefficients a₀ … a_{n−1}, their t-derivatives and det O (with its log
     /// rate) at complex t,
     /// without the singularity test of [`Self::at`]: det O^{2n−2} times the
