@@ -90,13 +90,20 @@ impl From<anyhow::Error> for Failure {
 }
 
 fn analysis_failure(path: &Path, e: AnalysisError) -> Failure {
-    match e {
-        AnalysisError::SingularAtStart { .. } => {
-            Failure::BadInput(format!("{}: key `time.start`: {e}", path.display()))
+    let key = match e {
+        AnalysisError::SingularAtStart { .. } | AnalysisError::OverflowAtStart { .. } => {
+            "time.start"
         }
-        AnalysisError::Invalid(m) => Failure::BadInput(format!("{}: {m}", path.display())),
-        other => Failure::Other(anyhow::anyhow!("{}: {other}", path.display())),
-    }
+        AnalysisError::InitialOverflow { .. } => "initial.output",
+        AnalysisError::Invalid(m) => {
+            return Failure::BadInput(format!("{}: {m}", path.display()));
+        }
+        other => return Failure::Other(anyhow::anyhow!("{}: {other}", path.display())),
+    };
+    // the file parsed a moment ago: read again for the key's line
+    let text = std::fs::read_to_string(path).unwrap_or_default();
+    let label = path.display().to_string();
+    Failure::BadInput(Scenario::error_at_key(&text, &label, key, e.to_string()).to_string())
 }
 
 fn load(path: &Path) -> Result<Scenario, Failure> {

@@ -115,8 +115,9 @@ fn bad_scenario_exits_2_naming_file_key_and_line() {
     assert!(!err.contains("panicked"));
 }
 
+/// The analysis's errors about the file name its key and line too (they had no line).
 #[test]
-fn singular_start_exits_2_with_key() {
+fn singular_start_exits_2_with_key_and_line() {
     let out = export_edited(
         "table1-3dof-u-mw1.toml",
         "singular.toml",
@@ -124,10 +125,60 @@ fn singular_start_exits_2_with_key() {
     );
     assert_eq!(out.status.code(), Some(2));
     let err = String::from_utf8_lossy(&out.stderr);
+    let line = line_of("table1-3dof-u-mw1.toml", "start = ");
     assert!(
-        err.contains("time.start") && err.contains("singular"),
+        err.contains(&format!("singular.toml:{line}:")) && err.contains("key `time.start`"),
         "{err}"
     );
+    assert!(err.contains("singular"), "{err}");
+}
+
+/// Initial values so large that the state they map to overflows: said so, at
+/// `initial.output`'s line (the message had blamed a singular O, 9.3e-3 of its bound).
+#[test]
+fn overflowing_initial_values_exit_2_with_key_and_line() {
+    let out = export_edited(
+        "table1-3dof-u-mw1.toml",
+        "huge.toml",
+        &[(
+            "output = [0.0, 1.0, 0.0, 0.0]",
+            "output = [1e308, -1e308, 1e308, 1e308]",
+        )],
+    );
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    let line = line_of("table1-3dof-u-mw1.toml", "output = [");
+    assert!(
+        err.contains(&format!("huge.toml:{line}:")) && err.contains("key `initial.output`"),
+        "{err}"
+    );
+    assert!(
+        err.contains("not finite") && !err.contains("singular"),
+        "{err}"
+    );
+}
+
+/// A window whose grid would overflow: exit 2 at `time.end` (it had exported a
+/// grid of nulls and warnings at t = inf).
+#[test]
+fn a_window_too_long_to_sample_exits_2() {
+    let out = export_edited(
+        "table1-2dof-u.toml",
+        "long.toml",
+        &[("end = 60.0", "end = 1e308")],
+    );
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("key `time.end`") && err.contains("too long"),
+        "{err}"
+    );
+}
+
+/// The 1-based line of the first line of shipped scenario `name` containing `text`.
+fn line_of(name: &str, text: &str) -> usize {
+    let file = std::fs::read_to_string(asset(name)).unwrap();
+    file.lines().position(|l| l.contains(text)).unwrap() + 1
 }
 
 #[test]

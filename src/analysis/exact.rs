@@ -32,10 +32,17 @@ pub fn initial_state(s: &Scenario, dec: &Decoupler) -> Result<Initial, AnalysisE
         InitialCondition::Output(y) => {
             let mut b = [0.0; MAX_ORDER];
             b[..n].copy_from_slice(&y[..n]);
-            let xs = solve_small(o, b, n).ok_or_else(|| AnalysisError::SingularAtStart {
-                t: t0,
-                output: s.output.name(),
-                det_rel: dec.det_rel(t0).abs(),
+            let xs = solve_small(o, b, n).ok_or_else(|| {
+                let (t, output) = (t0, s.output.name());
+                let det_rel = dec.det_rel(t0).abs();
+                if !o[..n].iter().flatten().all(|x| x.is_finite()) || det_rel.is_nan() {
+                    AnalysisError::OverflowAtStart { t, output }
+                } else if det_rel >= super::decouple::SINGULAR_REL_DET {
+                    // O is regular: the solution itself overflowed
+                    AnalysisError::InitialOverflow { t, output }
+                } else {
+                    AnalysisError::SingularAtStart { t, output, det_rel }
+                }
             })?;
             let mut x0 = [0.0; 4];
             for (k, &i) in idx.iter().enumerate() {

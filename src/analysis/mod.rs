@@ -71,6 +71,17 @@ pub enum AnalysisError {
         /// |det O| / Hadamard's bound at t ([`Decoupler::det_rel`]).
         det_rel: f64,
     },
+    #[error(
+        "the model overflows at time.start = {t}: the rows of the decoupling of the \
+         {output} equation are not finite there (a value near the largest f64 among g, \
+         the derivatives and the velocity law)"
+    )]
+    OverflowAtStart { t: f64, output: &'static str },
+    #[error(
+        "the {output} output's initial values, mapped through O(time.start = {t})⁻¹, give a \
+         state that is not finite (the values are too large for f64)"
+    )]
+    InitialOverflow { t: f64, output: &'static str },
     #[error("the characteristic roots could not be found at t = {t}")]
     RootsFailed { t: f64 },
     #[error("the scenario is invalid: {0}")]
@@ -145,6 +156,11 @@ pub fn solve_timed(scenario: &Scenario) -> Result<(Solution, StageTimes), Analys
     lap(4);
     let search = turning::search(&dec, &samples, &ev, &sol.t);
     sol.warnings.extend(search.warnings());
+    sol.warnings.extend(turning::law_pole_warning(
+        &scenario.model.law,
+        grid.start,
+        grid.end,
+    ));
     sol.complex_turning_points = search.points;
     lap(5);
     bridge::fill(&mut sol, &samples, &ev, &init, &scenario.model, &dec);

@@ -52,6 +52,7 @@ use super::quadrature::{GAUSS_LEGENDRE_4, GAUSS_LEGENDRE_8};
 use super::roots::{self, Roots};
 use super::samples::{Samples, point_at};
 use super::solution::ComplexTurningPoint;
+use crate::model::VelocityLaw;
 use num_complex::Complex64 as C64;
 use std::f64::consts::TAU;
 
@@ -1014,6 +1015,38 @@ impl Search {
     }
 }
 
+/// How many pole columns' widths (t_scale) from the window the tanh schedule's poles
+/// may lie for [`law_pole_warning`]: tanh(t/t_scale) is within 2e-9 of ±1 at 10.
+const POLE_REACH: f64 = 10.0;
+
+/// A warning where the tanh schedule's poles, t = iπ t_scale (m + ½) on Re t = 0,
+/// lie in or next to the turning points' strip (Im t ≤ [`MAX_IM`], Re t within
+/// [`POLE_REACH`] t_scale of the window): the discriminant's zeros crowd around them
+/// and repeat every iπ t_scale, so the census cannot hold them all and those the seeds
+/// find depend on the grid (t_scale = 0.01 s from t = 0: one point on 1001 and 2001
+/// samples, at different places, none on 4001).
+pub fn law_pole_warning(law: &VelocityLaw, start: f64, end: f64) -> Option<String> {
+    let VelocityLaw::Tanh { t_scale, .. } = *law else {
+        return None;
+    };
+    let first = std::f64::consts::FRAC_PI_2 * t_scale.abs();
+    let off = if start <= 0.0 && 0.0 <= end {
+        0.0
+    } else {
+        start.abs().min(end.abs())
+    };
+    (first <= MAX_IM && off <= POLE_REACH * t_scale.abs()).then(|| {
+        format!(
+            "the tanh schedule has poles at t = ±iπ·t_scale·(m + ½) = {first:.3}i, {:.3}i, … \
+             (Re t = 0, {off:.3} s from the window), around which the complex turning points \
+             crowd and repeat every {:.3}i: those listed near them depend on the grid and are \
+             not all there are",
+            3.0 * first,
+            2.0 * first
+        )
+    })
+}
+
 /// The complex turning points of a solved grid, sorted by Re t*, with what is known
 /// to be missing.
 ///
@@ -1813,6 +1846,36 @@ const SEED_SKIP: f64 = 0.05;
 mod tests {
     use super::super::fixtures::{WITH_EVENTS, monic_from_roots, shipped};
     use super::*;
+
+    /// The tanh poles' warning: only where they lie in the strip (π t_scale/2 ≤ 3 s)
+    /// and near the window (within 10 t_scale), and on a solve it reaches the
+    /// warnings.
+    #[test]
+    fn the_tanh_poles_are_warned_of_where_they_reach_the_strip() {
+        let tanh = |t_scale: f64| VelocityLaw::Tanh {
+            v0: 10.0,
+            v1: 120.0,
+            t_scale,
+        };
+        let w = law_pole_warning(&tanh(0.01), 0.0, 10.0).expect("poles at 0.016i");
+        assert!(w.contains("0.016i") && w.contains("0.031i"), "{w}");
+        assert!(law_pole_warning(&tanh(1.0), 5.0, 60.0).is_some());
+        // above the strip, or far from the window
+        assert!(law_pole_warning(&tanh(3.0), 0.0, 60.0).is_none());
+        assert!(law_pole_warning(&tanh(1.0), 20.0, 60.0).is_none());
+        let hyperbolic = shipped("table1-2dof-u").model.law;
+        assert!(law_pole_warning(&hyperbolic, 0.0, 60.0).is_none());
+        let mut s = shipped("table1-2dof-u");
+        s.model.law = tanh(0.5);
+        let sol = super::super::solve(&s).expect("solves");
+        assert!(
+            sol.warnings
+                .iter()
+                .any(|w| w.contains("tanh schedule has poles")),
+            "{:?}",
+            sol.warnings
+        );
+    }
 
     /// The double-root test tells a double root, polished from the mean of the pair
     /// that meets there, from the critical point between two distinct roots that the

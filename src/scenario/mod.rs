@@ -133,6 +133,17 @@ impl Scenario {
         raw::parse(text).map_err(|p| locate(p, text, file))
     }
 
+    /// An error found after parsing (by the analysis) about `key` of the scenario
+    /// file `text`, placed at the key's line.
+    pub fn error_at_key(text: &str, file: &str, key: &str, message: String) -> ScenarioError {
+        let p = Problem {
+            key: key.into(),
+            span: raw::key_span(text, key),
+            message,
+        };
+        locate(p, text, file)
+    }
+
     /// Re-checks a scenario built or edited in memory (the explorer's sliders):
     /// the same rules as for a file, without line numbers.
     pub fn validate(&self) -> Result<(), ScenarioError> {
@@ -224,6 +235,17 @@ pub(crate) fn check_semantics(s: &Scenario) -> Result<(), Problem> {
         return Err(Problem::new(
             "time.end",
             format!("must be greater than time.start ({} ≤ {})", t.end, t.start),
+        ));
+    }
+    // the grid t_j = start + (end − start) j/(samples − 1) must not overflow
+    if !((t.end - t.start) * (t.samples.max(2) - 1) as f64).is_finite() {
+        return Err(Problem::new(
+            "time.end",
+            format!(
+                "the window from {:.3e} s to {:.3e} s is too long to be sampled in floating \
+                 point",
+                t.start, t.end
+            ),
         ));
     }
     if !(2..=TimeGrid::MAX_SAMPLES).contains(&t.samples) {
@@ -343,6 +365,7 @@ fn check_rational(
     }
     // V is monotone on the window for every law, so probing t probes the V range.
     let mut prev: Option<(f64, f64)> = None;
+    let mut before_prev: Option<(f64, f64)> = None;
     for i in 0..=DENOMINATOR_PROBES {
         let ti = t.start + (t.end - t.start) * i as f64 / DENOMINATOR_PROBES as f64;
         let q = r.denominator_f64(law.eval_f64(ti));
@@ -373,9 +396,56 @@ fn check_rational(
             }
             return Err(vanishes(0.5 * (a + b)));
         }
+        // a zero it touches without a sign change (den = (1 − V/100)²): at each local
+        // minimum of |den| over the probes, the extremum from the sign of the exact
+        // dden/dV, where |den| is at rounding level of its terms
+        if let (Some((t0, q0)), Some((_, q1))) = (before_prev, prev)
+            && q1.abs() < q0.abs()
+            && q1.abs() <= q.abs()
+            && let Some(tz) = touching_zero(r, law, t0, ti)
+        {
+            return Err(vanishes(tz));
+        }
+        before_prev = prev;
         prev = Some((ti, q));
     }
     Ok(())
+}
+
+/// Where the denominator has an extremum between t0 and t1 (its V-derivative changes
+/// sign) at which it is zero to the rounding of its terms (|den| ≤ 1e-12 Σ |c_k V^k|).
+fn touching_zero(r: &Rational, law: &VelocityLaw, t0: f64, t1: f64) -> Option<f64> {
+    let slope = |t: f64| {
+        let v = law.eval_f64(t);
+        r.den
+            .iter()
+            .enumerate()
+            .skip(1)
+            .rev()
+            .fold(0.0, |acc, (k, &c)| acc * v + k as f64 * c)
+    };
+    let (s0, s1) = (slope(t0), slope(t1));
+    if !(s0.signum() != s1.signum() && s0.is_finite() && s1.is_finite()) {
+        return None;
+    }
+    let (mut a, mut b) = (t0, t1);
+    for _ in 0..60 {
+        let m = 0.5 * (a + b);
+        if slope(m).signum() == s0.signum() {
+            a = m;
+        } else {
+            b = m;
+        }
+    }
+    let tz = 0.5 * (a + b);
+    let v = law.eval_f64(tz);
+    let scale: f64 = r
+        .den
+        .iter()
+        .enumerate()
+        .map(|(k, c)| (c * v.powi(k as i32)).abs())
+        .sum();
+    (r.denominator_f64(v).abs() <= 1e-12 * scale).then_some(tz)
 }
 
 impl Scenario {

@@ -323,6 +323,23 @@ pub(super) fn parse(text: &str) -> Result<Scenario, Problem> {
     Ok(scenario)
 }
 
+/// The span of a key that a check after parsing names (the analysis's `time.start`,
+/// `initial.output`), for its line; `None` where the text does not parse.
+pub(super) fn key_span(text: &str, key: &str) -> Option<Range<usize>> {
+    let raw: RawScenario = toml::from_str(text).ok()?;
+    match key {
+        "time.start" => Some(raw.time.get_ref().start.span()),
+        "initial.output" => raw
+            .initial
+            .get_ref()
+            .output
+            .as_ref()
+            .map(|o| o.span())
+            .or(Some(raw.initial.span())),
+        _ => span_of(&raw, key, &[]),
+    }
+}
+
 fn span_of(
     raw: &RawScenario,
     key: &str,

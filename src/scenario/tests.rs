@@ -70,6 +70,15 @@ fn singular_law_and_vanishing_denominator() {
     let e = err(&GOOD.replace("den = [10.0, 1.0]", "den = [100.0, -1.0]"));
     assert_eq!(e.key, "derivatives.Z_u.den", "{e}");
     assert!(e.message.contains("vanishes"), "{e}");
+    // den = (1 − V/100)² touches zero at V = 100 ft/s without changing sign (it had
+    // been accepted, and the exact response then stopped there)
+    let e = err(&GOOD.replace("den = [10.0, 1.0]", "den = [1.0, -0.02, 0.0001]"));
+    assert_eq!(e.key, "derivatives.Z_u.den", "{e}");
+    assert!(e.message.contains("vanishes"), "{e}");
+    assert!(e.message.contains("V ≈ 100.0000"), "{e}");
+    // (1 − V/100)² + 0.01 comes near zero and stays away: accepted
+    let near = GOOD.replace("den = [10.0, 1.0]", "den = [1.01, -0.02, 0.0001]");
+    assert!(Scenario::from_toml_str(&near, "case.toml").is_ok());
     // a key of another law
     let e = err(&GOOD.replace("t_half = 10.0", "t_half = 10.0\naccel = 2.0"));
     assert_eq!(e.key, "velocity.accel", "{e}");
