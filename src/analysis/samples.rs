@@ -176,6 +176,7 @@ fn follow_fine(
     let part = (t1 - t0) / RESOLVE_PARTS as f64;
     let mut path = Vec::new();
     let mut from = start;
+    let mut from_det = dec.det_rel(t0);
     for k in 1..=RESOLVE_PARTS {
         let xk = if k == RESOLVE_PARTS {
             t1
@@ -183,7 +184,10 @@ fn follow_fine(
             t0 + part * k as f64
         };
         let p = point_at(dec, xk, &from.1)?;
-        let to = (xk, p.roots, rates(&p.partials, n));
+        let mut k = p.roots;
+        let perm = keep_real_order(&from.1, &mut k, n, pole_possible(from_det, p.eq.det_rel));
+        from_det = p.eq.det_rel;
+        let to = (xk, k, permute(&rates(&p.partials, n), &perm, n));
         let unclear = realness_step(&from.1, &to.1, n) == RealnessStep::Unclear;
         if unclear || (depth > 0 && hidden_crossing(&from.1, &from.2, &to.1, &to.2, part, n)) {
             if depth == 0 {
@@ -301,6 +305,7 @@ impl Samples {
         let mut rts: Vec<Option<Roots>> = Vec::with_capacity(len);
         let mut parts = Vec::with_capacity(len);
         let mut prev: Option<Roots> = None;
+        let mut prev_det = 0.0f64;
         // dk at the last valid samples, newest first, on equal steps ending at prev_t:
         // the Adams–Bashforth predictor takes as many as it has (up to its order)
         let mut history: [Roots; AB_ORDER] = [[C64::new(0.0, 0.0); MAX_ORDER]; AB_ORDER];
@@ -331,8 +336,13 @@ impl Samples {
                 }
                 None => roots::initial_guess(&e.a.map(|x| C64::new(x, 0.0)), n),
             };
-            let r =
+            let mut r =
                 roots::solve_matched(&e.a, n, &pred).ok_or(AnalysisError::RootsFailed { t: tj })?;
+            if let Some(rp) = &prev {
+                // a root can pass through ∞ only where det O vanishes in the step
+                keep_real_order(rp, &mut r, n, pole_possible(prev_det, e.det_rel));
+            }
+            prev_det = e.det_rel;
             let p = partials_all(&e, &r);
             history.rotate_right(1);
             history[0] = rates(&p, n);
@@ -383,6 +393,16 @@ impl Samples {
         let n = self.n;
         let len = self.roots.len();
         for j in 0..len.saturating_sub(1) {
+            if let (Some(ea), Some(eb), Some(ra), Some(rb)) = (
+                &self.eq[j],
+                &self.eq[j + 1],
+                &self.roots[j],
+                &self.roots[j + 1],
+            ) && ea.det_rel * eb.det_rel < 0.0
+                && !plain_pole_step(ra, rb, n)
+            {
+                self.resolve_pole_step(dec, t, j);
+            }
             let (Some(ra), Some(rb)) = (self.roots[j], self.roots[j + 1]) else {
                 continue;
             };
@@ -445,6 +465,71 @@ impl Samples {
         }
     }
 
+    /// Grid step j holds a singular point (det O changes sign), where one branch
+    /// passes through ∞ and the order rule of [`keep_real_order`] cannot tell it from
+    /// a root passing near it: the roots are followed on finer steps (with that rule)
+    /// from each end to t_s ∓ δ, where the pole branch is the largest on each side
+    /// and the others have barely moved, and the grid's branches from t_{j+1} on are
+    /// put in the order that joins them there. Left to the chordal matching, a pole
+    /// branch that wrapped through ∞ and came down past a small real root within the
+    /// step (3-DOF u, X_w = 2, M_wdot = −2, on 0.025–0.05 s grids) was joined to it
+    /// the wrong way. Nothing changes where a follow fails.
+    fn resolve_pole_step(&mut self, dec: &Decoupler, t: &[f64], j: usize) {
+        let n = self.n;
+        let (Some(ra), Some(rb), Some(pa), Some(pb), Some(ea)) = (
+            self.roots[j],
+            self.roots[j + 1],
+            self.partials[j],
+            self.partials[j + 1],
+            self.eq[j],
+        ) else {
+            return;
+        };
+        // t_s by bisection on the sign of det O / Hadamard
+        let sign = ea.det_rel.signum();
+        let (mut a, mut b) = (t[j], t[j + 1]);
+        for _ in 0..60 {
+            let m = 0.5 * (a + b);
+            if dec.det_rel(m).signum() == sign {
+                a = m;
+            } else {
+                b = m;
+            }
+        }
+        let ts = 0.5 * (a + b);
+        let h = t[j + 1] - t[j];
+        for scale in [1e-4, 1e-3, 1e-2] {
+            let d = scale * h;
+            if ts - d <= t[j] || ts + d >= t[j + 1] {
+                return;
+            }
+            let ends = |from: (f64, Roots, Roots), to: f64| {
+                follow_fine(dec, n, from, to, RESOLVE_DEPTH)?
+                    .last()
+                    .map(|x| x.1)
+            };
+            let (Some(kl), Some(kr)) = (
+                ends((t[j], ra, rates(&pa, n)), ts - d),
+                ends((t[j + 1], rb, rates(&pb, n)), ts + d),
+            ) else {
+                continue;
+            };
+            let largest = |k: &Roots| (0..n).max_by(|&x, &y| k[x].norm().total_cmp(&k[y].norm()));
+            let (Some(p), Some(q)) = (largest(&kl), largest(&kr)) else {
+                return;
+            };
+            // the pole branches paired by fiat, the others by distance
+            let (mut kl, mut kr) = (kl, kr);
+            kl[p] = C64::new(0.0, 1e300);
+            kr[q] = kl[p];
+            let order = roots::matching(&kl, &kr, n);
+            if order[..n].iter().enumerate().any(|(i, &o)| i != o) {
+                self.permute_from(j + 1, &order);
+            }
+            return;
+        }
+    }
+
     /// Column i takes column `order[i]`'s values at samples `from..`.
     fn permute_from(&mut self, from: usize, order: &[usize; MAX_ORDER]) {
         let n = self.n;
@@ -478,6 +563,96 @@ impl Samples {
             partials: self.partials[j]?,
         })
     }
+}
+
+/// |det O / Hadamard| at a step's end below which a root may pass through ∞ in the
+/// step even without a sign change of det O (a zero it only touches: ~1e-8 at the
+/// samples next to one on a 0.05 s grid).
+const POLE_DET_REL: f64 = 1e-6;
+
+/// Two roots real at both ends of a step cannot pass each other without coalescing
+/// (they would turn complex between), nor without passing through ∞ where det O
+/// vanishes: their order is kept, the values at the step's end re-assigned among
+/// them in the order they had at its start. Where a pole is possible in the step, a
+/// root that may have wrapped through ∞ (its angle 2 atan k on the real projective
+/// line moves more than π the short way round) is left out; roots complex at either
+/// end always are. Left to the chordal matching, a pole branch that came down from
+/// +∞ to 8 and passed a small real root 0.02 away within a step (3-DOF u, X_w = 2,
+/// M_wdot = −2) was joined to it through ∞ on most grids, and the clocks differed by
+/// 5e3 between grids.
+fn keep_real_order(
+    prev: &Roots,
+    r: &mut Roots,
+    n: usize,
+    pole_possible: bool,
+) -> [usize; MAX_ORDER] {
+    use std::f64::consts::FRAC_PI_2;
+    let mut perm = [0, 1, 2, 3];
+    let mut idx = [0usize; MAX_ORDER];
+    let mut m = 0;
+    for i in 0..n {
+        let (x0, x1) = (prev[i], r[i]);
+        if x0.im != 0.0 || x1.im != 0.0 {
+            continue;
+        }
+        if pole_possible && (x1.re.atan() - x0.re.atan()).abs() > FRAC_PI_2 {
+            continue; // through ∞
+        }
+        idx[m] = i;
+        m += 1;
+    }
+    if m < 2 {
+        return perm;
+    }
+    let kept = (0..m).all(|x| {
+        (x + 1..m).all(|y| {
+            let (a, b) = (idx[x], idx[y]);
+            (prev[a].re < prev[b].re) == (r[a].re < r[b].re)
+        })
+    });
+    if kept {
+        return perm;
+    }
+    // the same branches, ordered by their values at the start and at the end
+    let mut by_start = idx;
+    by_start[..m].sort_by(|&a, &b| prev[a].re.total_cmp(&prev[b].re));
+    let mut by_end = idx;
+    by_end[..m].sort_by(|&a, &b| r[a].re.total_cmp(&r[b].re));
+    let old = *r;
+    for k in 0..m {
+        perm[by_start[k]] = by_end[k];
+        r[by_start[k]] = old[by_end[k]];
+    }
+    perm
+}
+
+/// Whether a step that holds a pole shows it plainly: the largest root at both
+/// ends is on one branch, real, and changes sign (it went through ∞). Anything else
+/// (the pole branch came down past another root within the step) is followed
+/// ([`Samples::resolve_pole_step`], ~0.05 ms, which the plain steps of the shipped
+/// cases do not pay).
+fn plain_pole_step(ra: &Roots, rb: &Roots, n: usize) -> bool {
+    let largest = |k: &Roots| (0..n).max_by(|&x, &y| k[x].norm().total_cmp(&k[y].norm()));
+    match (largest(ra), largest(rb)) {
+        (Some(p), Some(q)) => {
+            p == q && ra[p].im == 0.0 && rb[p].im == 0.0 && ra[p].re * rb[p].re < 0.0
+        }
+        _ => false,
+    }
+}
+
+/// Applies a branch permutation (new column i = old column `perm[i]`).
+fn permute(v: &Roots, perm: &[usize; MAX_ORDER], n: usize) -> Roots {
+    let mut out = *v;
+    for i in 0..n {
+        out[i] = v[perm[i]];
+    }
+    out
+}
+
+/// Whether a root may pass through ∞ between two instants with these det O / Hadamard.
+fn pole_possible(d0: f64, d1: f64) -> bool {
+    d0 * d1 <= 0.0 || d0.abs().min(d1.abs()) < POLE_DET_REL
 }
 
 /// Linear prediction from the slope, unless the step would carry a root more than a

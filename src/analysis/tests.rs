@@ -1465,3 +1465,59 @@ fn a_singular_point_with_complex_exponents_stops_the_approximations_with_a_warni
         }
     }
 }
+
+/// 3-DOF u with X_w = 2 ft/s per ft/s and M_wdot = −2 − 0.002 V: after the
+/// singular point at t = 1.2257 s the pole branch comes down from +∞ and passes a
+/// small real root about 0.02 away within ~0.005 s; two real roots cannot pass each
+/// other, so the pole branch settles near 0 and the small root becomes the fast one
+/// (−251 at t = 30 s). Left to the chordal matching the two were joined the other way
+/// on most grids (right on 401 and 2401 samples only), and the clocks differed by 5e3
+/// between grids. Now the real roots keep their order from sample to sample where
+/// no pole can pass, and the step that holds the pole is followed from both ends to
+/// t_s ∓ δ: every grid from 401 to 4801 samples gives the same branches, and the
+/// clocks of 1201 and 4801 samples agree to 1e-6 relative (measured 1.8e-7: the
+/// near-miss is 0.1 of a 0.025 s step).
+#[test]
+fn a_pole_branch_passing_a_real_root_keeps_the_real_order_on_every_grid() {
+    let on = |samples: usize| {
+        let mut s = shipped("table1-3dof-u-mw1");
+        s.model
+            .derivatives
+            .set(Derivative::Xw, Rational::constant(2.0));
+        s.model
+            .derivatives
+            .set(Derivative::Mwdot, Rational::polynomial(vec![-2.0, -0.002]));
+        s.model.derivatives.set(
+            Derivative::Mw,
+            Rational::polynomial(vec![-0.005, 0.0, -6.666666666666667e-07]),
+        );
+        s.time = TimeGrid {
+            start: 0.5,
+            end: 30.0,
+            samples,
+        };
+        s.initial = InitialCondition::Output(vec![-1.0, 1.0, 0.0, 0.0]);
+        solve(&s).expect("solves")
+    };
+    let fast_column = |sol: &Solution| -> usize {
+        let last = sol
+            .roots
+            .last()
+            .and_then(|r| r.as_ref())
+            .expect("roots at the end");
+        (0..sol.order)
+            .min_by(|&a, &b| last[a].re.total_cmp(&last[b].re))
+            .expect("a root")
+    };
+    let fine = on(4801);
+    assert_eq!(fine.singular_points.len(), 1, "{:?}", fine.singular_points);
+    let pole = fine.singular_points[0].branch;
+    // the fast root at the end is not the pole branch
+    assert_ne!(fast_column(&fine), pole);
+    for samples in [401, 601, 801, 1201, 1601, 2401] {
+        let sol = on(samples);
+        assert_eq!(fast_column(&sol), fast_column(&fine), "{samples} samples");
+    }
+    let (e, t) = clock_disagreement(&on(1201), &fine);
+    assert!(e <= 1e-6, "clocks differ by {e:.2e} at t = {t}");
+}
