@@ -676,15 +676,29 @@ fn adaptive_interval(dec: &Decoupler, s: &Samples, t: &[f64], j: usize) -> Optio
     let Some([dk, da, _]) = adaptive_sums(dec, Param::Time, None, &a, &b, n) else {
         return gl_interval(dec, s, t, j, None, &GAUSS5);
     };
+    Some(deltas(n, |i| (dk[i], da[i], None)))
+}
+
+/// Per branch (Δτ, Δ ln A, Δ ln γ) from `f`, each `None` where not finite.
+fn deltas(n: usize, f: impl Fn(usize) -> (C64, C64, Option<C64>)) -> Deltas {
+    let fin = |z: C64| Some(z).filter(|z| finite(*z));
     let mut out: Deltas = [(None, None, None); MAX_ORDER];
-    for i in 0..n {
-        out[i] = (
-            Some(dk[i]).filter(|z| finite(*z)),
-            Some(da[i]).filter(|z| finite(*z)),
-            None,
-        );
+    for (i, o) in out.iter_mut().enumerate().take(n) {
+        let (k, a, g) = f(i);
+        *o = (fin(k), fin(a), g.and_then(fin));
     }
-    Some(out)
+    out
+}
+
+/// The pole parts of a singular point's residues integrated exactly over [ta, tb]:
+/// ρ (ln|tb − t_s| − ln|ta − t_s|), and −iπρ on the interval whose end is past t_s
+/// (export.md's t + i0), for k and for d ln A/dt of branch i.
+fn pole_terms(sp: &SingularEvent, ta: f64, tb: f64, i: usize) -> (C64, C64) {
+    let ts = sp.point.t;
+    let log = ln_abs_or_zero(tb - ts) - ln_abs_or_zero(ta - ts);
+    let cross = if ta <= ts && ts < tb { 1.0 } else { 0.0 };
+    let term = |rho: f64| C64::new(rho * log, -PI * rho * cross);
+    (term(sp.res_k[i]), term(sp.res_lna[i]))
 }
 
 /// The state of one [`adaptive_sums`]: what is integrated, where the sums go and
@@ -897,24 +911,12 @@ fn gl_interval(
             acc_a[i] += wh * ga;
         }
     }
-    let mut out: Deltas = [(None, None, None); MAX_ORDER];
-    for i in 0..n {
-        let (mut dk, mut da) = (acc_k[i], acc_a[i]);
-        if let Some(sp) = sing {
-            let ts = sp.point.t;
-            let log = ln_abs_or_zero(tb - ts) - ln_abs_or_zero(ta - ts);
-            // the turn −iπρ belongs to the interval whose end is past t_s
-            let cross = if ta <= ts && ts < tb { 1.0 } else { 0.0 };
-            dk += C64::new(sp.res_k[i] * log, -PI * sp.res_k[i] * cross);
-            da += C64::new(sp.res_lna[i] * log, -PI * sp.res_lna[i] * cross);
-        }
-        out[i] = (
-            Some(dk).filter(|z| finite(*z)),
-            Some(da).filter(|z| finite(*z)),
-            None,
-        );
-    }
-    Some(out)
+    Some(deltas(n, |i| {
+        let (pk, pa) = sing.map_or((C64::new(0.0, 0.0), C64::new(0.0, 0.0)), |sp| {
+            pole_terms(sp, ta, tb, i)
+        });
+        (acc_k[i] + pk, acc_a[i] + pa, None)
+    }))
 }
 
 /// The most transition points one grid interval is split at (more fall back to the
@@ -1099,12 +1101,7 @@ fn sigma_interval(
             }
         }
     }
-    let mut out: Deltas = [(None, None, None); MAX_ORDER];
-    for i in 0..n {
-        let f = |z: C64| Some(z).filter(|z| finite(*z));
-        out[i] = (f(acc[i][0]), f(acc[i][1]), f(acc[i][2]));
-    }
-    Some(out)
+    Some(deltas(n, |i| (acc[i][0], acc[i][1], Some(acc[i][2]))))
 }
 
 /// How close (in steps) to a window's interval a zero of a pair's (k_a − k_b)²
@@ -1232,12 +1229,7 @@ fn sigma_adaptive(
         n,
     );
     let [dk, da, dg] = adaptive_sums(dec, param, None, &a, &b, n)?;
-    let mut out: Deltas = [(None, None, None); MAX_ORDER];
-    for i in 0..n {
-        let f = |z: C64| Some(z).filter(|z| finite(*z));
-        out[i] = (f(dk[i]), f(da[i]), f(dg[i]));
-    }
-    Some(out)
+    Some(deltas(n, |i| (dk[i], da[i], Some(dg[i]))))
 }
 
 /// (Δτ, Δ ln A) over a singular point's window interval [t_j, t_{j+1}] that does not
@@ -1262,17 +1254,10 @@ fn singular_adaptive(
     let a = Knot::new(Param::Time, ta, s.roots[j]?, &s.partials[j]?, n);
     let b = Knot::new(Param::Time, tb, s.roots[j + 1]?, &s.partials[j + 1]?, n);
     let [dk, da, _] = adaptive_sums(dec, Param::Time, Some(sp), &a, &b, n)?;
-    let log = ((tb - ts) / (ta - ts)).abs().ln();
-    let mut out: Deltas = [(None, None, None); MAX_ORDER];
-    for i in 0..n {
-        let f = |z: C64| Some(z).filter(|z| finite(*z));
-        out[i] = (
-            f(dk[i] + sp.res_k[i] * log),
-            f(da[i] + sp.res_lna[i] * log),
-            None,
-        );
-    }
-    Some(out)
+    Some(deltas(n, |i| {
+        let (pk, pa) = pole_terms(sp, ta, tb, i);
+        (dk[i] + pk, da[i] + pa, None)
+    }))
 }
 
 #[cfg(test)]

@@ -514,8 +514,7 @@ impl Samples {
             ) else {
                 continue;
             };
-            let largest = |k: &Roots| (0..n).max_by(|&x, &y| k[x].norm().total_cmp(&k[y].norm()));
-            let (Some(p), Some(q)) = (largest(&kl), largest(&kr)) else {
+            let (Some(p), Some(q)) = (largest(&kl, n), largest(&kr, n)) else {
                 return;
             };
             // the pole branches paired by fiat, the others by distance
@@ -632,13 +631,17 @@ fn keep_real_order(
 /// ([`Samples::resolve_pole_step`], ~0.05 ms, which the plain steps of the shipped
 /// cases do not pay).
 fn plain_pole_step(ra: &Roots, rb: &Roots, n: usize) -> bool {
-    let largest = |k: &Roots| (0..n).max_by(|&x, &y| k[x].norm().total_cmp(&k[y].norm()));
-    match (largest(ra), largest(rb)) {
+    match (largest(ra, n), largest(rb, n)) {
         (Some(p), Some(q)) => {
             p == q && ra[p].im == 0.0 && rb[p].im == 0.0 && ra[p].re * rb[p].re < 0.0
         }
         _ => false,
     }
+}
+
+/// The branch with the largest |k| (the pole branch next to a singular point).
+fn largest(k: &Roots, n: usize) -> Option<usize> {
+    (0..n).max_by(|&x, &y| k[x].norm().total_cmp(&k[y].norm()))
 }
 
 /// Applies a branch permutation (new column i = old column `perm[i]`).
