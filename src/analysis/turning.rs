@@ -50,7 +50,7 @@ use super::decouple::{Decoupler, MAX_ORDER};
 use super::events::Events;
 use super::quadrature::{GAUSS_LEGENDRE_4, GAUSS_LEGENDRE_8};
 use super::roots::{self, Roots};
-use super::samples::{Samples, point_at};
+use super::samples::{Samples, point_at, rates};
 use super::solution::ComplexTurningPoint;
 use crate::model::VelocityLaw;
 use num_complex::Complex64 as C64;
@@ -314,30 +314,71 @@ fn newton_avoiding(dec: &Decoupler, t0: C64, known: &[C64]) -> Newton {
 /// converging to it (see [`newton_avoiding`]).
 const KNOWN_STEP: f64 = 0.05;
 
-/// All roots of F(·, t) at complex t, matched to `pred`: Newton from each prediction
-/// where that is safe, else Aberth ([`roots::solve_matched_complex`]; Newton is about
-/// a fifth of Aberth's work, which turns its seeds off their positions).
-pub fn roots_at(dec: &Decoupler, t: C64, pred: &Roots) -> Option<Roots> {
+/// Roots on a branch with their rates dk/dt: the rates predict the next point.
+type Followed = (Roots, Roots);
+
+/// The roots at complex t matched to the predictions `pred`, with their rates
+/// dk/dt = −F_t/F_k.
+pub fn roots_at(dec: &Decoupler, t: C64, pred: &Roots) -> Option<Followed> {
     let eq = dec.at::<C64>(t).ok()?;
-    roots::solve_matched_complex(&eq.a, eq.n, pred)
+    let r = roots::solve_matched_complex(&eq.a, eq.n, pred)?;
+    Some((r, complex_rates(&eq.a, &eq.da, eq.n, &r)))
+}
+
+/// dk_i/dt = −F_t/F_k at the roots of the monic F with complex coefficients `a` and
+/// t-derivatives `da` (zero where F_k vanishes or the quotient is not finite: the
+/// prediction is then the point itself).
+fn complex_rates(a: &[C64], da: &[C64], n: usize, r: &Roots) -> Roots {
+    let mut dk = [C64::new(0.0, 0.0); MAX_ORDER];
+    for i in 0..n {
+        let k = r[i];
+        // Horner for F_k = n k^{n−1} + Σ j a_j k^{j−1} and F_t = Σ a_j' k^j
+        let (mut fk, mut ft) = (C64::new(n as f64, 0.0), da[n - 1]);
+        for j in (1..n).rev() {
+            fk = fk * k + j as f64 * a[j];
+            ft = ft * k + da[j - 1];
+        }
+        let q = -ft / fk;
+        if q.re.is_finite() && q.im.is_finite() {
+            dk[i] = q;
+        }
+    }
+    dk
 }
 
 /// The roots followed from `from` (at t0) to t1 along the segment, sub-stepping where
-/// a root would move more than a third of the way to its nearest neighbour.
-fn follow(dec: &Decoupler, n: usize, t0: C64, from: &Roots, t1: C64, depth: u32) -> Option<Roots> {
-    let r = roots_at(dec, t1, from)?;
+/// a root would move more than a third of the way to its nearest neighbour. Newton
+/// starts from the tangent k + (t1 − t0) dk/dt: from the point itself it took ~5
+/// iterations a root between the nodes of η's interpolation.
+fn follow(
+    dec: &Decoupler,
+    n: usize,
+    t0: C64,
+    from: &Followed,
+    t1: C64,
+    depth: u32,
+) -> Option<Followed> {
+    let (k0, dk0) = from;
+    let mut pred = *k0;
+    for i in 0..n {
+        let p = k0[i] + dk0[i] * (t1 - t0);
+        if p.re.is_finite() && p.im.is_finite() {
+            pred[i] = p;
+        }
+    }
+    let r = roots_at(dec, t1, &pred)?;
     let mut ok = true;
     for i in 0..n {
         let mut sep = f64::INFINITY;
         for j in 0..n {
             if j != i {
-                sep = sep.min(roots::abs(from[i] - from[j]));
+                sep = sep.min(roots::abs(k0[i] - k0[j]));
             }
         }
         // a root repeated exactly (k = 0 twice, with derivatives zeroed) has no
         // neighbour distance to measure against: bisecting for it only multiplied
         // the solves, 2^depth of them
-        if sep > 1e-12 * (1.0 + roots::abs(from[i])) && roots::abs(r[i] - from[i]) > sep / 3.0 {
+        if sep > 1e-12 * (1.0 + roots::abs(k0[i])) && roots::abs(r.0[i] - k0[i]) > sep / 3.0 {
             ok = false;
         }
     }
@@ -349,8 +390,8 @@ fn follow(dec: &Decoupler, n: usize, t0: C64, from: &Roots, t1: C64, depth: u32)
     follow(dec, n, mid, &rm, t1, depth - 1)
 }
 
-/// Roots on the real axis at x, in the grid's branch order.
-fn real_roots_at(dec: &Decoupler, s: &Samples, t: &[f64], x: f64) -> Option<Roots> {
+/// Roots on the real axis at x, in the grid's branch order, with their rates.
+fn real_roots_at(dec: &Decoupler, s: &Samples, t: &[f64], x: f64) -> Option<Followed> {
     let len = t.len();
     if len == 0 {
         return None;
@@ -359,9 +400,9 @@ fn real_roots_at(dec: &Decoupler, s: &Samples, t: &[f64], x: f64) -> Option<Root
     let j = (((x - t[0]) / h).round().max(0.0) as usize).min(len - 1);
     let pred = s.roots[j]?;
     if (x - t[j]).abs() < 1e-12 {
-        return Some(pred);
+        return Some((pred, rates(s.partials[j].as_ref()?, s.n)));
     }
-    point_at(dec, x, &pred).map(|p| p.roots)
+    point_at(dec, x, &pred).map(|p| (p.roots, rates(&p.partials, s.n)))
 }
 
 /// The most root solves of one [`Path`] (each also scans the points before it). A
@@ -378,7 +419,7 @@ struct Path<'d, 'm> {
     n: usize,
     x: f64,
     y: f64,
-    pts: Vec<(f64, Roots, C64)>,
+    pts: Vec<(f64, Followed, C64)>,
 }
 
 impl Path<'_, '_> {
@@ -388,7 +429,7 @@ impl Path<'_, '_> {
 
     /// The roots at σ, followed from the nearest σ already evaluated (so the labels
     /// stay those of the real axis), and that point's oriented difference.
-    fn roots(&self, sig: f64) -> Option<(Roots, C64)> {
+    fn roots(&self, sig: f64) -> Option<(Followed, C64)> {
         let &(s0, r0, d0) = self
             .pts
             .iter()
@@ -404,7 +445,7 @@ impl Path<'_, '_> {
             return None;
         }
         let (r, q_near) = self.roots(sig)?;
-        let mut d = r[a] - r[b];
+        let mut d = r.0[a] - r.0[b];
         let q = d / sig;
         if (q - q_near).norm() > (q + q_near).norm() {
             d = -d;
@@ -487,7 +528,7 @@ pub fn strength(
     }
     let mut prev_t = C64::new(x, 0.0);
     let mut prev = r0;
-    let mut along: Vec<Roots> = Vec::with_capacity(nodes.len());
+    let mut along: Vec<Followed> = Vec::with_capacity(nodes.len());
     for &(sig, _) in &nodes {
         let tt = path.at(sig);
         let r = follow(dec, n, prev_t, &prev, tt, 12)?;
@@ -497,15 +538,15 @@ pub fn strength(
     }
     // at t* itself: the closest pair names the branches
     let eq_star = dec.at::<C64>(tstar).ok()?;
-    let rstar = roots::solve_matched_complex(&eq_star.a, n, &prev)?;
+    let rstar = roots::solve_matched_complex(&eq_star.a, n, &prev.0)?;
     let (a, b) = closest_pair(&rstar, n);
     let kstar = roots::polish_double_root(&eq_star.a, n, 0.5 * (rstar[a] + rstar[b]))?;
     // the oriented differences along the first pass, from the real axis down
-    path.pts[0].2 = r0[a] - r0[b];
-    let mut q_prev = (r0[a] - r0[b]) / smax;
+    path.pts[0].2 = r0.0[a] - r0.0[b];
+    let mut q_prev = (r0.0[a] - r0.0[b]) / smax;
     let mut sums = vec![C64::new(0.0, 0.0); panels];
     for (m, (r, &(sig, w))) in along.iter().zip(&nodes).enumerate() {
-        let mut d = r[a] - r[b];
+        let mut d = r.0[a] - r.0[b];
         let q = d / sig;
         if (q - q_prev).norm() > (q + q_prev).norm() {
             d = -d;
@@ -711,16 +752,16 @@ fn strength_smooth(
     let u_of =
         |m: usize, j: usize| 0.5 * y * (1.0 + (j as f64 * std::f64::consts::PI / m as f64).cos());
     // roots at the Lobatto nodes j = 0 (t*) … m (real axis); [0] unused until known
-    let mut rs: Vec<Roots> = Vec::new();
+    let mut followed: Vec<Followed> = Vec::new();
     let mut m = CHEB_N;
     while m <= CHEB_MAX {
-        let mut next: Vec<Roots> = vec![r0; m + 1];
+        let mut next: Vec<Followed> = vec![r0; m + 1];
         let mut prev_t = C64::new(x, 0.0);
         let mut prev = r0;
         for j in (1..m).rev() {
             let tt = C64::new(x, u_of(m, j));
-            let r = if !rs.is_empty() && j % 2 == 0 {
-                rs[j / 2]
+            let r = if !followed.is_empty() && j % 2 == 0 {
+                followed[j / 2]
             } else {
                 follow(dec, n, prev_t, &prev, tt, 12)?
             };
@@ -728,7 +769,8 @@ fn strength_smooth(
             prev = r;
             prev_t = tt;
         }
-        rs = next;
+        followed = next;
+        let mut rs: Vec<Roots> = followed.iter().map(|f| f.0).collect();
         // at t* itself: the closest pair names the branches, and the double root is
         // polished from its mean at the node next to t* (y π²/4m² from it; the mean of
         // the pair is analytic there, so it is off by ~that times dk/dt). Aberth at t*
