@@ -343,6 +343,19 @@ pub fn integrate(dec: &Decoupler, s: &Samples, ev: &Events, t: &[f64]) -> Integr
     for j in 0..len.saturating_sub(1) {
         // per interval: where windows overlap, the nearer event's
         let window = ev.window_of(j, t);
+        // ln γ is carried only inside a transition's window: a window whose last
+        // intervals were the nearer singular point's (which carries ln A) had left
+        // its pair's ln γ behind, and the next window of the same pair took it up
+        // (a 0.15 s grid of the 3-DOF θ case: that pair's amplitudes came out
+        // −1.56 and −0.13 times a finer grid's from 1.5 s before t_c = 18.52 on)
+        if ln_g.iter().any(Option::is_some) {
+            let carried = pairs_in_windows(ev, j);
+            for i in 0..n {
+                if !carried[i] {
+                    ln_g[i] = None;
+                }
+            }
+        }
         if j + 2 < len {
             ring[(j + 2) & 3] = grid_row(s, j + 2);
         }
@@ -370,10 +383,18 @@ pub fn integrate(dec: &Decoupler, s: &Samples, ev: &Events, t: &[f64]) -> Integr
                     }
                 }
                 let rule = rule_for(t[j], t[j + 1], tr.point.t, h);
-                let d = near_coalescence(s, &ring, ev, t, j, None)
-                    .then(|| sigma_adaptive(dec, s, t, j, tr))
-                    .flatten()
-                    .or_else(|| sigma_interval(dec, s, ev, t, j, tr, rule));
+                let inside = |x: f64| t[j] < x && x < t[j + 1];
+                let shared = ev
+                    .singulars
+                    .iter()
+                    .find(|sp| inside(tr.point.t) && inside(sp.point.t));
+                let d = match shared {
+                    Some(sp) => shared_interval(dec, s, t, j, tr, sp),
+                    None => near_coalescence(s, &ring, ev, t, j, None)
+                        .then(|| sigma_adaptive(dec, s, t, j, tr))
+                        .flatten()
+                        .or_else(|| sigma_interval(dec, s, ev, t, j, tr, rule)),
+                };
                 for i in 0..n {
                     let (dk, da, dg) = d.map(|d| d[i]).unwrap_or((None, None, None));
                     tau[i] = tau[i].zip(dk).map(|(x, y)| x + y);
@@ -1102,6 +1123,91 @@ fn sigma_interval(
         }
     }
     Some(deltas(n, |i| (acc[i][0], acc[i][1], Some(acc[i][2]))))
+}
+
+/// (Δτ, Δ ln A, Δ ln γ) over a grid interval that holds both a transition point t_c
+/// and a singular point t_s (a step wider than their distance): cut half-way
+/// between them at t_m, the part with t_c integrated in σ about it (two pieces, t_c
+/// at an end of each), the part with t_s in t (cut at t_s, as [`gl_interval`] does),
+/// all on the integrands less their pole parts at t_s, which are added back
+/// integrated exactly. (The transition's own rule had integrated the pole branch's
+/// k ~ ρ/(t − t_s) in σ: on a 2 s grid of the 3-DOF θ case with t_c = 3.15 and
+/// t_s = 4.23 in one step its clock came out 1.8 − 3.1i off a fine grid's.) d ln γ/dt
+/// has the residue of d ln A/dt plus half that of d ln F_k/dt (ln γ = ln A + ½ Ln F_k).
+/// The roots at t_m are solved from the path the step was followed on
+/// ([`Samples::resolved`]); `None` where that or a node fails.
+fn shared_interval(
+    dec: &Decoupler,
+    s: &Samples,
+    t: &[f64],
+    j: usize,
+    tr: &Transition,
+    sp: &SingularEvent,
+) -> Option<Deltas> {
+    let n = s.n;
+    let (ta, tb) = (t[j], t[j + 1]);
+    let (tc, ts) = (tr.point.t, sp.point.t);
+    let (ra, rb) = (s.roots[j]?, s.roots[j + 1]?);
+    let tm = 0.5 * (tc + ts);
+    let path = &s.resolved.iter().find(|r| r.j == j)?.path;
+    let pred = path
+        .iter()
+        .min_by(|x, y| (x.0 - tm).abs().total_cmp(&(y.0 - tm).abs()))?
+        .1;
+    let km = point_at(dec, tm, &pred)?.roots;
+    let res_g = |i: usize| sp.res_lna[i] + 0.5 * sp.res_lnfk[i];
+    let mut acc = [[C64::new(0.0, 0.0); 3]; MAX_ORDER];
+    let mut add = |jac: f64, tn: f64, p: &Point| {
+        let r = 1.0 / (tn - ts);
+        for i in 0..n {
+            let q = &p.partials[i];
+            acc[i][0] += jac * (p.roots[i] - sp.res_k[i] * r);
+            acc[i][1] += jac * (g_amp_of(q) - sp.res_lna[i] * r);
+            acc[i][2] += jac * (g_gamma_of(q) - res_g(i) * r);
+        }
+    };
+    let ((pc, kpc), (qc, kqc), (ps, kps), (qs, kqs)) = if tc < ts {
+        ((ta, ra), (tm, km), (tm, km), (tb, rb))
+    } else {
+        ((tm, km), (tb, rb), (ta, ra), (tm, km))
+    };
+    // the part with t_c: in σ, t = t_c ± σ², from each end to t_c
+    for (end, kend) in [(pc, kpc), (qc, kqc)] {
+        let side = if end >= tc { 1.0 } else { -1.0 };
+        let se = (end - tc).abs().sqrt();
+        for (x, &w) in GAUSS5.x.iter().zip(GAUSS5.w) {
+            let sig = se * x;
+            let tn = tc + side * sig * sig;
+            let mut pred = tr.roots_at;
+            for i in 0..n {
+                pred[i] = tr.roots_at[i] + (kend[i] - tr.roots_at[i]) * x;
+            }
+            // dt = 2 side σ dσ: forward in t on either side, the weight is 2σ dσ
+            add(w * se * 2.0 * sig, tn, &point_at(dec, tn, &pred)?);
+        }
+    }
+    // the part with t_s: in t, cut at t_s, the pole branch predicted ~ 1/(t − t_s)
+    // from the end on its side
+    let pole = sp.point.branch;
+    for (lo, hi) in [(ps, ts), (ts, qs)] {
+        for (x, &w) in GAUSS5.x.iter().zip(GAUSS5.w) {
+            let tn = lo + (hi - lo) * x;
+            let u = (tn - ps) / (qs - ps);
+            let mut pred = kps;
+            for i in 0..n {
+                pred[i] = kps[i] + (kqs[i] - kps[i]) * u;
+            }
+            let (te, ke) = if tn < ts { (ps, kps) } else { (qs, kqs) };
+            pred[pole] = ke[pole] * ((te - ts) / (tn - ts));
+            add(w * (hi - lo), tn, &point_at(dec, tn, &pred)?);
+        }
+    }
+    Some(deltas(n, |i| {
+        let (pk, pa) = pole_terms(sp, ta, tb, i);
+        let log = ln_abs_or_zero(tb - ts) - ln_abs_or_zero(ta - ts);
+        let pg = C64::new(res_g(i) * log, -PI * res_g(i));
+        (acc[i][0] + pk, acc[i][1] + pa, Some(acc[i][2] + pg))
+    }))
 }
 
 /// How close (in steps) to a window's interval a zero of a pair's (k_a − k_b)²

@@ -188,11 +188,12 @@ pub fn find(dec: &Decoupler, s: &Samples, t: &[f64]) -> Events {
             j += 1;
             continue;
         };
-        if sing_times.iter().any(|&x| x >= t[j] && x <= t[j + 1]) {
+        let resolved = s.resolved.iter().find(|r| r.j == j);
+        if resolved.is_none() && sing_times.iter().any(|&x| x >= t[j] && x <= t[j + 1]) {
             j += 1;
             continue;
         }
-        if let Some(res) = s.resolved.iter().find(|r| r.j == j) {
+        if let Some(res) = resolved {
             // two transition points or more in the step: each on its part of the path
             let first = trans.len();
             let mut from = (t[j], ra);

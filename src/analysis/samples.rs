@@ -399,9 +399,11 @@ impl Samples {
                 &self.roots[j],
                 &self.roots[j + 1],
             ) && ea.det_rel * eb.det_rel < 0.0
-                && !plain_pole_step(ra, rb, n)
+                && (!plain_pole_step(ra, rb, n) || realness_step(ra, rb, n) != RealnessStep::Same)
+                && self.resolve_pole_step(dec, t, j)
             {
-                self.resolve_pole_step(dec, t, j);
+                // (the transition points on its path, if any, are oriented there)
+                continue;
             }
             let (Some(ra), Some(rb)) = (self.roots[j], self.roots[j + 1]) else {
                 continue;
@@ -473,8 +475,16 @@ impl Samples {
     /// put in the order that joins them there. Left to the chordal matching, a pole
     /// branch that wrapped through ∞ and came down past a small real root within the
     /// step (3-DOF u, X_w = 2, M_wdot = −2, on 0.025–0.05 s grids) was joined to it
-    /// the wrong way. Nothing changes where a follow fails.
-    fn resolve_pole_step(&mut self, dec: &Decoupler, t: &[f64], j: usize) {
+    /// the wrong way.
+    ///
+    /// A transition point on either side of t_s in the same step is oriented on the
+    /// followed path, as [`Self::resolve_step`] does, and the path is kept
+    /// ([`Resolved`]) for the events to locate it. Read off the step's ends, the rule
+    /// had compared the pair's real roots after the pole branch had wrapped through
+    /// ∞ (a 2 s grid of the 3-DOF θ case, t_c = 3.15 and t_s = 4.23 in one step: two
+    /// branches swapped from there on, and the transition point was not reported).
+    /// `false`, with nothing changed, where a follow fails or the path is unclear.
+    fn resolve_pole_step(&mut self, dec: &Decoupler, t: &[f64], j: usize) -> bool {
         let n = self.n;
         let (Some(ra), Some(rb), Some(pa), Some(pb), Some(ea)) = (
             self.roots[j],
@@ -483,7 +493,7 @@ impl Samples {
             self.partials[j + 1],
             self.eq[j],
         ) else {
-            return;
+            return false;
         };
         // t_s by bisection on the sign of det O / Hadamard
         let sign = ea.det_rel.signum();
@@ -501,32 +511,60 @@ impl Samples {
         for scale in [1e-4, 1e-3, 1e-2] {
             let d = scale * h;
             if ts - d <= t[j] || ts + d >= t[j + 1] {
-                return;
+                return false;
             }
-            let ends = |from: (f64, Roots, Roots), to: f64| {
-                follow_fine(dec, n, from, to, RESOLVE_DEPTH)?
-                    .last()
-                    .map(|x| x.1)
+            let path = |from: (f64, Roots, Roots), to: f64| {
+                follow_fine(dec, n, from, to, RESOLVE_DEPTH)
+                    .map(|p| p.into_iter().map(|(x, r, _)| (x, r)).collect::<Vec<_>>())
             };
-            let (Some(kl), Some(kr)) = (
-                ends((t[j], ra, rates(&pa, n)), ts - d),
-                ends((t[j + 1], rb, rates(&pb, n)), ts + d),
+            let (Some(left), Some(mut right)) = (
+                path((t[j], ra, rates(&pa, n)), ts - d),
+                path((t[j + 1], rb, rates(&pb, n)), ts + d),
             ) else {
                 continue;
             };
+            // the right side forward, from t_s + δ to t_{j+1}, in t_{j+1}'s labels
+            right.reverse();
+            right.push((t[j + 1], rb));
+            let Some(&(_, kr)) = right.first() else {
+                return false;
+            };
+            // the left side from t_j, each transition on it oriented
+            let mut transitions = 0;
+            let Some((mut path, kl, _)) =
+                orient_along(ra, &left, [0, 1, 2, 3], n, &mut transitions)
+            else {
+                return false;
+            };
             let (Some(p), Some(q)) = (largest(&kl, n), largest(&kr, n)) else {
-                return;
+                return false;
             };
             // the pole branches paired by fiat, the others by distance
-            let (mut kl, mut kr) = (kl, kr);
-            kl[p] = C64::new(0.0, 1e300);
-            kr[q] = kl[p];
-            let order = roots::matching(&kl, &kr, n);
-            if order[..n].iter().enumerate().any(|(i, &o)| i != o) {
-                self.permute_from(j + 1, &order);
+            let (mut kl_fiat, mut kr_fiat) = (kl, kr);
+            kl_fiat[p] = C64::new(0.0, 1e300);
+            kr_fiat[q] = kl_fiat[p];
+            let order = roots::matching(&kl_fiat, &kr_fiat, n);
+            // the right side in the joined order, its transitions oriented too; the
+            // first point across t_s must show the same realness (only the pole branch
+            // has moved far), which is no transition
+            let across = permute(&kr, &order, n);
+            if realness_step(&kl, &across, n) != RealnessStep::Same {
+                return false;
             }
-            return;
+            let Some((rest, _, total)) = orient_along(kl, &right, order, n, &mut transitions)
+            else {
+                return false;
+            };
+            if total[..n].iter().enumerate().any(|(i, &o)| i != o) {
+                self.permute_from(j + 1, &total);
+            }
+            path.extend(rest);
+            if transitions > 0 {
+                self.resolved.push(Resolved { j, path });
+            }
+            return true;
         }
+        false
     }
 
     /// Column i takes column `order[i]`'s values at samples `from..`.
@@ -638,6 +676,45 @@ fn plain_pole_step(ra: &Roots, rb: &Roots, n: usize) -> bool {
         _ => false,
     }
 }
+
+/// The points of `path` (after `start`, in the labels of their follow) in the order
+/// `order` (new column i = the follow's column order[i]) with the orientation rule
+/// of [`Samples::orient_transitions`] applied at each transition on it, counted in
+/// `transitions`: the oriented path and its last roots. The comparison for the
+/// first point is with `start`, which is already oriented. Returns the oriented
+/// path, its last roots and the order they are in. `None` where a step of the path
+/// holds more than one transition.
+fn orient_along(
+    start: Roots,
+    path: &[(f64, Roots)],
+    mut order: [usize; MAX_ORDER],
+    n: usize,
+    transitions: &mut usize,
+) -> Option<OrientedPath> {
+    let mut out = Vec::with_capacity(path.len());
+    let mut prev = start;
+    for &(x, r) in path {
+        let mut cur = permute(&r, &order, n);
+        match realness_step(&prev, &cur, n) {
+            RealnessStep::Same => {}
+            RealnessStep::Single(a, b) => {
+                *transitions += 1;
+                if breaks_orientation(&prev, &cur, (a, b)) {
+                    order.swap(a, b);
+                    cur = permute(&r, &order, n);
+                }
+            }
+            RealnessStep::Unclear => return None,
+        }
+        out.push((x, cur));
+        prev = cur;
+    }
+    Some((out, prev, order))
+}
+
+/// A path oriented by [`orient_along`]: its points, its last roots, and the order
+/// of its follow they are in.
+type OrientedPath = (Vec<(f64, Roots)>, Roots, [usize; MAX_ORDER]);
 
 /// The branch with the largest |k| (the pole branch next to a singular point).
 fn largest(k: &Roots, n: usize) -> Option<usize> {

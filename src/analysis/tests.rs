@@ -914,12 +914,34 @@ fn mw1_on(start: f64, end: f64, samples: usize) -> Solution {
 /// (the fine grid has m× the steps on the same window, so sample j is its sample
 /// mj), and where.
 fn clock_disagreement(coarse: &Solution, fine: &Solution) -> (f64, f64) {
+    grid_disagreement(coarse, fine, |s| &s.clocks, 0.0)
+}
+
+/// The largest |x_coarse − x_fine| / max(1, |x_fine|) of one per-branch quantity
+/// over the coarse grid's samples (nested grids) more than `skip` of its steps from
+/// every event of the fine grid, and where.
+fn grid_disagreement(
+    coarse: &Solution,
+    fine: &Solution,
+    rows: fn(&Solution) -> &Vec<Row<Option<num_complex::Complex64>>>,
+    skip: f64,
+) -> (f64, f64) {
     let m = (fine.len() - 1) / (coarse.len() - 1);
     assert_eq!(m * (coarse.len() - 1), fine.len() - 1, "nested grids");
+    let h = coarse.t[1] - coarse.t[0];
+    let events: Vec<f64> = fine
+        .transition_points
+        .iter()
+        .map(|p| p.t)
+        .chain(fine.singular_points.iter().map(|p| p.t))
+        .collect();
     let mut worst = (0.0f64, 0.0);
-    for (j, row) in coarse.clocks.iter().enumerate() {
+    for (j, row) in rows(coarse).iter().enumerate() {
+        if events.iter().any(|&e| (coarse.t[j] - e).abs() < skip * h) {
+            continue;
+        }
         for (c, x) in row.iter().enumerate() {
-            if let (Some(x), Some(y)) = (x, fine.clocks[m * j][c]) {
+            if let (Some(x), Some(y)) = (x, rows(fine)[m * j][c]) {
                 let e = (x - y).norm() / y.norm().max(1.0);
                 if e > worst.0 {
                     worst = (e, coarse.t[j]);
@@ -1520,4 +1542,68 @@ fn a_pole_branch_passing_a_real_root_keeps_the_real_order_on_every_grid() {
     }
     let (e, t) = clock_disagreement(&on(1201), &fine);
     assert!(e <= 1e-6, "clocks differ by {e:.2e} at t = {t}");
+}
+
+/// [`grid_disagreement`] of the amplitudes A_i, away from the events (A blows up at
+/// a transition point and has a pole or zero at a singular point).
+fn amplitude_disagreement(coarse: &Solution, fine: &Solution) -> (f64, f64) {
+    grid_disagreement(coarse, fine, |s| &s.amplitudes, 1.5)
+}
+
+/// Table 1's 3-DOF θ case on 81 and 101 samples (0.75 s, 0.6 s steps), where the
+/// windows of its transition points at 1.13 s and 3.15 s end in intervals nearer its
+/// singular point at 4.23 s. Those intervals carry ln A, not the pair's ln γ, and the
+/// ln γ of the earlier window was left standing: the window of the pair's next
+/// transition point (18.52 s) took it up 1.5 s before it, and the pair's amplitudes
+/// came out −1.6 and −0.13 times a finer grid's from there on (agreement 3.0 and
+/// 8.4). ln γ now lives only inside a window of its pair: the grids agree to 1e-3
+/// (measured 6e-5 and 1.4e-5, the coarse grids' own error).
+#[test]
+fn a_pairs_ln_gamma_lives_only_inside_its_transition_windows() {
+    let on = |samples: usize| {
+        let mut s = shipped("table1-3dof-theta-mw1");
+        s.time.samples = samples;
+        solve(&s).expect("solves")
+    };
+    let fine = on(401);
+    for samples in [81, 101] {
+        let (e, t) = amplitude_disagreement(&on(samples), &fine);
+        assert!(
+            e <= 1e-3,
+            "{samples} samples: amplitudes differ by {e:.2e} at t = {t}"
+        );
+    }
+}
+
+/// The same case from t = 0.5 s on 31 samples (1.98 s steps): the transition point
+/// t_c = 3.1454 s and the singular point t_s = 4.2283 s share the step
+/// [2.48, 4.47]. Read off the step's ends, the pair's orientation had compared the
+/// real roots after the pole branch had wrapped through ∞ (two branches swapped from
+/// there on: clocks 1.5 off a fine grid's) and t_c was not reported. The step is now
+/// followed from both ends to t_s ∓ δ, t_c oriented and found on that path (to 1e-6 s
+/// of a 0.1 s grid's), and the interval's clocks integrated in two parts, in σ about
+/// t_c and in t about t_s, with the pole parts taken out: the clocks agree with a 20×
+/// finer grid to 1e-4 (measured 3.3e-6; coarse-grid error) and the amplitudes to
+/// 1e-2 (measured 2.8e-3).
+#[test]
+fn a_transition_point_in_a_singular_points_grid_step_is_found_and_integrated() {
+    let on = |samples: usize| {
+        let mut s = shipped("table1-3dof-theta-mw1");
+        s.time = TimeGrid {
+            start: 0.5,
+            end: 60.0,
+            samples,
+        };
+        s.initial = InitialCondition::State([0.0, -0.5, 0.01, 0.01]);
+        solve(&s).expect("solves")
+    };
+    let (coarse, fine) = (on(31), on(601));
+    let truth: Vec<f64> = fine.transition_points.iter().map(|p| p.t).collect();
+    assert_eq!(truth.len(), 3, "fine grid: {truth:?}");
+    assert_transitions_found(&coarse, &truth);
+    assert_eq!(coarse.transition_points.len(), 3);
+    let (e, t) = clock_disagreement(&coarse, &fine);
+    assert!(e <= 1e-4, "clocks differ by {e:.2e} at t = {t}");
+    let (e, t) = amplitude_disagreement(&coarse, &fine);
+    assert!(e <= 1e-2, "amplitudes differ by {e:.2e} at t = {t}");
 }
