@@ -195,9 +195,48 @@ fn atanh_small(x: f64) -> f64 {
 /// continued argument drifts ~1e-14 over the grid from the principal-value route).
 /// Else (the first sample, a large turn, a singular point crossed) the principal
 /// argument is moved to the branch nearest the continuation.
-fn unwrap_ln_fk(s: &Samples, ev: &Events, t: &[f64]) -> Vec<Row> {
+///
+/// A step that was followed on finer steps ([`Samples::resolved`]: it holds a
+/// transition point) is unwrapped through F_k at the followed points: there F_k of
+/// the pair passes through 0, its argument turns by ±π/2 at t_c, and whatever else
+/// moves fast in the step adds to that. Read off the step's ends alone, the turn
+/// went to the wrong branch on a 0.3 s grid (a complex pair that had just passed a
+/// third root landed on the real axis 0.05 s before the step's end): the amplitude of
+/// one branch changed sign from there on against finer grids.
+/// F_k of every branch at the inner points of a followed step, in order.
+type FollowedFk = Vec<(f64, [C64; MAX_ORDER])>;
+
+fn unwrap_ln_fk(dec: &Decoupler, s: &Samples, ev: &Events, t: &[f64]) -> Vec<Row> {
     let n = s.n;
     let mut out: Vec<Row> = vec![[None; MAX_ORDER]; t.len()];
+    // per followed step (ending at sample j + 1): F_k at its inner points, in order
+    let inner: Vec<(usize, FollowedFk)> = s
+        .resolved
+        .iter()
+        .map(|r| {
+            let pts = r.path[..r.path.len().saturating_sub(1)]
+                .iter()
+                .filter_map(|(x, k)| {
+                    let eq = dec.at(*x).ok()?;
+                    let mut fk = [C64::new(0.0, 0.0); MAX_ORDER];
+                    for i in 0..n {
+                        fk[i] = roots::partials(&eq.a, &eq.da, n, k[i]).fk;
+                    }
+                    Some((*x, fk))
+                })
+                .collect();
+            (r.j + 1, pts)
+        })
+        .collect();
+    let crossed_turn = |tp: f64, tj: f64, i: usize| -> Option<f64> {
+        let mut turn = None;
+        for sp in &ev.singulars {
+            if tp < sp.point.t && sp.point.t < tj {
+                *turn.get_or_insert(0.0) -= sp.res_lnfk[i] * PI;
+            }
+        }
+        turn
+    };
     // per branch: (t, Ln F_k, F_k) at its last sample with a value
     let mut prev: [Option<(f64, C64, C64)>; MAX_ORDER] = [None; MAX_ORDER];
     for (j, row) in out.iter_mut().enumerate() {
@@ -248,23 +287,26 @@ fn unwrap_ln_fk(s: &Samples, ev: &Events, t: &[f64]) -> Vec<Row> {
             res[i] = re;
             let im = match prev[i] {
                 None => principal(i),
-                Some((tp, lp, fkp)) => {
-                    let crossed = ev
-                        .singulars
-                        .iter()
-                        .any(|sp| tp < sp.point.t && sp.point.t < t[j]);
+                Some((mut tp, mut lp, mut fkp)) => {
+                    // through the inner points of a followed step first
+                    if let Some((_, pts)) = inner.iter().find(|(end, _)| *end == j) {
+                        for &(x, fks) in pts {
+                            let fx = fks[i];
+                            if !(finite(fx) && fx.norm_sqr() > 0.0) {
+                                continue;
+                            }
+                            let target = lp.im + crossed_turn(tp, x, i).unwrap_or(0.0);
+                            let im = nearest_branch(fx.im.atan2(fx.re), target);
+                            (tp, lp, fkp) = (x, C64::new(lp.re, im), fx);
+                        }
+                    }
+                    let crossed = crossed_turn(tp, t[j], i);
                     let z = fk * fkp.conj();
-                    if !crossed && z.re > 0.0 && z.im.abs() <= SMALL_TURN * z.re {
+                    if crossed.is_none() && z.re > 0.0 && z.im.abs() <= SMALL_TURN * z.re {
                         lp.im + atan_small(z.im / z.re)
                     } else {
                         // across a singular point arg F_k turns by −mπ (along t + i0)
-                        let mut target = lp.im;
-                        for sp in &ev.singulars {
-                            if tp < sp.point.t && sp.point.t < t[j] {
-                                target -= sp.res_lnfk[i] * PI;
-                            }
-                        }
-                        nearest_branch(principal(i), target)
+                        nearest_branch(principal(i), lp.im + crossed.unwrap_or(0.0))
                     }
                 }
             };
@@ -315,7 +357,7 @@ pub fn integrate(dec: &Decoupler, s: &Samples, ev: &Events, t: &[f64]) -> Integr
     let n = s.n;
     let len = t.len();
     let none: Row = [None; MAX_ORDER];
-    let ln_fk = unwrap_ln_fk(s, ev, t);
+    let ln_fk = unwrap_ln_fk(dec, s, ev, t);
     let mut out = Integrals {
         tau: vec![none; len],
         ln_a: vec![none; len],
@@ -388,12 +430,28 @@ pub fn integrate(dec: &Decoupler, s: &Samples, ev: &Events, t: &[f64]) -> Integr
                     .singulars
                     .iter()
                     .find(|sp| inside(tr.point.t) && inside(sp.point.t));
+                // a singular point whose window holds the interval too: its pole parts
+                // are taken out (a 2 s grid of the 3-DOF θ case, t_c = 3.15 in the step
+                // before t_s = 4.23: the pole branch's clock was 2.5e-2 off)
+                let pole = ev
+                    .singulars
+                    .iter()
+                    .filter(|sp| events::holds(sp.window, j))
+                    .min_by(|a, b| {
+                        let d = |e: &SingularEvent| (e.point.t - tr.point.t).abs();
+                        d(a).total_cmp(&d(b))
+                    });
+                // an interval that holds transition points is integrated adaptively
+                // in pieces cut at each ([`sigma_pieces_adaptive`])
+                let held = ev.transitions.iter().filter(|e| inside(e.point.t)).count();
                 let d = match shared {
                     Some(sp) => shared_interval(dec, s, t, j, tr, sp),
+                    None if held > 0 => sigma_pieces_adaptive(dec, s, ev, t, j, (tr, pole))
+                        .or_else(|| sigma_interval(dec, s, ev, t, j, (tr, pole), rule)),
                     None => near_coalescence(s, &ring, ev, t, j, None)
-                        .then(|| sigma_adaptive(dec, s, t, j, tr))
+                        .then(|| sigma_adaptive(dec, s, t, j, (tr, pole)))
                         .flatten()
-                        .or_else(|| sigma_interval(dec, s, ev, t, j, tr, rule)),
+                        .or_else(|| sigma_interval(dec, s, ev, t, j, (tr, pole), rule)),
                 };
                 for i in 0..n {
                     let (dk, da, dg) = d.map(|d| d[i]).unwrap_or((None, None, None));
@@ -661,8 +719,7 @@ type PieceSums = [[C64; MAX_ORDER]; 3];
 /// of [`ADAPTIVE_BISECTIONS`] without agreement the best estimate is kept.
 fn adaptive_sums(
     dec: &Decoupler,
-    param: Param,
-    pole: Option<&SingularEvent>,
+    (param, pole, pair): (Param, Option<&SingularEvent>, Option<(usize, usize)>),
     a: &Knot,
     b: &Knot,
     n: usize,
@@ -673,6 +730,7 @@ fn adaptive_sums(
         dec,
         param,
         pole,
+        pair,
         n,
         budget: &mut budget,
         acc: &mut acc,
@@ -694,7 +752,7 @@ fn adaptive_interval(dec: &Decoupler, s: &Samples, t: &[f64], j: usize) -> Optio
     };
     let a = Knot::new(Param::Time, t[j], ra, &pa, n);
     let b = Knot::new(Param::Time, t[j + 1], rb, &pb, n);
-    let Some([dk, da, _]) = adaptive_sums(dec, Param::Time, None, &a, &b, n) else {
+    let Some([dk, da, _]) = adaptive_sums(dec, (Param::Time, None, None), &a, &b, n) else {
         return gl_interval(dec, s, t, j, None, &GAUSS5);
     };
     Some(deltas(n, |i| (dk[i], da[i], None)))
@@ -711,15 +769,11 @@ fn deltas(n: usize, f: impl Fn(usize) -> (C64, C64, Option<C64>)) -> Deltas {
     out
 }
 
-/// The pole parts of a singular point's residues integrated exactly over [ta, tb]:
-/// ρ (ln|tb − t_s| − ln|ta − t_s|), and −iπρ on the interval whose end is past t_s
-/// (export.md's t + i0), for k and for d ln A/dt of branch i.
+/// The pole parts of a singular point's residues integrated exactly over [ta, tb]
+/// ([`pole_integrals`]), for k and for d ln A/dt of branch i.
 fn pole_terms(sp: &SingularEvent, ta: f64, tb: f64, i: usize) -> (C64, C64) {
-    let ts = sp.point.t;
-    let log = ln_abs_or_zero(tb - ts) - ln_abs_or_zero(ta - ts);
-    let cross = if ta <= ts && ts < tb { 1.0 } else { 0.0 };
-    let term = |rho: f64| C64::new(rho * log, -PI * rho * cross);
-    (term(sp.res_k[i]), term(sp.res_lna[i]))
+    let [k, a, _] = pole_integrals(sp, ta, tb, i);
+    (k, a)
 }
 
 /// The state of one [`adaptive_sums`]: what is integrated, where the sums go and
@@ -728,6 +782,9 @@ struct Piece<'a, 'm> {
     dec: &'a Decoupler<'m>,
     param: Param,
     pole: Option<&'a SingularEvent>,
+    /// A coalescing pair whose t_c is an end of the piece: its d ln A/dt ~ 1/(t − t_c)
+    /// is not integrable there (the pair carries ln γ), and is left out (zero).
+    pair: Option<(usize, usize)>,
     n: usize,
     budget: &'a mut u32,
     acc: &'a mut PieceSums,
@@ -747,15 +804,20 @@ impl Piece<'_, '_> {
             let jac = w * h * self.param.dt(x);
             for i in 0..n {
                 let q = &p.partials[i];
-                let (mut k, mut g) = (p.roots[i], g_amp_of(q));
+                let (mut k, mut g, mut gg) = (p.roots[i], g_amp_of(q), g_gamma_of(q));
                 if let Some(sp) = self.pole {
                     let r = 1.0 / (tn - sp.point.t);
-                    k -= sp.res_k[i] * r;
-                    g -= sp.res_lna[i] * r;
+                    let [pk, pa, pg] = residues(sp, i);
+                    k -= pk * r;
+                    g -= pa * r;
+                    gg -= pg * r;
+                }
+                if self.pair.is_some_and(|(a, b)| i == a || i == b) {
+                    g = C64::new(0.0, 0.0);
                 }
                 sums[0][i] += jac * k;
                 sums[1][i] += jac * g;
-                sums[2][i] += jac * g_gamma_of(q);
+                sums[2][i] += jac * gg;
             }
         }
         Some(sums)
@@ -953,6 +1015,11 @@ struct SigmaPiece {
     q: f64,
     kq: Roots,
     tc: f64,
+    /// The partials at p and at q (`None` at t_c itself, where F_k = 0 for the pair).
+    pp: Option<[Partials; MAX_ORDER]>,
+    pq: Option<[Partials; MAX_ORDER]>,
+    /// The coalescing pair where t_c is an end of the piece.
+    pair: Option<(usize, usize)>,
 }
 
 /// The pieces of [t_j, t_{j+1}] for [`sigma_interval`]: the whole, about the
@@ -978,6 +1045,9 @@ fn sigma_pieces(
         q: tb,
         kq: rb,
         tc: tr.point.t,
+        pp: s.partials[j],
+        pq: s.partials[j + 1],
+        pair: None,
     };
     let mut pieces = [whole; 2 * MAX_SPLITS];
     let mut inside: [&Transition; MAX_SPLITS] = [tr; MAX_SPLITS];
@@ -997,7 +1067,7 @@ fn sigma_pieces(
     let inside = &mut inside[..count];
     inside.sort_by(|x, y| x.point.t.total_cmp(&y.point.t));
     if count > 1
-        && let Some(split) = split_at_all(dec, s, j, (ta, ra), (tb, rb), inside)
+        && let Some(split) = split_at_all(dec, s, j, &whole, inside)
     {
         return Some(split);
     }
@@ -1005,14 +1075,19 @@ fn sigma_pieces(
     if !(ta < tr.point.t && tr.point.t < tb) {
         return Some((pieces, 1));
     }
+    let pair = Some(tr.point.branches);
     pieces[0] = SigmaPiece {
         q: tr.point.t,
         kq: tr.roots_at,
+        pq: None,
+        pair,
         ..whole
     };
     pieces[1] = SigmaPiece {
         p: tr.point.t,
         kp: tr.roots_at,
+        pp: None,
+        pair,
         ..whole
     };
     Some((pieces, 2))
@@ -1024,31 +1099,28 @@ fn split_at_all(
     dec: &Decoupler,
     s: &Samples,
     j: usize,
-    (ta, ra): (f64, Roots),
-    (tb, rb): (f64, Roots),
+    whole: &SigmaPiece,
     inside: &[&Transition],
 ) -> Option<([SigmaPiece; 2 * MAX_SPLITS], usize)> {
     let path = &s.resolved.iter().find(|r| r.j == j)?.path;
-    let mut pieces = [SigmaPiece {
-        p: ta,
-        kp: ra,
-        q: tb,
-        kq: rb,
-        tc: ta,
-    }; 2 * MAX_SPLITS];
-    let (mut p, mut kp) = (ta, ra);
+    let mut pieces = [*whole; 2 * MAX_SPLITS];
+    let (mut p, mut kp, mut pp) = (whole.p, whole.kp, whole.pp);
     let mut m = 0;
     for (c, e) in inside.iter().enumerate() {
         let tc = e.point.t;
+        let pair = Some(e.point.branches);
         pieces[m] = SigmaPiece {
             p,
             kp,
+            pp,
             q: tc,
             kq: e.roots_at,
+            pq: None,
             tc,
+            pair,
         };
-        let (q, kq) = match inside.get(c + 1) {
-            None => (tb, rb),
+        let (q, kq, pq) = match inside.get(c + 1) {
+            None => (whole.q, whole.kq, whole.pq),
             Some(next) => {
                 let half = 0.5 * (tc + next.point.t);
                 // the followed path's nearest point predicts the roots half-way
@@ -1056,20 +1128,84 @@ fn split_at_all(
                     .iter()
                     .min_by(|x, y| (x.0 - half).abs().total_cmp(&(y.0 - half).abs()))?
                     .1;
-                (half, point_at(dec, half, &pred)?.roots)
+                let pt = point_at(dec, half, &pred)?;
+                (half, pt.roots, Some(pt.partials))
             }
         };
         pieces[m + 1] = SigmaPiece {
             p: tc,
             kp: e.roots_at,
+            pp: None,
             q,
             kq,
+            pq,
             tc,
+            pair,
         };
         m += 2;
-        (p, kp) = (q, kq);
+        (p, kp, pp) = (q, kq, pq);
     }
     Some((pieces, m))
+}
+
+/// (Δτ, Δ ln A, Δ ln γ) over a window's interval that holds one transition point or
+/// more, by [`adaptive_sums`] in σ on each of its [`sigma_pieces`] (each about the
+/// t_c at one of its ends, whose pair's ln A is left out there, [`Piece::pair`]),
+/// less the pole parts of a singular point `pole` near it, added back exactly. There
+/// the pair's √ meets whatever else moves fast, which the fixed rules do not
+/// resolve: on a 0.3 s grid a complex pair that had just passed a third root landed
+/// on the real axis 0.05 s before the step's end, and the fixed rule left that
+/// root's amplitude 22 % off; two transition points 9e-4 s apart in a 0.15 s step
+/// left the pairs' amplitudes 2e-3 off. The knot at t_c has no rates (the pair is
+/// k_c ± c σ there): predictions next to it are linear in σ. `None` where a node has
+/// no solution.
+fn sigma_pieces_adaptive(
+    dec: &Decoupler,
+    s: &Samples,
+    ev: &Events,
+    t: &[f64],
+    j: usize,
+    (tr, pole): (&Transition, Option<&SingularEvent>),
+) -> Option<Deltas> {
+    let n = s.n;
+    let (pieces, count) = sigma_pieces(dec, s, ev, t, j, tr)?;
+    let mut sums = [[C64::new(0.0, 0.0); MAX_ORDER]; 3];
+    for piece in &pieces[..count] {
+        let tc = piece.tc;
+        let side = if 0.5 * (piece.p + piece.q) >= tc {
+            1.0
+        } else {
+            -1.0
+        };
+        let param = Param::Sigma { tc, side };
+        let knot = |x: f64, k: Roots, p: Option<[Partials; MAX_ORDER]>| {
+            let sig = (x - tc).abs().sqrt();
+            match p {
+                Some(p) => Knot::new(param, sig, k, &p, n),
+                None => Knot {
+                    x: sig,
+                    k,
+                    dk: [C64::new(f64::NAN, f64::NAN); MAX_ORDER],
+                },
+            }
+        };
+        let (a, b) = (
+            knot(piece.p, piece.kp, piece.pp),
+            knot(piece.q, piece.kq, piece.pq),
+        );
+        let part = adaptive_sums(dec, (param, pole, piece.pair), &a, &b, n)?;
+        for c in 0..3 {
+            for i in 0..n {
+                sums[c][i] += part[c][i];
+            }
+        }
+    }
+    let (ta, tb) = (t[j], t[j + 1]);
+    let [dk, da, dg] = sums;
+    Some(deltas(n, |i| {
+        let [pk, pa, pg] = pole.map_or([C64::new(0.0, 0.0); 3], |e| pole_integrals(e, ta, tb, i));
+        (dk[i] + pk, da[i] + pa, Some(dg[i] + pg))
+    }))
 }
 
 /// Gauss quadrature ([`Rule`]) in σ, t = t_c ± σ², on the pieces of [t_j, t_{j+1}]
@@ -1081,14 +1217,17 @@ fn sigma_interval(
     ev: &Events,
     t: &[f64],
     j: usize,
-    tr: &Transition,
+    (tr, pole): (&Transition, Option<&SingularEvent>),
     rule: &Rule,
 ) -> Option<Deltas> {
     let n = s.n;
     let (pieces, count) = sigma_pieces(dec, s, ev, t, j, tr)?;
     let rule = if count > 1 { &GAUSS5 } else { rule };
     let mut acc = [[C64::new(0.0, 0.0); 3]; MAX_ORDER];
-    for &SigmaPiece { p, kp, q, kq, tc } in &pieces[..count] {
+    for &SigmaPiece {
+        p, kp, q, kq, tc, ..
+    } in &pieces[..count]
+    {
         let mid = 0.5 * (p + q);
         let side = if mid >= tc { 1.0 } else { -1.0 };
         let sp = (p - tc).abs().sqrt();
@@ -1114,15 +1253,40 @@ fn sigma_interval(
             };
             let dt_dsig = 2.0 * side * sig;
             let jac = w * (sq - sp) * dt_dsig;
+            let r = pole.map_or(0.0, |e| 1.0 / (tc + side * sig * sig - e.point.t));
             for i in 0..n {
                 let q = &partials[i];
-                acc[i][0] += jac * roots[i];
-                acc[i][1] += jac * g_amp_of(q);
-                acc[i][2] += jac * g_gamma_of(q);
+                let [pk, pa, pg] = pole.map_or([0.0; 3], |e| residues(e, i));
+                acc[i][0] += jac * (roots[i] - pk * r);
+                acc[i][1] += jac * (g_amp_of(q) - pa * r);
+                acc[i][2] += jac * (g_gamma_of(q) - pg * r);
             }
         }
     }
-    Some(deltas(n, |i| (acc[i][0], acc[i][1], Some(acc[i][2]))))
+    let (ta, tb) = (t[j], t[j + 1]);
+    Some(deltas(n, |i| {
+        let [pk, pa, pg] = pole.map_or([C64::new(0.0, 0.0); 3], |e| pole_integrals(e, ta, tb, i));
+        (acc[i][0] + pk, acc[i][1] + pa, Some(acc[i][2] + pg))
+    }))
+}
+
+/// The residues at t_s of branch i's k, d ln A/dt and d ln γ/dt (ln γ = ln A +
+/// ½ Ln F_k: the last is the second's plus half that of d ln F_k/dt).
+fn residues(sp: &SingularEvent, i: usize) -> [f64; 3] {
+    [
+        sp.res_k[i],
+        sp.res_lna[i],
+        sp.res_lna[i] + 0.5 * sp.res_lnfk[i],
+    ]
+}
+
+/// [`residues`] ρ integrated as ρ/(t − t_s) over [ta, tb]: ρ (ln|tb − t_s| −
+/// ln|ta − t_s|), and −iπρ where the interval crosses t_s (export.md's t + i0).
+fn pole_integrals(sp: &SingularEvent, ta: f64, tb: f64, i: usize) -> [C64; 3] {
+    let ts = sp.point.t;
+    let log = ln_abs_or_zero(tb - ts) - ln_abs_or_zero(ta - ts);
+    let cross = if ta <= ts && ts < tb { 1.0 } else { 0.0 };
+    residues(sp, i).map(|rho| C64::new(rho * log, -PI * rho * cross))
 }
 
 /// (Δτ, Δ ln A, Δ ln γ) over a grid interval that holds both a transition point t_c
@@ -1155,15 +1319,15 @@ fn shared_interval(
         .min_by(|x, y| (x.0 - tm).abs().total_cmp(&(y.0 - tm).abs()))?
         .1;
     let km = point_at(dec, tm, &pred)?.roots;
-    let res_g = |i: usize| sp.res_lna[i] + 0.5 * sp.res_lnfk[i];
     let mut acc = [[C64::new(0.0, 0.0); 3]; MAX_ORDER];
     let mut add = |jac: f64, tn: f64, p: &Point| {
         let r = 1.0 / (tn - ts);
         for i in 0..n {
             let q = &p.partials[i];
-            acc[i][0] += jac * (p.roots[i] - sp.res_k[i] * r);
-            acc[i][1] += jac * (g_amp_of(q) - sp.res_lna[i] * r);
-            acc[i][2] += jac * (g_gamma_of(q) - res_g(i) * r);
+            let [pk, pa, pg] = residues(sp, i);
+            acc[i][0] += jac * (p.roots[i] - pk * r);
+            acc[i][1] += jac * (g_amp_of(q) - pa * r);
+            acc[i][2] += jac * (g_gamma_of(q) - pg * r);
         }
     };
     let ((pc, kpc), (qc, kqc), (ps, kps), (qs, kqs)) = if tc < ts {
@@ -1203,9 +1367,7 @@ fn shared_interval(
         }
     }
     Some(deltas(n, |i| {
-        let (pk, pa) = pole_terms(sp, ta, tb, i);
-        let log = ln_abs_or_zero(tb - ts) - ln_abs_or_zero(ta - ts);
-        let pg = C64::new(res_g(i) * log, -PI * res_g(i));
+        let [pk, pa, pg] = pole_integrals(sp, ta, tb, i);
         (acc[i][0] + pk, acc[i][1] + pa, Some(acc[i][2] + pg))
     }))
 }
@@ -1302,15 +1464,16 @@ fn segment_distance(p: C64, q: C64) -> f64 {
 }
 
 /// (Δτ, Δ ln A, Δ ln γ) over a window's interval [t_j, t_{j+1}] that does not hold
-/// t_c, by [`adaptive_sums`] in σ (t = t_c ± σ²): where [`near_coalescence`] finds
-/// the fixed rule unable to resolve k. `None` for the interval that holds t_c (its
-/// two pieces keep the fixed rule) or where a node has no solution.
+/// t_c, by [`adaptive_sums`] in σ (t = t_c ± σ²), less the pole parts of a singular
+/// point `pole` near it, added back exactly: where [`near_coalescence`] finds the
+/// fixed rule unable to resolve k. `None` for the interval that holds t_c (see
+/// [`sigma_pieces_adaptive`]) or where a node has no solution.
 fn sigma_adaptive(
     dec: &Decoupler,
     s: &Samples,
     t: &[f64],
     j: usize,
-    tr: &Transition,
+    (tr, pole): (&Transition, Option<&SingularEvent>),
 ) -> Option<Deltas> {
     let n = s.n;
     let tc = tr.point.t;
@@ -1320,22 +1483,26 @@ fn sigma_adaptive(
     }
     let side = if 0.5 * (ta + tb) >= tc { 1.0 } else { -1.0 };
     let param = Param::Sigma { tc, side };
-    let a = Knot::new(
-        param,
-        (ta - tc).abs().sqrt(),
-        s.roots[j]?,
-        &s.partials[j]?,
+    let knot = |x: f64, j: usize| -> Option<Knot> {
+        Some(Knot::new(
+            param,
+            (x - tc).abs().sqrt(),
+            s.roots[j]?,
+            &s.partials[j]?,
+            n,
+        ))
+    };
+    let [dk, da, dg] = adaptive_sums(
+        dec,
+        (param, pole, None),
+        &knot(ta, j)?,
+        &knot(tb, j + 1)?,
         n,
-    );
-    let b = Knot::new(
-        param,
-        (tb - tc).abs().sqrt(),
-        s.roots[j + 1]?,
-        &s.partials[j + 1]?,
-        n,
-    );
-    let [dk, da, dg] = adaptive_sums(dec, param, None, &a, &b, n)?;
-    Some(deltas(n, |i| (dk[i], da[i], Some(dg[i]))))
+    )?;
+    Some(deltas(n, |i| {
+        let [pk, pa, pg] = pole.map_or([C64::new(0.0, 0.0); 3], |e| pole_integrals(e, ta, tb, i));
+        (dk[i] + pk, da[i] + pa, Some(dg[i] + pg))
+    }))
 }
 
 /// (Δτ, Δ ln A) over a singular point's window interval [t_j, t_{j+1}] that does not
@@ -1359,7 +1526,7 @@ fn singular_adaptive(
     }
     let a = Knot::new(Param::Time, ta, s.roots[j]?, &s.partials[j]?, n);
     let b = Knot::new(Param::Time, tb, s.roots[j + 1]?, &s.partials[j + 1]?, n);
-    let [dk, da, _] = adaptive_sums(dec, Param::Time, Some(sp), &a, &b, n)?;
+    let [dk, da, _] = adaptive_sums(dec, (Param::Time, Some(sp), None), &a, &b, n)?;
     Some(deltas(n, |i| {
         let (pk, pa) = pole_terms(sp, ta, tb, i);
         (dk[i] + pk, da[i] + pa, None)
@@ -1430,7 +1597,8 @@ mod tests {
                 far += 1;
                 let run = |rule: &Rule| match ev.window_of(j, &t) {
                     Some(EventRef::Transition(e)) => {
-                        sigma_interval(&dec, &s, &ev, &t, j, &ev.transitions[e], rule).unwrap()
+                        sigma_interval(&dec, &s, &ev, &t, j, (&ev.transitions[e], None), rule)
+                            .unwrap()
                     }
                     Some(EventRef::Singular(e)) => {
                         gl_interval(&dec, &s, &t, j, Some(&ev.singulars[e]), rule).unwrap()
@@ -1495,7 +1663,7 @@ mod tests {
             let t = sc.time.times();
             let s = Samples::compute(&dec, &t).expect("samples");
             let ev = super::super::events::find(&dec, &s, &t);
-            let ln = unwrap_ln_fk(&s, &ev, &t);
+            let ln = unwrap_ln_fk(&dec, &s, &ev, &t);
             let (mut worst, mut worst_abs) = (0.0f64, 0.0f64);
             let mut count = 0;
             for (j, row) in ln.iter().enumerate() {

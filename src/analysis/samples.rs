@@ -413,15 +413,18 @@ impl Samples {
                     // (the test is symmetric in the branches: the swaps before this
                     // step, made at both of its ends, leave its answer as it was)
                     if hidden.binary_search(&j).is_ok() {
-                        self.resolve_step(dec, t, j);
+                        _ = self.resolve_step(dec, t, j);
                     }
                 }
                 RealnessStep::Single(a, b) => {
-                    if breaks_orientation(&ra, &rb, (a, b)) {
+                    // followed on finer steps: which real root is which after a pair
+                    // lands on the real axis next to a third is not plain from the
+                    // step's ends (the pair can have passed the third while complex)
+                    if !self.resolve_step(dec, t, j) && breaks_orientation(&ra, &rb, (a, b)) {
                         self.swap_from(j + 1, a, b);
                     }
                 }
-                RealnessStep::Unclear => self.resolve_step(dec, t, j),
+                RealnessStep::Unclear => _ = self.resolve_step(dec, t, j),
             }
         }
     }
@@ -429,15 +432,16 @@ impl Samples {
     /// Follows grid step j on finer steps ([`follow_fine`]): the orientation rule at
     /// each transition point on the path, the grid's branches from t_{j+1} on in the
     /// followed order, and the path kept ([`Resolved`]) where it holds a transition.
-    fn resolve_step(&mut self, dec: &Decoupler, t: &[f64], j: usize) {
+    /// `false`, with nothing changed, where the follow fails.
+    fn resolve_step(&mut self, dec: &Decoupler, t: &[f64], j: usize) -> bool {
         let n = self.n;
         let (Some(ra), Some(rb), Some(pa)) = (self.roots[j], self.roots[j + 1], &self.partials[j])
         else {
-            return;
+            return false;
         };
         let da = rates(pa, n);
         let Some(fine) = follow_fine(dec, n, (t[j], ra, da), t[j + 1], RESOLVE_DEPTH) else {
-            return;
+            return false;
         };
         let mut path: Vec<(f64, Roots)> = fine.into_iter().map(|(x, r, _)| (x, r)).collect();
         // the rule at each transition on the path
@@ -458,13 +462,16 @@ impl Samples {
         // no transition, as where the grid's matching had swapped a real root with
         // one of a complex pair passing it (a complex turning point 0.003 s off the
         // axis, η = 9e-6, on a 0.059 s grid): the swap had read as a transition
-        let Some(end) = path.last_mut() else { return };
+        let Some(end) = path.last_mut() else {
+            return false;
+        };
         let order = roots::matching(&end.1, &rb, n);
         self.permute_from(j + 1, &order);
         end.1 = self.roots[j + 1].unwrap_or(end.1);
         if transitions > 0 {
             self.resolved.push(Resolved { j, path });
         }
+        true
     }
 
     /// Grid step j holds a singular point (det O changes sign), where one branch

@@ -1598,12 +1598,63 @@ fn a_transition_point_in_a_singular_points_grid_step_is_found_and_integrated() {
         solve(&s).expect("solves")
     };
     let (coarse, fine) = (on(31), on(601));
-    let truth: Vec<f64> = fine.transition_points.iter().map(|p| p.t).collect();
-    assert_eq!(truth.len(), 3, "fine grid: {truth:?}");
-    assert_transitions_found(&coarse, &truth);
     assert_eq!(coarse.transition_points.len(), 3);
-    let (e, t) = clock_disagreement(&coarse, &fine);
-    assert!(e <= 1e-4, "clocks differ by {e:.2e} at t = {t}");
-    let (e, t) = amplitude_disagreement(&coarse, &fine);
-    assert!(e <= 1e-2, "amplitudes differ by {e:.2e} at t = {t}");
+    assert_agrees_with_finer_grid(&coarse, &fine, 3, (1e-4, 1e-2));
+}
+
+/// The coarse grid finds the `count` transition points of the fine one (to 1e-6 s),
+/// and its clocks and amplitudes agree with the fine grid's within `bounds`.
+fn assert_agrees_with_finer_grid(
+    coarse: &Solution,
+    fine: &Solution,
+    count: usize,
+    bounds: (f64, f64),
+) {
+    let truth: Vec<f64> = fine.transition_points.iter().map(|p| p.t).collect();
+    assert_eq!(truth.len(), count, "fine grid: {truth:?}");
+    assert_transitions_found(coarse, &truth);
+    let (e, t) = clock_disagreement(coarse, fine);
+    assert!(e <= bounds.0, "clocks differ by {e:.2e} at t = {t}");
+    let (e, t) = amplitude_disagreement(coarse, fine);
+    assert!(e <= bounds.1, "amplitudes differ by {e:.2e} at t = {t}");
+}
+
+/// The case of [`real_root_past_complex_pair`] on 201 samples (0.295 s steps): the
+/// complex pair passes the real root while complex and lands on the real axis below
+/// it, at t_c = 25.137 s, 0.05 s before a sample. Read
+/// off the step's ends, the real roots had been matched by distance (the passed root
+/// took the nearer of the pair's new roots): the transition point was placed
+/// 0.17 s early, two branches swapped from there on (clocks 1.4 off a 4× finer
+/// grid's, amplitudes 27). A step with a transition point is now followed on finer
+/// steps. Its interval is integrated adaptively in σ ([`clocks`]), and Ln F_k is
+/// continued through the followed points (from the ends alone the turn of its
+/// argument had gone to the wrong branch, and one amplitude changed sign). Bounds:
+/// the transition points to 1e-6 s, the clocks to 1e-5 (measured 4e-7) and the
+/// amplitudes to 1e-4 (measured 5.9e-6) of the finer grid's.
+#[test]
+fn a_pair_landing_next_to_the_root_it_passed_keeps_the_branches_of_a_finer_grid() {
+    let on = real_root_past_complex_pair;
+    assert_agrees_with_finer_grid(&on(201), &on(801), 4, (1e-5, 1e-4));
+}
+
+/// The two transition points 8.8e-4 s apart of the resonant M_q case (3-DOF w), in
+/// one step of 0.01 s and of 0.15 s grids: the pieces of the step between them had
+/// fixed 5-point rules in σ, which left the pairs' amplitudes 1e-5 off a grid that
+/// separates them (0.3 s window, 31 samples) and 2e-3 off on the whole window
+/// (401 samples against 1601). The pieces are now integrated adaptively: 4e-7 and
+/// 1.5e-6 (bounds 2e-6 and 2e-5).
+#[test]
+fn amplitudes_across_two_transition_points_in_one_step_match_a_grid_that_separates_them() {
+    let case = resonant_mq_w(8.0);
+    for ((start, end), (n_coarse, n_fine), bound) in [
+        ((6.8, 7.1), (31, 3001), 2e-6),
+        ((1.0, 60.0), (401, 1601), 2e-5),
+    ] {
+        let (coarse, fine) = (case(start, end, n_coarse), case(start, end, n_fine));
+        let (e, t) = amplitude_disagreement(&coarse, &fine);
+        assert!(
+            e <= bound,
+            "{n_coarse} samples: amplitudes differ by {e:.2e} at t = {t}"
+        );
+    }
 }
