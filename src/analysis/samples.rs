@@ -75,9 +75,14 @@ const RESOLVE_DEPTH: u32 = 4;
 /// and f' = 2 (k_a − k_b)(k_a' − k_b') is exact from k' = −F_t/F_k: its cubic
 /// Hermite interpolant on the step dips through zero where f does, unless the two
 /// zeros are so close that the dip, ~f'' g²/8 for zeros g apart, is below the
-/// cubic's error ~h⁴ f⁗/384. A cubic that heads away from zero at both ends (f and
-/// f' of one sign at t_j, of opposite signs at t_{j+1}) cannot reach it with its two
-/// turning points: that test settles most steps without the cubic's minimum.
+/// cubic's error ~h⁴ f⁗/384 — or the step is long for how fast the roots move. So a
+/// cubic whose dip comes within [`NEAR_ZERO`] of zero counts too (the step is then
+/// followed, which costs ~8 root solves where it holds nothing): on a 0.25 s grid of
+/// a resonant M_q case, f fell from 0.15 to a dip of 0.018 in the cubic while the
+/// pair was complex for 0.1 s of the step, and both transition points were missed.
+/// A cubic that heads away from zero at both ends (f and f' of one sign at t_j, of
+/// opposite signs at t_{j+1}) cannot reach it with its two turning points: that test
+/// settles most steps without the cubic's minimum.
 fn hidden_crossing(ra: &Roots, da: &Roots, rb: &Roots, db: &Roots, h: f64, n: usize) -> bool {
     with_order!(n, N => hidden_crossing_n::<N>(ra, da, rb, db, h))
 }
@@ -123,11 +128,17 @@ fn hidden_crossing_n<const N: usize>(
             // heading away from zero at both ends (or not finite): no crossing; and
             // p ≥ min(f0, f1) − (4/27)(|g0| + |g1|) on [0, 1] (the Hermite basis)
             if !(f0 * g0 < 0.0 || f1 * g1 > 0.0)
-                || f0.abs().min(f1.abs()) > (4.0 / 27.0) * (g0.abs() + g1.abs())
+                || (1.0 - NEAR_ZERO) * f0.abs().min(f1.abs()) > (4.0 / 27.0) * (g0.abs() + g1.abs())
             {
                 continue;
             }
-            if cubic_crosses(f0, g0, f1, g1) {
+            // either end's tangent reaching zero inside the step: on a 1 s grid f fell
+            // from 0.08 at slope −0.59 a step (zero by the tangent 0.14 of the way in)
+            // and the cubic, bent up by the far end, stayed at 0.05 while the pair was
+            // complex for 0.38 s
+            let tangent =
+                (f0 * g0 < 0.0 && f0.abs() < g0.abs()) || (f1 * g1 > 0.0 && f1.abs() < g1.abs());
+            if tangent || cubic_crosses(f0, g0, f1, g1) {
                 return true;
             }
         }
@@ -135,8 +146,13 @@ fn hidden_crossing_n<const N: usize>(
     false
 }
 
+/// The fraction of the smaller end value |f| within which the dip of the cubic of
+/// [`hidden_crossing`] counts as a possible crossing.
+const NEAR_ZERO: f64 = 0.25;
+
 /// Whether the cubic Hermite interpolant p on [0, 1] with p(0) = f0, p'(0) = g0,
-/// p(1) = f1, p'(1) = g1 (f0, f1 of one sign) takes the other sign inside.
+/// p(1) = f1, p'(1) = g1 (f0, f1 of one sign) comes inside within [`NEAR_ZERO`] ×
+/// min(|f0|, |f1|) of zero, or takes the other sign.
 fn cubic_crosses(f0: f64, g0: f64, f1: f64, g1: f64) -> bool {
     if !(f0 * f1 > 0.0 && g0.is_finite() && g1.is_finite()) {
         return false;
@@ -157,7 +173,10 @@ fn cubic_crosses(f0: f64, g0: f64, f1: f64, g1: f64) -> bool {
             turns = [(-qb - r) / (2.0 * qa), (-qb + r) / (2.0 * qa)];
         }
     }
-    turns.iter().any(|&s| s > 0.0 && s < 1.0 && p(s) * f0 < 0.0)
+    let margin = NEAR_ZERO * f0.abs().min(f1.abs());
+    turns
+        .iter()
+        .any(|&s| s > 0.0 && s < 1.0 && p(s) * f0.signum() < margin)
 }
 
 /// The roots followed from (t0, r0) to t1 in [`RESOLVE_PARTS`] steps, each step

@@ -1187,6 +1187,11 @@ fn a_window_started_at_a_transition_point_is_warned_about() {
 /// (a resonance at V = 60 ± 4i ft/s), solved over (start, end, samples): its roots
 /// cross the real axis in tight pairs near 6–7 s.
 fn resonant_mq_w(c: f64) -> impl Fn(f64, f64, usize) -> Solution {
+    resonant_mq(Output::W, c)
+}
+
+/// [`resonant_mq_w`] for any output.
+fn resonant_mq(output: Output, c: f64) -> impl Fn(f64, f64, usize) -> Solution {
     let mut derivatives = shipped("table1-3dof-u-mw1").model.derivatives;
     *derivatives.get_mut(Derivative::Mq) = Rational {
         num: vec![-361.6 - c, 12.0, -0.1],
@@ -1195,7 +1200,7 @@ fn resonant_mq_w(c: f64) -> impl Fn(f64, f64, usize) -> Solution {
     move |start: f64, end: f64, samples: usize| {
         let sc = scenario(
             Dof::Three,
-            Output::W,
+            output,
             PAPER_LAW,
             derivatives.clone(),
             (start, end, samples),
@@ -1656,5 +1661,32 @@ fn amplitudes_across_two_transition_points_in_one_step_match_a_grid_that_separat
             e <= bound,
             "{n_coarse} samples: amplitudes differ by {e:.2e} at t = {t}"
         );
+    }
+}
+
+/// A pair that is complex for only part of one grid step, its two transition points
+/// 0.1 s and 0.38 s apart, on the resonant M_q case: w on 241 samples (0.25 s steps:
+/// (k_a − k_b)² fell from 0.15, and its cubic Hermite dipped only to 0.018, above
+/// zero) and u on 61 samples (1 s steps: from 0.08 at a slope of −0.59 a step, and
+/// the cubic, bent up by the far end, stayed at 0.05). Both pairs were missed. A dip
+/// within a quarter of the smaller end value, or an end's tangent that reaches zero
+/// inside the step, now has the step followed: every transition point of a 2001-sample
+/// grid is found (to 1e-6 s), with no other.
+#[test]
+fn a_pair_complex_for_part_of_a_long_step_is_found() {
+    for (output, samples) in [(Output::W, 241), (Output::U, 61)] {
+        let case = resonant_mq(output, 8.0);
+        let truth: Vec<f64> = case(1.0, 60.0, 2001)
+            .transition_points
+            .iter()
+            .map(|p| p.t)
+            .collect();
+        let coarse = case(1.0, 60.0, samples);
+        assert_eq!(
+            coarse.transition_points.len(),
+            truth.len(),
+            "{output:?}: {truth:?}"
+        );
+        assert_transitions_found(&coarse, &truth);
     }
 }
