@@ -206,6 +206,29 @@ fn atanh_small(x: f64) -> f64 {
 /// F_k of every branch at the inner points of a followed step, in order.
 type FollowedFk = Vec<(f64, [C64; MAX_ORDER])>;
 
+/// Parts a step is cut into where F_k turns by more than a quarter turn over it.
+const TURN_PARTS: usize = 8;
+
+/// F_k of every branch at the [`TURN_PARTS`] − 1 inner points of [t_{j−1}, t_j], the
+/// roots solved from the cubic Hermite predictions of the step's ends (`None` where
+/// a solve fails). On a 1 s grid two transition points 0.14 s apart just past a step
+/// had turned F_k of a complex pair by more than π over it: read off its ends, the
+/// argument went to the wrong branch and the pair's amplitudes changed sign.
+fn step_fks(dec: &Decoupler, s: &Samples, t: &[f64], j: usize) -> Option<FollowedFk> {
+    let n = s.n;
+    let (ta, tb) = (t[j - 1], t[j]);
+    let a = Knot::new(Param::Time, ta, s.roots[j - 1]?, &s.partials[j - 1]?, n);
+    let b = Knot::new(Param::Time, tb, s.roots[j]?, &s.partials[j]?, n);
+    (1..TURN_PARTS)
+        .map(|m| {
+            let u = m as f64 / TURN_PARTS as f64;
+            let x = ta + u * (tb - ta);
+            let p = point_at(dec, x, &Knot::predict(&a, &b, u, n))?;
+            Some((x, std::array::from_fn(|i| p.partials[i].fk)))
+        })
+        .collect()
+}
+
 fn unwrap_ln_fk(dec: &Decoupler, s: &Samples, ev: &Events, t: &[f64]) -> Vec<Row> {
     let n = s.n;
     let mut out: Vec<Row> = vec![[None; MAX_ORDER]; t.len()];
@@ -263,6 +286,9 @@ fn unwrap_ln_fk(dec: &Decoupler, s: &Samples, ev: &Events, t: &[f64]) -> Vec<Row
             }
         };
         let mut res = [0.0f64; MAX_ORDER];
+        // F_k inside the step from the previous sample, solved where a branch turns
+        // too far over it to read off its ends
+        let mut within: Option<Option<FollowedFk>> = None;
         for i in 0..n {
             let fk = p[i].fk;
             let fk2 = fk.norm_sqr();
@@ -288,17 +314,30 @@ fn unwrap_ln_fk(dec: &Decoupler, s: &Samples, ev: &Events, t: &[f64]) -> Vec<Row
             let im = match prev[i] {
                 None => principal(i),
                 Some((mut tp, mut lp, mut fkp)) => {
-                    // through the inner points of a followed step first
-                    if let Some((_, pts)) = inner.iter().find(|(end, _)| *end == j) {
-                        for &(x, fks) in pts {
-                            let fx = fks[i];
-                            if !(finite(fx) && fx.norm_sqr() > 0.0) {
-                                continue;
-                            }
-                            let target = lp.im + crossed_turn(tp, x, i).unwrap_or(0.0);
-                            let im = nearest_branch(fx.im.atan2(fx.re), target);
-                            (tp, lp, fkp) = (x, C64::new(lp.re, im), fx);
+                    // through the inner points of a followed step first, or of a step
+                    // over which F_k turns by more than a quarter turn
+                    let followed = inner.iter().find(|(end, _)| *end == j).map(|x| &x.1);
+                    let z = fk * fkp.conj();
+                    let wide = followed.is_none()
+                        && j >= 1
+                        && tp == t[j - 1]
+                        && crossed_turn(tp, t[j], i).is_none()
+                        && !(z.re > 0.0 && z.im.abs() <= z.re);
+                    let solved = if wide {
+                        within
+                            .get_or_insert_with(|| step_fks(dec, s, t, j))
+                            .as_ref()
+                    } else {
+                        None
+                    };
+                    for &(x, fks) in followed.or(solved).map_or(&[][..], |v| &v[..]) {
+                        let fx = fks[i];
+                        if !(finite(fx) && fx.norm_sqr() > 0.0) {
+                            continue;
                         }
+                        let target = lp.im + crossed_turn(tp, x, i).unwrap_or(0.0);
+                        let im = nearest_branch(fx.im.atan2(fx.re), target);
+                        (tp, lp, fkp) = (x, C64::new(lp.re, im), fx);
                     }
                     let crossed = crossed_turn(tp, t[j], i);
                     let z = fk * fkp.conj();

@@ -786,17 +786,24 @@ mod tests {
     use super::*;
 
     /// The cubic test on quadratics, which the cubic Hermite interpolant reproduces:
-    /// (s − 0.4)(s − 0.6) dips through zero, s² − s + 0.26 stays above it by 0.01,
-    /// and the negative of each (a conjugate pair's −4 (Im k)²) the same.
+    /// s² − s + c dips to c − ¼ between ends of c. (s − 0.4)(s − 0.6) (c = 0.24) dips
+    /// through zero; c = 0.32 stays above zero by 0.07, within a quarter of the ends'
+    /// 0.32 ([`NEAR_ZERO`]: counted); c = 0.34 by 0.09, more than a quarter of 0.34
+    /// (not counted); and the negative of each (a conjugate pair's −4 (Im k)²) the
+    /// same.
     #[test]
-    fn the_cubic_test_sees_a_dip_through_zero_between_the_ends() {
+    fn the_cubic_test_sees_a_dip_through_or_near_zero_between_the_ends() {
         // (f0, f0', f1, f1') of s² − s + c
         let quad = |c: f64| (c, -1.0, c, 1.0);
         for sign in [1.0, -1.0] {
-            let (f0, g0, f1, g1) = quad(0.24);
-            assert!(cubic_crosses(sign * f0, sign * g0, sign * f1, sign * g1));
-            let (f0, g0, f1, g1) = quad(0.26);
-            assert!(!cubic_crosses(sign * f0, sign * g0, sign * f1, sign * g1));
+            for (c, counted) in [(0.24, true), (0.32, true), (0.34, false)] {
+                let (f0, g0, f1, g1) = quad(c);
+                assert_eq!(
+                    cubic_crosses(sign * f0, sign * g0, sign * f1, sign * g1),
+                    counted,
+                    "c = {c}, sign {sign}"
+                );
+            }
         }
         // ends of opposite signs are a transition, not a hidden pair of them
         assert!(!cubic_crosses(0.1, -1.0, -0.1, -1.0));

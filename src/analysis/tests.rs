@@ -1690,3 +1690,17 @@ fn a_pair_complex_for_part_of_a_long_step_is_found() {
         assert_transitions_found(&coarse, &truth);
     }
 }
+
+/// The resonant M_q case seen through θ on 61 samples (1 s steps): its transition
+/// points at 6.93 s and 7.06 s lie just past a step over which F_k of the coalescing
+/// pair turns by more than π. Read off the step's ends, Ln F_k went to the wrong
+/// branch and the pair's amplitudes changed sign from there on (agreement with a 4×
+/// finer grid 2.0). Such a step is now cut in eight for the continuation: 1e-2
+/// (measured 2.5e-3, the coarse grid's own error).
+#[test]
+fn ln_fk_is_continued_inside_a_step_over_which_it_turns_far() {
+    let case = resonant_mq(Output::Theta, 8.0);
+    let (coarse, fine) = (case(1.0, 60.0, 61), case(1.0, 60.0, 241));
+    let (e, t) = amplitude_disagreement(&coarse, &fine);
+    assert!(e <= 1e-2, "amplitudes differ by {e:.2e} at t = {t}");
+}
