@@ -593,9 +593,13 @@ impl Samples {
         false
     }
 
-    /// Column i takes column `order[i]`'s values at samples `from..`.
+    /// Column i takes column `order[i]`'s values at samples `from..` (nothing to do,
+    /// and no pass over the rest of the grid, for the identity).
     fn permute_from(&mut self, from: usize, order: &[usize; MAX_ORDER]) {
         let n = self.n;
+        if order[..n].iter().enumerate().all(|(i, &o)| i == o) {
+            return;
+        }
         for j in from..self.roots.len() {
             if let Some(r) = self.roots[j].as_mut() {
                 let old = *r;
