@@ -122,6 +122,7 @@ fn g_gamma_of(q: &Partials) -> C64 {
     0.5 * q.fkt / q.fk
 }
 
+#[inline]
 fn finite(z: C64) -> bool {
     z.re.is_finite() && z.im.is_finite()
 }
@@ -253,6 +254,9 @@ fn unwrap_ln_fk(dec: &Decoupler, s: &Samples, ev: &Events, t: &[f64]) -> Vec<Row
         .collect();
     let crossed_turn = |tp: f64, tj: f64, i: usize| -> Option<f64> {
         let mut turn = None;
+        if ev.singulars.is_empty() {
+            return turn;
+        }
         for sp in &ev.singulars {
             if tp < sp.point.t && sp.point.t < tj {
                 *turn.get_or_insert(0.0) -= sp.res_lnfk[i] * PI;
@@ -289,6 +293,7 @@ fn unwrap_ln_fk(dec: &Decoupler, s: &Samples, ev: &Events, t: &[f64]) -> Vec<Row
         // F_k inside the step from the previous sample, solved where a branch turns
         // too far over it to read off its ends
         let mut within: Option<Option<FollowedFk>> = None;
+        let followed = inner.iter().find(|(end, _)| *end == j).map(|x| &x.1);
         for i in 0..n {
             let fk = p[i].fk;
             let fk2 = fk.norm_sqr();
@@ -316,13 +321,12 @@ fn unwrap_ln_fk(dec: &Decoupler, s: &Samples, ev: &Events, t: &[f64]) -> Vec<Row
                 Some((mut tp, mut lp, mut fkp)) => {
                     // through the inner points of a followed step first, or of a step
                     // over which F_k turns by more than a quarter turn
-                    let followed = inner.iter().find(|(end, _)| *end == j).map(|x| &x.1);
                     let z = fk * fkp.conj();
-                    let wide = followed.is_none()
+                    let wide = !(z.re > 0.0 && z.im.abs() <= z.re)
+                        && followed.is_none()
                         && j >= 1
                         && tp == t[j - 1]
-                        && crossed_turn(tp, t[j], i).is_none()
-                        && !(z.re > 0.0 && z.im.abs() <= z.re);
+                        && crossed_turn(tp, t[j], i).is_none();
                     let solved = if wide {
                         within
                             .get_or_insert_with(|| step_fks(dec, s, t, j))
@@ -330,7 +334,7 @@ fn unwrap_ln_fk(dec: &Decoupler, s: &Samples, ev: &Events, t: &[f64]) -> Vec<Row
                     } else {
                         None
                     };
-                    for &(x, fks) in followed.or(solved).map_or(&[][..], |v| &v[..]) {
+                    for &(x, fks) in followed.or(solved).map_or(&[][..], |v| v) {
                         let fx = fks[i];
                         if !(finite(fx) && fx.norm_sqr() > 0.0) {
                             continue;

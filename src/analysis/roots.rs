@@ -652,7 +652,7 @@ pub struct Partials {
     pub fkt: C64,
 }
 
-#[inline]
+#[inline(always)]
 pub fn partials(a: &[f64], da: &[f64], n: usize, k: C64) -> Partials {
     with_order!(n, N => partials_n::<N>(a, da, k))
 }
