@@ -190,20 +190,6 @@ fn atanh_small(x: f64) -> f64 {
     odd_series(x, &C)
 }
 
-/// Ln F_k at every sample, continued sample to sample. The argument is carried by
-/// the turn over each step, arg(F_k(t_j) conj F_k(t_prev)), by the series while it is
-/// small: no atan2 at most samples (each step adds a rounding, ~1e-16 rad, so the
-/// continued argument drifts ~1e-14 over the grid from the principal-value route).
-/// Else (the first sample, a large turn, a singular point crossed) the principal
-/// argument is moved to the branch nearest the continuation.
-///
-/// A step that was followed on finer steps ([`Samples::resolved`]: it holds a
-/// transition point) is unwrapped through F_k at the followed points: there F_k of
-/// the pair passes through 0, its argument turns by ±π/2 at t_c, and whatever else
-/// moves fast in the step adds to that. Read off the step's ends alone, the turn
-/// went to the wrong branch on a 0.3 s grid (a complex pair that had just passed a
-/// third root landed on the real axis 0.05 s before the step's end): the amplitude of
-/// one branch changed sign from there on against finer grids.
 /// F_k of every branch at the inner points of a followed step, in order.
 type FollowedFk = Vec<(f64, [C64; MAX_ORDER])>;
 
@@ -230,6 +216,20 @@ fn step_fks(dec: &Decoupler, s: &Samples, t: &[f64], j: usize) -> Option<Followe
         .collect()
 }
 
+/// Ln F_k at every sample, continued sample to sample. The argument is carried by
+/// the turn over each step, arg(F_k(t_j) conj F_k(t_prev)), by the series while it is
+/// small: no atan2 at most samples (each step adds a rounding, ~1e-16 rad, so the
+/// continued argument drifts ~1e-14 over the grid from the principal-value route).
+/// Else (the first sample, a large turn, a singular point crossed) the principal
+/// argument is moved to the branch nearest the continuation.
+///
+/// A step that was followed on finer steps ([`Samples::resolved`]: it holds a
+/// transition point) is unwrapped through F_k at the followed points: there F_k of
+/// the pair passes through 0, its argument turns by ±π/2 at t_c, and whatever else
+/// moves fast in the step adds to that. Read off the step's ends alone, the turn
+/// went to the wrong branch on a 0.3 s grid (a complex pair that had just passed a
+/// third root landed on the real axis 0.05 s before the step's end): the amplitude of
+/// one branch changed sign from there on against finer grids.
 fn unwrap_ln_fk(dec: &Decoupler, s: &Samples, ev: &Events, t: &[f64]) -> Vec<Row> {
     let n = s.n;
     let mut out: Vec<Row> = vec![[None; MAX_ORDER]; t.len()];
