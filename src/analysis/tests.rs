@@ -1704,3 +1704,29 @@ fn ln_fk_is_continued_inside_a_step_over_which_it_turns_far() {
     let (e, t) = amplitude_disagreement(&coarse, &fine);
     assert!(e <= 1e-2, "amplitudes differ by {e:.2e} at t = {t}");
 }
+
+/// Table 1's 3-DOF θ case on 31 and 61 samples (2 s and 1 s steps): the transition
+/// point t_c = 3.15 s lies in the step before the singular point t_s = 4.23 s, so the
+/// interval that holds t_c (integrated in σ about it) lies in t_s's window too. Its
+/// fixed σ rule had integrated the pole branch's k ~ ρ/(t − t_s) as it stands: the
+/// clock was 6.2e-4 off a 601-sample grid's at t = 4 s, 0.23 s before t_s. Taking
+/// t_s's pole parts out of the transition window's intervals brought it to 8e-6;
+/// the interval is now also integrated adaptively, which alone meets the bound here
+/// (the pole parts still come out of the fixed rules' intervals): 1e-5 (measured
+/// 2.2e-6 and 1.3e-6).
+#[test]
+fn a_transition_window_next_to_a_singular_point_takes_its_pole_out() {
+    let on = |samples: usize| {
+        let mut s = shipped("table1-3dof-theta-mw1");
+        s.time.samples = samples;
+        solve(&s).expect("solves")
+    };
+    let fine = on(601);
+    for samples in [31, 61] {
+        let (e, t) = clock_disagreement(&on(samples), &fine);
+        assert!(
+            e <= 1e-5,
+            "{samples} samples: clocks differ by {e:.2e} at t = {t}"
+        );
+    }
+}
