@@ -484,15 +484,14 @@ pub fn integrate(dec: &Decoupler, s: &Samples, ev: &Events, t: &[f64]) -> Integr
                         let d = |e: &SingularEvent| (e.point.t - tr.point.t).abs();
                         d(a).total_cmp(&d(b))
                     });
-                // an interval that holds transition points is integrated adaptively
-                // in pieces cut at each ([`sigma_pieces_adaptive`])
-                let held = ev.transitions.iter().filter(|e| inside(e.point.t)).count();
+                // integrated adaptively in σ (in pieces cut at each transition point
+                // inside, [`sigma_pieces_adaptive`]) where the interval holds one, or
+                // where [`near_coalescence`] finds the fixed rule unable to resolve k
+                let held = ev.transitions.iter().any(|e| inside(e.point.t));
                 let d = match shared {
                     Some(sp) => shared_interval(dec, s, t, j, tr, sp),
-                    None if held > 0 => sigma_pieces_adaptive(dec, s, ev, t, j, (tr, pole))
-                        .or_else(|| sigma_interval(dec, s, ev, t, j, (tr, pole), rule)),
-                    None => near_coalescence(s, &ring, ev, t, j, None)
-                        .then(|| sigma_adaptive(dec, s, t, j, (tr, pole)))
+                    None => (held || near_coalescence(s, &ring, ev, t, j, None))
+                        .then(|| sigma_pieces_adaptive(dec, s, ev, t, j, (tr, pole)))
                         .flatten()
                         .or_else(|| sigma_interval(dec, s, ev, t, j, (tr, pole), rule)),
                 };
@@ -812,13 +811,6 @@ fn deltas(n: usize, f: impl Fn(usize) -> (C64, C64, Option<C64>)) -> Deltas {
     out
 }
 
-/// The pole parts of a singular point's residues integrated exactly over [ta, tb]
-/// ([`pole_integrals`]), for k and for d ln A/dt of branch i.
-fn pole_terms(sp: &SingularEvent, ta: f64, tb: f64, i: usize) -> (C64, C64) {
-    let [k, a, _] = pole_integrals(sp, ta, tb, i);
-    (k, a)
-}
-
 /// The state of one [`adaptive_sums`]: what is integrated, where the sums go and
 /// what is left to spend.
 struct Piece<'a, 'm> {
@@ -1038,9 +1030,7 @@ fn gl_interval(
         }
     }
     Some(deltas(n, |i| {
-        let (pk, pa) = sing.map_or((C64::new(0.0, 0.0), C64::new(0.0, 0.0)), |sp| {
-            pole_terms(sp, ta, tb, i)
-        });
+        let [pk, pa, _] = sing.map_or([C64::new(0.0, 0.0); 3], |sp| pole_integrals(sp, ta, tb, i));
         (acc_k[i] + pk, acc_a[i] + pa, None)
     }))
 }
@@ -1191,9 +1181,10 @@ fn split_at_all(
     Some((pieces, m))
 }
 
-/// (Δτ, Δ ln A, Δ ln γ) over a window's interval that holds one transition point or
-/// more, by [`adaptive_sums`] in σ on each of its [`sigma_pieces`] (each about the
-/// t_c at one of its ends, whose pair's ln A is left out there, [`Piece::pair`]),
+/// (Δτ, Δ ln A, Δ ln γ) over a transition window's interval by [`adaptive_sums`] in
+/// σ on each of its [`sigma_pieces`]: the whole interval about the window's t_c
+/// where none lies inside, else pieces each about the t_c at one of its ends (whose
+/// pair's ln A is left out there, [`Piece::pair`]),
 /// less the pole parts of a singular point `pole` near it, added back exactly. There
 /// the pair's √ meets whatever else moves fast, which the fixed rules do not
 /// resolve: on a 0.3 s grid a complex pair that had just passed a third root landed
@@ -1506,48 +1497,6 @@ fn segment_distance(p: C64, q: C64) -> f64 {
     roots::abs(p + d * u)
 }
 
-/// (Δτ, Δ ln A, Δ ln γ) over a window's interval [t_j, t_{j+1}] that does not hold
-/// t_c, by [`adaptive_sums`] in σ (t = t_c ± σ²), less the pole parts of a singular
-/// point `pole` near it, added back exactly: where [`near_coalescence`] finds the
-/// fixed rule unable to resolve k. `None` for the interval that holds t_c (see
-/// [`sigma_pieces_adaptive`]) or where a node has no solution.
-fn sigma_adaptive(
-    dec: &Decoupler,
-    s: &Samples,
-    t: &[f64],
-    j: usize,
-    (tr, pole): (&Transition, Option<&SingularEvent>),
-) -> Option<Deltas> {
-    let n = s.n;
-    let tc = tr.point.t;
-    let (ta, tb) = (t[j], t[j + 1]);
-    if ta < tc && tc < tb {
-        return None;
-    }
-    let side = if 0.5 * (ta + tb) >= tc { 1.0 } else { -1.0 };
-    let param = Param::Sigma { tc, side };
-    let knot = |x: f64, j: usize| -> Option<Knot> {
-        Some(Knot::new(
-            param,
-            (x - tc).abs().sqrt(),
-            s.roots[j]?,
-            &s.partials[j]?,
-            n,
-        ))
-    };
-    let [dk, da, dg] = adaptive_sums(
-        dec,
-        (param, pole, None),
-        &knot(ta, j)?,
-        &knot(tb, j + 1)?,
-        n,
-    )?;
-    Some(deltas(n, |i| {
-        let [pk, pa, pg] = pole.map_or([C64::new(0.0, 0.0); 3], |e| pole_integrals(e, ta, tb, i));
-        (dk[i] + pk, da[i] + pa, Some(dg[i] + pg))
-    }))
-}
-
 /// (Δτ, Δ ln A) over a singular point's window interval [t_j, t_{j+1}] that does not
 /// hold t_s, by [`adaptive_sums`] in t on the integrands less their pole parts, which
 /// are added back integrated exactly (as [`gl_interval`] does): where
@@ -1571,7 +1520,7 @@ fn singular_adaptive(
     let b = Knot::new(Param::Time, tb, s.roots[j + 1]?, &s.partials[j + 1]?, n);
     let [dk, da, _] = adaptive_sums(dec, (Param::Time, Some(sp), None), &a, &b, n)?;
     Some(deltas(n, |i| {
-        let (pk, pa) = pole_terms(sp, ta, tb, i);
+        let [pk, pa, _] = pole_integrals(sp, ta, tb, i);
         (dk[i] + pk, da[i] + pa, None)
     }))
 }
