@@ -209,11 +209,18 @@ fn locate(p: Problem, text: &str, file: &str) -> ScenarioError {
 }
 
 fn finite(key: &str, x: f64) -> Result<f64, Problem> {
+    finite_at(|| key.to_owned(), x)
+}
+
+/// [`finite`] with the key built only for the message: the checks run on every
+/// recompute (edits from the explorer included), and formatting the keys of every
+/// coefficient was 1 % of the 3-DOF recompute.
+fn finite_at(key: impl FnOnce() -> String, x: f64) -> Result<f64, Problem> {
     if x.is_finite() {
         Ok(x)
     } else {
         Err(Problem::new(
-            key,
+            key(),
             format!("must be a finite number (got {x})"),
         ))
     }
@@ -277,13 +284,13 @@ pub(crate) fn check_semantics(s: &Scenario) -> Result<(), Problem> {
                 ));
             }
             for (i, &v) in y.iter().enumerate() {
-                finite(&format!("initial.output[{i}]"), v)?;
+                finite_at(|| format!("initial.output[{i}]"), v)?;
             }
         }
         InitialCondition::State(x) => {
             for (i, &v) in x.iter().enumerate() {
-                finite(
-                    &format!("initial.state.{}", crate::model::STATE_NAMES[i]),
+                finite_at(
+                    || format!("initial.state.{}", crate::model::STATE_NAMES[i]),
                     v,
                 )?;
             }
@@ -352,16 +359,47 @@ fn check_rational(
         ));
     }
     for (i, &c) in r.num.iter().enumerate() {
-        finite(&format!("{key}.num[{i}]"), c)?;
+        finite_at(|| format!("{key}.num[{i}]"), c)?;
     }
     for (i, &c) in r.den.iter().enumerate() {
-        finite(&format!("{key}.den[{i}]"), c)?;
+        finite_at(|| format!("{key}.den[{i}]"), c)?;
     }
     if r.den.iter().all(|&c| c == 0.0) {
         return Err(Problem::new(format!("{key}.den"), "is identically zero"));
     }
-    if r.den.len() == 1 {
-        return Ok(());
+    let vanishes = |tz: f64| {
+        Problem::new(
+            format!("{key}.den"),
+            format!(
+                "the denominator vanishes on the schedule at t ≈ {tz:.6} s (V ≈ {:.6} ft/s)",
+                law.eval_f64(tz)
+            ),
+        )
+    };
+    match r.den.iter().rposition(|&c| c != 0.0) {
+        Some(0) => return Ok(()),
+        // c₀ + c₁V: its one zero V* = −c₀/c₁ is on the schedule iff it lies between
+        // V(start) and V(end) (V is monotone on the window for every law), without the
+        // probes below (4096 of them had been 1 % of a 3-DOF recompute)
+        Some(1) => {
+            let root = -r.den[0] / r.den[1];
+            let (v0, v1) = (law.eval_f64(t.start), law.eval_f64(t.end));
+            if !(root >= v0.min(v1) && root <= v0.max(v1)) {
+                return Ok(());
+            }
+            let above = |x: f64| law.eval_f64(x) > root;
+            let (mut a, mut b) = (t.start, t.end);
+            for _ in 0..60 {
+                let m = 0.5 * (a + b);
+                if above(m) == above(t.start) {
+                    a = m;
+                } else {
+                    b = m;
+                }
+            }
+            return Err(vanishes(0.5 * (a + b)));
+        }
+        _ => {}
     }
     // V is monotone on the window for every law, so probing t probes the V range.
     let mut prev: Option<(f64, f64)> = None;
@@ -369,15 +407,6 @@ fn check_rational(
     for i in 0..=DENOMINATOR_PROBES {
         let ti = t.start + (t.end - t.start) * i as f64 / DENOMINATOR_PROBES as f64;
         let q = r.denominator_f64(law.eval_f64(ti));
-        let vanishes = |tz: f64| {
-            Problem::new(
-                format!("{key}.den"),
-                format!(
-                    "the denominator vanishes on the schedule at t ≈ {tz:.6} s (V ≈ {:.6} ft/s)",
-                    law.eval_f64(tz)
-                ),
-            )
-        };
         if q == 0.0 || !q.is_finite() {
             return Err(vanishes(ti));
         }

@@ -70,6 +70,21 @@ fn singular_law_and_vanishing_denominator() {
     let e = err(&GOOD.replace("den = [10.0, 1.0]", "den = [100.0, -1.0]"));
     assert_eq!(e.key, "derivatives.Z_u.den", "{e}");
     assert!(e.message.contains("vanishes"), "{e}");
+    assert!(e.message.contains("V ≈ 100.0000"), "{e}");
+    // a linear denominator's zero V* against the window's range of V, from V(1 s) =
+    // 150/11 ≈ 13.636 to V(60 s) = 900/7 ≈ 128.571 ft/s: refused just inside either
+    // end (where V* is reached), accepted just outside
+    for (v_star, inside) in [(13.6, false), (13.7, true), (128.5, true), (128.6, false)] {
+        let den = format!("den = [{}, 1.0]", -v_star);
+        let text = GOOD.replace("den = [10.0, 1.0]", &den);
+        match Scenario::from_toml_str(&text, "case.toml") {
+            Ok(_) => assert!(!inside, "V* = {v_star} accepted"),
+            Err(e) => {
+                assert!(inside, "V* = {v_star} refused: {e}");
+                assert!(e.message.contains(&format!("V ≈ {v_star:.4}")), "{e}");
+            }
+        }
+    }
     // den = (1 − V/100)² touches zero at V = 100 ft/s without changing sign (it had
     // been accepted, and the exact response then stopped there)
     let e = err(&GOOD.replace("den = [10.0, 1.0]", "den = [1.0, -0.02, 0.0001]"));
