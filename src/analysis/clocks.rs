@@ -371,6 +371,27 @@ struct GridRow {
 
 const NAN: C64 = C64::new(f64::NAN, f64::NAN);
 
+/// The grid rows around interval j, t_{j−2} ..= t_{j+3}, each computed once as the
+/// sweep reaches it (the stencils read every row several times).
+struct Ring([GridRow; 8]);
+
+impl Ring {
+    fn new() -> Self {
+        let blank = GridRow {
+            q: [NAN; MAX_ORDER],
+            g: [NAN; MAX_ORDER],
+        };
+        Ring([blank; 8])
+    }
+    /// Sample k's row (the caller keeps k within the six rows held).
+    fn at(&self, k: usize) -> &GridRow {
+        &self.0[k & 7]
+    }
+    fn fill(&mut self, s: &Samples, k: usize) {
+        self.0[k & 7] = grid_row(s, k);
+    }
+}
+
 fn grid_row(s: &Samples, j: usize) -> GridRow {
     let mut row = GridRow {
         q: [NAN; MAX_ORDER],
@@ -419,11 +440,9 @@ pub fn integrate(dec: &Decoupler, s: &Samples, ev: &Events, t: &[f64]) -> Integr
     let mut ln_g: [Option<C64>; MAX_ORDER] = [None; MAX_ORDER];
     out.tau[0][..n].copy_from_slice(&tau[..n]);
     out.ln_a[0][..n].copy_from_slice(&ln_a[..n]);
-    // grid rows j − 1 ..= j + 2 for interval j, at ring[index & 3]: each sample's
-    // row is computed once (the four-point stencil reads it four times)
-    let mut ring = [grid_row(s, usize::MAX); 4];
-    for k in 0..2.min(len) {
-        ring[k] = grid_row(s, k);
+    let mut ring = Ring::new();
+    for k in 0..3.min(len) {
+        ring.fill(s, k);
     }
     for j in 0..len.saturating_sub(1) {
         // per interval: where windows overlap, the nearer event's
@@ -441,8 +460,8 @@ pub fn integrate(dec: &Decoupler, s: &Samples, ev: &Events, t: &[f64]) -> Integr
                 }
             }
         }
-        if j + 2 < len {
-            ring[(j + 2) & 3] = grid_row(s, j + 2);
+        if j + 3 < len {
+            ring.fill(s, j + 3);
         }
         match window {
             None => {
@@ -608,13 +627,48 @@ fn unresolved(s: &Samples, j: usize, i: usize, h: f64, dk: C64) -> bool {
     (dk - rule).norm_sqr() > bound * bound
 }
 
+/// Largest estimated error of the four-point rule for Δ ln A on one interval (the
+/// relative error it leaves in A) accepted from the grid. The accepted intervals'
+/// errors add up to 1e-7 – 5e-7 of A on the shipped 3-DOF cases (against 8× finer
+/// grids); at this bound one interval alone stays below that sum, and 2 of the 2000
+/// intervals of the 3-DOF u case are refined (at 2e-9, the clocks' bound, 135 were,
+/// for amplitudes 10× closer to the finer grid's).
+const LN_A_TOL: f64 = 1e-7;
+
+/// Whether the four-point rule's error for Δ ln A on [t_j, t_{j+1}], (11/720) h⁵ g⁗
+/// with g = d ln A/dt, is estimated above [`LN_A_TOL`], g⁗ from the fourth
+/// difference of five samples (t_{j−1} … t_{j+3}, or t_{j−2} … t_{j+2} at the grid's
+/// end). [`unresolved`] watches k alone, and where two roots nearly meet g ~ 1/F_k²
+/// peaks far more sharply than k bends: a complex turning point 0.038 s off the axis
+/// (η = 4e-4, a 0.0147 s grid) passed its test, and the amplitude of one branch came
+/// out 6.4e-4 off, six times the disagreement of the coarser grids around it.
+/// `false` where the stencil lacks a finite value (the rule is one-sided there).
+#[inline]
+fn ln_a_unresolved(ring: &Ring, j: usize, i: usize, len: usize, h: f64) -> bool {
+    let first = if j + 3 < len {
+        match j.checked_sub(1) {
+            Some(m) => m,
+            None => return false,
+        }
+    } else {
+        match j.checked_sub(2) {
+            Some(m) if j + 2 < len => m,
+            _ => return false,
+        }
+    };
+    let g = |m: usize| ring.at(first + m).g[i];
+    let d4 = g(0) - 4.0 * g(1) + 6.0 * g(2) - 4.0 * g(3) + g(4);
+    let bound = 720.0 / 11.0 * LN_A_TOL / h;
+    finite(d4) && d4.norm_sqr() > bound * bound
+}
+
 /// One interval with both samples present and no event: the Hermite rule for τ and
 /// the four-point rule for ln A (centred when j − 1 and j + 2 have finite values).
 /// `false`, with nothing added, where a branch's Hermite error estimate is above
 /// [`HERMITE_TOL`]: the grid does not resolve k there.
 fn regular_interval(
     s: &Samples,
-    ring: &[GridRow; 4],
+    ring: &Ring,
     j: usize,
     len: usize,
     h: f64,
@@ -624,13 +678,13 @@ fn regular_interval(
     let (Some(r0), Some(r1)) = (s.roots[j].as_ref(), s.roots[j + 1].as_ref()) else {
         return true;
     };
-    let (row0, row1) = (&ring[j & 3], &ring[(j + 1) & 3]);
-    let rowm = (j >= 1).then(|| &ring[(j + 3) & 3]);
-    let row2 = (j + 2 < len).then(|| &ring[(j + 2) & 3]);
+    let (row0, row1) = (ring.at(j), ring.at(j + 1));
+    let rowm = (j >= 1).then(|| ring.at(j - 1));
+    let row2 = (j + 2 < len).then(|| ring.at(j + 2));
     let mut dks = [C64::new(0.0, 0.0); MAX_ORDER];
     for i in 0..s.n {
         let dk = 0.5 * h * (r0[i] + r1[i]) + h * h / 12.0 * (row1.q[i] - row0.q[i]);
-        if unresolved(s, j, i, h, dk) {
+        if unresolved(s, j, i, h, dk) || ln_a_unresolved(ring, j, i, len, h) {
             return false;
         }
         dks[i] = dk;
@@ -648,8 +702,8 @@ fn regular_interval(
         } else {
             // one-sided at the ends of the grid or of the data
             let g_at = |k: usize, i: usize| -> Option<C64> {
-                let g = if k + 1 >= j && k <= j + 2 {
-                    ring[k & 3].g[i]
+                let g = if k + 2 >= j && k <= j + 3 {
+                    ring.at(k).g[i]
                 } else {
                     grid_row(s, k).g[i]
                 };
@@ -1429,7 +1483,7 @@ const NEAR_STEPS: f64 = 1.0;
 /// (|p'(0)| + |p'(1)|) and |p'| ≤ 1.5 |p(1) − p(0)| + |p'(0)| + |p'(1)| on [0, 1].
 fn near_coalescence(
     s: &Samples,
-    ring: &[GridRow; 4],
+    ring: &Ring,
     ev: &Events,
     t: &[f64],
     j: usize,
@@ -1449,7 +1503,7 @@ fn near_coalescence(
         return false;
     };
     // k' = −F_t/F_k, from the grid rows
-    let (qa, qb) = (&ring[j & 3].q, &ring[(j + 1) & 3].q);
+    let (qa, qb) = (&ring.at(j).q, &ring.at(j + 1).q);
     for a in 0..n {
         for b in a + 1..n {
             let pole_near = pole.is_some_and(|(p, ts)| {

@@ -1730,3 +1730,54 @@ fn a_transition_window_next_to_a_singular_point_takes_its_pole_out() {
         );
     }
 }
+
+/// A near-miss of two real roots on an unseen 3-DOF θ case (linear law, M_ẇ set): the
+/// complex turning point t* = 1.032 + 0.038i (η = 4e-4) lies 2.5 steps of its
+/// 0.0148 s grid off the axis. There d ln A/dt ~ 1/F_k² peaks more sharply than k
+/// bends, the test on k's resolution let the intervals pass, and the four-point rule
+/// left the pair's amplitudes 7.1e-4 off the 2× finer grid's (from the near-miss
+/// to the end; the coarser grids around it agreed better). The intervals whose ln A
+/// is not resolved are now refined too: agreement 1e-5 (measured 5e-7).
+#[test]
+fn amplitudes_through_a_sharp_near_miss_of_two_roots_agree_with_a_finer_grid() {
+    let text = |samples: usize| {
+        format!(
+            r#"
+name = "near-miss"
+dof = 3
+output = "theta"
+[time]
+start = 0.5
+end = 6.4
+samples = {samples}
+[velocity]
+law = "linear"
+v0 = 13.448
+accel = 2.392
+[derivatives]
+X_u = {{ num = [-0.1756383099346092] }}
+Z_w = {{ num = [-0.18203432079713866, -0.004788655532279347] }}
+Z_u = {{ num = [-0.033408389349860235] }}
+M_q = {{ num = [-0.129071830859355, -0.003109064301930582] }}
+M_u = {{ num = [0.028006116805211888, -0.0001683341328285835] }}
+M_w = {{ num = [0.0, 0.0001229731066844804, -1.925699922497115e-06] }}
+M_wdot = {{ num = [0.00068] }}
+[initial]
+output = [0.0, 1.0, 0.0, 0.0]
+"#
+        )
+    };
+    let on = |samples: usize| {
+        let sc = Scenario::from_toml_str(&text(samples), "near-miss.toml").expect("valid");
+        solve(&sc).expect("solves")
+    };
+    let (coarse, fine) = (on(401), on(801));
+    let near = coarse
+        .complex_turning_points
+        .iter()
+        .find(|p| (p.t.re - 1.032).abs() < 1e-3)
+        .expect("the near-miss is found");
+    assert!(near.t.im < 0.04 && near.eta < 1e-3, "{near:?}");
+    let (e, t) = amplitude_disagreement(&coarse, &fine);
+    assert!(e <= 1e-5, "amplitudes differ by {e:.2e} at t = {t}");
+}
