@@ -492,13 +492,22 @@ pub fn integrate(dec: &Decoupler, s: &Samples, ev: &Events, t: &[f64]) -> Integr
                     .singulars
                     .iter()
                     .find(|sp| inside(tr.point.t) && inside(sp.point.t));
-                // a singular point whose window holds the interval too: its pole parts
-                // are taken out (a 2 s grid of the 3-DOF θ case, t_c = 3.15 in the step
-                // before t_s = 4.23: the pole branch's clock was 2.5e-2 off)
+                // a singular point whose window holds the interval too, or that is
+                // within a window's reach of it: its pole parts are taken out (a 2 s
+                // grid of the 3-DOF θ case, t_c = 3.15 in the step before t_s = 4.23:
+                // the pole branch's clock was 2.5e-2 off; an unseen 3-DOF u case with
+                // t_c 1 step after time.start and t_s 9.5 steps after t_c, where the
+                // windows meet between them: the fixed rule's two intervals 5 steps
+                // before t_s left the pole branch's clock 3.6e-8 off)
+                let reach = events::WINDOW_STEPS * h;
                 let pole = ev
                     .singulars
                     .iter()
-                    .filter(|sp| events::holds(sp.window, j))
+                    .filter(|sp| {
+                        let ts = sp.point.t;
+                        events::holds(sp.window, j)
+                            || (t[j] - reach <= ts && ts <= t[j + 1] + reach)
+                    })
                     .min_by(|a, b| {
                         let d = |e: &SingularEvent| (e.point.t - tr.point.t).abs();
                         d(a).total_cmp(&d(b))

@@ -1781,3 +1781,50 @@ output = [0.0, 1.0, 0.0, 0.0]
     let (e, t) = amplitude_disagreement(&coarse, &fine);
     assert!(e <= 1e-5, "amplitudes differ by {e:.2e} at t = {t}");
 }
+
+/// An unseen 3-DOF u case whose transition point t_c = 0.541 s lies one 0.0398 s
+/// step after time.start and whose singular point t_s = 0.920 s 9.5 steps after it:
+/// the two windows meet between them, and the two intervals of t_c's window 5 steps
+/// before t_s took the pole branch's k ~ ρ/(t − t_s) on the fixed rule, pole and
+/// all. Its clock came out 3.6e-8 off a 4× finer grid's from there on; with the pole
+/// parts of a singular point within a window's reach taken out there as well, the
+/// grids agree to the clocks' 1e-8 (measured 4.8e-9).
+#[test]
+fn a_pole_next_to_a_transition_window_has_its_pole_parts_taken_out_there() {
+    let text = |samples: usize| {
+        format!(
+            r#"
+name = "pole next to a transition window"
+dof = 3
+output = "u"
+[time]
+start = 0.5
+end = 2.09
+samples = {samples}
+[velocity]
+law = "hyperbolic"
+v0 = 9.348
+v1 = 177.170
+t_half = 5.187
+[derivatives]
+X_u = {{ num = [-0.39036066127010827] }}
+Z_w = {{ num = [0.17765162285282352, -0.003482018508218331] }}
+Z_u = {{ num = [0.0, -0.30469525622005517], den = [12.911397705664793, 1.0] }}
+M_q = {{ num = [-0.23892501966277707, -0.007653750654677309] }}
+M_u = {{ num = [0.02253173239753591, -8.161039917902313e-05] }}
+M_w = {{ num = [0.0, 7.198463539790017e-05, -2.0790813056721316e-06] }}
+[initial]
+output = [0.0, 1.0, 0.0, 0.0]
+"#
+        )
+    };
+    let on = |samples: usize| {
+        let sc = Scenario::from_toml_str(&text(samples), "pole.toml").expect("valid");
+        solve(&sc).expect("solves")
+    };
+    let (coarse, fine) = (on(41), on(161));
+    assert_transitions_found(&coarse, &[0.541_293_094_539]);
+    assert_eq!(coarse.singular_points.len(), 1);
+    let (e, t) = clock_disagreement(&coarse, &fine);
+    assert!(e <= 1e-8, "clocks differ by {e:.2e} at t = {t}");
+}
