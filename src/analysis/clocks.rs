@@ -518,10 +518,19 @@ pub fn integrate(dec: &Decoupler, s: &Samples, ev: &Events, t: &[f64]) -> Integr
                 let held = ev.transitions.iter().any(|e| inside(e.point.t));
                 let d = match shared {
                     Some(sp) => shared_interval(dec, s, t, j, tr, sp),
-                    None => (held || near_coalescence(s, &ring, ev, t, j, None))
-                        .then(|| sigma_pieces_adaptive(dec, s, ev, t, j, (tr, pole)))
-                        .flatten()
-                        .or_else(|| sigma_interval(dec, s, ev, t, j, (tr, pole), rule)),
+                    None => (held
+                        || near_coalescence(s, &ring, ev, t, j, None)
+                        || unresolved_besides(
+                            s,
+                            &ring,
+                            j,
+                            len,
+                            h,
+                            &skip_in_window(&carried, pole),
+                        ))
+                    .then(|| sigma_pieces_adaptive(dec, s, ev, t, j, (tr, pole)))
+                    .flatten()
+                    .or_else(|| sigma_interval(dec, s, ev, t, j, (tr, pole), rule)),
                 };
                 for i in 0..n {
                     let (dk, da, dg) = d.map(|d| d[i]).unwrap_or((None, None, None));
@@ -549,10 +558,13 @@ pub fn integrate(dec: &Decoupler, s: &Samples, ev: &Events, t: &[f64]) -> Integr
             Some(EventRef::Singular(e)) => {
                 let sp = &ev.singulars[e];
                 let rule = rule_for(t[j], t[j + 1], sp.point.t, h);
-                let d = near_coalescence(s, &ring, ev, t, j, Some((sp.point.branch, sp.point.t)))
-                    .then(|| singular_adaptive(dec, s, t, j, sp))
-                    .flatten()
-                    .or_else(|| gl_interval(dec, s, t, j, Some(sp), rule));
+                let mut pole_branch = [false; MAX_ORDER];
+                pole_branch[sp.point.branch] = true;
+                let d = (near_coalescence(s, &ring, ev, t, j, Some((sp.point.branch, sp.point.t)))
+                    || unresolved_besides(s, &ring, j, len, h, &pole_branch))
+                .then(|| singular_adaptive(dec, s, t, j, sp))
+                .flatten()
+                .or_else(|| gl_interval(dec, s, t, j, Some(sp), rule));
                 add_deltas(&d, n, &mut tau, &mut ln_a);
                 // inside a transition's window too: its pair's ln γ follows
                 // from ln A = ln γ − ½ Ln F_k
@@ -669,6 +681,42 @@ fn ln_a_unresolved(ring: &Ring, j: usize, i: usize, len: usize, h: f64) -> bool 
     let d4 = g(0) - 4.0 * g(1) + 6.0 * g(2) - 4.0 * g(3) + g(4);
     let bound = 720.0 / 11.0 * LN_A_TOL / h;
     finite(d4) && d4.norm_sqr() > bound * bound
+}
+
+/// Whether the grid rules' checks ([`unresolved`] on k, [`ln_a_unresolved`] on ln A)
+/// fail on an event window's interval for a branch other than those `skip`ped —
+/// the pair of a transition (k − k_c ~ √(t − t_c)) and the branch with a pole —
+/// whose integrands are smooth there unless the grid does not resolve them. A
+/// near-miss of a pole branch with another 0.087 s off the axis, 8.5 steps of
+/// 0.1 s before the pole, escaped [`near_coalescence`] (its cubic of (k_a − k_b)²
+/// from the interval's ends put no zero near it: the pole branch bends away), and
+/// the other branch's amplitude came out 3.4e-4 off the grids around it.
+fn unresolved_besides(
+    s: &Samples,
+    ring: &Ring,
+    j: usize,
+    len: usize,
+    h: f64,
+    skip: &[bool; MAX_ORDER],
+) -> bool {
+    let (Some(r0), Some(r1)) = (s.roots[j].as_ref(), s.roots[j + 1].as_ref()) else {
+        return false;
+    };
+    let (q0, q1) = (&ring.at(j).q, &ring.at(j + 1).q);
+    (0..s.n).filter(|&i| !skip[i]).any(|i| {
+        let dk = 0.5 * h * (r0[i] + r1[i]) + h * h / 12.0 * (q1[i] - q0[i]);
+        (finite(dk) && unresolved(s, j, i, h, dk)) || ln_a_unresolved(ring, j, i, len, h)
+    })
+}
+
+/// The branches [`unresolved_besides`] leaves out in a transition window's interval:
+/// the pairs whose windows hold it and the branch of a singular point's pole.
+fn skip_in_window(carried: &[bool; MAX_ORDER], pole: Option<&SingularEvent>) -> [bool; MAX_ORDER] {
+    let mut skip = *carried;
+    if let Some(sp) = pole {
+        skip[sp.point.branch] = true;
+    }
+    skip
 }
 
 /// One interval with both samples present and no event: the Hermite rule for τ and

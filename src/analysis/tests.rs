@@ -1731,6 +1731,13 @@ fn a_transition_window_next_to_a_singular_point_takes_its_pole_out() {
     }
 }
 
+/// Solves a scenario file's text with `samples = SAMPLES` set to `samples`.
+fn solve_text(text: &str, samples: usize) -> Solution {
+    let text = text.replace("SAMPLES", &samples.to_string());
+    let sc = Scenario::from_toml_str(&text, "case.toml").expect("valid");
+    solve(&sc).expect("solves")
+}
+
 /// A near-miss of two real roots on an unseen 3-DOF θ case (linear law, M_ẇ set): the
 /// complex turning point t* = 1.032 + 0.038i (η = 4e-4) lies 2.5 steps of its
 /// 0.0148 s grid off the axis. There d ln A/dt ~ 1/F_k² peaks more sharply than k
@@ -1740,37 +1747,30 @@ fn a_transition_window_next_to_a_singular_point_takes_its_pole_out() {
 /// is not resolved are now refined too: agreement 1e-5 (measured 5e-7).
 #[test]
 fn amplitudes_through_a_sharp_near_miss_of_two_roots_agree_with_a_finer_grid() {
-    let text = |samples: usize| {
-        format!(
-            r#"
+    const TEXT: &str = r#"
 name = "near-miss"
 dof = 3
 output = "theta"
 [time]
 start = 0.5
 end = 6.4
-samples = {samples}
+samples = SAMPLES
 [velocity]
 law = "linear"
 v0 = 13.448
 accel = 2.392
 [derivatives]
-X_u = {{ num = [-0.1756383099346092] }}
-Z_w = {{ num = [-0.18203432079713866, -0.004788655532279347] }}
-Z_u = {{ num = [-0.033408389349860235] }}
-M_q = {{ num = [-0.129071830859355, -0.003109064301930582] }}
-M_u = {{ num = [0.028006116805211888, -0.0001683341328285835] }}
-M_w = {{ num = [0.0, 0.0001229731066844804, -1.925699922497115e-06] }}
-M_wdot = {{ num = [0.00068] }}
+X_u = { num = [-0.1756383099346092] }
+Z_w = { num = [-0.18203432079713866, -0.004788655532279347] }
+Z_u = { num = [-0.033408389349860235] }
+M_q = { num = [-0.129071830859355, -0.003109064301930582] }
+M_u = { num = [0.028006116805211888, -0.0001683341328285835] }
+M_w = { num = [0.0, 0.0001229731066844804, -1.925699922497115e-06] }
+M_wdot = { num = [0.00068] }
 [initial]
 output = [0.0, 1.0, 0.0, 0.0]
-"#
-        )
-    };
-    let on = |samples: usize| {
-        let sc = Scenario::from_toml_str(&text(samples), "near-miss.toml").expect("valid");
-        solve(&sc).expect("solves")
-    };
+"#;
+    let on = |samples: usize| solve_text(TEXT, samples);
     let (coarse, fine) = (on(401), on(801));
     let near = coarse
         .complex_turning_points
@@ -1791,40 +1791,83 @@ output = [0.0, 1.0, 0.0, 0.0]
 /// grids agree to the clocks' 1e-8 (measured 4.8e-9).
 #[test]
 fn a_pole_next_to_a_transition_window_has_its_pole_parts_taken_out_there() {
-    let text = |samples: usize| {
-        format!(
-            r#"
+    const TEXT: &str = r#"
 name = "pole next to a transition window"
 dof = 3
 output = "u"
 [time]
 start = 0.5
 end = 2.09
-samples = {samples}
+samples = SAMPLES
 [velocity]
 law = "hyperbolic"
 v0 = 9.348
 v1 = 177.170
 t_half = 5.187
 [derivatives]
-X_u = {{ num = [-0.39036066127010827] }}
-Z_w = {{ num = [0.17765162285282352, -0.003482018508218331] }}
-Z_u = {{ num = [0.0, -0.30469525622005517], den = [12.911397705664793, 1.0] }}
-M_q = {{ num = [-0.23892501966277707, -0.007653750654677309] }}
-M_u = {{ num = [0.02253173239753591, -8.161039917902313e-05] }}
-M_w = {{ num = [0.0, 7.198463539790017e-05, -2.0790813056721316e-06] }}
+X_u = { num = [-0.39036066127010827] }
+Z_w = { num = [0.17765162285282352, -0.003482018508218331] }
+Z_u = { num = [0.0, -0.30469525622005517], den = [12.911397705664793, 1.0] }
+M_q = { num = [-0.23892501966277707, -0.007653750654677309] }
+M_u = { num = [0.02253173239753591, -8.161039917902313e-05] }
+M_w = { num = [0.0, 7.198463539790017e-05, -2.0790813056721316e-06] }
 [initial]
 output = [0.0, 1.0, 0.0, 0.0]
-"#
-        )
-    };
-    let on = |samples: usize| {
-        let sc = Scenario::from_toml_str(&text(samples), "pole.toml").expect("valid");
-        solve(&sc).expect("solves")
-    };
+"#;
+    let on = |samples: usize| solve_text(TEXT, samples);
     let (coarse, fine) = (on(41), on(161));
     assert_transitions_found(&coarse, &[0.541_293_094_539]);
     assert_eq!(coarse.singular_points.len(), 1);
+    let (e, t) = clock_disagreement(&coarse, &fine);
+    assert!(e <= 1e-8, "clocks differ by {e:.2e} at t = {t}");
+}
+
+/// An unseen 3-DOF u case (M_ẇ set) on 0.1 s steps: branches 0 and 2 nearly meet at
+/// t* = 2.967 + 0.087i (η = 4e-3) while branch 2 heads for its pole at t_s = 3.850,
+/// inside t_s's window. The window's check for a near-miss fitted no zero to the
+/// interval (the pole branch bends away), the fixed rule took it, and branch 0's
+/// amplitude came out 3.4e-4 off a 4× finer grid's from there on. The grid rules'
+/// own checks now run on the window's branches that have no event of their own, and
+/// this interval is refined: agreement 1e-5 (measured 5e-7; the clocks 4.7e-8 →
+/// 3.8e-9).
+#[test]
+fn a_near_miss_with_a_pole_branch_inside_its_window_is_refined() {
+    const TEXT: &str = r#"
+name = "near-miss before a pole"
+dof = 3
+output = "u"
+[time]
+start = 0.0
+end = 6.0
+samples = SAMPLES
+[velocity]
+law = "hyperbolic"
+v0 = 1.716
+v1 = 105.564
+t_half = 22.758
+[derivatives]
+X_u = { num = [-0.3337748806595149] }
+Z_w = { num = [-0.15558603463621679, -0.005469194753857458] }
+Z_u = { num = [0.0, -0.43186561761527875], den = [11.800570505395312, 1.0] }
+M_q = { num = [-0.24561479831893182, -0.0077529090677400155] }
+M_u = { num = [0.020703774982831807, -0.0002123675574806483] }
+M_w = { num = [0.0, 7.473659930069557e-05, -3.838179479321148e-06] }
+M_wdot = { num = [0.00071] }
+[initial]
+output = [0.0, 1.0, 0.0, 0.0]
+"#;
+    let on = |samples: usize| solve_text(TEXT, samples);
+    let (coarse, fine) = (on(61), on(241));
+    assert!(
+        coarse
+            .singular_points
+            .iter()
+            .any(|p| (p.t - 3.849_664).abs() < 1e-5),
+        "{:?}",
+        coarse.singular_points
+    );
+    let (e, t) = amplitude_disagreement(&coarse, &fine);
+    assert!(e <= 1e-5, "amplitudes differ by {e:.2e} at t = {t}");
     let (e, t) = clock_disagreement(&coarse, &fine);
     assert!(e <= 1e-8, "clocks differ by {e:.2e} at t = {t}");
 }
