@@ -371,7 +371,7 @@ struct GridRow {
 
 const NAN: C64 = C64::new(f64::NAN, f64::NAN);
 
-/// The grid rows around interval j, t_{j−2} ..= t_{j+3}, each computed once as the
+/// The grid rows around interval j, t_{j−3} ..= t_{j+4}, each computed once as the
 /// sweep reaches it (the stencils read every row several times).
 struct Ring([GridRow; 8]);
 
@@ -383,7 +383,7 @@ impl Ring {
         };
         Ring([blank; 8])
     }
-    /// Sample k's row (the caller keeps k within the six rows held).
+    /// Sample k's row (the caller keeps k within the eight rows held).
     fn at(&self, k: usize) -> &GridRow {
         &self.0[k & 7]
     }
@@ -441,7 +441,7 @@ pub fn integrate(dec: &Decoupler, s: &Samples, ev: &Events, t: &[f64]) -> Integr
     out.tau[0][..n].copy_from_slice(&tau[..n]);
     out.ln_a[0][..n].copy_from_slice(&ln_a[..n]);
     let mut ring = Ring::new();
-    for k in 0..3.min(len) {
+    for k in 0..4.min(len) {
         ring.fill(s, k);
     }
     for j in 0..len.saturating_sub(1) {
@@ -460,8 +460,8 @@ pub fn integrate(dec: &Decoupler, s: &Samples, ev: &Events, t: &[f64]) -> Integr
                 }
             }
         }
-        if j + 3 < len {
-            ring.fill(s, j + 3);
+        if j + 4 < len {
+            ring.fill(s, j + 4);
         }
         match window {
             None => {
@@ -656,30 +656,27 @@ fn unresolved(s: &Samples, j: usize, i: usize, h: f64, dk: C64) -> bool {
 /// for amplitudes 10× closer to the finer grid's).
 const LN_A_TOL: f64 = 1e-7;
 
-/// Whether the four-point rule's error for Δ ln A on [t_j, t_{j+1}], (11/720) h⁵ g⁗
-/// with g = d ln A/dt, is estimated above [`LN_A_TOL`], g⁗ from the fourth
-/// difference of five samples (t_{j−1} … t_{j+3}, or t_{j−2} … t_{j+2} at the grid's
-/// end). [`unresolved`] watches k alone, and where two roots nearly meet g ~ 1/F_k²
-/// peaks far more sharply than k bends: a complex turning point 0.038 s off the axis
-/// (η = 4e-4, a 0.0147 s grid) passed its test, and the amplitude of one branch came
-/// out 6.4e-4 off, six times the disagreement of the coarser grids around it.
-/// `false` where the stencil lacks a finite value (the rule is one-sided there).
+/// Whether the four-point rule's error for Δ ln A on [t_j, t_{j+1}], c h⁵ g⁗ with
+/// g = d ln A/dt, is estimated above [`LN_A_TOL`]: c = 11/720 for the centred rule,
+/// 19/720 for the one-sided ones on the grid's first and last intervals, and g⁗ from
+/// the fourth difference of the five samples nearest the interval (t_{j−1} …
+/// t_{j+3}, shifted inwards at the grid's ends). [`unresolved`] watches k alone, and
+/// where two roots nearly meet g ~ 1/F_k² peaks far more sharply than k bends: a
+/// complex turning point 0.038 s off the axis (η = 4e-4, a 0.0147 s grid) passed
+/// its test, and the amplitude of one branch came out 6.4e-4 off, six times the
+/// disagreement of the coarser grids around it. `false` where a value of the
+/// stencil is not finite, or the grid has fewer than five samples.
 #[inline]
 fn ln_a_unresolved(ring: &Ring, j: usize, i: usize, len: usize, h: f64) -> bool {
-    let first = if j + 3 < len {
-        match j.checked_sub(1) {
-            Some(m) => m,
-            None => return false,
-        }
-    } else {
-        match j.checked_sub(2) {
-            Some(m) if j + 2 < len => m,
-            _ => return false,
-        }
-    };
+    if len < 5 {
+        return false;
+    }
+    let first = j.saturating_sub(1).min(len - 5);
     let g = |m: usize| ring.at(first + m).g[i];
     let d4 = g(0) - 4.0 * g(1) + 6.0 * g(2) - 4.0 * g(3) + g(4);
-    let bound = 720.0 / 11.0 * LN_A_TOL / h;
+    let centred = j >= 1 && j + 2 < len;
+    let c = if centred { 11.0 / 720.0 } else { 19.0 / 720.0 };
+    let bound = LN_A_TOL / (c * h);
     finite(d4) && d4.norm_sqr() > bound * bound
 }
 

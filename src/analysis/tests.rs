@@ -1871,3 +1871,48 @@ output = [0.0, 1.0, 0.0, 0.0]
     let (e, t) = clock_disagreement(&coarse, &fine);
     assert!(e <= 1e-8, "clocks differ by {e:.2e} at t = {t}");
 }
+
+/// An unseen 3-DOF θ case whose near-miss t* = 1.116 + 0.031i (η = 9e-4) lies 8
+/// steps of 0.0145 s after time.start: d ln A/dt rises steeply over the first
+/// interval already, where the ln A check had no stencil (it wanted t_{j−1}) and the
+/// one-sided rule went unchecked. The pair's amplitude came out 1.3e-5 off a 4×
+/// finer grid's (the coarser grids of the same window agreed to 1e-9). The check
+/// now takes the five samples nearest the interval at the grid's ends: 1e-6
+/// (measured 3.4e-7).
+#[test]
+fn the_first_interval_has_its_ln_a_checked_too() {
+    const TEXT: &str = r#"
+name = "near-miss after the start"
+dof = 3
+output = "theta"
+[time]
+start = 1.0
+end = 1.58
+samples = SAMPLES
+[velocity]
+law = "linear"
+v0 = 13.654
+accel = 2.361
+[derivatives]
+X_u = { num = [-0.9312728284279302] }
+Z_w = { num = [-0.2004153755246689, -0.0026570947004877707] }
+Z_u = { num = [-0.04600417268579951] }
+M_q = { num = [-0.25455327225747365, -0.005703418269237606] }
+M_u = { num = [0.0604252108536847, -0.0003354787127513934] }
+M_w = { num = [0.0, 0.00013802557663289395, -6.694003695520075e-06] }
+[initial]
+output = [0.0, 1.0, 0.0, 0.0]
+"#;
+    let on = |samples: usize| solve_text(TEXT, samples);
+    let (coarse, fine) = (on(41), on(161));
+    assert!(
+        coarse
+            .complex_turning_points
+            .iter()
+            .any(|p| (p.t.re - 1.1155).abs() < 1e-3 && p.t.im < 0.04),
+        "{:?}",
+        coarse.complex_turning_points
+    );
+    let (e, t) = amplitude_disagreement(&coarse, &fine);
+    assert!(e <= 1e-6, "amplitudes differ by {e:.2e} at t = {t}");
+}
