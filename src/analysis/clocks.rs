@@ -627,7 +627,7 @@ const HERMITE_TOL: f64 = 2e-9;
 /// (19/720), 20×, or its mirror h/24 (k₋₂ − 5k₋₁ + 19k₀ + 9k₁) on the last interval
 /// (which had no check: a transition point 1.4 steps before the grid's end left its
 /// clock 8e-7 off). `false` where the stencil lacks a sample.
-#[inline]
+#[inline(always)] // (out of line once it had a second caller: 1.5 % of a 3-DOF recompute)
 fn unresolved(s: &Samples, j: usize, i: usize, h: f64, dk: C64) -> bool {
     let k = |m: usize| s.roots.get(m).and_then(|r| r.as_ref()).map(|r| r[i]);
     let (Some(k0), Some(k1)) = (k(j), k(j + 1)) else {
