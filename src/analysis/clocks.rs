@@ -719,7 +719,8 @@ fn skip_in_window(carried: &[bool; MAX_ORDER], pole: Option<&SingularEvent>) -> 
 /// One interval with both samples present and no event: the Hermite rule for τ and
 /// the four-point rule for ln A (centred when j − 1 and j + 2 have finite values).
 /// `false`, with nothing added, where a branch's Hermite error estimate is above
-/// [`HERMITE_TOL`]: the grid does not resolve k there.
+/// [`HERMITE_TOL`] or its four-point estimate for ln A above [`LN_A_TOL`]: the grid
+/// does not resolve k, or ln A, there.
 fn regular_interval(
     s: &Samples,
     ring: &Ring,
