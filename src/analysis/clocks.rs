@@ -680,6 +680,13 @@ fn ln_a_unresolved(ring: &Ring, j: usize, i: usize, len: usize, h: f64) -> bool 
     finite(d4) && d4.norm_sqr() > bound * bound
 }
 
+/// Δτ of branch i over one grid interval by the Hermite rule, h/2 (k₀ + k₁) +
+/// h²/12 (k₁' − k₀'), with k' = −q (q = F_t/F_k from the grid rows).
+#[inline(always)]
+fn hermite_dk(r0: &Roots, r1: &Roots, q0: &Roots, q1: &Roots, i: usize, h: f64) -> C64 {
+    0.5 * h * (r0[i] + r1[i]) + h * h / 12.0 * (q1[i] - q0[i])
+}
+
 /// Whether the grid rules' checks ([`unresolved`] on k, [`ln_a_unresolved`] on ln A)
 /// fail on an event window's interval for a branch other than those `skip`ped —
 /// the pair of a transition (k − k_c ~ √(t − t_c)) and the branch with a pole —
@@ -701,7 +708,7 @@ fn unresolved_besides(
     };
     let (q0, q1) = (&ring.at(j).q, &ring.at(j + 1).q);
     (0..s.n).filter(|&i| !skip[i]).any(|i| {
-        let dk = 0.5 * h * (r0[i] + r1[i]) + h * h / 12.0 * (q1[i] - q0[i]);
+        let dk = hermite_dk(r0, r1, q0, q1, i, h);
         (finite(dk) && unresolved(s, j, i, h, dk)) || ln_a_unresolved(ring, j, i, len, h)
     })
 }
@@ -738,7 +745,7 @@ fn regular_interval(
     let row2 = (j + 2 < len).then(|| ring.at(j + 2));
     let mut dks = [C64::new(0.0, 0.0); MAX_ORDER];
     for i in 0..s.n {
-        let dk = 0.5 * h * (r0[i] + r1[i]) + h * h / 12.0 * (row1.q[i] - row0.q[i]);
+        let dk = hermite_dk(r0, r1, &row0.q, &row1.q, i, h);
         if unresolved(s, j, i, h, dk) || ln_a_unresolved(ring, j, i, len, h) {
             return false;
         }

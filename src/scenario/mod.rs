@@ -388,16 +388,8 @@ fn check_rational(
                 return Ok(());
             }
             let above = |x: f64| law.eval_f64(x) > root;
-            let (mut a, mut b) = (t.start, t.end);
-            for _ in 0..60 {
-                let m = 0.5 * (a + b);
-                if above(m) == above(t.start) {
-                    a = m;
-                } else {
-                    b = m;
-                }
-            }
-            return Err(vanishes(0.5 * (a + b)));
+            let start_side = above(t.start);
+            return Err(vanishes(bisect(t.start, t.end, |m| above(m) == start_side)));
         }
         _ => {}
     }
@@ -413,17 +405,8 @@ fn check_rational(
         if let Some((tp, qp)) = prev
             && qp.signum() != q.signum()
         {
-            let (mut a, mut b) = (tp, ti);
-            for _ in 0..60 {
-                let m = 0.5 * (a + b);
-                let qm = r.denominator_f64(law.eval_f64(m));
-                if qm.signum() == qp.signum() {
-                    a = m;
-                } else {
-                    b = m;
-                }
-            }
-            return Err(vanishes(0.5 * (a + b)));
+            let side = |m: f64| r.denominator_f64(law.eval_f64(m)).signum() == qp.signum();
+            return Err(vanishes(bisect(tp, ti, side)));
         }
         // a zero it touches without a sign change (den = (1 − V/100)²): at each local
         // minimum of |den| over the probes, the extremum from the sign of the exact
@@ -439,6 +422,20 @@ fn check_rational(
         prev = Some((ti, q));
     }
     Ok(())
+}
+
+/// The point between `a` and `b` where `on_a_side` turns false, to 60 halvings
+/// (below the rounding of t on any window).
+fn bisect(mut a: f64, mut b: f64, on_a_side: impl Fn(f64) -> bool) -> f64 {
+    for _ in 0..60 {
+        let m = 0.5 * (a + b);
+        if on_a_side(m) {
+            a = m;
+        } else {
+            b = m;
+        }
+    }
+    0.5 * (a + b)
 }
 
 /// Where the denominator has an extremum between t0 and t1 (its V-derivative changes
@@ -457,16 +454,7 @@ fn touching_zero(r: &Rational, law: &VelocityLaw, t0: f64, t1: f64) -> Option<f6
     if !(s0.signum() != s1.signum() && s0.is_finite() && s1.is_finite()) {
         return None;
     }
-    let (mut a, mut b) = (t0, t1);
-    for _ in 0..60 {
-        let m = 0.5 * (a + b);
-        if slope(m).signum() == s0.signum() {
-            a = m;
-        } else {
-            b = m;
-        }
-    }
-    let tz = 0.5 * (a + b);
+    let tz = bisect(t0, t1, |m| slope(m).signum() == s0.signum());
     let v = law.eval_f64(tz);
     let scale: f64 = r
         .den
