@@ -169,7 +169,7 @@ fn narrow_panel_puts_the_legend_in_the_emptiest_corner() {
     plot.lines
         .push(LineSeries::new(pts, Color::BLACK).label("a rather long legend label"));
     plot.lines
-        .push(LineSeries::new(vec![[6.0, 1.0], [10.0, 2.0]], Color::palette(0)).label("second"));
+        .push(LineSeries::new(vec![[9.5, 1.0], [10.0, 2.0]], Color::palette(0)).label("second"));
     let lay = layout_plot(&plot, [0.0, 0.0, 300.0, 300.0], None);
     let lr = lay.legend_rect.expect("legend");
     let pr = lay.transform.rect;
@@ -181,6 +181,54 @@ fn narrow_panel_puts_the_legend_in_the_emptiest_corner() {
         lr[0] < 0.5 * (pr[0] + pr[2]) && lr[1] > 0.5 * (pr[1] + pr[3]),
         "legend {lr:?} not bottom left of {pr:?}"
     );
+
+    // With data in every corner the legend goes above the plot, which gives up
+    // the height, instead of covering data.
+    plot.lines
+        .push(LineSeries::new(vec![[0.0, 0.5], [3.0, 1.5]], Color::palette(1)).label("third"));
+    let lay = layout_plot(&plot, [0.0, 0.0, 300.0, 300.0], None);
+    let lr = lay.legend_rect.expect("legend");
+    let pr = lay.transform.rect;
+    assert!(lr[3] <= pr[1], "legend {lr:?} not above the plot {pr:?}");
+    assert!(
+        lr[0] >= 0.0 && lr[2] <= 300.0,
+        "legend {lr:?} outside the panel"
+    );
+    assert_eq!(lay.legend.len(), 3);
+    for (_, p) in &lay.legend {
+        assert!(p[0] >= lr[0] && p[0] < lr[2] && p[1] > lr[1] && p[1] < lr[3]);
+    }
+}
+
+#[test]
+fn a_short_strip_keeps_its_legend_in_columns_inside_it() {
+    // Eight entries in a strip 140 points high: one column would overflow the strip
+    // and rows above would take most of its height.
+    let mut plot = Plot2D {
+        x_axis: Axis::new("t", "s").with_range(0.0, 10.0),
+        y_axis: Axis::new("y", "").with_range(-1.0, 1.0),
+        ..Default::default()
+    };
+    for i in 0..8 {
+        let y = -0.9 + 0.2 * f64::from(i);
+        plot.lines.push(
+            LineSeries::new(vec![[0.0, y], [10.0, y]], Color::palette(i as usize))
+                .label(format!("series number {i}")),
+        );
+    }
+    let lay = layout_plot(&plot, [0.0, 0.0, 380.0, 140.0], None);
+    let lr = lay.legend_rect.expect("legend");
+    let pr = lay.transform.rect;
+    assert!(
+        lr[1] >= pr[1] && lr[3] <= pr[3] && lr[0] >= pr[0] && lr[2] <= pr[2],
+        "legend {lr:?} not inside the strip {pr:?}"
+    );
+    let columns: std::collections::BTreeSet<i64> = lay
+        .legend
+        .iter()
+        .map(|(_, p)| p[0].round() as i64)
+        .collect();
+    assert!(columns.len() >= 2, "one column: {columns:?}");
 }
 
 #[test]

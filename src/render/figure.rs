@@ -816,6 +816,12 @@ fn paint_surface(painter: &egui::Painter, s: &Surface3D, panel: Rect, cam: &Orbi
     }
     let font = FontId::proportional(metrics::TICK_FONT);
     let label_font = FontId::proportional(metrics::LABEL_FONT);
+    // An axis: its line, ticks and labels on the side away from the floor's centre,
+    // along the screen normal of the axis. Each label is pushed out by its own extent
+    // along that normal (half its width where the axis runs steeply on screen, half
+    // its height where it runs flat), and the title clears the widest tick label, so
+    // no text overlaps the axis or another label whatever the camera.
+    let extent = |size: Vec2, n: Vec2| 0.5 * (n.x.abs() * size.x + n.y.abs() * size.y);
     let axis = |from: glam::Vec3,
                 to: glam::Vec3,
                 range: (f64, f64),
@@ -826,27 +832,53 @@ fn paint_surface(painter: &egui::Painter, s: &Surface3D, panel: Rect, cam: &Orbi
         };
         painter.line_segment([a, b], axis_stroke);
         let mid = Pos2::new(0.5 * (a.x + b.x), 0.5 * (a.y + b.y));
-        let out_dir = (mid - center).normalized();
+        let along = b - a;
+        let mut n = if along.length() > 1e-3 {
+            Vec2::new(-along.y, along.x).normalized()
+        } else {
+            (mid - center).normalized()
+        };
+        if n.dot(mid - center) < 0.0 {
+            n = -n;
+        }
         let ticks = nice_ticks(range, 5);
+        let mut reach = 4.0f32;
         for &v in &ticks {
             if let Some(p) = project(world(v)) {
-                painter.line_segment([p, p + out_dir * 4.0], axis_stroke);
-                painter.text(
-                    p + out_dir * 12.0,
-                    Align2::CENTER_CENTER,
-                    format_tick(v, &ticks),
-                    font.clone(),
-                    TEXT,
-                );
+                painter.line_segment([p, p + n * 4.0], axis_stroke);
+                let galley = painter.layout_no_wrap(format_tick(v, &ticks), font.clone(), TEXT);
+                let e = extent(galley.size(), n);
+                let c = p + n * (7.0 + e);
+                painter.galley(c - 0.5 * galley.size(), galley, TEXT);
+                reach = reach.max(7.0 + 2.0 * e);
             }
         }
-        painter.text(
-            mid + out_dir * 30.0,
-            Align2::CENTER_CENTER,
-            title,
-            label_font.clone(),
-            TEXT,
+        // a title along a steep axis is turned upright, like a 2D plot's y title, and
+        // kept inside the panel
+        let steep = along.y.abs() > 2.0 * along.x.abs();
+        let galley = painter.layout_no_wrap(title.clone(), label_font.clone(), TEXT);
+        let size = if steep {
+            Vec2::new(galley.size().y, galley.size().x)
+        } else {
+            galley.size()
+        };
+        let c = mid + n * (reach + 6.0 + extent(size, n));
+        let inside = |v: f32, lo: f32, hi: f32, half: f32| {
+            if hi - lo > 2.0 * half {
+                v.clamp(lo + half, hi - half)
+            } else {
+                v
+            }
+        };
+        let c = Pos2::new(
+            inside(c.x, panel.min.x, panel.max.x, 0.5 * size.x),
+            inside(c.y, panel.min.y, panel.max.y, 0.5 * size.y),
         );
+        if steep {
+            vertical_text(painter, c, &title, label_font.clone(), TEXT);
+        } else {
+            painter.galley(c - 0.5 * galley.size(), galley, TEXT);
+        }
     };
     let xw = |v: f64| {
         to_box(

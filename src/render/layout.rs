@@ -144,7 +144,8 @@ pub struct PlotLayout {
     pub transform: PlotTransform,
     pub x_ticks: Vec<f64>,
     pub y_ticks: Vec<f64>,
-    /// Legend box, right of the plot area so it never covers data.
+    /// Legend box: right of the plot area, or in a corner free of data, or above the
+    /// plot (see [`layout_plot`]).
     pub legend_rect: Option<[f32; 4]>,
     /// `(entry, row centre-left position)`.
     pub legend: Vec<(LegendEntry, [f32; 2])>,
@@ -284,50 +285,59 @@ pub fn layout_plot(
     if right - left < 40.0 {
         right = left + 40.0;
     }
-    let mut rect = [left, top, right, bottom.max(top + 30.0)];
+    let mut rect = [left, top, right, bottom.max(top + 30.0)].map(|v| v.round());
+    let (xr0, yr0) = (xr, yr);
+    (xr, yr) = fit_aspect(plot, rect, xr0, yr0);
 
-    if plot.equal_aspect {
-        // Same data units per point on both axes: widen the tighter range.
-        let w = f64::from(rect[2] - rect[0]);
-        let h = f64::from(rect[3] - rect[1]);
-        let sx = (xr.1 - xr.0) / w;
-        let sy = (yr.1 - yr.0) / h;
-        if sx > sy {
-            let c = 0.5 * (yr.0 + yr.1);
-            let half = 0.5 * sx * h;
-            yr = (c - half, c + half);
-        } else {
-            let c = 0.5 * (xr.0 + xr.1);
-            let half = 0.5 * sy * w;
-            xr = (c - half, c + half);
+    // The legend: in its column right of the plot; where that would squeeze the
+    // data, in the plot's emptiest corner if that corner is free of data (in as many
+    // columns as the plot's height needs); else in rows above the plot, which then
+    // gives up their height (a crowded response would otherwise hide its most
+    // eventful stretch under the box), unless that would take more than 40 % of it:
+    // then the corner after all (the box is translucent).
+    let mut legend = Vec::new();
+    let legend_rect = if legend_entries.is_empty() {
+        None
+    } else if !legend_inside {
+        let (offsets, _, h) = legend_columns(&legend_entries, legend_entries.len(), legend_w);
+        let (lx, ly) = (rect[2] + 8.0, rect[1]);
+        for (e, o) in legend_entries.into_iter().zip(offsets) {
+            legend.push((e, [lx + o[0], ly + o[1]]));
         }
-    }
-    rect = rect.map(|v| v.round());
+        Some([lx, ly, lx + legend_w - 4.0, ly + h])
+    } else {
+        let inset = CORNER_INSET;
+        let fit = ((rect[3] - rect[1] - 2.0 * inset - 8.0) / LEGEND_ROW).floor();
+        let rows = (fit.max(1.0) as usize).min(legend_entries.len());
+        let (offsets, w, h) = legend_columns(&legend_entries, rows, legend_w);
+        let t = PlotTransform {
+            x_range: xr,
+            y_range: yr,
+            rect,
+        };
+        let fits = w <= rect[2] - rect[0] - 2.0 * inset;
+        let ((lx, ly), covered) = emptiest_corner(plot, &t, w, h);
+        let (above, band) = legend_rows(&legend_entries, rect[0], rect[2]);
+        let y0 = rect[1];
+        let keeps = rect[3] - (y0 + band + 6.0) >= (0.6 * (rect[3] - y0)).max(30.0);
+        if (covered > 0 || !fits) && keeps {
+            rect[1] = (y0 + band + 6.0).round();
+            (xr, yr) = fit_aspect(plot, rect, xr0, yr0);
+            for (e, o) in legend_entries.into_iter().zip(above) {
+                legend.push((e, [o[0], y0 + o[1]]));
+            }
+            Some([rect[0], y0, rect[2], y0 + band])
+        } else {
+            for (e, o) in legend_entries.into_iter().zip(offsets) {
+                legend.push((e, [lx + o[0], ly + o[1]]));
+            }
+            Some([lx, ly, lx + w, ly + h])
+        }
+    };
 
     let x_ticks = nice_ticks(xr, ((rect[2] - rect[0]) / 80.0).max(2.0) as usize);
     let y_ticks = nice_ticks(yr, ((rect[3] - rect[1]) / 45.0).max(2.0) as usize);
 
-    let mut legend = Vec::new();
-    let legend_rect = if legend_entries.is_empty() {
-        None
-    } else {
-        let h = legend_entries.len() as f32 * LEGEND_ROW + 8.0;
-        let w = legend_w - 4.0;
-        let (lx, ly) = if legend_inside {
-            let t = PlotTransform {
-                x_range: xr,
-                y_range: yr,
-                rect,
-            };
-            emptiest_corner(plot, &t, w, h)
-        } else {
-            (rect[2] + 8.0, rect[1])
-        };
-        for (i, e) in legend_entries.into_iter().enumerate() {
-            legend.push((e, [lx + 6.0, ly + 4.0 + LEGEND_ROW * (i as f32 + 0.5)]));
-        }
-        Some([lx, ly, lx + w, ly + h])
-    };
     let colorbar_rect = plot.colorbar.as_ref().map(|_| {
         let cx = rect[2] + column_w + 12.0;
         [cx, rect[1], cx + COLORBAR_WIDTH, rect[3]]
@@ -347,12 +357,94 @@ pub fn layout_plot(
     }
 }
 
+/// Gap between a corner legend and the plot's frame (points).
+const CORNER_INSET: f32 = 6.0;
+
+/// A legend box of columns of at most `rows` entries: each entry's row centre-left
+/// offset from the box's top-left, and the box's width and height. One column is
+/// `column_w` wide (the width reserved for the legend column).
+fn legend_columns(
+    entries: &[LegendEntry],
+    rows: usize,
+    column_w: f32,
+) -> (Vec<[f32; 2]>, f32, f32) {
+    use metrics::*;
+    let rows = rows.max(1);
+    if entries.len() <= rows {
+        let offsets = (0..entries.len())
+            .map(|i| [6.0, 4.0 + LEGEND_ROW * (i as f32 + 0.5)])
+            .collect();
+        return (
+            offsets,
+            column_w - 4.0,
+            entries.len() as f32 * LEGEND_ROW + 8.0,
+        );
+    }
+    let mut offsets = Vec::with_capacity(entries.len());
+    let mut x = 0.0f32;
+    for column in entries.chunks(rows) {
+        for i in 0..column.len() {
+            offsets.push([x + 6.0, 4.0 + LEGEND_ROW * (i as f32 + 0.5)]);
+        }
+        x += column
+            .iter()
+            .map(|e| LEGEND_SWATCH + text_width(&e.label, LEGEND_FONT) + 14.0)
+            .fold(0.0f32, f32::max);
+    }
+    (offsets, x, rows as f32 * LEGEND_ROW + 8.0)
+}
+
+/// A legend in rows across `x0..x1`, entries flowing left to right: each entry's
+/// position (x absolute, y from the band's top) and the band's height.
+fn legend_rows(entries: &[LegendEntry], x0: f32, x1: f32) -> (Vec<[f32; 2]>, f32) {
+    use metrics::*;
+    let mut rows = 1usize;
+    let mut x = x0 + 6.0;
+    let mut at = Vec::with_capacity(entries.len());
+    for e in entries {
+        let ew = LEGEND_SWATCH + text_width(&e.label, LEGEND_FONT) + 14.0;
+        if x + ew > x1 && x > x0 + 6.0 {
+            rows += 1;
+            x = x0 + 6.0;
+        }
+        at.push([x, 4.0 + LEGEND_ROW * (rows as f32 - 0.5)]);
+        x += ew;
+    }
+    (at, rows as f32 * LEGEND_ROW + 8.0)
+}
+
+/// The ranges widened, for a plot with equal aspect, to the same data units per
+/// point on both axes in `rect`; unchanged otherwise.
+fn fit_aspect(
+    plot: &Plot2D,
+    rect: [f32; 4],
+    xr: (f64, f64),
+    yr: (f64, f64),
+) -> ((f64, f64), (f64, f64)) {
+    if !plot.equal_aspect {
+        return (xr, yr);
+    }
+    let w = f64::from(rect[2] - rect[0]);
+    let h = f64::from(rect[3] - rect[1]);
+    let sx = (xr.1 - xr.0) / w;
+    let sy = (yr.1 - yr.0) / h;
+    if sx > sy {
+        let c = 0.5 * (yr.0 + yr.1);
+        let half = 0.5 * sx * h;
+        (xr, (c - half, c + half))
+    } else {
+        let c = 0.5 * (xr.0 + xr.1);
+        let half = 0.5 * sy * w;
+        ((c - half, c + half), yr)
+    }
+}
+
 /// Top-left corner of a `w`×`h` legend box inside the plot, in the corner that
 /// covers the fewest data points (ties: top right, top left, bottom right,
-/// bottom left).
-fn emptiest_corner(plot: &Plot2D, t: &PlotTransform, w: f32, h: f32) -> (f32, f32) {
+/// bottom left), with the number of probed points it covers.
+fn emptiest_corner(plot: &Plot2D, t: &PlotTransform, w: f32, h: f32) -> ((f32, f32), usize) {
     let [x0, y0, x1, y1] = t.rect;
-    let inset = 6.0;
+    let inset = CORNER_INSET;
     let corners = [
         (x1 - inset - w, y0 + inset),
         (x0 + inset, y0 + inset),
@@ -382,7 +474,7 @@ fn emptiest_corner(plot: &Plot2D, t: &PlotTransform, w: f32, h: f32) -> (f32, f3
         count(m.pos);
     }
     let best = (0..4).min_by_key(|k| counts[*k]).unwrap_or(0);
-    corners[best]
+    (corners[best], counts[best])
 }
 
 #[cfg(test)]

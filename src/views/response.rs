@@ -186,6 +186,11 @@ pub fn response_panels(
     let mut panels = Vec::new();
     let plot = |p: Plot2D| PanelContent::Plot2D(Box::new(p));
     if !full {
+        // The short error strip sits right under the response, whose legend names
+        // the same styles: a legend of its own would cover most of the strip.
+        err.lines.iter_mut().for_each(|l| l.label = None);
+        err.bands.iter_mut().for_each(|b| b.label = None);
+        err.title.push_str(", styles as above");
         panels.push(Panel {
             rect: [x0, y0, x1, y0 + 0.66 * h],
             content: plot(out),
