@@ -59,7 +59,12 @@ fn fs_main(in: VOut, @builtin(front_facing) front: bool) -> @location(0) vec4<f3
     let spec = pow(max(dot(n, h), 0.0), 40.0) * 0.15;
     var color = base * (0.38 + 0.62 * diffuse) + vec3<f32>(spec);
     let grid = max(line_factor(in.uvh.x * globals.params.x), line_factor(in.uvh.y * globals.params.y));
-    let contour = line_factor(in.uvh.z * globals.params.z);
+    // contours strictly inside the height range: the range's ends are the lowest and
+    // highest data, where a surface that flattens out (a decayed real mode) would
+    // lie on the level line throughout and turn into one grey sheet
+    let zc = in.uvh.z * globals.params.z;
+    let inner = zc > 0.5 && zc < globals.params.z - 0.5;
+    let contour = select(0.0, line_factor(zc), inner);
     color = mix(color, color * 0.35, grid * 0.55);
     color = mix(color, vec3<f32>(1.0), contour * 0.45);
     return encode_output(vec4<f32>(color, 1.0));

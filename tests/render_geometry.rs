@@ -423,6 +423,61 @@ fn surface_is_drawn_where_the_camera_projects_it() {
     );
 }
 
+/// A surface that flattens out at the bottom of its height range (a decayed real
+/// mode) is drawn in the colormap's low end there, not whitened by a contour line
+/// lying along the whole flat part.
+#[test]
+fn a_flat_stretch_at_the_range_end_is_not_one_contour_line() {
+    let Some(mut r) = test_renderer() else { return };
+    let mut s = demo::demo_surface();
+    s.lines_3d.clear();
+    s.colorbar = false;
+    // a ramp over the first third in x, exactly 0 beyond
+    for j in 0..s.ny {
+        for i in 0..s.nx {
+            let x = 10.0 * i as f64 / (s.nx - 1) as f64;
+            s.heights[j * s.nx + i] = (1.0 - x / 3.0).max(0.0) as f32;
+        }
+    }
+    let fig = Figure {
+        title: None,
+        panels: vec![Panel {
+            rect: [0.0, 0.0, 1.0, 1.0],
+            content: PanelContent::Surface3D(Box::new(s.clone())),
+        }],
+    };
+    let img = r
+        .render(
+            &fig,
+            &ImageOptions {
+                width: W,
+                height: H,
+                pixels_per_point: 1.0,
+                sample_count: 1,
+            },
+        )
+        .unwrap_or_else(|e| panic!("{e}"));
+    let area = egui::Rect::from_min_size(egui::Pos2::ZERO, egui::vec2(W as f32, H as f32));
+    let vr = figure::surface_viewport(&s, area);
+    let vp = s.camera.view_proj(vr.width() / vr.height());
+    let zr = surface::height_range(&s);
+    // inside the flat part, away from the grid lines (grid cells are 1/10 of the box)
+    for (x, y) in [(6.5, 1.2), (7.5, 3.5), (8.5, 5.0)] {
+        let c = vp * surface::to_box(&s, zr, [x, y, 0.0]).extend(1.0);
+        let n = c.truncate() / c.w;
+        let p = [
+            f64::from(vr.min.x + (n.x + 1.0) * 0.5 * vr.width()),
+            f64::from(vr.min.y + (1.0 - n.y) * 0.5 * vr.height()),
+        ];
+        let v = px(&img, p);
+        // viridis' low end is dark purple (68, 1, 84); a contour mixes 45 % white in
+        assert!(
+            v[1] < 60 && v[0] < 140,
+            "flat part at ({x}, {y}) -> {p:?} is {v:?}, not the colormap's low end"
+        );
+    }
+}
+
 /// Drives the widget with synthetic pointer input (no GPU needed): a drag pans
 /// the 2D panel, a double click resets it. This is the contract the explorer
 /// relies on.
