@@ -146,6 +146,10 @@ fn is_real(z: C64) -> bool {
     z.im == 0.0
 }
 
+/// How far (s) a located singular point may lie from a sample the decoupling refused
+/// to be put on it: the location tolerance for singular points.
+const SNAP_TO_SAMPLE: f64 = 1e-9;
+
 pub fn find(dec: &Decoupler, s: &Samples, t: &[f64]) -> Events {
     let n = s.n;
     let len = t.len();
@@ -177,6 +181,21 @@ pub fn find(dec: &Decoupler, s: &Samples, t: &[f64]) -> Events {
         sing_times.push(t[len - 1]);
     }
     sing_times.extend(touching_zeros(dec, &det, t));
+    // A sample that the decoupling refused (|det O| below its singular threshold)
+    // next to a located zero is the singular point to within that threshold's
+    // reach (~1e-13 of det O's time scale): t_s is put on it, so that the clocks
+    // treat it as a singular point on a grid sample. (t_s two rounding steps off a
+    // refused sample had left every clock past it unset: the sample had no roots,
+    // and the interval rules around t_s need either roots or t_s at the sample.)
+    for ts in sing_times.iter_mut() {
+        let nearest = ((*ts - t[0]) / h).round();
+        if nearest >= 0.0 && (nearest as usize) < len {
+            let j = nearest as usize;
+            if s.eq[j].is_none() && (t[j] - *ts).abs() <= SNAP_TO_SAMPLE {
+                *ts = t[j];
+            }
+        }
+    }
     sing_times.sort_by(f64::total_cmp);
     sing_times.dedup_by(|a, b| (*a - *b).abs() < 1e-12);
 

@@ -584,6 +584,64 @@ fn a_singular_point_on_a_grid_sample_is_carried_through() {
     assert!((x - y).abs() <= 1e-6 * scale, "{x} vs {y}");
 }
 
+/// A singular point within rounding of a grid sample (an unseen grid of the 3-DOF u
+/// case: t_1000 = 11.428571428571429 on [1, 21.857142857142858] with 2001 samples,
+/// t_s located two rounding steps below it). The decoupling refuses that sample, so
+/// it had no roots, and the clock of every branch was unset from there to the end
+/// (the approximations null at 1002 samples). Now t_s is put on the refused sample:
+/// nulls only next to it, and at the common end the approximations agree with the
+/// 2000-sample grid that misses t_s (to 1e-9 of max |exact|; measured 9e-13).
+#[test]
+fn a_singular_point_within_rounding_of_a_sample_is_put_on_it() {
+    const TEXT: &str = r#"
+name = "t_s on a sample"
+dof = 3
+output = "u"
+[time]
+start = 1.0
+end = 21.857142857142858
+samples = SAMPLES
+[velocity]
+law = "hyperbolic"
+v0 = 0.0
+v1 = 150.0
+t_half = 10.0
+[derivatives]
+X_u = { num = [-0.2] }
+Z_w = { num = [-0.1, -0.004] }
+Z_u = { num = [0.0, -0.25], den = [10.0, 1.0] }
+M_q = { num = [-0.1, -0.0034] }
+M_u = { num = [0.015, -0.0001] }
+M_w = { num = [0.0, 1.3333333333333333e-4, -1.6666666666666667e-6] }
+[initial]
+output = [0.0, 1.0, 0.0, 0.0]
+"#;
+    let (on, off) = (solve_text(TEXT, 2001), solve_text(TEXT, 2000));
+    assert!(on.coefficients[1000].is_none(), "the sample is not refused");
+    let ts: Vec<f64> = on.singular_points.iter().map(|p| p.t).collect();
+    assert_eq!(ts, [on.t[1000]]);
+    assert!(!warns(&on, "could not be carried"), "{:?}", on.warnings);
+    let scale = every(&off.responses.exact)
+        .iter()
+        .fold(0.0f64, |m, y| m.max(y.abs()));
+    for (name, a, b) in [
+        ("fast", &on.responses.fast, &off.responses.fast),
+        (
+            "composite",
+            &on.responses.composite,
+            &off.responses.composite,
+        ),
+    ] {
+        let nulls = a.iter().filter(|y| y.is_none()).count();
+        assert!(nulls <= 5, "{name}: {nulls} nulls");
+        let (x, y) = (
+            a.last().unwrap().expect("at the end"),
+            b.last().unwrap().expect("at the end"),
+        );
+        assert!((x - y).abs() <= 1e-9 * scale, "{name}: {x} vs {y}");
+    }
+}
+
 #[test]
 fn impulse_response_follows_the_exact_one() {
     // Eq. 4.27 against the scalar equation integrated from y = y' = 0, y'' = 1 at the
