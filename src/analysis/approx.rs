@@ -27,6 +27,14 @@ use num_complex::Complex64 as C64;
 /// the pole branch's terms are there dominated by rounding.
 pub const SINGULAR_NULL_STEPS: f64 = 1.0;
 
+/// A sample within this fraction of a step of a double root (two roots coalescing:
+/// a transition point, or one at time.end that the window does not hold) has its
+/// composite and γ = 1 sums null. (∂F/∂k)^{−1/2} grows like |t − t_c|^{−1/4}: a
+/// sample within a hundredth of a step shows more than 2.8× what any sample half a
+/// step off does (a transition point 2e-13 s from a sample gave 1.4e3× max |exact|
+/// there), a spike of the rounding distance, not of the approximation.
+pub const TRANSITION_NULL_STEPS: f64 = 0.01;
+
 fn vandermonde(k: &[C64], amp: &[C64], y0: &[f64], n: usize) -> Option<Vec<C64>> {
     let mut m = DMatrix::<C64>::zeros(n, n);
     for j in 0..n {
@@ -160,6 +168,37 @@ pub fn fill(
     // why each sum (fast, composite, γ = 1) is null where it is, for the warnings
     let mut logs = [NullLog::default(); 3];
     let available = [has_f, has_c, has_c];
+    // the samples on a double root: each transition point's nearest, and the last
+    // sample (a transition point at time.end is not in the window's events)
+    let mut on_double_root = Vec::new();
+    let near = |tc: f64| ((tc - sol.t[0]) / h).round();
+    let candidates = ev
+        .transitions
+        .iter()
+        .map(|tr| near(tr.point.t))
+        .filter(|&x| x >= 0.0 && x < len as f64)
+        .map(|x| x as usize)
+        .chain((len > 1).then_some(len - 1));
+    for j in candidates {
+        if s.double_root(j)
+            .is_some_and(|(d, _)| d < TRANSITION_NULL_STEPS * h)
+        {
+            on_double_root.push(j);
+        }
+    }
+    if on_double_root.contains(&(len - 1))
+        && !ev
+            .transitions
+            .iter()
+            .any(|tr| near(tr.point.t) == (len - 1) as f64)
+    {
+        sol.warnings.push(format!(
+            "two characteristic roots coalesce at time.end = {} s (a transition point at \
+             the window's end, not reported among the transition points): the composite \
+             and γ = 1 sums are null there; end the window before or after it",
+            sol.t[len - 1]
+        ));
+    }
     for j in 0..len {
         let tj = sol.t[j];
         if singular
@@ -201,8 +240,11 @@ pub fn fill(
                 _ => _ = lack[2].get_or_insert((i, "Ln ∂F/∂k")),
             }
         }
-        let v: [Option<f64>; 3] =
+        let mut v: [Option<f64>; 3] =
             std::array::from_fn(|k| logs[k].value(tj, available[k], lack[k], y[k]));
+        if on_double_root.contains(&j) {
+            (v[1], v[2]) = (None, None);
+        }
         fast.push(v[0]);
         comp.push(v[1]);
         g1.push(v[2]);

@@ -245,6 +245,30 @@ pub fn find(dec: &Decoupler, s: &Samples, t: &[f64]) -> Events {
         j += 1;
     }
 
+    // a transition point on the last sample (within a hundredth of a step): the pair
+    // is double there, so no change of realness shows over the last step; without
+    // the event the bridged response had no window there (4× max |exact| off)
+    if len >= 2
+        && !trans.iter().any(|(p, _)| p.t >= t[len - 2])
+        && let (Some(before), Some(last)) = (s.roots[len - 2], s.roots[len - 1])
+        && let Some((d, (a, b))) = s.double_root(len - 1)
+        && d < super::approx::TRANSITION_NULL_STEPS * h
+    {
+        let kc = C64::new(0.5 * (last[a] + last[b]).re, 0.0);
+        let mut roots_at = last;
+        roots_at[a] = kc;
+        roots_at[b] = kc;
+        trans.push((
+            TransitionPoint {
+                t: t[len - 1],
+                root: kc,
+                branches: (a, b),
+                real_to_complex: is_real(before[a]) && is_real(before[b]),
+            },
+            roots_at,
+        ));
+    }
+
     // --- windows ------------------------------------------------------------------
     let mut all: Vec<f64> = sing_times
         .iter()

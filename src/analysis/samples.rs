@@ -317,6 +317,37 @@ fn adams_bashforth(history: &[Roots; AB_ORDER], depth: usize, n: usize) -> Roots
 }
 
 impl Samples {
+    /// The distance (s) from t_j to the nearest double root of a pair, linearly
+    /// extrapolated from D = (k_a − k_b)² and its exact rate (k' = −F_t/F_k; 0 where
+    /// that rate is not finite: F_k = 0, on the double root itself), with the pair.
+    /// `None` without roots, or for a single root.
+    pub fn double_root(&self, j: usize) -> Option<(f64, (usize, usize))> {
+        let (Some(r), Some(p)) = (self.roots.get(j)?.as_ref(), self.partials.get(j)?.as_ref())
+        else {
+            return None;
+        };
+        let n = self.n;
+        let mut best: Option<(f64, (usize, usize))> = None;
+        for a in 0..n {
+            for b in a + 1..n {
+                let g = r[a] - r[b];
+                let dg = -p[a].ft / p[a].fk + p[b].ft / p[b].fk;
+                let (d, dd) = ((g * g).norm(), (2.0 * g * dg).norm());
+                let dist = if !dd.is_finite() {
+                    0.0
+                } else if dd > 0.0 {
+                    d / dd
+                } else {
+                    f64::INFINITY
+                };
+                if best.is_none_or(|(x, _)| dist < x) {
+                    best = Some((dist, (a, b)));
+                }
+            }
+        }
+        best
+    }
+
     pub fn compute(dec: &Decoupler, t: &[f64]) -> Result<Self, AnalysisError> {
         let n = dec.order();
         let len = t.len();

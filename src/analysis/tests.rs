@@ -642,6 +642,68 @@ output = [0.0, 1.0, 0.0, 0.0]
     }
 }
 
+/// A transition point on a grid sample, and one on time.end (an unseen 2-DOF u case,
+/// t_c = 46.901143 s from a quick hyperbolic law; the grids put a sample within
+/// rounding of it). On the sample, (∂F/∂k)^{−1/2} made the composite 1.4e3× max
+/// |exact| there; at the end, the scan saw no change of realness over the last step,
+/// so the point went unreported and the bridged response had no window: 32× max
+/// |exact| off. Now the sample on the double root is null in the composite and γ = 1
+/// sums, and the point at the end is reported and bridged.
+#[test]
+fn a_transition_point_on_a_sample_or_on_time_end_is_held() {
+    const TEXT: &str = r#"
+name = "t_c on a sample"
+dof = 2
+output = "u"
+[time]
+start = 40.0
+end = END
+samples = 2001
+[velocity]
+law = "hyperbolic"
+v0 = 0.0
+v1 = 150.0
+t_half = 0.5
+[derivatives]
+X_u = { num = [-0.2] }
+Z_w = { num = [-0.1, -0.004] }
+M_q = { num = [-0.1, -0.0034] }
+M_u = { num = [0.015, -0.0001] }
+[initial]
+output = [0.0, 1.0, 0.0]
+"#;
+    let tc = 46.90114306151756;
+    for (end, on) in [(53.80228612303512, 1000), (tc, 2000)] {
+        let sol = solve_text(&TEXT.replace("END", &end.to_string()), 2001);
+        assert!((sol.t[on] - tc).abs() < 1e-12, "sample {on}: {}", sol.t[on]);
+        let found: Vec<f64> = sol.transition_points.iter().map(|p| p.t).collect();
+        assert!(
+            found.len() == 1 && (found[0] - tc).abs() < 1e-6,
+            "end {end}: {found:?}"
+        );
+        let scale = every(&sol.responses.exact)
+            .iter()
+            .fold(0.0f64, |m, y| m.max(y.abs()));
+        assert!(sol.responses.composite[on].is_none(), "end {end}");
+        assert!(sol.responses.composite_gamma1[on].is_none(), "end {end}");
+        let spike = sol
+            .responses
+            .composite
+            .iter()
+            .flatten()
+            .fold(0.0f64, |m, y| m.max(y.abs()));
+        assert!(spike <= 10.0 * scale, "end {end}: {spike} vs {scale}");
+        let off = sol
+            .responses
+            .bridged
+            .iter()
+            .zip(&sol.responses.exact)
+            .filter_map(|(b, e)| Some((b.as_ref()? - e.as_ref()?).abs()))
+            .fold(0.0f64, f64::max);
+        assert!(off <= 1e-6 * scale, "end {end}: bridged {off} off");
+    }
+}
+
 #[test]
 fn impulse_response_follows_the_exact_one() {
     // Eq. 4.27 against the scalar equation integrated from y = y' = 0, y'' = 1 at the
