@@ -35,6 +35,12 @@ pub const SINGULAR_NULL_STEPS: f64 = 1.0;
 /// there), a spike of the rounding distance, not of the approximation.
 pub const TRANSITION_NULL_STEPS: f64 = 0.01;
 
+/// The largest norm of the frozen companion matrix over one step (‖C h‖, a bound
+/// from its largest entry) whose exponential is taken: scaling and squaring then
+/// needs at most ~20 squarings. (nalgebra's `exp` did not return for entries of
+/// 1e110 and more: M_u = 1e150 hung the program.)
+const MAX_EXP_NORM: f64 = 1e6;
+
 fn vandermonde(k: &[C64], amp: &[C64], y0: &[f64], n: usize) -> Option<Vec<C64>> {
     let mut m = DMatrix::<C64>::zeros(n, n);
     for j in 0..n {
@@ -63,7 +69,14 @@ pub fn fill(
 ) {
     let n = s.n;
     let len = sol.t.len();
-    sol.responses.frozen = frozen(s, y0, &sol.t);
+    sol.responses.frozen = frozen(s, y0, &sol.t).unwrap_or_else(|norm| {
+        sol.warnings.push(format!(
+            "the frozen approximation is null: its companion matrix over one step has \
+             norm {norm:.1e} (above {MAX_EXP_NORM:.0e}; the coefficients at time.start are \
+             too large for its matrix exponential)"
+        ));
+        vec![None; len]
+    });
     let k0 = s.roots.first().copied().flatten();
     // Branches that are an exact conjugate pair from the start (and never meet another
     // branch) carry conjugate clocks, amplitudes and c_i: their sum is 2 Re of one.
@@ -373,11 +386,11 @@ fn inv_sqrt_fk(fk: C64, ln_fk: C64) -> C64 {
 
 /// e₁ᵀ exp(C (t_j − t₀)) Y₀, stepping with exp(C h) on the uniform grid (the
 /// exponential once, then a fixed-size matrix–vector product per sample).
-fn frozen(s: &Samples, y0: &[f64; MAX_ORDER], t: &[f64]) -> Vec<Option<f64>> {
+fn frozen(s: &Samples, y0: &[f64; MAX_ORDER], t: &[f64]) -> Result<Vec<Option<f64>>, f64> {
     let n = s.n;
     let len = t.len();
     let Some(Some(eq)) = s.eq.first() else {
-        return vec![None; len];
+        return Ok(vec![None; len]);
     };
     let mut c = DMatrix::<f64>::zeros(n, n);
     for r in 0..n - 1 {
@@ -387,7 +400,12 @@ fn frozen(s: &Samples, y0: &[f64; MAX_ORDER], t: &[f64]) -> Vec<Option<f64>> {
         c[(n - 1, j)] = -eq.a[j];
     }
     let h = if len > 1 { t[1] - t[0] } else { 0.0 };
-    let e = (c * h).exp();
+    let ch = c * h;
+    let norm = ch.iter().map(|x| x.abs()).fold(0.0, f64::max) * n as f64;
+    if !(norm <= MAX_EXP_NORM) {
+        return Err(norm);
+    }
+    let e = ch.exp();
     let mut step = [[0.0; MAX_ORDER]; MAX_ORDER];
     for (r, row) in step.iter_mut().enumerate().take(n) {
         for (col, x) in row.iter_mut().enumerate().take(n) {
@@ -406,7 +424,7 @@ fn frozen(s: &Samples, y0: &[f64; MAX_ORDER], t: &[f64]) -> Vec<Option<f64>> {
         }
         y = next;
     }
-    out
+    Ok(out)
 }
 
 /// e^z = e^{Re z} (cos Im z + i sin Im z) with an inlined sine/cosine.

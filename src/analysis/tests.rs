@@ -704,6 +704,38 @@ output = [0.0, 1.0, 0.0]
     }
 }
 
+/// Coefficients far beyond any aircraft (M_u = 1e150, an absurd slider value): the
+/// matrix exponential of the frozen approximation did not return (the program hung
+/// in its squaring loop). Now the frozen approximation is null with a warning that
+/// says why, and the rest is solved.
+#[test]
+fn absurd_coefficients_leave_the_frozen_approximation_null_without_hanging() {
+    const TEXT: &str = r#"
+name = "absurd"
+dof = 2
+output = "u"
+[time]
+start = 0.0
+end = 60.0
+samples = SAMPLES
+[velocity]
+law = "hyperbolic"
+v0 = 0.0
+v1 = 150.0
+t_half = 10.0
+[derivatives]
+X_u = { num = [-0.2] }
+Z_w = { num = [-0.1, -0.004] }
+M_q = { num = [-0.1, -0.0034] }
+M_u = { num = [1e150] }
+[initial]
+output = [0.0, 1.0, 0.0]
+"#;
+    let sol = solve_text(TEXT, 201);
+    assert!(sol.responses.frozen.iter().all(Option::is_none));
+    assert!(warns(&sol, "the frozen approximation is null"), "{:?}", sol.warnings);
+}
+
 #[test]
 fn impulse_response_follows_the_exact_one() {
     // Eq. 4.27 against the scalar equation integrated from y = y' = 0, y'' = 1 at the
