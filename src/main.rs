@@ -66,8 +66,9 @@ enum Command {
     /// Time the full recompute.
     Bench {
         scenario: PathBuf,
-        #[arg(long, default_value_t = 50)]
-        repeat: usize,
+        /// Timed recomputes (1 … 1000000).
+        #[arg(long, default_value_t = 50, value_parser = clap::value_parser!(u32).range(1..=1_000_000))]
+        repeat: u32,
     },
 }
 
@@ -172,6 +173,14 @@ fn run(cli: Cli) -> Result<(), Failure> {
                 )));
             }
             let s = load(&scenario)?;
+            if let Some(c) = cursor
+                && !(c >= s.time.start && c <= s.time.end)
+            {
+                return Err(Failure::BadInput(format!(
+                    "--cursor {c:?}: must be a time in the window, {} … {} s",
+                    s.time.start, s.time.end
+                )));
+            }
             let sol = solve(&scenario, &s)?;
             let opts = ViewOptions {
                 cursor_t: cursor,
@@ -190,7 +199,7 @@ fn run(cli: Cli) -> Result<(), Failure> {
         }
         Some(Command::Bench { scenario, repeat }) => {
             let s = load(&scenario)?;
-            let repeat = repeat.max(1);
+            let repeat = repeat as usize;
             let mut ms = Vec::with_capacity(repeat);
             let mut stages: Vec<Vec<f64>> =
                 vec![Vec::with_capacity(repeat); analysis::STAGES.len()];

@@ -205,3 +205,58 @@ fn bench_prints_the_contract_line() {
     assert!(last.starts_with("recompute_ms median="), "{last}");
     assert!(last.contains(" min=") && last.contains(" max=") && last.ends_with("samples=2001"));
 }
+
+/// Arguments a sweep of bad input found unchecked: a repeat count that overflowed
+/// the timing buffers (a panic with a backtrace) or ran for ever, `--repeat 0`
+/// (silently once), a cursor that is not a time of the window, and a "scenario"
+/// that never ends (`/dev/zero`, read until memory ran out). Each is now exit 2 with
+/// a message that names the argument or the file.
+#[test]
+fn out_of_range_arguments_and_endless_files_exit_2() {
+    for repeat in ["0", "18446744073709551615", "1000001"] {
+        let out = vtol()
+            .args(["bench", &asset("table1-2dof-u.toml"), "--repeat", repeat])
+            .output()
+            .unwrap();
+        assert_eq!(out.status.code(), Some(2), "--repeat {repeat}");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(
+            err.contains("--repeat") && !err.contains("panicked"),
+            "{err}"
+        );
+    }
+    let png = std::env::temp_dir().join(format!("vtol-cursor-{}.png", std::process::id()));
+    for cursor in ["NaN", "1e300", "-5"] {
+        let out = vtol()
+            .args(["render", &asset("table1-2dof-u.toml"), "--view", "locus"])
+            .args([
+                "--out",
+                png.to_str().unwrap(),
+                &format!("--cursor={cursor}"),
+            ])
+            .output()
+            .unwrap();
+        assert_eq!(out.status.code(), Some(2), "--cursor {cursor}");
+        assert!(String::from_utf8_lossy(&out.stderr).contains("--cursor"));
+        assert!(!png.exists(), "an image was written for --cursor {cursor}");
+    }
+    if std::path::Path::new("/dev/zero").exists() {
+        let out = vtol().args(["export", "/dev/zero"]).output().unwrap();
+        assert_eq!(out.status.code(), Some(2));
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(
+            err.contains("/dev/zero") && err.contains("not a scenario"),
+            "{err}"
+        );
+    }
+    let bad = std::env::temp_dir().join(format!("vtol-utf8-{}.toml", std::process::id()));
+    std::fs::write(&bad, b"name = \"x\"\ndof = 2\nna\xffme = 1\n").unwrap();
+    let out = vtol()
+        .args(["export", bad.to_str().unwrap()])
+        .output()
+        .unwrap();
+    std::fs::remove_file(&bad).ok();
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains(":3:3:") && err.contains("UTF-8"), "{err}");
+}

@@ -733,7 +733,11 @@ output = [0.0, 1.0, 0.0]
 "#;
     let sol = solve_text(TEXT, 201);
     assert!(sol.responses.frozen.iter().all(Option::is_none));
-    assert!(warns(&sol, "the frozen approximation is null"), "{:?}", sol.warnings);
+    assert!(
+        warns(&sol, "the frozen approximation is null"),
+        "{:?}",
+        sol.warnings
+    );
 }
 
 #[test]

@@ -107,23 +107,48 @@ impl Problem {
     }
 }
 
+/// The largest scenario file read (bytes): a scenario is a few kB, a 1000-term
+/// polynomial some 20 kB.
+pub const MAX_FILE_BYTES: u64 = 4 << 20;
+
 impl Scenario {
-    /// Reads and checks a scenario file.
+    /// Reads and checks a scenario file (at most [`MAX_FILE_BYTES`]: `/dev/zero` given
+    /// as a scenario had been read until memory ran out).
     pub fn from_file(path: &Path) -> Result<Self, ScenarioError> {
+        use std::io::Read;
         let label = path.display().to_string();
-        let text = std::fs::read(path).map_err(|e| ScenarioError {
+        let failure = |line: Option<usize>, column: Option<usize>, message: String| ScenarioError {
             file: label.clone(),
             key: String::new(),
-            line: None,
-            column: None,
-            message: format!("cannot read the file: {e}"),
-        })?;
-        let text = String::from_utf8(text).map_err(|e| ScenarioError {
-            file: label.clone(),
-            key: String::new(),
-            line: None,
-            column: None,
-            message: format!("not UTF-8 text: {e}"),
+            line,
+            column,
+            message,
+        };
+        let mut text = Vec::new();
+        std::fs::File::open(path)
+            .and_then(|f| f.take(MAX_FILE_BYTES + 1).read_to_end(&mut text))
+            .map_err(|e| failure(None, None, format!("cannot read the file: {e}")))?;
+        if text.len() as u64 > MAX_FILE_BYTES {
+            return Err(failure(
+                None,
+                None,
+                format!(
+                    "larger than {} MiB: not a scenario file (they are a few kB)",
+                    MAX_FILE_BYTES >> 20
+                ),
+            ));
+        }
+        let text = String::from_utf8(text).map_err(|e| {
+            // where the first bad byte is, as line and column
+            let good = &e.as_bytes()[..e.utf8_error().valid_up_to()];
+            let line = good.iter().filter(|&&b| b == b'\n').count() + 1;
+            let column =
+                good.len() - good.iter().rposition(|&b| b == b'\n').map_or(0, |i| i + 1) + 1;
+            failure(
+                Some(line),
+                Some(column),
+                "not UTF-8 text: invalid bytes here".to_string(),
+            )
         })?;
         Self::from_toml_str(&text, &label)
     }
