@@ -444,6 +444,7 @@ pub fn integrate(dec: &Decoupler, s: &Samples, ev: &Events, t: &[f64]) -> Integr
     for k in 0..4.min(len) {
         ring.fill(s, k);
     }
+    let short = len < SHORT_GRID;
     for j in 0..len.saturating_sub(1) {
         // per interval: where windows overlap, the nearer event's
         let window = ev.window_of(j, t);
@@ -469,7 +470,7 @@ pub fn integrate(dec: &Decoupler, s: &Samples, ev: &Events, t: &[f64]) -> Integr
                     // a sample with no equation: bridge it with Gauss–Legendre
                     let d = gl_interval(dec, s, t, j, None, &GAUSS5);
                     add_deltas(&d, n, &mut tau, &mut ln_a);
-                } else if !regular_interval(s, &ring, j, len, h, &mut tau, &mut ln_a) {
+                } else if short || !regular_interval(s, &ring, j, len, h, &mut tau, &mut ln_a) {
                     // the grid does not resolve k here: adaptive Gauss–Legendre
                     let d = adaptive_interval(dec, s, t, j);
                     add_deltas(&d, n, &mut tau, &mut ln_a);
@@ -519,6 +520,7 @@ pub fn integrate(dec: &Decoupler, s: &Samples, ev: &Events, t: &[f64]) -> Integr
                 let d = match shared {
                     Some(sp) => shared_interval(dec, s, t, j, tr, sp),
                     None => (held
+                        || short
                         || near_coalescence(s, &ring, ev, t, j, None)
                         || unresolved_besides(
                             s,
@@ -560,7 +562,8 @@ pub fn integrate(dec: &Decoupler, s: &Samples, ev: &Events, t: &[f64]) -> Integr
                 let rule = rule_for(t[j], t[j + 1], sp.point.t, h);
                 let mut pole_branch = [false; MAX_ORDER];
                 pole_branch[sp.point.branch] = true;
-                let d = (near_coalescence(s, &ring, ev, t, j, Some((sp.point.branch, sp.point.t)))
+                let d = (short
+                    || near_coalescence(s, &ring, ev, t, j, Some((sp.point.branch, sp.point.t)))
                     || unresolved_besides(s, &ring, j, len, h, &pole_branch))
                 .then(|| singular_adaptive(dec, s, t, j, sp))
                 .flatten()
@@ -777,6 +780,15 @@ fn regular_interval(
     }
     true
 }
+
+/// Grids with fewer samples than this integrate every interval adaptively (at
+/// solved nodes, with error control): the grid rules' error checks need stencils of
+/// neighbouring samples that such grids do not have, or steps so long that the
+/// fixed rules of the event windows are far from their error (an unseen 2-DOF w case
+/// on 3 samples, where τ = ∫ Z_w dt is known in closed form, came out 3.2e-3 off; a
+/// 3-DOF case on 5 samples 5.7e-2, its composite 9.7× max |exact|). The cost is a
+/// few root solves an interval on at most this many intervals.
+const SHORT_GRID: usize = 64;
 
 /// Absolute error goal of [`adaptive_interval`] on one grid interval, for Δτ and
 /// Δ ln A alike: a hundredth of [`HERMITE_TOL`], so a refined interval is no worse

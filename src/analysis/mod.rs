@@ -135,6 +135,7 @@ pub fn solve_timed(scenario: &Scenario) -> Result<(Solution, StageTimes), Analys
     sol.warnings = scenario.warnings();
 
     let samples = samples::Samples::compute(&dec, &sol.t)?;
+    sol.warnings.extend(samples.coarse_grid_warning(&sol.t));
     lap(0);
     let ev = events::find(&dec, &samples, &sol.t);
     sol.warnings.extend(ev.warnings.iter().cloned());

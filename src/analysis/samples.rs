@@ -316,7 +316,60 @@ fn adams_bashforth(history: &[Roots; AB_ORDER], depth: usize, n: usize) -> Roots
     slope
 }
 
+/// Above this h·|k| on a tenth of the samples or more the grid does not resolve the
+/// dynamics: a step then spans an e-fold or a radian of a mode, the grid rules are
+/// far from their error, and roots that change fast between samples (a pole, two
+/// roots passing) can be joined wrongly (a 5-sample 200 s window gave the pole of a
+/// singular point to the wrong branch).
+pub const COARSE_HK: f64 = 1.0;
+
 impl Samples {
+    /// A warning where the grid step is long against the roots (see [`COARSE_HK`]),
+    /// with the number of samples that would bring h·|k| to a quarter.
+    pub fn coarse_grid_warning(&self, t: &[f64]) -> Option<String> {
+        let len = t.len();
+        if len < 2 {
+            return None;
+        }
+        let h = t[1] - t[0];
+        let hk = |r: &Roots| r[..self.n].iter().map(|k| h * k.norm()).fold(0.0, f64::max);
+        // the tenth of the samples with the fastest roots (not only the peak: the pole
+        // of a singular point makes |k| unbounded at the samples next to it); counted
+        // first, sorted only for the message
+        let (mut fast, mut all) = (0usize, 0usize);
+        for r in self.roots.iter().flatten() {
+            let x = hk(r);
+            if x.is_finite() {
+                all += 1;
+                fast += usize::from(x > COARSE_HK);
+            }
+        }
+        if all == 0 || fast * 10 < all {
+            return None;
+        }
+        let mut v: Vec<f64> = self
+            .roots
+            .iter()
+            .flatten()
+            .map(hk)
+            .filter(|x| x.is_finite())
+            .collect();
+        v.sort_by(f64::total_cmp);
+        let p90 = v[(v.len() * 9) / 10];
+        (p90 > COARSE_HK).then(|| {
+            let span = t[len - 1] - t[0];
+            let want = (span * p90 / h / 0.25).ceil() as u64 + 1;
+            format!(
+                "the samples are far apart for these dynamics: h = {h:.3} s while the roots \
+                 reach |k| = {:.3} 1/s on a tenth of them (h·|k| = {p90:.2}); the sampled \
+                 responses and locus do not show what happens between samples, and where \
+                 the roots change fast between them (at transition and singular points) \
+                 the branches may be joined wrongly; use at least {want} samples",
+                p90 / h
+            )
+        })
+    }
+
     /// The distance (s) from t_j to the nearest double root of a pair, linearly
     /// extrapolated from D = (k_a − k_b)² and its exact rate (k' = −F_t/F_k; 0 where
     /// that rate is not finite: F_k = 0, on the double root itself), with the pair.

@@ -740,6 +740,50 @@ output = [0.0, 1.0, 0.0]
     );
 }
 
+/// A grid of 3 samples (an unseen 2-DOF w case: k = Z_w(V(t)), so τ = ∫ Z_w dt has a
+/// closed form). The grid rules' error checks need neighbouring samples it does not
+/// have, and the two 37.6 s intervals took the Hermite rule unchecked: τ came out
+/// 3.2e-3 off. Grids this short are now integrated adaptively throughout (1e-12
+/// relative to 1 + |τ|; measured 1.5e-14), and warned of as sparse.
+#[test]
+fn a_three_sample_grid_integrates_its_clocks_adaptively() {
+    const TEXT: &str = r#"
+name = "three samples"
+dof = 2
+output = "w"
+[time]
+start = 17.41
+end = 92.603
+samples = SAMPLES
+[velocity]
+law = "hyperbolic"
+v0 = 15.535079219808
+v1 = 171.71717287955252
+t_half = 13.656516246323276
+[derivatives]
+X_u = { num = [-0.37044959774260033, -0.0001512255240964113] }
+Z_w = { num = [-0.17694968413581355, -0.0028339013007118406] }
+M_q = { num = [-0.06582954466971222, -0.0048031418203012665] }
+M_u = { num = [0.01009768953432845, -0.00014848650951633326] }
+[initial]
+output = [-0.389434743241575]
+"#;
+    let (z0, z1) = (-0.17694968413581355, -0.0028339013007118406);
+    let (v0, v1, th) = (15.535079219808, 171.71717287955252, 13.656516246323276);
+    // ∫ z0 + z1 (v0 + (v1 − v0) t/(th + t)) dt, with ∫ t/(th + t) dt = t − th ln(th + t)
+    let big = |t: f64| (z0 + z1 * v0) * t + z1 * (v1 - v0) * (t - th * (th + t).ln());
+    let sol = solve_text(TEXT, 3);
+    for (j, &t) in sol.t.iter().enumerate() {
+        let tau = sol.clocks[j][0].expect("clock").re;
+        let want = big(t) - big(17.41);
+        assert!(
+            (tau - want).abs() <= 1e-12 * (1.0 + want.abs()),
+            "t = {t}: {tau} vs {want}"
+        );
+    }
+    assert!(warns(&sol, "samples are far apart"), "{:?}", sol.warnings);
+}
+
 #[test]
 fn impulse_response_follows_the_exact_one() {
     // Eq. 4.27 against the scalar equation integrated from y = y' = 0, y'' = 1 at the
