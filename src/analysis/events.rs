@@ -167,11 +167,25 @@ pub fn find(dec: &Decoupler, s: &Samples, t: &[f64]) -> Events {
             None => dec.det_rel(t[j]),
         })
         .collect();
+    // where O's rows overflow nothing is known of det O: no zero is looked for there
+    if let Some(j) = det.iter().position(|d| d.is_nan()) {
+        let more = det.iter().filter(|d| d.is_nan()).count();
+        ev.warnings.push(format!(
+            "the model overflows at t = {:.6} s ({more} samples in all): the derivatives \
+             or their time derivatives are not finite in f64 there, so the decoupled \
+             equation has no coefficients or roots at those samples",
+            t[j]
+        ));
+    }
     let mut sing_times = Vec::new();
     for j in 0..len.saturating_sub(1) {
         if det[j] == 0.0 {
             sing_times.push(t[j]);
-        } else if det[j + 1] != 0.0 && det[j].signum() != det[j + 1].signum() {
+        } else if det[j + 1] != 0.0
+            && det[j].is_finite()
+            && det[j + 1].is_finite()
+            && det[j].signum() != det[j + 1].signum()
+        {
             let ts = illinois(t[j], det[j], t[j + 1], det[j + 1], |x| dec.det_rel(x));
             sing_times.push(ts);
         }

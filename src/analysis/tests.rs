@@ -784,6 +784,51 @@ output = [-0.389434743241575]
     assert!(warns(&sol, "samples are far apart"), "{:?}", sol.warnings);
 }
 
+/// A derivative whose polynomial overflows f64 (X_u = 1e-3 Σ V^m to m = 49, about
+/// 1e106 at V = 150, its time derivatives infinite): O's rows overflow, and det O /
+/// Hadamard's bound came out 0 there, read as a singular point on every sample from
+/// 0.96 s on (1969, each with residue 0). Now no singular point is made of it, and a
+/// warning says the model overflows from where it does.
+#[test]
+fn an_overflowing_model_is_warned_of_not_made_singular_points() {
+    let terms = vec!["1e-3"; 50].join(", ");
+    let text = format!(
+        r#"
+name = "overflow"
+dof = 2
+output = "u"
+[time]
+start = 0.0
+end = 60.0
+samples = 401
+[velocity]
+law = "hyperbolic"
+v0 = 0.0
+v1 = 150.0
+t_half = 10.0
+[derivatives]
+X_u = {{ num = [{terms}] }}
+Z_w = {{ num = [-0.1, -0.004] }}
+M_q = {{ num = [-0.1, -0.0034] }}
+M_u = {{ num = [0.015, -0.0001] }}
+[initial]
+output = [0.0, 1.0, 0.0]
+"#
+    );
+    let sc = Scenario::from_toml_str(&text, "case.toml").expect("valid");
+    let sol = solve(&sc).expect("solves");
+    assert!(
+        sol.singular_points.is_empty(),
+        "{:?}",
+        sol.singular_points.len()
+    );
+    assert!(
+        warns(&sol, "the model overflows at t ="),
+        "{:?}",
+        sol.warnings
+    );
+}
+
 #[test]
 fn impulse_response_follows_the_exact_one() {
     // Eq. 4.27 against the scalar equation integrated from y = y' = 0, y'' = 1 at the

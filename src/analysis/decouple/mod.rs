@@ -358,13 +358,19 @@ impl<'m> Decoupler<'m> {
 
     /// det O / Hadamard bound at real t, defined also where [`Self::at`] refuses:
     /// its sign changes bracket the singular points. The same elimination and bound
-    /// as [`Self::at`]'s test, so both see one quantity.
+    /// as [`Self::at`]'s test, so both see one quantity. NaN where the rows of O
+    /// overflow (a derivative's polynomial of degree 49 at V = 150), 0 where O is
+    /// exactly singular.
     pub fn det_rel(&self, t: f64) -> f64 {
         fn go<const NO: usize, const J: usize>(d: &Decoupler, t: f64) -> f64 {
             let (m0, m1, r0, r1) = Decoupler::first_order_system(&d.rows::<f64, NO, J>(t));
             let hadamard = Decoupler::hadamard2::<NO>(|j, k| m0[j][k] * m0[j][k]).sqrt();
             if hadamard == 0.0 {
                 return 0.0;
+            }
+            if !hadamard.is_finite() {
+                // the rows overflow: nothing is known of det O here
+                return f64::NAN;
             }
             exactly_singular_is_zero(solve_first_order(m0, m1, r0, r1).2 * (1.0 / hadamard))
         }
