@@ -27,6 +27,24 @@ use num_complex::Complex64 as C64;
 /// the pole branch's terms are there dominated by rounding.
 pub const SINGULAR_NULL_STEPS: f64 = 1.0;
 
+/// The step in [`SINGULAR_NULL_STEPS`] is taken as at most this (s): on a grid of a
+/// few samples (h = 59 s) a step to either side of t_s had left every sample null,
+/// the one at time.start too, though they lie seconds from it.
+pub const SINGULAR_NULL_MAX_STEP: f64 = 0.1;
+
+/// How close to a double root a sample is on it (s), on a grid of step `h` (the
+/// step taken as at most [`SINGULAR_NULL_MAX_STEP`]: on a 59 s step the linear
+/// distance estimate is no guide, and time.start had been taken for a transition
+/// point 15 s away).
+pub fn transition_null_reach(h: f64) -> f64 {
+    TRANSITION_NULL_STEPS * h.min(SINGULAR_NULL_MAX_STEP)
+}
+
+/// How close to a singular point a sample is null (s), on a grid of step `h`.
+pub fn singular_null_reach(h: f64) -> f64 {
+    SINGULAR_NULL_STEPS * h.min(SINGULAR_NULL_MAX_STEP)
+}
+
 /// A sample within this fraction of a step of a double root (two roots coalescing:
 /// a transition point, or one at time.end that the window does not hold) has its
 /// composite and γ = 1 sums null. (∂F/∂k)^{−1/2} grows like |t − t_c|^{−1/4}: a
@@ -194,7 +212,7 @@ pub fn fill(
         .chain((len > 1).then_some(len - 1));
     for j in candidates {
         if s.double_root(j)
-            .is_some_and(|(d, _)| d < TRANSITION_NULL_STEPS * h)
+            .is_some_and(|(d, _)| d < transition_null_reach(h))
         {
             on_double_root.push(j);
         }
@@ -216,7 +234,7 @@ pub fn fill(
         let tj = sol.t[j];
         if singular
             .iter()
-            .any(|&ts| (tj - ts).abs() < SINGULAR_NULL_STEPS * h)
+            .any(|&ts| (tj - ts).abs() < singular_null_reach(h))
         {
             fast.push(None);
             comp.push(None);

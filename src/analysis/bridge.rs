@@ -25,7 +25,7 @@
 //!   (clocks referred to t_b, so no e^{τ(t_b)} overflows). The same B is used both
 //!   ways, so leaving and re-entering the composite at one instant is the identity.
 
-use super::approx::SINGULAR_NULL_STEPS;
+use super::approx::singular_null_reach;
 use super::clocks::g_amp;
 use super::decouple::{Decoupler, MAX_ORDER, solve_small};
 use super::events::Events;
@@ -282,7 +282,7 @@ pub fn fill(
     };
     let near_singular = |tj: f64| {
         sing.iter()
-            .any(|&ts| (tj - ts).abs() < SINGULAR_NULL_STEPS * h)
+            .any(|&ts| (tj - ts).abs() < singular_null_reach(h))
     };
     let idx = dec.subsystem();
     let out_idx = sol.output.map(|o| o.state_index()).unwrap_or(idx[0]);

@@ -829,6 +829,58 @@ output = [0.0, 1.0, 0.0]
     );
 }
 
+/// The 3-DOF u case on 2 and 3 samples (h = 59 s and 29.5 s, t_s = 11.43 s): samples
+/// within one step of a singular point are null, and on these grids that was every
+/// sample, time.start too, with no word. The step in that rule is now at most 0.1 s,
+/// and the sample at time.start is no longer taken for a transition point 15 s away:
+/// every approximation starts at the initial value, and the grid is warned of.
+#[test]
+fn a_grid_of_two_or_three_samples_keeps_its_approximations() {
+    const TEXT: &str = r#"
+name = "two samples"
+dof = 3
+output = "u"
+[time]
+start = 1.0
+end = 60.0
+samples = SAMPLES
+[velocity]
+law = "hyperbolic"
+v0 = 0.0
+v1 = 150.0
+t_half = 10.0
+[derivatives]
+X_u = { num = [-0.2] }
+Z_w = { num = [-0.1, -0.004] }
+Z_u = { num = [0.0, -0.25], den = [10.0, 1.0] }
+M_q = { num = [-0.1, -0.0034] }
+M_u = { num = [0.015, -0.0001] }
+M_w = { num = [0.0, 1.3333333333333333e-4, -1.6666666666666667e-6] }
+[initial]
+output = [0.5, 1.0, 0.0, 0.0]
+"#;
+    for samples in [2, 3] {
+        let sol = solve_text(TEXT, samples);
+        let r = &sol.responses;
+        for (name, y) in [
+            ("fast", &r.fast),
+            ("composite", &r.composite),
+            ("composite_gamma1", &r.composite_gamma1),
+        ] {
+            assert!(
+                y.iter().all(Option::is_some),
+                "{samples} samples, {name}: {y:?}"
+            );
+            let y0 = y[0].unwrap();
+            assert!(
+                (y0 - 0.5).abs() < 1e-9,
+                "{samples} samples, {name} at start: {y0}"
+            );
+        }
+        assert!(warns(&sol, "samples are far apart"), "{:?}", sol.warnings);
+    }
+}
+
 #[test]
 fn impulse_response_follows_the_exact_one() {
     // Eq. 4.27 against the scalar equation integrated from y = y' = 0, y'' = 1 at the
@@ -986,7 +1038,7 @@ fn a_quick_transition_s_amplitudes_are_carried_through_it() {
         .t
         .iter()
         .zip(&sol.responses.composite)
-        .filter(|(t, y)| y.is_none() && (*t - ts).abs() >= approx::SINGULAR_NULL_STEPS * h)
+        .filter(|(t, y)| y.is_none() && (*t - ts).abs() >= approx::singular_null_reach(h))
         .count();
     assert_eq!(unexplained, 0, "{:?}", sol.warnings);
     assert!(!warns(&sol, "could not be carried"), "{:?}", sol.warnings);
@@ -1027,7 +1079,7 @@ fn an_approximation_null_past_the_events_says_so() {
     let unexplained = t
         .iter()
         .zip(&sol.responses.composite)
-        .filter(|(t, y)| y.is_none() && (*t - ts).abs() >= approx::SINGULAR_NULL_STEPS * h)
+        .filter(|(t, y)| y.is_none() && (*t - ts).abs() >= approx::singular_null_reach(h))
         .count();
     assert!(
         unexplained > 1000,
@@ -1050,7 +1102,7 @@ fn an_approximation_null_past_the_events_says_so() {
     assert!(
         t.iter()
             .zip(&sol.responses.fast)
-            .all(|(t, y)| y.is_some() || (*t - ts).abs() < approx::SINGULAR_NULL_STEPS * h)
+            .all(|(t, y)| y.is_some() || (*t - ts).abs() < approx::singular_null_reach(h))
     );
     for name in [
         "table1-2dof-u",
