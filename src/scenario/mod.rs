@@ -224,13 +224,42 @@ fn locate(p: Problem, text: &str, file: &str) -> ScenarioError {
         }
         None => (None, None),
     };
+    let (mut key, mut message) = (p.key, p.message);
+    // toml names neither the duplicate nor its full path: the key is the token at the
+    // span, under the table the error names
+    if message.starts_with("duplicate key")
+        && let Some(token) = p.span.as_ref().and_then(|s| key_at(text, s.start))
+    {
+        key = if key.is_empty() || key == token {
+            token
+        } else {
+            format!("{key}.{token}")
+        };
+        message = "given twice (a key may appear once)".into();
+    }
     ScenarioError {
         file: file.to_string(),
-        key: p.key,
+        key,
         line,
         column,
-        message: p.message,
+        message,
     }
+}
+
+/// The TOML key that starts at byte `at` of `text`: a bare key, or a quoted one
+/// without its quotes.
+fn key_at(text: &str, at: usize) -> Option<String> {
+    let rest = text.get(at..)?;
+    let rest = rest.trim_start_matches('[').trim_start();
+    let token = if let Some(q) = rest.strip_prefix('"') {
+        q.split('"').next()?
+    } else {
+        let end = rest
+            .find(|c: char| !(c.is_ascii_alphanumeric() || c == '_' || c == '-' || c == '.'))
+            .unwrap_or(rest.len());
+        &rest[..end]
+    };
+    (!token.is_empty()).then(|| token.to_string())
 }
 
 fn finite(key: &str, x: f64) -> Result<f64, Problem> {

@@ -27,6 +27,29 @@ fn unknown_key_names_key_and_line() {
     assert_eq!(e.line, Some(line), "{e}");
 }
 
+/// toml reports a duplicate key as "duplicate key" under its table only (key `time`
+/// for a second `time.end`, none at all at the top level): the key is now read from
+/// the span, with its table.
+#[test]
+fn a_duplicate_key_is_named_with_its_table() {
+    for (edit, key, starts) in [
+        ("samples = 2001", "time.end", "end = 61.0"),
+        ("dof = 3", "dof", "dof = 2"),
+        (
+            "X_u = { num = [-0.2] }",
+            "derivatives.X_u",
+            "X_u = { num = [-0.3] }",
+        ),
+    ] {
+        let text = GOOD.replacen(edit, &format!("{edit}\n{starts}"), 1);
+        let e = err(&text);
+        assert_eq!(e.key, key, "{e}");
+        let line = text.lines().position(|l| l.starts_with(starts)).unwrap() + 1;
+        assert_eq!(e.line, Some(line), "{e}");
+        assert!(e.message.contains("twice"), "{e}");
+    }
+}
+
 #[test]
 fn wrong_type_and_missing_key() {
     let e = err(&GOOD.replace("samples = 2001", "samples = \"many\""));
