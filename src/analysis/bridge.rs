@@ -70,6 +70,50 @@ pub fn centres(ev: &Events, ctp: &[ComplexTurningPoint]) -> Vec<Centre> {
     c
 }
 
+/// Transition points just beyond either end of the window, where the end itself is
+/// in their mixing zone: a pair that is real, or conjugate, at the end sample whose
+/// squared gap D = (k_a − k_b)², continued linearly with its exact rate, vanishes
+/// outside the window within [`REACH`] of phase separation (∫ |k_a − k_b|/2 dt ≈
+/// |k_a − k_b| |Δt| / 3 for a gap ~ √(t_c − t)). Not events of the window (nothing is
+/// reported of them), but bridged: a window ending 1e-3 s before a transition point
+/// had its last seconds' composite 6× max |exact| off, the bridged response with it.
+pub fn beyond_the_ends(s: &Samples, t: &[f64]) -> Vec<Centre> {
+    let len = t.len();
+    let mut out = Vec::new();
+    if len < 2 {
+        return out;
+    }
+    for (j, outward) in [(0, -1.0), (len - 1, 1.0)] {
+        let Some(p) = s.point(j) else { continue };
+        let mut best: Option<(f64, Centre)> = None;
+        for a in 0..s.n {
+            for b in a + 1..s.n {
+                let (ka, kb) = (p.roots[a], p.roots[b]);
+                let real = ka.im == 0.0 && kb.im == 0.0;
+                if !(real || ka == kb.conj()) {
+                    continue;
+                }
+                let g = ka - kb;
+                let d = (g * g).re;
+                let dd = (2.0 * g * (p.dk(a) - p.dk(b))).re;
+                let x = -d / dd;
+                let reach = g.norm() * x.abs() / 3.0;
+                if x.is_finite() && x * outward > 0.0 && reach < REACH {
+                    let c = Centre {
+                        t: t[j] + x,
+                        branches: (a, b),
+                    };
+                    if best.is_none_or(|(r, _)| reach < r) {
+                        best = Some((reach, c));
+                    }
+                }
+            }
+        }
+        out.extend(best.map(|(_, c)| c));
+    }
+    out
+}
+
 /// Grid index windows [ja, jb] (merged, sorted).
 pub fn windows(
     s: &Samples,
@@ -271,7 +315,8 @@ pub fn fill(
     }
     let h = t[1] - t[0];
     let sing: Vec<f64> = ev.singular_points().map(|e| e.point.t).collect();
-    let cs = centres(ev, &sol.complex_turning_points);
+    let mut cs = centres(ev, &sol.complex_turning_points);
+    cs.extend(beyond_the_ends(s, &t));
     let wins = windows(s, &t, &cs, &sing);
     sol.bridge_windows = wins.iter().map(|&(a, b)| (t[a], t[b])).collect();
     let span = t[len - 1] - t[0];

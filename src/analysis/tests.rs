@@ -881,6 +881,51 @@ output = [0.5, 1.0, 0.0, 0.0]
     }
 }
 
+/// A window that ends 1e-3 s before a transition point (the unseen 2-DOF u case of
+/// `a_transition_point_on_a_sample_or_on_time_end_is_held`): the point is outside the
+/// window and not reported, but the window's last seconds are in its mixing zone,
+/// where the composite was 6× max |exact| off and the bridged response with it (no
+/// window to bridge). Now the point is bridged from inside: the bridged response
+/// follows the exact one.
+#[test]
+fn a_transition_point_just_past_time_end_is_bridged() {
+    const TEXT: &str = r#"
+name = "t_c past the end"
+dof = 2
+output = "u"
+[time]
+start = 40.0
+end = 46.90014306151756
+samples = 2001
+[velocity]
+law = "hyperbolic"
+v0 = 0.0
+v1 = 150.0
+t_half = 0.5
+[derivatives]
+X_u = { num = [-0.2] }
+Z_w = { num = [-0.1, -0.004] }
+M_q = { num = [-0.1, -0.0034] }
+M_u = { num = [0.015, -0.0001] }
+[initial]
+output = [0.0, 1.0, 0.0]
+"#;
+    let sol = solve_text(TEXT, 2001);
+    assert!(sol.transition_points.is_empty());
+    assert!(!sol.bridge_windows.is_empty());
+    let scale = every(&sol.responses.exact)
+        .iter()
+        .fold(0.0f64, |m, y| m.max(y.abs()));
+    let off = sol
+        .responses
+        .bridged
+        .iter()
+        .zip(&sol.responses.exact)
+        .filter_map(|(b, e)| Some((b.as_ref()? - e.as_ref()?).abs()))
+        .fold(0.0f64, f64::max);
+    assert!(off <= 1e-6 * scale, "bridged {off} off (scale {scale})");
+}
+
 #[test]
 fn impulse_response_follows_the_exact_one() {
     // Eq. 4.27 against the scalar equation integrated from y = y' = 0, y'' = 1 at the
