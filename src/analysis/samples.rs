@@ -336,12 +336,14 @@ impl Samples {
         // the tenth of the samples with the fastest roots (not only the peak: the pole
         // of a singular point makes |k| unbounded at the samples next to it); counted
         // first, sorted only for the message
+        // (squared moduli: no square roots on the common path)
         let (mut fast, mut all) = (0usize, 0usize);
+        let bound = (COARSE_HK / h) * (COARSE_HK / h);
         for r in self.roots.iter().flatten() {
-            let x = hk(r);
+            let x = r[..self.n].iter().map(|k| k.norm_sqr()).fold(0.0, f64::max);
             if x.is_finite() {
                 all += 1;
-                fast += usize::from(x > COARSE_HK);
+                fast += usize::from(x > bound);
             }
         }
         if all == 0 || fast * 10 < all {
