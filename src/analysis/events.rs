@@ -347,6 +347,18 @@ pub fn find(dec: &Decoupler, s: &Samples, t: &[f64]) -> Events {
                          there)"
                     ));
                 }
+                // an apparent singularity has an integer residue: one that is not is
+                // two zeros of det O closer than the grid resolves, taken for one
+                let r = e.res_k[e.point.branch];
+                if e.in_window && !e.complex_exponents && (r - r.round()).abs() > 1e-3 {
+                    ev.warnings.push(format!(
+                        "the residue of the pole at the singular point t = {ts:.6} s is \
+                         {r:.4}, not an integer: two singular points closer than the grid \
+                         resolves were probably taken for one (h = {h:.1e} s), and the \
+                         clocks and approximations past it are not to be trusted; more \
+                         samples separate them"
+                    ));
+                }
                 ev.singulars.push(e);
             }
             None if t.first().is_some_and(|&a| a <= ts) && t.last().is_some_and(|&b| ts <= b) => {

@@ -926,6 +926,45 @@ output = [0.0, 1.0, 0.0]
     assert!(off <= 1e-6 * scale, "bridged {off} off (scale {scale})");
 }
 
+/// Two singular points 6e-5 s apart, inside one 0.03 s step (M_w = 0.1000001 −
+/// 0.002000001 V + 1e-5 V², zero at V = 100 and 100.0001): det O changes sign twice
+/// between two samples, and they are found as one point with residue 2.02, which no
+/// apparent singularity has. That is now said: a warning names the residue and asks
+/// for more samples (a single pole's residue is an integer, so no shipped case warns).
+#[test]
+fn two_singular_points_inside_one_step_are_warned_of() {
+    const TEXT: &str = r#"
+name = "two poles in one step"
+dof = 3
+output = "u"
+[time]
+start = 1.0
+end = 60.0
+samples = SAMPLES
+[velocity]
+law = "hyperbolic"
+v0 = 0.0
+v1 = 150.0
+t_half = 10.0
+[derivatives]
+X_u = { num = [-0.2] }
+Z_w = { num = [-0.1, -0.004] }
+Z_u = { num = [0.0, -0.25], den = [10.0, 1.0] }
+M_q = { num = [-0.1, -0.0034] }
+M_u = { num = [0.015, -0.0001] }
+M_w = { num = [0.1000001, -0.002000001, 1e-5] }
+[initial]
+output = [0.0, 1.0, 0.0, 0.0]
+"#;
+    let sol = solve_text(TEXT, 2001);
+    assert!(warns(&sol, "not an integer"), "{:?}", sol.warnings);
+    let sol = solve_text(
+        &TEXT.replace("[0.1000001, -0.002000001, 1e-5]", "[0.1, -0.003, 1e-5]"),
+        2001,
+    );
+    assert!(!warns(&sol, "not an integer"), "{:?}", sol.warnings);
+}
+
 #[test]
 fn impulse_response_follows_the_exact_one() {
     // Eq. 4.27 against the scalar equation integrated from y = y' = 0, y'' = 1 at the
