@@ -368,10 +368,11 @@ fn missing_backend_reports_what_to_install() {
     }
 }
 
-#[test]
-fn surface_is_drawn_where_the_camera_projects_it() {
-    let Some(mut r) = test_renderer() else { return };
-    let s = demo::demo_surface();
+/// `s` alone in a W×H image, and the pixel where a point of its data space lands.
+fn render_surface(
+    r: &mut HeadlessRenderer,
+    s: &Surface3D,
+) -> (RgbaImage, impl Fn([f64; 3]) -> [f64; 2]) {
     let fig = Figure {
         title: None,
         panels: vec![Panel {
@@ -391,31 +392,40 @@ fn surface_is_drawn_where_the_camera_projects_it() {
         )
         .unwrap_or_else(|e| panic!("{e}"));
     let area = egui::Rect::from_min_size(egui::Pos2::ZERO, egui::vec2(W as f32, H as f32));
-    let vr = figure::surface_viewport(&s, area);
+    let vr = figure::surface_viewport(s, area);
     let vp = s.camera.view_proj(vr.width() / vr.height());
-    // The middle of the surface (box centre column at the surface height).
-    let zr = surface::height_range(&s);
-    let mid = surface::to_box(
-        &s,
-        zr,
+    let zr = surface::height_range(s);
+    let s = s.clone();
+    let at = move |p: [f64; 3]| {
+        let c = vp * surface::to_box(&s, zr, p).extend(1.0);
+        let n = c.truncate() / c.w;
         [
-            5.0,
-            std::f64::consts::PI,
-            f64::from(s.heights[20 * s.nx + 30]),
-        ],
-    );
-    let c = vp * mid.extend(1.0);
-    let n = c.truncate() / c.w;
-    let p = [
-        f64::from(vr.min.x + (n.x + 1.0) * 0.5 * vr.width()),
-        f64::from(vr.min.y + (1.0 - n.y) * 0.5 * vr.height()),
-    ];
+            f64::from(vr.min.x + (n.x + 1.0) * 0.5 * vr.width()),
+            f64::from(vr.min.y + (1.0 - n.y) * 0.5 * vr.height()),
+        ]
+    };
+    (img, at)
+}
+
+#[test]
+fn surface_is_drawn_where_the_camera_projects_it() {
+    let Some(mut r) = test_renderer() else { return };
+    let s = demo::demo_surface();
+    let (img, at) = render_surface(&mut r, &s);
+    // The middle of the surface (box centre column at the surface height).
+    let p = at([
+        5.0,
+        std::f64::consts::PI,
+        f64::from(s.heights[20 * s.nx + 30]),
+    ]);
     let px_mid = px(&img, p);
     assert!(
         px_mid[..3].iter().any(|v| *v < 200),
         "expected shaded surface at {p:?}, got {px_mid:?}"
     );
     // Far above the surface: background.
+    let area = egui::Rect::from_min_size(egui::Pos2::ZERO, egui::vec2(W as f32, H as f32));
+    let vr = figure::surface_viewport(&s, area);
     let top = px(&img, [f64::from(vr.center().x), f64::from(vr.min.y) + 3.0]);
     assert!(
         top[..3].iter().all(|v| *v > 240),
@@ -439,36 +449,10 @@ fn a_flat_stretch_at_the_range_end_is_not_one_contour_line() {
             s.heights[j * s.nx + i] = (1.0 - x / 3.0).max(0.0) as f32;
         }
     }
-    let fig = Figure {
-        title: None,
-        panels: vec![Panel {
-            rect: [0.0, 0.0, 1.0, 1.0],
-            content: PanelContent::Surface3D(Box::new(s.clone())),
-        }],
-    };
-    let img = r
-        .render(
-            &fig,
-            &ImageOptions {
-                width: W,
-                height: H,
-                pixels_per_point: 1.0,
-                sample_count: 1,
-            },
-        )
-        .unwrap_or_else(|e| panic!("{e}"));
-    let area = egui::Rect::from_min_size(egui::Pos2::ZERO, egui::vec2(W as f32, H as f32));
-    let vr = figure::surface_viewport(&s, area);
-    let vp = s.camera.view_proj(vr.width() / vr.height());
-    let zr = surface::height_range(&s);
+    let (img, at) = render_surface(&mut r, &s);
     // inside the flat part, away from the grid lines (grid cells are 1/10 of the box)
     for (x, y) in [(6.5, 1.2), (7.5, 3.5), (8.5, 5.0)] {
-        let c = vp * surface::to_box(&s, zr, [x, y, 0.0]).extend(1.0);
-        let n = c.truncate() / c.w;
-        let p = [
-            f64::from(vr.min.x + (n.x + 1.0) * 0.5 * vr.width()),
-            f64::from(vr.min.y + (1.0 - n.y) * 0.5 * vr.height()),
-        ];
+        let p = at([x, y, 0.0]);
         let v = px(&img, p);
         // viridis' low end is dark purple (68, 1, 84); a contour mixes 45 % white in
         assert!(

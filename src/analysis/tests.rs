@@ -593,30 +593,14 @@ fn a_singular_point_on_a_grid_sample_is_carried_through() {
 /// 2000-sample grid that misses t_s (to 1e-9 of max |exact|; measured 9e-13).
 #[test]
 fn a_singular_point_within_rounding_of_a_sample_is_put_on_it() {
-    const TEXT: &str = r#"
-name = "t_s on a sample"
-dof = 3
-output = "u"
-[time]
-start = 1.0
-end = 21.857142857142858
-samples = SAMPLES
-[velocity]
-law = "hyperbolic"
-v0 = 0.0
-v1 = 150.0
-t_half = 10.0
-[derivatives]
-X_u = { num = [-0.2] }
-Z_w = { num = [-0.1, -0.004] }
-Z_u = { num = [0.0, -0.25], den = [10.0, 1.0] }
-M_q = { num = [-0.1, -0.0034] }
-M_u = { num = [0.015, -0.0001] }
-M_w = { num = [0.0, 1.3333333333333333e-4, -1.6666666666666667e-6] }
-[initial]
-output = [0.0, 1.0, 0.0, 0.0]
-"#;
-    let (on, off) = (solve_text(TEXT, 2001), solve_text(TEXT, 2000));
+    let text = shipped_text(
+        "table1-3dof-u-mw1",
+        &[
+            ("end = 60.0", "end = 21.857142857142858"),
+            ("samples = 2001", "samples = SAMPLES"),
+        ],
+    );
+    let (on, off) = (solve_text(&text, 2001), solve_text(&text, 2000));
     assert!(on.coefficients[1000].is_none(), "the sample is not refused");
     let ts: Vec<f64> = on.singular_points.iter().map(|p| p.t).collect();
     assert_eq!(ts, [on.t[1000]]);
@@ -651,30 +635,17 @@ output = [0.0, 1.0, 0.0, 0.0]
 /// sums, and the point at the end is reported and bridged.
 #[test]
 fn a_transition_point_on_a_sample_or_on_time_end_is_held() {
-    const TEXT: &str = r#"
-name = "t_c on a sample"
-dof = 2
-output = "u"
-[time]
-start = 40.0
-end = END
-samples = 2001
-[velocity]
-law = "hyperbolic"
-v0 = 0.0
-v1 = 150.0
-t_half = 0.5
-[derivatives]
-X_u = { num = [-0.2] }
-Z_w = { num = [-0.1, -0.004] }
-M_q = { num = [-0.1, -0.0034] }
-M_u = { num = [0.015, -0.0001] }
-[initial]
-output = [0.0, 1.0, 0.0]
-"#;
+    let text = shipped_text(
+        "table1-2dof-u",
+        &[
+            ("start = 0.0", "start = 40.0"),
+            ("end = 60.0", "end = END"),
+            ("t_half = 10.0", "t_half = 0.5"),
+        ],
+    );
     let tc = 46.90114306151756;
     for (end, on) in [(53.80228612303512, 1000), (tc, 2000)] {
-        let sol = solve_text(&TEXT.replace("END", &end.to_string()), 2001);
+        let sol = solve_text(&text.replace("END", &end.to_string()), 2001);
         assert!((sol.t[on] - tc).abs() < 1e-12, "sample {on}: {}", sol.t[on]);
         let found: Vec<f64> = sol.transition_points.iter().map(|p| p.t).collect();
         assert!(
@@ -710,28 +681,17 @@ output = [0.0, 1.0, 0.0]
 /// says why, and the rest is solved.
 #[test]
 fn absurd_coefficients_leave_the_frozen_approximation_null_without_hanging() {
-    const TEXT: &str = r#"
-name = "absurd"
-dof = 2
-output = "u"
-[time]
-start = 0.0
-end = 60.0
-samples = SAMPLES
-[velocity]
-law = "hyperbolic"
-v0 = 0.0
-v1 = 150.0
-t_half = 10.0
-[derivatives]
-X_u = { num = [-0.2] }
-Z_w = { num = [-0.1, -0.004] }
-M_q = { num = [-0.1, -0.0034] }
-M_u = { num = [1e150] }
-[initial]
-output = [0.0, 1.0, 0.0]
-"#;
-    let sol = solve_text(TEXT, 201);
+    let text = shipped_text(
+        "table1-2dof-u",
+        &[
+            (
+                "M_u = { num = [0.015, -0.0001] }",
+                "M_u = { num = [1e150] }",
+            ),
+            ("samples = 2001", "samples = SAMPLES"),
+        ],
+    );
+    let sol = solve_text(&text, 201);
     assert!(sol.responses.frozen.iter().all(Option::is_none));
     assert!(
         warns(&sol, "the frozen approximation is null"),
@@ -782,6 +742,24 @@ output = [-0.389434743241575]
         );
     }
     assert!(warns(&sol, "samples are far apart"), "{:?}", sol.warnings);
+    // the count the warning suggests is enough for it to go away
+    let w = sol
+        .warnings
+        .iter()
+        .find(|w| w.contains("far apart"))
+        .unwrap();
+    let want: usize = w
+        .rsplit("use at least ")
+        .next()
+        .and_then(|x| x.split(' ').next())
+        .and_then(|x| x.parse().ok())
+        .expect("a sample count");
+    let enough = solve_text(TEXT, want);
+    assert!(
+        !warns(&enough, "far apart"),
+        "{want} samples: {:?}",
+        enough.warnings
+    );
 }
 
 /// A derivative whose polynomial overflows f64 (X_u = 1e-3 Σ V^m to m = 49, about
@@ -792,28 +770,13 @@ output = [-0.389434743241575]
 #[test]
 fn an_overflowing_model_is_warned_of_not_made_singular_points() {
     let terms = vec!["1e-3"; 50].join(", ");
-    let text = format!(
-        r#"
-name = "overflow"
-dof = 2
-output = "u"
-[time]
-start = 0.0
-end = 60.0
-samples = 401
-[velocity]
-law = "hyperbolic"
-v0 = 0.0
-v1 = 150.0
-t_half = 10.0
-[derivatives]
-X_u = {{ num = [{terms}] }}
-Z_w = {{ num = [-0.1, -0.004] }}
-M_q = {{ num = [-0.1, -0.0034] }}
-M_u = {{ num = [0.015, -0.0001] }}
-[initial]
-output = [0.0, 1.0, 0.0]
-"#
+    let x_u = format!("X_u = {{ num = [{terms}] }}");
+    let text = shipped_text(
+        "table1-2dof-u",
+        &[
+            ("X_u = { num = [-0.2] }", &x_u),
+            ("samples = 2001", "samples = 401"),
+        ],
     );
     let sc = Scenario::from_toml_str(&text, "case.toml").expect("valid");
     let sol = solve(&sc).expect("solves");
@@ -836,31 +799,18 @@ output = [0.0, 1.0, 0.0]
 /// every approximation starts at the initial value, and the grid is warned of.
 #[test]
 fn a_grid_of_two_or_three_samples_keeps_its_approximations() {
-    const TEXT: &str = r#"
-name = "two samples"
-dof = 3
-output = "u"
-[time]
-start = 1.0
-end = 60.0
-samples = SAMPLES
-[velocity]
-law = "hyperbolic"
-v0 = 0.0
-v1 = 150.0
-t_half = 10.0
-[derivatives]
-X_u = { num = [-0.2] }
-Z_w = { num = [-0.1, -0.004] }
-Z_u = { num = [0.0, -0.25], den = [10.0, 1.0] }
-M_q = { num = [-0.1, -0.0034] }
-M_u = { num = [0.015, -0.0001] }
-M_w = { num = [0.0, 1.3333333333333333e-4, -1.6666666666666667e-6] }
-[initial]
-output = [0.5, 1.0, 0.0, 0.0]
-"#;
+    let text = shipped_text(
+        "table1-3dof-u-mw1",
+        &[
+            ("samples = 2001", "samples = SAMPLES"),
+            (
+                "output = [0.0, 1.0, 0.0, 0.0]",
+                "output = [0.5, 1.0, 0.0, 0.0]",
+            ),
+        ],
+    );
     for samples in [2, 3] {
-        let sol = solve_text(TEXT, samples);
+        let sol = solve_text(&text, samples);
         let r = &sol.responses;
         for (name, y) in [
             ("fast", &r.fast),
@@ -889,28 +839,15 @@ output = [0.5, 1.0, 0.0, 0.0]
 /// follows the exact one.
 #[test]
 fn a_transition_point_just_past_time_end_is_bridged() {
-    const TEXT: &str = r#"
-name = "t_c past the end"
-dof = 2
-output = "u"
-[time]
-start = 40.0
-end = 46.90014306151756
-samples = 2001
-[velocity]
-law = "hyperbolic"
-v0 = 0.0
-v1 = 150.0
-t_half = 0.5
-[derivatives]
-X_u = { num = [-0.2] }
-Z_w = { num = [-0.1, -0.004] }
-M_q = { num = [-0.1, -0.0034] }
-M_u = { num = [0.015, -0.0001] }
-[initial]
-output = [0.0, 1.0, 0.0]
-"#;
-    let sol = solve_text(TEXT, 2001);
+    let text = shipped_text(
+        "table1-2dof-u",
+        &[
+            ("start = 0.0", "start = 40.0"),
+            ("end = 60.0", "end = 46.90014306151756"),
+            ("t_half = 10.0", "t_half = 0.5"),
+        ],
+    );
+    let sol = solve_text(&text, 2001);
     assert!(sol.transition_points.is_empty());
     assert!(!sol.bridge_windows.is_empty());
     let scale = every(&sol.responses.exact)
@@ -933,33 +870,17 @@ output = [0.0, 1.0, 0.0]
 /// for more samples (a single pole's residue is an integer, so no shipped case warns).
 #[test]
 fn two_singular_points_inside_one_step_are_warned_of() {
-    const TEXT: &str = r#"
-name = "two poles in one step"
-dof = 3
-output = "u"
-[time]
-start = 1.0
-end = 60.0
-samples = SAMPLES
-[velocity]
-law = "hyperbolic"
-v0 = 0.0
-v1 = 150.0
-t_half = 10.0
-[derivatives]
-X_u = { num = [-0.2] }
-Z_w = { num = [-0.1, -0.004] }
-Z_u = { num = [0.0, -0.25], den = [10.0, 1.0] }
-M_q = { num = [-0.1, -0.0034] }
-M_u = { num = [0.015, -0.0001] }
-M_w = { num = [0.1000001, -0.002000001, 1e-5] }
-[initial]
-output = [0.0, 1.0, 0.0, 0.0]
-"#;
-    let sol = solve_text(TEXT, 2001);
+    let text = shipped_text(
+        "table1-3dof-u-mw1",
+        &[(
+            "M_w = { num = [0.0, 1.3333333333333333e-4, -1.6666666666666667e-6] }",
+            "M_w = { num = [0.1000001, -0.002000001, 1e-5] }",
+        )],
+    );
+    let sol = solve_text(&text, 2001);
     assert!(warns(&sol, "not an integer"), "{:?}", sol.warnings);
     let sol = solve_text(
-        &TEXT.replace("[0.1000001, -0.002000001, 1e-5]", "[0.1, -0.003, 1e-5]"),
+        &text.replace("[0.1000001, -0.002000001, 1e-5]", "[0.1, -0.003, 1e-5]"),
         2001,
     );
     assert!(!warns(&sol, "not an integer"), "{:?}", sol.warnings);
@@ -2110,6 +2031,21 @@ fn a_transition_window_next_to_a_singular_point_takes_its_pole_out() {
             "{samples} samples: clocks differ by {e:.2e} at t = {t}"
         );
     }
+}
+
+/// A shipped scenario's text with each `(line, replacement)` edit made (every line
+/// must be there once), for the tests of unseen variants of the paper's cases.
+fn shipped_text(name: &str, edits: &[(&str, &str)]) -> String {
+    let path = format!(
+        "{}/assets/scenarios/{name}.toml",
+        env!("CARGO_MANIFEST_DIR")
+    );
+    let mut text = std::fs::read_to_string(path).expect("shipped scenario");
+    for (line, with) in edits {
+        assert_eq!(text.matches(line).count(), 1, "{name}: `{line}`");
+        text = text.replacen(line, with, 1);
+    }
+    text
 }
 
 /// Solves a scenario file's text with `samples = SAMPLES` set to `samples`.

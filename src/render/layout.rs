@@ -295,16 +295,13 @@ pub fn layout_plot(
     // gives up their height (a crowded response would otherwise hide its most
     // eventful stretch under the box), unless that would take more than 40 % of it:
     // then the corner after all (the box is translucent).
-    let mut legend = Vec::new();
-    let legend_rect = if legend_entries.is_empty() {
+    // each placement: the entries' offsets from the box's top-left, and the box
+    let placed: Option<(Vec<[f32; 2]>, [f32; 4])> = if legend_entries.is_empty() {
         None
     } else if !legend_inside {
-        let (offsets, _, h) = legend_columns(&legend_entries, legend_entries.len(), legend_w);
+        let (offsets, w, h) = legend_columns(&legend_entries, legend_entries.len(), legend_w);
         let (lx, ly) = (rect[2] + 8.0, rect[1]);
-        for (e, o) in legend_entries.into_iter().zip(offsets) {
-            legend.push((e, [lx + o[0], ly + o[1]]));
-        }
-        Some([lx, ly, lx + legend_w - 4.0, ly + h])
+        Some((offsets, [lx, ly, lx + w, ly + h]))
     } else {
         let inset = CORNER_INSET;
         let fit = ((rect[3] - rect[1] - 2.0 * inset - 8.0) / LEGEND_ROW).floor();
@@ -317,22 +314,26 @@ pub fn layout_plot(
         };
         let fits = w <= rect[2] - rect[0] - 2.0 * inset;
         let ((lx, ly), covered) = emptiest_corner(plot, &t, w, h);
-        let (above, band) = legend_rows(&legend_entries, rect[0], rect[2]);
+        let (above, band) = legend_rows(&legend_entries, rect[2] - rect[0]);
         let y0 = rect[1];
         let keeps = rect[3] - (y0 + band + 6.0) >= (0.6 * (rect[3] - y0)).max(30.0);
         if (covered > 0 || !fits) && keeps {
+            let band_rect = [rect[0], y0, rect[2], y0 + band];
             rect[1] = (y0 + band + 6.0).round();
             (xr, yr) = fit_aspect(plot, rect, xr0, yr0);
-            for (e, o) in legend_entries.into_iter().zip(above) {
-                legend.push((e, [o[0], y0 + o[1]]));
-            }
-            Some([rect[0], y0, rect[2], y0 + band])
+            Some((above, band_rect))
         } else {
-            for (e, o) in legend_entries.into_iter().zip(offsets) {
-                legend.push((e, [lx + o[0], ly + o[1]]));
-            }
-            Some([lx, ly, lx + w, ly + h])
+            Some((offsets, [lx, ly, lx + w, ly + h]))
         }
+    };
+    let legend_rect = placed.as_ref().map(|(_, r)| *r);
+    let legend = match placed {
+        Some((offsets, r)) => legend_entries
+            .into_iter()
+            .zip(offsets)
+            .map(|(e, o)| (e, [r[0] + o[0], r[1] + o[1]]))
+            .collect(),
+        None => Vec::new(),
     };
 
     let x_ticks = nice_ticks(xr, ((rect[2] - rect[0]) / 80.0).max(2.0) as usize);
@@ -394,18 +395,18 @@ fn legend_columns(
     (offsets, x, rows as f32 * LEGEND_ROW + 8.0)
 }
 
-/// A legend in rows across `x0..x1`, entries flowing left to right: each entry's
-/// position (x absolute, y from the band's top) and the band's height.
-fn legend_rows(entries: &[LegendEntry], x0: f32, x1: f32) -> (Vec<[f32; 2]>, f32) {
+/// A legend in rows across a band `width` wide, entries flowing left to right: each
+/// entry's offset from the band's top-left, and the band's height.
+fn legend_rows(entries: &[LegendEntry], width: f32) -> (Vec<[f32; 2]>, f32) {
     use metrics::*;
     let mut rows = 1usize;
-    let mut x = x0 + 6.0;
+    let mut x = 6.0;
     let mut at = Vec::with_capacity(entries.len());
     for e in entries {
         let ew = LEGEND_SWATCH + text_width(&e.label, LEGEND_FONT) + 14.0;
-        if x + ew > x1 && x > x0 + 6.0 {
+        if x + ew > width && x > 6.0 {
             rows += 1;
-            x = x0 + 6.0;
+            x = 6.0;
         }
         at.push([x, 4.0 + LEGEND_ROW * (rows as f32 - 0.5)]);
         x += ew;
