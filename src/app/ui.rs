@@ -990,20 +990,10 @@ impl Explorer {
             return;
         }
         let full = ui.available_rect_before_wrap();
-        let count = shown.len();
-        let cols = if shown.len() == 1 { 1 } else { 2 };
-        let rows = shown.len().div_ceil(cols);
-        let cell = egui::vec2(full.width() / cols as f32, full.height() / rows as f32);
-        for (n, (v, title)) in shown.into_iter().enumerate() {
-            let (r, c) = (n / cols, n % cols);
-            // The last view of an odd count spans the row.
-            let w = if cols == 2 && n + 1 == count && count % 2 == 1 {
-                full.width()
-            } else {
-                cell.x
-            };
-            let min = full.min + egui::vec2(c as f32 * cell.x, r as f32 * cell.y);
-            let rect = egui::Rect::from_min_size(min, egui::vec2(w, cell.y)).shrink(3.0);
+        let strip_last = matches!(shown.last(), Some((V::Velocity, _)));
+        let cells = view_cells(full, shown.len(), strip_last);
+        for (n, ((v, title), rect)) in shown.into_iter().zip(cells).enumerate() {
+            let rect = rect.shrink(3.0);
             let mut child =
                 ui.new_child(egui::UiBuilder::new().max_rect(rect).id_salt(("view", n)));
             child.label(RichText::new(title).small().strong());
@@ -1206,9 +1196,85 @@ fn superscript(i: usize) -> String {
         .collect()
 }
 
+/// The screen cells of `count` views inside `full`: two columns (one for a single
+/// view), the last of an odd count spanning its row. With `strip_last` the last view
+/// is a time history of one scalar (V(t)) and gets a full-width strip at the bottom,
+/// 18 % of the height within 80–160 points, so that the views with legends and
+/// labels (the locus and the response) get the room: at the default 1400 × 900
+/// window an equal grid gave V(t) a third of the height and left the response plot
+/// so short that its legend covered the data.
+pub fn view_cells(full: egui::Rect, count: usize, strip_last: bool) -> Vec<egui::Rect> {
+    let mut out = Vec::with_capacity(count);
+    if count == 0 {
+        return out;
+    }
+    let mut grid = full;
+    let strip = (strip_last && count > 1).then(|| {
+        let h = (0.18 * full.height())
+            .clamp(80.0, 160.0)
+            .min(0.5 * full.height());
+        grid.max.y -= h;
+        egui::Rect::from_min_max(egui::pos2(full.min.x, full.max.y - h), full.max)
+    });
+    let n = count - usize::from(strip.is_some());
+    let cols = if n == 1 { 1 } else { 2 };
+    let rows = n.div_ceil(cols);
+    let cell = egui::vec2(grid.width() / cols as f32, grid.height() / rows as f32);
+    for k in 0..n {
+        let (r, c) = (k / cols, k % cols);
+        // the last view of an odd count spans its row
+        let w = if cols == 2 && k + 1 == n && n % 2 == 1 {
+            grid.width()
+        } else {
+            cell.x
+        };
+        let min = grid.min + egui::vec2(c as f32 * cell.x, r as f32 * cell.y);
+        out.push(egui::Rect::from_min_size(min, egui::vec2(w, cell.y)));
+    }
+    out.extend(strip);
+    out
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_velocity_strip_is_short_and_the_views_tile_the_rest() {
+        let full = egui::Rect::from_min_size(egui::pos2(10.0, 20.0), egui::vec2(960.0, 800.0));
+        for count in 1..=7 {
+            for strip_last in [false, true] {
+                let cells = view_cells(full, count, strip_last);
+                assert_eq!(cells.len(), count);
+                // the cells tile the area: no overlaps, and their areas add up
+                let area: f32 = cells.iter().map(|c| c.area()).sum();
+                assert!(
+                    (area - full.area()).abs() < 1e-2 * full.area(),
+                    "{count}: {area}"
+                );
+                for (i, a) in cells.iter().enumerate() {
+                    assert!(full.expand(1e-3).contains_rect(*a), "{count}: {a:?}");
+                    for b in &cells[i + 1..] {
+                        assert!(a.intersect(*b).area() < 1e-3, "{count}: {a:?} ∩ {b:?}");
+                    }
+                }
+                let last = cells[count - 1];
+                if strip_last && count > 1 {
+                    assert_eq!(last.width(), full.width());
+                    assert_eq!(last.max.y, full.max.y);
+                    assert!((80.0..=160.0).contains(&last.height()), "{last:?}");
+                    assert!(
+                        cells[..count - 1]
+                            .iter()
+                            .all(|c| c.height() > last.height())
+                    );
+                }
+            }
+        }
+        // a window too short for the strip's minimum gives it half
+        let low = egui::Rect::from_min_size(egui::Pos2::ZERO, egui::vec2(600.0, 120.0));
+        assert_eq!(view_cells(low, 3, true)[2].height(), 60.0);
+    }
 
     fn explorer() -> Explorer {
         explorer_on("table1-2dof-u.toml")

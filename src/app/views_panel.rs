@@ -197,6 +197,10 @@ fn axes(ui: &Ui, rect: Rect, b: &Bounds, x_label: &str, y_label: &str) {
     let grid = ui.visuals().widgets.noninteractive.bg_stroke.color;
     p.rect_filled(rect, 2.0, ui.visuals().extreme_bg_color);
     let font = FontId::proportional(10.0);
+    // the axis names sit in the top-left and bottom-right corners: tick labels that
+    // would run into them are left out
+    let name_w = |s: &str| p.layout_no_wrap(s.to_string(), font.clone(), weak).size().x;
+    let (x_name_w, y_name_bottom) = (name_w(x_label), rect.top() + 4.0 + 12.0);
     let sx = nice_step(b.x.1 - b.x.0, 6.0);
     let mut x = (b.x.0 / sx).ceil() * sx;
     while x <= b.x.1 {
@@ -206,13 +210,16 @@ fn axes(ui: &Ui, rect: Rect, b: &Bounds, x_label: &str, y_label: &str) {
             [pos2(s.x, rect.top()), pos2(s.x, rect.bottom())],
             Stroke::new(if zero { 1.5 } else { 0.5 }, grid),
         );
-        p.text(
-            s + Vec2::new(2.0, -2.0),
-            Align2::LEFT_BOTTOM,
-            fmt_tick(x, sx),
-            font.clone(),
-            weak,
-        );
+        let label = fmt_tick(x, sx);
+        if s.x + 2.0 + name_w(&label) < rect.right() - 8.0 - x_name_w {
+            p.text(
+                s + Vec2::new(2.0, -2.0),
+                Align2::LEFT_BOTTOM,
+                label,
+                font.clone(),
+                weak,
+            );
+        }
         x += sx;
     }
     let sy = nice_step(b.y.1 - b.y.0, 5.0);
@@ -224,13 +231,15 @@ fn axes(ui: &Ui, rect: Rect, b: &Bounds, x_label: &str, y_label: &str) {
             [pos2(rect.left(), s.y), pos2(rect.right(), s.y)],
             Stroke::new(if zero { 1.5 } else { 0.5 }, grid),
         );
-        p.text(
-            s + Vec2::new(2.0, -1.0),
-            Align2::LEFT_BOTTOM,
-            fmt_tick(y, sy),
-            font.clone(),
-            weak,
-        );
+        if s.y - 1.0 - 12.0 > y_name_bottom {
+            p.text(
+                s + Vec2::new(2.0, -1.0),
+                Align2::LEFT_BOTTOM,
+                fmt_tick(y, sy),
+                font.clone(),
+                weak,
+            );
+        }
         y += sy;
     }
     p.text(

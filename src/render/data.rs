@@ -345,6 +345,10 @@ pub struct Plot2D {
     /// Smallest legend column width in points: stacked plots that share a time
     /// axis give the same value so their plot areas line up.
     pub legend_width: Option<f32>,
+    /// The plot area spans the same x as the previous panel's: a strip stacked
+    /// under a plot shares its time axis, wherever that plot's legend went (beside
+    /// it, taking width, or inside). Such a plot's own legend never goes beside.
+    pub align_with_previous: bool,
 }
 
 impl Plot2D {

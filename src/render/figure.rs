@@ -17,7 +17,7 @@ use crate::render::data::{
     RefLineKind, Surface3D,
 };
 use crate::render::heatmap::HeatmapDrawData;
-use crate::render::layout::{PlotLayout, format_tick, layout_plot, metrics, nice_ticks};
+use crate::render::layout::{PlotLayout, format_tick, layout_plot_aligned, metrics, nice_ticks};
 use crate::render::lines::{LineDrawData, LineStyle, LineVertex};
 use crate::render::markers::{MarkerDrawData, MarkerInstance, shape_id};
 use crate::render::surface::{SurfaceDrawData, height_range, to_box};
@@ -77,31 +77,32 @@ pub fn paint_figure(
     painter.rect_filled(rect, 0.0, BACKGROUND);
     let area = panels_area(rect, figure);
     if let Some(title) = &figure.title {
-        painter.text(
-            Pos2::new(rect.center().x, rect.min.y + 6.0),
-            Align2::CENTER_TOP,
+        paint_title(
+            &painter,
             title,
-            FontId::proportional(metrics::TITLE_FONT + 2.0),
-            TEXT,
+            metrics::TITLE_FONT + 2.0,
+            Pos2::new(rect.center().x, rect.min.y + 6.0),
+            (rect.min.x, rect.max.x),
         );
     }
     view.panels
         .resize(figure.panels.len(), PanelView::default());
     let pointer = ui.input(|i| i.pointer.hover_pos());
     let scroll = ui.input(|i| i.smooth_scroll_delta.y);
-    for (panel, pv) in figure.panels.iter().zip(view.panels.iter_mut()) {
+    for (index, panel) in figure.panels.iter().enumerate() {
         let prect = panel_rect(area, panel.rect);
         let over = response.hovered() && pointer.is_some_and(|p| prect.contains(p));
         match &panel.content {
             PanelContent::Plot2D(plot) => {
-                let lay = layout_plot(plot, to_arr(prect), pv.range);
-                if over {
-                    interact_2d(&response, pointer, scroll, &lay, pv);
+                if over && let Some(lay) = plot_layout(area, figure, index, &view.panels) {
+                    interact_2d(&response, pointer, scroll, &lay, &mut view.panels[index]);
                 }
-                let lay = layout_plot(plot, to_arr(prect), pv.range);
-                paint_plot(&painter, plot, &lay, ppp);
+                if let Some(lay) = plot_layout(area, figure, index, &view.panels) {
+                    paint_plot(&painter, plot, &lay, ppp);
+                }
             }
             PanelContent::Surface3D(surface) => {
+                let pv = &mut view.panels[index];
                 let mut cam = pv.camera.unwrap_or(surface.camera);
                 if over {
                     let d = response.drag_delta();
@@ -124,6 +125,68 @@ pub fn paint_figure(
     response
 }
 
+/// Narrowest title font, as a fraction of its size, before a title is cut short.
+const TITLE_SHRINK: f32 = 0.8;
+
+/// A title centred at `top` (the centre of its top edge), kept inside the panel's
+/// x extent `within`: moved sideways where it would stick out on one side (a plot
+/// area off the panel's centre, beside a legend column), set smaller (down to
+/// [`TITLE_SHRINK`]) where it is wider than the panel, and cut at a word with "…"
+/// where even that is too wide. (The explorer's panels are a quarter of the window:
+/// the extended-space title lost its first words to the panel's left edge.)
+fn paint_title(painter: &egui::Painter, text: &str, size: f32, top: Pos2, within: (f32, f32)) {
+    const MARGIN: f32 = 4.0;
+    let room = (within.1 - within.0 - 2.0 * MARGIN).max(1.0);
+    let measure = |t: &str, s: f32| {
+        painter
+            .layout_no_wrap(t.to_string(), FontId::proportional(s), TEXT)
+            .size()
+            .x
+    };
+    let (shown, font) = fit_title(text, size, room, measure);
+    let w = measure(&shown, font);
+    let lo = within.0 + MARGIN + 0.5 * w;
+    let hi = within.1 - MARGIN - 0.5 * w;
+    let x = if lo <= hi {
+        top.x.clamp(lo, hi)
+    } else {
+        0.5 * (within.0 + within.1)
+    };
+    painter.text(
+        Pos2::new(x, top.y),
+        Align2::CENTER_TOP,
+        shown,
+        FontId::proportional(font),
+        TEXT,
+    );
+}
+
+/// The text and font size of a title `room` wide at most, `measure(text, size)` its
+/// width: as it is; else smaller, down to [`TITLE_SHRINK`]; else also cut after the
+/// last word that leaves room for " …".
+fn fit_title(
+    text: &str,
+    size: f32,
+    room: f32,
+    measure: impl Fn(&str, f32) -> f32,
+) -> (String, f32) {
+    let w = measure(text, size);
+    if w <= room {
+        return (text.to_string(), size);
+    }
+    let font = (size * room / w).max(size * TITLE_SHRINK);
+    if measure(text, font) <= room {
+        return (text.to_string(), font);
+    }
+    let words: Vec<&str> = text.split(' ').collect();
+    let shown = (1..words.len())
+        .rev()
+        .map(|k| format!("{} …", words[..k].join(" ")))
+        .find(|c| measure(c, font) <= room)
+        .unwrap_or_else(|| "…".into());
+    (shown, font)
+}
+
 /// The part of the figure rect the panels share (below the figure title).
 fn panels_area(rect: Rect, figure: &Figure) -> Rect {
     let mut area = rect;
@@ -142,13 +205,33 @@ pub fn panel_layout(
     index: usize,
     view: &FigureView,
 ) -> Option<PlotLayout> {
+    plot_layout(panels_area(rect, figure), figure, index, &view.panels)
+}
+
+/// The layout of 2D panel `index` in the panels' `area`, with the pan/zoom of
+/// `views`: [`layout_plot`], the plot area's x extent taken from the panel before
+/// where the plot asks for it ([`Plot2D::align_with_previous`]).
+fn plot_layout(
+    area: Rect,
+    figure: &Figure,
+    index: usize,
+    views: &[PanelView],
+) -> Option<PlotLayout> {
     let panel = figure.panels.get(index)?;
     let PanelContent::Plot2D(plot) = &panel.content else {
         return None;
     };
-    let prect = panel_rect(panels_area(rect, figure), panel.rect);
-    let range = view.panels.get(index).and_then(|v| v.range);
-    Some(layout_plot(plot, to_arr(prect), range))
+    let prect = panel_rect(area, panel.rect);
+    let range = views.get(index).and_then(|v| v.range);
+    let x_extent = if plot.align_with_previous && index > 0 {
+        plot_layout(area, figure, index - 1, views).map(|l| {
+            let r = l.transform.rect;
+            (r[0], r[2])
+        })
+    } else {
+        None
+    };
+    Some(layout_plot_aligned(plot, to_arr(prect), range, x_extent))
 }
 
 fn to_arr(r: Rect) -> [f32; 4] {
@@ -366,12 +449,13 @@ fn paint_plot(painter: &egui::Painter, plot: &Plot2D, lay: &PlotLayout, ppp: f32
         TEXT,
     );
     if !plot.title.is_empty() {
-        painter.text(
-            Pos2::new(pr.center().x, lay.title_pos[1]),
-            Align2::CENTER_TOP,
+        let [px0, _, px1, _] = lay.panel;
+        paint_title(
+            painter,
             &plot.title,
-            FontId::proportional(metrics::TITLE_FONT),
-            TEXT,
+            metrics::TITLE_FONT,
+            Pos2::new(pr.center().x, lay.title_pos[1]),
+            (px0, px1),
         );
     }
 
@@ -762,12 +846,12 @@ fn paint_surface(painter: &egui::Painter, s: &Surface3D, panel: Rect, cam: &Orbi
         return;
     }
     if !s.title.is_empty() {
-        painter.text(
-            Pos2::new(vr.center().x, panel.min.y + 4.0),
-            Align2::CENTER_TOP,
+        paint_title(
+            painter,
             &s.title,
-            FontId::proportional(metrics::TITLE_FONT),
-            TEXT,
+            metrics::TITLE_FONT,
+            Pos2::new(vr.center().x, panel.min.y + 4.0),
+            (panel.min.x, panel.max.x),
         );
     }
     let aspect = vr.width() / vr.height();
@@ -987,5 +1071,40 @@ fn paint_surface(painter: &egui::Painter, s: &Surface3D, panel: Rect, cam: &Orbi
             ),
         );
         paint_colorbar(painter, r, s.colormap, zr, &s.z_axis.title());
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Every character half the font size wide.
+    fn mono(t: &str, size: f32) -> f32 {
+        t.chars().count() as f32 * 0.5 * size
+    }
+
+    #[test]
+    fn a_title_fits_as_it_is_then_smaller_then_cut_at_a_word() {
+        let text = "Extended space (Fig. 1): oscillatory mode 1"; // 43 chars: 301 at 14
+        assert_eq!(fit_title(text, 14.0, 400.0, mono), (text.to_string(), 14.0));
+
+        let (t, f) = fit_title(text, 14.0, 280.0, mono);
+        assert_eq!(t, text);
+        assert!((14.0 * TITLE_SHRINK..14.0).contains(&f) && mono(&t, f) <= 280.0);
+
+        let room = 150.0;
+        let (t, f) = fit_title(text, 14.0, room, mono);
+        assert_eq!(f, 14.0 * TITLE_SHRINK);
+        assert!(mono(&t, f) <= room, "{t}");
+        let kept = t.strip_suffix(" …").expect("cut with an ellipsis");
+        assert!(text.starts_with(kept), "{t}");
+        // the longest cut that fits: one word more would not
+        let next = text[kept.len()..]
+            .split(' ')
+            .find(|w| !w.is_empty())
+            .unwrap();
+        assert!(mono(&format!("{kept} {next} …"), f) > room);
+
+        assert_eq!(fit_title("unbreakable", 14.0, 10.0, mono).0, "…");
     }
 }

@@ -151,6 +151,8 @@ pub struct PlotLayout {
     pub legend: Vec<(LegendEntry, [f32; 2])>,
     pub colorbar_rect: Option<[f32; 4]>,
     pub title_pos: [f32; 2],
+    /// The panel the plot was laid out in (titles stay inside it).
+    pub panel: [f32; 4],
 }
 
 /// Fallback data range: finite extents of everything drawn, padded by 4 %.
@@ -223,6 +225,17 @@ pub fn layout_plot(
     panel: [f32; 4],
     view: Option<((f64, f64), (f64, f64))>,
 ) -> PlotLayout {
+    layout_plot_aligned(plot, panel, view, None)
+}
+
+/// [`layout_plot`] with the plot area's x extent `(left, right)` fixed (a strip
+/// that shares the time axis of the plot above it).
+pub fn layout_plot_aligned(
+    plot: &Plot2D,
+    panel: [f32; 4],
+    view: Option<((f64, f64), (f64, f64))>,
+    x_extent: Option<(f32, f32)>,
+) -> PlotLayout {
     use metrics::*;
     let (auto_x, auto_y) = data_ranges(plot);
     let (mut xr, mut yr) = view.unwrap_or((
@@ -253,16 +266,6 @@ pub fn layout_plot(
         .fold(0.0f32, f32::max);
     let left = px0 + LABEL_FONT + 10.0 + y_label_w + TICK_LEN + 4.0;
 
-    let legend_entries = plot.legend_entries();
-    let legend_w = legend_entries
-        .iter()
-        .map(|e| text_width(&e.label, LEGEND_FONT))
-        .fold(0.0f32, f32::max);
-    let legend_w = if legend_entries.is_empty() {
-        0.0
-    } else {
-        (legend_w + LEGEND_SWATCH + 14.0).max(plot.legend_width.unwrap_or(0.0))
-    };
     let colorbar_w = plot.colorbar.as_ref().map_or(0.0, |cb| {
         let ticks = nice_ticks(cb.range, 5);
         let w = ticks
@@ -271,70 +274,116 @@ pub fn layout_plot(
             .fold(0.0f32, f32::max);
         COLORBAR_WIDTH + 6.0 + w + LABEL_FONT + 14.0
     });
-    // A legend column wider than this share of the panel would squeeze the data;
-    // then the legend goes inside the plot, in the corner with the least data.
+    let (xr0, yr0) = (xr, yr);
+    // the plot area with a legend column `column_w` wide to its right
+    let area = |column_w: f32| {
+        if let Some((l, r)) = x_extent {
+            return [l, top.round(), r, bottom.max(top + 30.0).round()];
+        }
+        let mut right = px1 - 10.0 - column_w - colorbar_w;
+        if right - left < 40.0 {
+            right = left + 40.0;
+        }
+        [left, top, right, bottom.max(top + 30.0)].map(|v| v.round())
+    };
+
+    // The legend, in the first of these places that takes it:
+    // 1. its column right of the plot, unless that would squeeze the data (wider
+    //    than a share of the panel);
+    // 2. the plot's emptiest corner if that corner is free of data (in as many
+    //    columns as the plot's height needs);
+    // 3. rows above the plot, which then give up their height (a crowded response
+    //    would otherwise hide its most eventful stretch under the box), unless that
+    //    would take more than 40 % of it;
+    // then, for the explorer's small panels, with the compact labels
+    // ([`compact_label`]: the parenthetical remarks dropped):
+    // 4. the column, up to a larger share of the panel;
+    // 5. and 6. the corner, and rows that may take half the plot's height (a short
+    //    plot beats one whose data lie under the legend);
+    // 7. last, the emptiest corner after all (the box is translucent), or rows across
+    //    the top of the plot where even that is too wide.
+    let full = plot.legend_entries();
+    let compact: Vec<LegendEntry> = full
+        .iter()
+        .map(|e| LegendEntry {
+            label: compact_label(&e.label).to_string(),
+            ..e.clone()
+        })
+        .collect();
+    let column_of = |entries: &[LegendEntry]| {
+        let w = entries
+            .iter()
+            .map(|e| text_width(&e.label, LEGEND_FONT))
+            .fold(0.0f32, f32::max);
+        (w + LEGEND_SWATCH + 14.0).max(plot.legend_width.unwrap_or(0.0))
+    };
     // (stacked strips with a shared legend column keep it outside a little longer)
     let share = if plot.legend_width.is_some() {
         0.45
     } else {
         0.35
     };
-    let legend_inside = legend_w > share * (px1 - px0);
-    let column_w = if legend_inside { 0.0 } else { legend_w };
-    let mut right = px1 - 10.0 - column_w - colorbar_w;
-    if right - left < 40.0 {
-        right = left + 40.0;
-    }
-    let mut rect = [left, top, right, bottom.max(top + 30.0)].map(|v| v.round());
-    let (xr0, yr0) = (xr, yr);
-    (xr, yr) = fit_aspect(plot, rect, xr0, yr0);
-
-    // The legend: in its column right of the plot; where that would squeeze the
-    // data, in the plot's emptiest corner if that corner is free of data (in as many
-    // columns as the plot's height needs); else in rows above the plot, which then
-    // gives up their height (a crowded response would otherwise hide its most
-    // eventful stretch under the box), unless that would take more than 40 % of it:
-    // then the corner after all (the box is translucent).
-    // each placement: the entries' offsets from the box's top-left, and the box
-    let placed: Option<(Vec<[f32; 2]>, [f32; 4])> = if legend_entries.is_empty() {
-        None
-    } else if !legend_inside {
-        let (offsets, w, h) = legend_columns(&legend_entries, legend_entries.len(), legend_w);
-        let (lx, ly) = (rect[2] + 8.0, rect[1]);
-        Some((offsets, [lx, ly, lx + w, ly + h]))
-    } else {
-        let inset = CORNER_INSET;
-        let fit = ((rect[3] - rect[1] - 2.0 * inset - 8.0) / LEGEND_ROW).floor();
-        let rows = (fit.max(1.0) as usize).min(legend_entries.len());
-        let (offsets, w, h) = legend_columns(&legend_entries, rows, legend_w);
-        let t = PlotTransform {
-            x_range: xr,
-            y_range: yr,
+    let width = px1 - px0;
+    let beside = |entries: &[LegendEntry], share: f32| {
+        let w = column_of(entries);
+        (x_extent.is_none() && w <= share * width).then_some(w)
+    };
+    let fitted = |rect: [f32; 4]| {
+        let (x, y) = fit_aspect(plot, rect, xr0, yr0);
+        PlotTransform {
+            x_range: x,
+            y_range: y,
             rect,
-        };
-        let fits = w <= rect[2] - rect[0] - 2.0 * inset;
-        let ((lx, ly), covered) = emptiest_corner(plot, &t, w, h);
-        let (above, band) = legend_rows(&legend_entries, rect[2] - rect[0]);
-        let y0 = rect[1];
-        let keeps = rect[3] - (y0 + band + 6.0) >= (0.6 * (rect[3] - y0)).max(30.0);
-        if (covered > 0 || !fits) && keeps {
-            let band_rect = [rect[0], y0, rect[2], y0 + band];
-            rect[1] = (y0 + band + 6.0).round();
-            (xr, yr) = fit_aspect(plot, rect, xr0, yr0);
-            Some((above, band_rect))
-        } else {
-            Some((offsets, [lx, ly, lx + w, ly + h]))
         }
     };
-    let legend_rect = placed.as_ref().map(|(_, r)| *r);
-    let legend = match placed {
-        Some((offsets, r)) => legend_entries
+    let inside = fitted(area(0.0));
+    let placement = if full.is_empty() {
+        None
+    } else if let Some(w) = beside(&full, share) {
+        Some((false, Placement::Column(w)))
+    } else if let Some(p) = inside_legend(plot, &inside, &full, 0.6) {
+        Some((false, p))
+    } else if let Some(w) = beside(&compact, share.max(0.4)) {
+        Some((true, Placement::Column(w)))
+    } else {
+        Some((
+            true,
+            inside_legend(plot, &inside, &compact, 0.5)
+                .unwrap_or_else(|| forced_legend(plot, &inside, &compact)),
+        ))
+    };
+    let column_w = match &placement {
+        Some((_, Placement::Column(w))) => *w,
+        _ => 0.0,
+    };
+    let mut rect = area(column_w);
+    let mut legend_entries = Vec::new();
+    let mut legend_rect = None;
+    if let Some((is_compact, p)) = placement {
+        let entries = if is_compact { compact } else { full };
+        let (offsets, r) = match p {
+            Placement::Column(w) => {
+                let (offsets, bw, bh) = legend_columns(&entries, entries.len(), w);
+                let (lx, ly) = (rect[2] + 8.0, rect[1]);
+                (offsets, [lx, ly, lx + bw, ly + bh])
+            }
+            Placement::Corner(offsets, r) => (offsets, r),
+            Placement::Above(offsets, band) => {
+                let band_rect = [rect[0], rect[1], rect[2], rect[1] + band];
+                rect[1] = (rect[1] + band + 6.0).round();
+                (offsets, band_rect)
+            }
+        };
+        legend_entries = entries
             .into_iter()
             .zip(offsets)
             .map(|(e, o)| (e, [r[0] + o[0], r[1] + o[1]]))
-            .collect(),
-        None => Vec::new(),
-    };
+            .collect();
+        legend_rect = Some(r);
+    }
+    let t = fitted(rect);
+    let (xr, yr) = (t.x_range, t.y_range);
+    let legend = legend_entries;
 
     let x_ticks = nice_ticks(xr, ((rect[2] - rect[0]) / 80.0).max(2.0) as usize);
     let y_ticks = nice_ticks(yr, ((rect[3] - rect[1]) / 45.0).max(2.0) as usize);
@@ -355,11 +404,101 @@ pub fn layout_plot(
         legend,
         colorbar_rect,
         title_pos: [0.5 * (px0 + px1), py0 + 4.0],
+        panel,
     }
 }
 
 /// Gap between a corner legend and the plot's frame (points).
 const CORNER_INSET: f32 = 6.0;
+
+/// A label without its parenthetical remarks, for a legend in a small panel:
+/// "composite, Eq. 2.12 (RMS error 0.0956)" → "composite, Eq. 2.12", "start, t = 1 s
+/// (×)" → "start, t = 1 s". A label that is all parentheses stays as it is.
+pub fn compact_label(label: &str) -> &str {
+    let trimmed = label.trim_end();
+    if let Some(body) = trimmed.strip_suffix(')') {
+        // the opening bracket of the last group, counting nested pairs back
+        let mut depth = 1usize;
+        for (i, c) in body.char_indices().rev() {
+            match c {
+                ')' => depth += 1,
+                '(' => {
+                    depth -= 1;
+                    if depth == 0 {
+                        let head = body[..i].trim_end();
+                        return if head.is_empty() { label } else { head };
+                    }
+                }
+                _ => {}
+            }
+        }
+    }
+    label
+}
+
+/// Where a legend goes.
+enum Placement {
+    /// Its column right of the plot, this wide.
+    Column(f32),
+    /// A box in a corner of the plot: the entries' offsets and the box.
+    Corner(Vec<[f32; 2]>, [f32; 4]),
+    /// Rows above the plot, which gives up their height: the offsets and the band's
+    /// height.
+    Above(Vec<[f32; 2]>, f32),
+}
+
+/// The legend with these entries in the plot's emptiest corner if the box fits and
+/// covers no data, else in rows above if those leave the plot the fraction `keep` of
+/// its height; `None` if neither.
+fn inside_legend(
+    plot: &Plot2D,
+    t: &PlotTransform,
+    entries: &[LegendEntry],
+    keep: f32,
+) -> Option<Placement> {
+    let rect = t.rect;
+    let (offsets, [w, h]) = corner_columns(t, entries);
+    let fits = w <= rect[2] - rect[0] - 2.0 * CORNER_INSET;
+    let ((lx, ly), covered) = emptiest_corner(plot, t, w, h);
+    if fits && covered == 0 {
+        return Some(Placement::Corner(offsets, [lx, ly, lx + w, ly + h]));
+    }
+    let (above, band) = legend_rows(entries, rect[2] - rect[0]);
+    let keeps = rect[3] - (rect[1] + band + 6.0) >= (keep * (rect[3] - rect[1])).max(30.0);
+    keeps.then_some(Placement::Above(above, band))
+}
+
+/// The last resort: the legend in the emptiest corner whatever it covers, or in rows
+/// across the top of the plot where the box is wider than the plot.
+fn forced_legend(plot: &Plot2D, t: &PlotTransform, entries: &[LegendEntry]) -> Placement {
+    let rect = t.rect;
+    let inset = CORNER_INSET;
+    let (offsets, [w, h]) = corner_columns(t, entries);
+    if w <= rect[2] - rect[0] - 2.0 * inset {
+        let ((lx, ly), _) = emptiest_corner(plot, t, w, h);
+        return Placement::Corner(offsets, [lx, ly, lx + w, ly + h]);
+    }
+    let (rows_at, band) = legend_rows(entries, rect[2] - rect[0] - 2.0 * inset);
+    let (x0, y0) = (rect[0] + inset, rect[1] + inset);
+    Placement::Corner(rows_at, [x0, y0, rect[2] - inset, y0 + band])
+}
+
+/// A corner box for the entries: as many rows as the plot's height holds, then
+/// more columns; the offsets and the box's [width, height].
+fn corner_columns(t: &PlotTransform, entries: &[LegendEntry]) -> (Vec<[f32; 2]>, [f32; 2]) {
+    use metrics::*;
+    let rect = t.rect;
+    let fit = ((rect[3] - rect[1] - 2.0 * CORNER_INSET - 8.0) / LEGEND_ROW).floor();
+    let rows = (fit.max(1.0) as usize).min(entries.len());
+    let column_w = entries
+        .iter()
+        .map(|e| text_width(&e.label, LEGEND_FONT))
+        .fold(0.0f32, f32::max)
+        + LEGEND_SWATCH
+        + 14.0;
+    let (offsets, w, h) = legend_columns(entries, rows, column_w);
+    (offsets, [w, h])
+}
 
 /// A legend box of columns of at most `rows` entries: each entry's row centre-left
 /// offset from the box's top-left, and the box's width and height. One column is
@@ -493,6 +632,28 @@ mod tests {
         ] {
             let t = nice_ticks((lo, hi), 2);
             assert!(t.len() >= 3 || hi - lo < 1e-6, "{lo}..{hi}: {t:?}");
+        }
+    }
+
+    #[test]
+    fn compact_labels_drop_the_last_parenthetical_remark() {
+        for (full, short) in [
+            (
+                "composite, Eq. 2.12 (RMS error 0.09562)",
+                "composite, Eq. 2.12",
+            ),
+            ("start, t = 1 s (×)", "start, t = 1 s"),
+            (
+                "complex turning point (closest approach at Re t*)",
+                "complex turning point",
+            ),
+            ("f (g(x)) ", "f"),
+            ("exact", "exact"),
+            ("(only a remark)", "(only a remark)"),
+            ("unbalanced)", "unbalanced)"),
+            ("roots at t = 1.00 s", "roots at t = 1.00 s"),
+        ] {
+            assert_eq!(compact_label(full), short, "{full}");
         }
     }
 

@@ -191,6 +191,8 @@ pub fn response_panels(
         err.lines.iter_mut().for_each(|l| l.label = None);
         err.bands.iter_mut().for_each(|b| b.label = None);
         err.title.push_str(", styles as above");
+        // the same time axis as the response, wherever its legend went
+        err.align_with_previous = true;
         panels.push(Panel {
             rect: [x0, y0, x1, y0 + 0.66 * h],
             content: plot(out),

@@ -163,3 +163,84 @@ fn views_without_a_composite_say_they_are_empty() {
     assert!(!mode_surface(&full, &opts).title.contains("empty"));
     assert!(!note(&impulse_plot(&full, &opts)));
 }
+
+/// The explorer's panels are a quarter of its window (about 450 × 300 points at the
+/// default 1400 × 900): there the response's legend went over its data, the locus's
+/// over the roots near the origin, and the error strip's time axis must still line
+/// up with the response's.
+#[test]
+fn small_panels_keep_their_legends_off_the_data_and_the_strips_aligned() {
+    use crate::render::figure::panel_layout;
+    use crate::render::layout::PlotLayout;
+    use crate::render::{Figure, FigureView};
+    // the data points of panel `k` (lines and markers) under its legend box
+    let covered = |fig: &Figure, k: usize, lay: &PlotLayout| {
+        let PanelContent::Plot2D(p) = &fig.panels[k].content else {
+            panic!("panel {k} is not a 2D plot")
+        };
+        let Some([x0, y0, x1, y1]) = lay.legend_rect.map(|r| r.map(f64::from)) else {
+            return 0;
+        };
+        let [px0, py0, px1, py1] = lay.transform.rect.map(f64::from);
+        let points = p.lines.iter().flat_map(|l| l.points.iter().copied());
+        points
+            .chain(p.markers.iter().map(|m| m.pos))
+            .filter(|q| q[0].is_finite() && q[1].is_finite())
+            .map(|q| lay.transform.to_screen(q))
+            .filter(|s| s[0] >= px0 && s[0] <= px1 && s[1] >= py0 && s[1] <= py1)
+            .filter(|s| s[0] >= x0 && s[0] <= x1 && s[1] >= y0 && s[1] <= y1)
+            .count()
+    };
+    for name in [
+        "table1-3dof-u-mw1",
+        "table1-3dof-theta-mw1",
+        "table1-2dof-u",
+    ] {
+        let s = sol(name);
+        let opts = ViewOptions::default();
+        let response = Figure {
+            panels: response_panels(&s, &opts, [0.0, 0.0, 1.0, 1.0], false),
+            title: None,
+        };
+        let locus = Figure {
+            title: None,
+            ..figure(&s, View::Locus, &opts)
+        };
+        for (w, h) in [
+            (450.0, 300.0),
+            (560.0, 330.0),
+            (700.0, 420.0),
+            (1000.0, 600.0),
+        ] {
+            let rect = egui::Rect::from_min_size(egui::Pos2::ZERO, egui::vec2(w, h));
+            let view = FigureView::default();
+            let out = panel_layout(rect, &response, 0, &view).expect("response plot");
+            let err = panel_layout(rect, &response, 1, &view).expect("error strip");
+            let lr = out.legend_rect.expect("a legend");
+            assert_eq!(
+                covered(&response, 0, &out),
+                0,
+                "{name} at {w}×{h}: the response legend {lr:?} covers its data"
+            );
+            assert!(
+                lr[0] >= 0.0 && lr[2] <= w,
+                "{name} at {w}×{h}: legend {lr:?} leaves the panel"
+            );
+            let (pr, er) = (out.transform.rect, err.transform.rect);
+            assert_eq!(
+                (er[0], er[2]),
+                (pr[0], pr[2]),
+                "{name} at {w}×{h}: the error strip's time axis is not the response's"
+            );
+            assert!(err.legend_rect.is_none());
+
+            let lay = panel_layout(rect, &locus, 0, &view).expect("locus plot");
+            assert_eq!(
+                covered(&locus, 0, &lay),
+                0,
+                "{name} at {w}×{h}: the locus legend {:?} covers roots",
+                lay.legend_rect
+            );
+        }
+    }
+}
