@@ -2233,3 +2233,48 @@ output = [0.0, 1.0, 0.0, 0.0]
     let (e, t) = amplitude_disagreement(&coarse, &fine);
     assert!(e <= 1e-6, "amplitudes differ by {e:.2e} at t = {t}");
 }
+
+/// A window far from t = 0 (an unseen 2-DOF u case at constant V = 80 ft/s, so that
+/// moving the window changes nothing but the arithmetic). At 1e4 s the clocks agree
+/// with the window at t = 0 to 1e-8 and nothing is said; at 1e8 s the times are
+/// spaced 5e-7 of the step apart, the clocks and the exact response are off by more
+/// than their 1e-8 tolerances (measured 4e-8 and 3e-8), and a warning says why.
+#[test]
+fn a_window_far_from_t_0_loses_precision_and_says_so() {
+    let at = |start: &str, end: &str| {
+        let text = shipped_text(
+            "table1-2dof-u",
+            &[
+                ("start = 0.0", start),
+                ("end = 60.0", end),
+                ("v0 = 0.0", "v0 = 80.0"),
+                ("v1 = 150.0", "v1 = 80.0"),
+            ],
+        );
+        solve_text(&text, 2001)
+    };
+    let base = at("start = 0.0", "end = 60.0");
+    assert!(!warns(&base, "floating-point times"), "{:?}", base.warnings);
+    // the largest clock difference relative to the largest clock
+    let clock_err = |s: &Solution| {
+        let (mut d, mut m) = (0.0f64, 0.0f64);
+        for (a, b) in s.clocks.iter().zip(&base.clocks) {
+            for (x, y) in a.iter().zip(b.iter()) {
+                if let (Some(x), Some(y)) = (x, y) {
+                    d = d.max((x - y).norm());
+                    m = m.max(y.norm());
+                }
+            }
+        }
+        d / m
+    };
+    let near = at("start = 10000.0", "end = 10060.0");
+    assert!(!warns(&near, "floating-point times"), "{:?}", near.warnings);
+    assert!(clock_err(&near) < 1e-8, "{:.1e}", clock_err(&near));
+
+    let far = at("start = 100000000.0", "end = 100000060.0");
+    assert!(warns(&far, "floating-point times"), "{:?}", far.warnings);
+    assert!(clock_err(&far) > 1e-8, "{:.1e}", clock_err(&far));
+    let exact_err = max_rel(&every(&far.responses.exact), &every(&base.responses.exact));
+    assert!(exact_err > 1e-8, "{exact_err:.1e}");
+}

@@ -39,7 +39,41 @@ impl TimeGrid {
     pub fn times(&self) -> Vec<f64> {
         (0..self.samples).map(|j| self.t(j)).collect()
     }
+
+    /// The spacing of f64 numbers at the window's farthest time, over the step.
+    pub fn resolution(&self) -> f64 {
+        let far = self.start.abs().max(self.end.abs());
+        let next = f64::from_bits(far.to_bits() + 1);
+        (next - far) / self.step().abs()
+    }
+
+    /// A warning where [`Self::resolution`] exceeds [`TIME_RESOLUTION`].
+    pub fn resolution_warning(&self) -> Option<String> {
+        let r = self.resolution();
+        (self.samples > 1 && r > TIME_RESOLUTION).then(|| {
+            format!(
+                "time.start = {} s, time.end = {} s: this far from t = 0 consecutive \
+                 floating-point times are {:.1e} s apart, {r:.1e} of the grid step: the \
+                 grid, the clocks and the exact response lose about that relative \
+                 precision (on a paper case the clocks were 2e-8 of their size off at \
+                 1e7 s, 4e-8 at 1e8 s; the exact integral stops near 1e12 s); the \
+                 velocity laws are meant for a window near t = 0",
+                self.start,
+                self.end,
+                r * self.step().abs(),
+            )
+        })
+    }
 }
+
+/// The largest spacing of floating-point times, as a fraction of the grid step, at
+/// which a window is taken without a warning. Measured on the 2-DOF u case at
+/// constant V (so that shifting the window changes nothing but the arithmetic):
+/// against the same window at t = 0 the clocks were off by 2e-11 of their size at
+/// 1e4 s (spacing 6e-11 of the step), 9e-10 at 1e6 s (4e-9), 2.2e-8 at 1e7 s (6e-8:
+/// above their 1e-8 tolerance) and 4e-8 at 1e8 s (5e-7), the exact response by 5e-9
+/// and 3e-8 of its maximum at 1e7 and 1e8 s.
+pub const TIME_RESOLUTION: f64 = 1e-8;
 
 /// How the initial condition is given.
 #[derive(Clone, Debug, PartialEq)]
@@ -185,9 +219,11 @@ impl Scenario {
         self.model.order(self.output)
     }
 
-    /// Notes on settings that have no effect (2-DOF derivatives that Eq. 4.15 drops).
+    /// Notes on settings that have no effect (2-DOF derivatives that Eq. 4.15 drops),
+    /// and on a window so far from t = 0 that its times lose precision.
     pub fn warnings(&self) -> Vec<String> {
         let mut w = Vec::new();
+        w.extend(self.time.resolution_warning());
         if self.model.dof == Dof::Two {
             for d in Derivative::ALL {
                 if !d.used_in_two_dof() && !self.model.derivatives.get(d).is_zero() {
