@@ -273,6 +273,20 @@ fn interact_2d(
 }
 
 /// Text rotated 90° counter-clockwise, centred at `center`.
+/// [`vertical_text`] at most `room` long: smaller, then cut at a word
+/// ([`fit_title`]); the y titles and colour-bar labels of the explorer's short
+/// panels ran off them.
+fn vertical_fitted(painter: &egui::Painter, center: Pos2, text: &str, size: f32, room: f32) {
+    let measure = |t: &str, s: f32| {
+        painter
+            .layout_no_wrap(t.to_string(), FontId::proportional(s), TEXT)
+            .size()
+            .x
+    };
+    let (shown, font) = fit_title(text, size, room.max(1.0), measure);
+    vertical_text(painter, center, &shown, FontId::proportional(font), TEXT);
+}
+
 fn vertical_text(painter: &egui::Painter, center: Pos2, text: &str, font: FontId, color: Color32) {
     let galley = painter.layout_no_wrap(text.to_string(), font, color);
     let pos = center - galley.size() * 0.5;
@@ -438,15 +452,16 @@ fn paint_plot(painter: &egui::Painter, plot: &Plot2D, lay: &PlotLayout, ppp: f32
         label_font.clone(),
         TEXT,
     );
-    vertical_text(
+    let [_, py0, _, py1] = lay.panel;
+    vertical_fitted(
         painter,
         Pos2::new(
             pr.min.x - metrics::TICK_LEN - 6.0 - y_label_w - metrics::LABEL_FONT * 0.6,
             pr.center().y,
         ),
         &plot.y_axis.title(),
-        label_font.clone(),
-        TEXT,
+        metrics::LABEL_FONT,
+        (pr.center().y - py0).min(py1 - pr.center().y) * 2.0 - 4.0,
     );
     if !plot.title.is_empty() {
         let [px0, _, px1, _] = lay.panel;
@@ -612,12 +627,14 @@ fn paint_colorbar(
         );
         w = w.max(tr.width());
     }
-    vertical_text(
+    // (the bar spans the plot's height; its label may reach past the ends into the
+    // margins above and below)
+    vertical_fitted(
         painter,
         Pos2::new(r.max.x + 10.0 + w + metrics::LABEL_FONT * 0.5, r.center().y),
         label,
-        FontId::proportional(metrics::LABEL_FONT),
-        TEXT,
+        metrics::LABEL_FONT,
+        r.height() + 40.0,
     );
 }
 
