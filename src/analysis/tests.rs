@@ -31,6 +31,23 @@ fn warns(sol: &Solution, text: &str) -> bool {
     sol.warnings.iter().any(|w| w.contains(text))
 }
 
+/// max |exact|: the scale the approximations' errors are measured against.
+fn exact_peak(sol: &Solution) -> f64 {
+    every(&sol.responses.exact)
+        .iter()
+        .fold(0.0f64, |m, y| m.max(y.abs()))
+}
+
+/// The largest |bridged − exact| where both exist.
+fn bridged_off(sol: &Solution) -> f64 {
+    sol.responses
+        .bridged
+        .iter()
+        .zip(&sol.responses.exact)
+        .filter_map(|(b, e)| Some((b.as_ref()? - e.as_ref()?).abs()))
+        .fold(0.0f64, f64::max)
+}
+
 fn max_rel(a: &[f64], b: &[f64]) -> f64 {
     let scale = b.iter().fold(0.0f64, |m, x| m.max(x.abs()));
     a.iter()
@@ -566,9 +583,7 @@ fn a_singular_point_on_a_grid_sample_is_carried_through() {
         );
         assert!((x - y).norm() <= 1e-8 * y.norm(), "branch {i}: {x} vs {y}");
     }
-    let scale = every(&off.responses.exact)
-        .iter()
-        .fold(0.0f64, |m, y| m.max(y.abs()));
+    let scale = exact_peak(&off);
     let (x, y) = (
         on.responses
             .composite
@@ -605,9 +620,7 @@ fn a_singular_point_within_rounding_of_a_sample_is_put_on_it() {
     let ts: Vec<f64> = on.singular_points.iter().map(|p| p.t).collect();
     assert_eq!(ts, [on.t[1000]]);
     assert!(!warns(&on, "could not be carried"), "{:?}", on.warnings);
-    let scale = every(&off.responses.exact)
-        .iter()
-        .fold(0.0f64, |m, y| m.max(y.abs()));
+    let scale = exact_peak(&off);
     for (name, a, b) in [
         ("fast", &on.responses.fast, &off.responses.fast),
         (
@@ -652,9 +665,7 @@ fn a_transition_point_on_a_sample_or_on_time_end_is_held() {
             found.len() == 1 && (found[0] - tc).abs() < 1e-6,
             "end {end}: {found:?}"
         );
-        let scale = every(&sol.responses.exact)
-            .iter()
-            .fold(0.0f64, |m, y| m.max(y.abs()));
+        let scale = exact_peak(&sol);
         assert!(sol.responses.composite[on].is_none(), "end {end}");
         assert!(sol.responses.composite_gamma1[on].is_none(), "end {end}");
         let spike = sol
@@ -664,13 +675,7 @@ fn a_transition_point_on_a_sample_or_on_time_end_is_held() {
             .flatten()
             .fold(0.0f64, |m, y| m.max(y.abs()));
         assert!(spike <= 10.0 * scale, "end {end}: {spike} vs {scale}");
-        let off = sol
-            .responses
-            .bridged
-            .iter()
-            .zip(&sol.responses.exact)
-            .filter_map(|(b, e)| Some((b.as_ref()? - e.as_ref()?).abs()))
-            .fold(0.0f64, f64::max);
+        let off = bridged_off(&sol);
         assert!(off <= 1e-6 * scale, "end {end}: bridged {off} off");
     }
 }
@@ -850,16 +855,8 @@ fn a_transition_point_just_past_time_end_is_bridged() {
     let sol = solve_text(&text, 2001);
     assert!(sol.transition_points.is_empty());
     assert!(!sol.bridge_windows.is_empty());
-    let scale = every(&sol.responses.exact)
-        .iter()
-        .fold(0.0f64, |m, y| m.max(y.abs()));
-    let off = sol
-        .responses
-        .bridged
-        .iter()
-        .zip(&sol.responses.exact)
-        .filter_map(|(b, e)| Some((b.as_ref()? - e.as_ref()?).abs()))
-        .fold(0.0f64, f64::max);
+    let scale = exact_peak(&sol);
+    let off = bridged_off(&sol);
     assert!(off <= 1e-6 * scale, "bridged {off} off (scale {scale})");
 }
 
@@ -1184,9 +1181,7 @@ fn transitions_are_oriented_the_same_on_every_grid() {
             assert_eq!(larger, upper, "transition at {}", tp.t);
         }
     }
-    let scale = every(&fine.responses.exact)
-        .iter()
-        .fold(0.0f64, |m, y| m.max(y.abs()));
+    let scale = exact_peak(&fine);
     let mut worst = 0.0f64;
     for (j, y) in coarse.responses.composite.iter().enumerate() {
         if let (Some(x), Some(z)) = (y, fine.responses.composite[4 * j]) {

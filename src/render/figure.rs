@@ -89,19 +89,26 @@ pub fn paint_figure(
         .resize(figure.panels.len(), PanelView::default());
     let pointer = ui.input(|i| i.pointer.hover_pos());
     let scroll = ui.input(|i| i.smooth_scroll_delta.y);
+    // the layout of the panel before, for a strip that aligns with it
+    let mut previous: Option<PlotLayout> = None;
     for (index, panel) in figure.panels.iter().enumerate() {
         let prect = panel_rect(area, panel.rect);
         let over = response.hovered() && pointer.is_some_and(|p| prect.contains(p));
         match &panel.content {
             PanelContent::Plot2D(plot) => {
-                if over && let Some(lay) = plot_layout(area, figure, index, &view.panels) {
+                let before = previous.take();
+                let layout =
+                    |views: &[PanelView]| plot_layout(area, figure, index, views, before.as_ref());
+                if over && let Some(lay) = layout(&view.panels) {
                     interact_2d(&response, pointer, scroll, &lay, &mut view.panels[index]);
                 }
-                if let Some(lay) = plot_layout(area, figure, index, &view.panels) {
+                if let Some(lay) = layout(&view.panels) {
                     paint_plot(&painter, plot, &lay, ppp);
+                    previous = Some(lay);
                 }
             }
             PanelContent::Surface3D(surface) => {
+                previous = None;
                 let pv = &mut view.panels[index];
                 let mut cam = pv.camera.unwrap_or(surface.camera);
                 if over {
@@ -125,6 +132,16 @@ pub fn paint_figure(
     response
 }
 
+/// The width of a text at a font size, as this painter lays it out.
+fn text_measure(painter: &egui::Painter) -> impl Fn(&str, f32) -> f32 + '_ {
+    |t: &str, s: f32| {
+        painter
+            .layout_no_wrap(t.to_string(), FontId::proportional(s), TEXT)
+            .size()
+            .x
+    }
+}
+
 /// Narrowest title font, as a fraction of its size, before a title is cut short.
 const TITLE_SHRINK: f32 = 0.8;
 
@@ -137,13 +154,8 @@ const TITLE_SHRINK: f32 = 0.8;
 fn paint_title(painter: &egui::Painter, text: &str, size: f32, top: Pos2, within: (f32, f32)) {
     const MARGIN: f32 = 4.0;
     let room = (within.1 - within.0 - 2.0 * MARGIN).max(1.0);
-    let measure = |t: &str, s: f32| {
-        painter
-            .layout_no_wrap(t.to_string(), FontId::proportional(s), TEXT)
-            .size()
-            .x
-    };
-    let (shown, font) = fit_title(text, size, room, measure);
+    let measure = text_measure(painter);
+    let (shown, font) = fit_title(text, size, room, &measure);
     let w = measure(&shown, font);
     let lo = within.0 + MARGIN + 0.5 * w;
     let hi = within.1 - MARGIN - 0.5 * w;
@@ -205,17 +217,20 @@ pub fn panel_layout(
     index: usize,
     view: &FigureView,
 ) -> Option<PlotLayout> {
-    plot_layout(panels_area(rect, figure), figure, index, &view.panels)
+    plot_layout(panels_area(rect, figure), figure, index, &view.panels, None)
 }
 
 /// The layout of 2D panel `index` in the panels' `area`, with the pan/zoom of
 /// `views`: [`layout_plot`], the plot area's x extent taken from the panel before
-/// where the plot asks for it ([`Plot2D::align_with_previous`]).
+/// where the plot asks for it ([`Plot2D::align_with_previous`]) — from `previous`,
+/// that panel's layout, where the caller has it (the frame loop), else laid out
+/// anew.
 fn plot_layout(
     area: Rect,
     figure: &Figure,
     index: usize,
     views: &[PanelView],
+    previous: Option<&PlotLayout>,
 ) -> Option<PlotLayout> {
     let panel = figure.panels.get(index)?;
     let PanelContent::Plot2D(plot) = &panel.content else {
@@ -224,10 +239,11 @@ fn plot_layout(
     let prect = panel_rect(area, panel.rect);
     let range = views.get(index).and_then(|v| v.range);
     let x_extent = if plot.align_with_previous && index > 0 {
-        plot_layout(area, figure, index - 1, views).map(|l| {
-            let r = l.transform.rect;
-            (r[0], r[2])
-        })
+        let extent = |l: &PlotLayout| (l.transform.rect[0], l.transform.rect[2]);
+        match previous {
+            Some(l) => Some(extent(l)),
+            None => plot_layout(area, figure, index - 1, views, None).map(|l| extent(&l)),
+        }
     } else {
         None
     };
@@ -277,12 +293,7 @@ fn interact_2d(
 /// ([`fit_title`]); the y titles and colour-bar labels of the explorer's short
 /// panels ran off them.
 fn vertical_fitted(painter: &egui::Painter, center: Pos2, text: &str, size: f32, room: f32) {
-    let measure = |t: &str, s: f32| {
-        painter
-            .layout_no_wrap(t.to_string(), FontId::proportional(s), TEXT)
-            .size()
-            .x
-    };
+    let measure = text_measure(painter);
     let (shown, font) = fit_title(text, size, room.max(1.0), measure);
     vertical_text(painter, center, &shown, FontId::proportional(font), TEXT);
 }
@@ -469,7 +480,7 @@ fn paint_plot(painter: &egui::Painter, plot: &Plot2D, lay: &PlotLayout, ppp: f32
             painter,
             &plot.title,
             metrics::TITLE_FONT,
-            Pos2::new(pr.center().x, lay.title_pos[1]),
+            Pos2::new(pr.center().x, lay.title_y),
             (px0, px1),
         );
     }

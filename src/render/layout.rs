@@ -150,7 +150,8 @@ pub struct PlotLayout {
     /// `(entry, row centre-left position)`.
     pub legend: Vec<(LegendEntry, [f32; 2])>,
     pub colorbar_rect: Option<[f32; 4]>,
-    pub title_pos: [f32; 2],
+    /// Top of the plot's title (its x comes from the plot area, kept in `panel`).
+    pub title_y: f32,
     /// The panel the plot was laid out in (titles stay inside it).
     pub panel: [f32; 4],
 }
@@ -303,20 +304,8 @@ pub fn layout_plot_aligned(
     // 7. last, the emptiest corner after all (the box is translucent), or rows across
     //    the top of the plot where even that is too wide.
     let full = plot.legend_entries();
-    let compact: Vec<LegendEntry> = full
-        .iter()
-        .map(|e| LegendEntry {
-            label: compact_label(&e.label).to_string(),
-            ..e.clone()
-        })
-        .collect();
-    let column_of = |entries: &[LegendEntry]| {
-        let w = entries
-            .iter()
-            .map(|e| text_width(&e.label, LEGEND_FONT))
-            .fold(0.0f32, f32::max);
-        (w + LEGEND_SWATCH + 14.0).max(plot.legend_width.unwrap_or(0.0))
-    };
+    let column_of =
+        |entries: &[LegendEntry]| widest_entry(entries).max(plot.legend_width.unwrap_or(0.0));
     // (stacked strips with a shared legend column keep it outside a little longer)
     let share = if plot.legend_width.is_some() {
         0.45
@@ -337,20 +326,27 @@ pub fn layout_plot_aligned(
         }
     };
     let inside = fitted(area(0.0));
+    // (the entries as shown, and where)
     let placement = if full.is_empty() {
         None
     } else if let Some(w) = beside(&full, share) {
-        Some((false, Placement::Column(w)))
+        Some((full, Placement::Column(w)))
     } else if let Some(p) = inside_legend(plot, &inside, &full, 0.6) {
-        Some((false, p))
-    } else if let Some(w) = beside(&compact, share.max(0.4)) {
-        Some((true, Placement::Column(w)))
+        Some((full, p))
     } else {
-        Some((
-            true,
-            inside_legend(plot, &inside, &compact, 0.5)
+        let compact: Vec<LegendEntry> = full
+            .iter()
+            .map(|e| LegendEntry {
+                label: compact_label(&e.label).to_string(),
+                ..e.clone()
+            })
+            .collect();
+        let p = match beside(&compact, share.max(0.4)) {
+            Some(w) => Placement::Column(w),
+            None => inside_legend(plot, &inside, &compact, 0.5)
                 .unwrap_or_else(|| forced_legend(plot, &inside, &compact)),
-        ))
+        };
+        Some((compact, p))
     };
     let column_w = match &placement {
         Some((_, Placement::Column(w))) => *w,
@@ -359,8 +355,7 @@ pub fn layout_plot_aligned(
     let mut rect = area(column_w);
     let mut legend_entries = Vec::new();
     let mut legend_rect = None;
-    if let Some((is_compact, p)) = placement {
-        let entries = if is_compact { compact } else { full };
+    if let Some((entries, p)) = placement {
         let (offsets, r) = match p {
             Placement::Column(w) => {
                 let (offsets, bw, bh) = legend_columns(&entries, entries.len(), w);
@@ -403,7 +398,7 @@ pub fn layout_plot_aligned(
         legend_rect,
         legend,
         colorbar_rect,
-        title_pos: [0.5 * (px0 + px1), py0 + 4.0],
+        title_y: py0 + 4.0,
         panel,
     }
 }
@@ -490,14 +485,18 @@ fn corner_columns(t: &PlotTransform, entries: &[LegendEntry]) -> (Vec<[f32; 2]>,
     let rect = t.rect;
     let fit = ((rect[3] - rect[1] - 2.0 * CORNER_INSET - 8.0) / LEGEND_ROW).floor();
     let rows = (fit.max(1.0) as usize).min(entries.len());
-    let column_w = entries
-        .iter()
-        .map(|e| text_width(&e.label, LEGEND_FONT))
-        .fold(0.0f32, f32::max)
-        + LEGEND_SWATCH
-        + 14.0;
-    let (offsets, w, h) = legend_columns(entries, rows, column_w);
+    let (offsets, w, h) = legend_columns(entries, rows, widest_entry(entries));
     (offsets, [w, h])
+}
+
+/// The width of one legend entry: swatch, label and gap.
+fn entry_width(e: &LegendEntry) -> f32 {
+    metrics::LEGEND_SWATCH + text_width(&e.label, metrics::LEGEND_FONT) + 14.0
+}
+
+/// The width of a legend column holding `entries`.
+fn widest_entry(entries: &[LegendEntry]) -> f32 {
+    entries.iter().map(entry_width).fold(0.0f32, f32::max)
 }
 
 /// A legend box of columns of at most `rows` entries: each entry's row centre-left
@@ -526,10 +525,7 @@ fn legend_columns(
         for i in 0..column.len() {
             offsets.push([x + 6.0, 4.0 + LEGEND_ROW * (i as f32 + 0.5)]);
         }
-        x += column
-            .iter()
-            .map(|e| LEGEND_SWATCH + text_width(&e.label, LEGEND_FONT) + 14.0)
-            .fold(0.0f32, f32::max);
+        x += column.iter().map(entry_width).fold(0.0f32, f32::max);
     }
     (offsets, x, rows as f32 * LEGEND_ROW + 8.0)
 }
@@ -542,7 +538,7 @@ fn legend_rows(entries: &[LegendEntry], width: f32) -> (Vec<[f32; 2]>, f32) {
     let mut x = 6.0;
     let mut at = Vec::with_capacity(entries.len());
     for e in entries {
-        let ew = LEGEND_SWATCH + text_width(&e.label, LEGEND_FONT) + 14.0;
+        let ew = entry_width(e);
         if x + ew > width && x > 6.0 {
             rows += 1;
             x = 6.0;

@@ -130,3 +130,24 @@ fn message_names_file_key_and_line() {
     assert!(text.contains("`dof`"), "{text}");
     assert_eq!(e.line, Some(2));
 }
+
+/// The spacing of f64 times in the warning, against the binary exponent: 1e8 lies in
+/// [2^26, 2^27), where consecutive doubles are 2^(26−52) apart; 1e4 in [2^13, 2^14).
+#[test]
+fn time_resolution_is_the_spacing_of_doubles_over_the_step() {
+    let grid = |start: f64| TimeGrid {
+        start,
+        end: start + 60.0,
+        samples: 2001,
+    };
+    let far = grid(1e8);
+    assert_eq!(far.resolution(), 2f64.powi(26 - 52) / far.step());
+    let near = grid(1e4);
+    assert_eq!(near.resolution(), 2f64.powi(13 - 52) / near.step());
+    assert!(far.resolution_warning().is_some());
+    assert!(near.resolution_warning().is_none());
+    // the message gives the spacing in seconds and as a fraction of the step
+    let text = far.resolution_warning().unwrap();
+    assert!(text.contains("1.5e-8 s apart"), "{text}");
+    assert!(text.contains("5.0e-7 of the grid step"), "{text}");
+}
