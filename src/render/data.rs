@@ -347,8 +347,14 @@ pub struct Plot2D {
     pub legend_width: Option<f32>,
     /// The plot area spans the same x as the previous panel's: a strip stacked
     /// under a plot shares its time axis, wherever that plot's legend went (beside
-    /// it, taking width, or inside). Such a plot's own legend never goes beside.
+    /// it, taking width, or inside), and its time range (pan and zoom move both).
+    /// Such a plot's own legend never goes beside.
     pub align_with_previous: bool,
+    /// The x tick labels and title are left to the strip below, which aligns with
+    /// this plot ([`Plot2D::align_with_previous`]) and so shows the same range: the
+    /// pair reads as one plot with a shared time axis, and in the explorer's short
+    /// panels the response keeps for data the height its axis labels took.
+    pub x_labels_on_next: bool,
 }
 
 impl Plot2D {

@@ -17,7 +17,9 @@ use crate::render::data::{
     RefLineKind, Surface3D,
 };
 use crate::render::heatmap::HeatmapDrawData;
-use crate::render::layout::{PlotLayout, format_tick, layout_plot_aligned, metrics, nice_ticks};
+use crate::render::layout::{
+    PlotLayout, SharedX, Stacking, format_tick, layout_plot_aligned, metrics, nice_ticks,
+};
 use crate::render::lines::{LineDrawData, LineStyle, LineVertex};
 use crate::render::markers::{MarkerDrawData, MarkerInstance, shape_id};
 use crate::render::surface::{SurfaceDrawData, height_range, to_box};
@@ -100,7 +102,12 @@ pub fn paint_figure(
                 let layout =
                     |views: &[PanelView]| plot_layout(area, figure, index, views, before.as_ref());
                 if over && let Some(lay) = layout(&view.panels) {
-                    interact_2d(&response, pointer, scroll, &lay, &mut view.panels[index]);
+                    let moved =
+                        interact_2d(&response, pointer, scroll, &lay, &mut view.panels[index]);
+                    if moved && plot.align_with_previous {
+                        share_time_axis(&mut view.panels, index, before.as_ref());
+                        ui.ctx().request_repaint();
+                    }
                 }
                 if let Some(lay) = layout(&view.panels) {
                     paint_plot(&painter, plot, &lay, ppp);
@@ -238,16 +245,28 @@ fn plot_layout(
     };
     let prect = panel_rect(area, panel.rect);
     let range = views.get(index).and_then(|v| v.range);
-    let x_extent = if plot.align_with_previous && index > 0 {
-        let extent = |l: &PlotLayout| (l.transform.rect[0], l.transform.rect[2]);
+    let shared_x = if plot.align_with_previous && index > 0 {
         match previous {
-            Some(l) => Some(extent(l)),
-            None => plot_layout(area, figure, index - 1, views, None).map(|l| extent(&l)),
+            Some(l) => Some(SharedX::of(l)),
+            None => plot_layout(area, figure, index - 1, views, None).map(|l| SharedX::of(&l)),
         }
     } else {
         None
     };
-    Some(layout_plot_aligned(plot, to_arr(prect), range, x_extent))
+    let strip_bottom = figure
+        .panels
+        .get(index + 1)
+        .and_then(|next| match &next.content {
+            PanelContent::Plot2D(p) if p.align_with_previous => {
+                Some(panel_rect(area, next.rect).max.y)
+            }
+            _ => None,
+        });
+    let stacking = Stacking {
+        shared_x,
+        strip_bottom,
+    };
+    Some(layout_plot_aligned(plot, to_arr(prect), range, stacking))
 }
 
 fn to_arr(r: Rect) -> [f32; 4] {
@@ -260,7 +279,7 @@ fn interact_2d(
     scroll: f32,
     lay: &PlotLayout,
     pv: &mut PanelView,
-) {
+) -> bool {
     let t = &lay.transform;
     let (mut xr, mut yr) = (t.x_range, t.y_range);
     let mut changed = false;
@@ -283,9 +302,26 @@ fn interact_2d(
     }
     if response.double_clicked() {
         pv.range = None;
+        true
     } else if changed {
         pv.range = Some((xr, yr));
+        true
+    } else {
+        false
     }
+}
+
+/// Hands the time range a strip's pan or zoom gave it (panel `index`) to the plot
+/// above, whose time axis it shares ([`Plot2D::align_with_previous`]): the strip
+/// takes its x range from there, so both move together. A double click on the strip
+/// resets both.
+fn share_time_axis(panels: &mut [PanelView], index: usize, above: Option<&PlotLayout>) {
+    let (Some(above), Some(above_view)) = (above, index.checked_sub(1)) else {
+        return;
+    };
+    panels[above_view].range = panels[index]
+        .range
+        .map(|(x, _)| (x, above.transform.y_range));
 }
 
 /// Text rotated 90° counter-clockwise, centred at `center`.
@@ -425,13 +461,15 @@ fn paint_plot(painter: &egui::Painter, plot: &Plot2D, lay: &PlotLayout, ppp: f32
             ],
             Stroke::new(1.0, AXIS),
         );
-        painter.text(
-            Pos2::new(px, pr.max.y + metrics::TICK_LEN + 2.0),
-            Align2::CENTER_TOP,
-            format_tick(x, &lay.x_ticks),
-            tick_font.clone(),
-            TEXT,
-        );
+        if lay.x_labels {
+            painter.text(
+                Pos2::new(px, pr.max.y + metrics::TICK_LEN + 2.0),
+                Align2::CENTER_TOP,
+                format_tick(x, &lay.x_ticks),
+                tick_font.clone(),
+                TEXT,
+            );
+        }
     }
     let mut y_label_w = 0.0f32;
     for &y in &lay.y_ticks {
@@ -452,17 +490,18 @@ fn paint_plot(painter: &egui::Painter, plot: &Plot2D, lay: &PlotLayout, ppp: f32
         );
         y_label_w = y_label_w.max(r.width());
     }
-    let label_font = FontId::proportional(metrics::LABEL_FONT);
-    painter.text(
-        Pos2::new(
-            pr.center().x,
-            pr.max.y + metrics::TICK_LEN + metrics::TICK_FONT + 6.0,
-        ),
-        Align2::CENTER_TOP,
-        plot.x_axis.title(),
-        label_font.clone(),
-        TEXT,
-    );
+    if lay.x_labels {
+        painter.text(
+            Pos2::new(
+                pr.center().x,
+                pr.max.y + metrics::TICK_LEN + metrics::TICK_FONT + 6.0,
+            ),
+            Align2::CENTER_TOP,
+            plot.x_axis.title(),
+            FontId::proportional(metrics::LABEL_FONT),
+            TEXT,
+        );
+    }
     let [_, py0, _, py1] = lay.panel;
     vertical_fitted(
         painter,
@@ -474,14 +513,13 @@ fn paint_plot(painter: &egui::Painter, plot: &Plot2D, lay: &PlotLayout, ppp: f32
         metrics::LABEL_FONT,
         (pr.center().y - py0).min(py1 - pr.center().y) * 2.0 - 4.0,
     );
-    if !plot.title.is_empty() {
-        let [px0, _, px1, _] = lay.panel;
+    if let Some(title_y) = lay.title_y {
         paint_title(
             painter,
             &plot.title,
             metrics::TITLE_FONT,
-            Pos2::new(pr.center().x, lay.title_y),
-            (px0, px1),
+            Pos2::new(pr.center().x, title_y),
+            lay.title_x,
         );
     }
 
@@ -1109,6 +1147,29 @@ mod tests {
     /// Every character half the font size wide.
     fn mono(t: &str, size: f32) -> f32 {
         t.chars().count() as f32 * 0.5 * size
+    }
+
+    #[test]
+    fn a_strip_hands_its_time_range_to_the_plot_above_and_resets_with_it() {
+        use crate::render::data::Axis;
+        let above = Plot2D {
+            x_axis: Axis::new("t", "s").with_range(0.0, 60.0),
+            y_axis: Axis::new("u", "ft/s").with_range(-2.0, 3.0),
+            ..Default::default()
+        };
+        let lay = crate::render::layout::layout_plot(&above, [0.0, 0.0, 400.0, 200.0], None);
+        let mut panels = vec![PanelView::default(); 2];
+        panels[1].range = Some(((10.0, 20.0), (-0.5, 0.5)));
+        share_time_axis(&mut panels, 1, Some(&lay));
+        // the time range moves over; the plot above keeps its own y range
+        assert_eq!(panels[0].range, Some(((10.0, 20.0), (-2.0, 3.0))));
+        panels[1].range = None;
+        share_time_axis(&mut panels, 1, Some(&lay));
+        assert_eq!(panels[0].range, None);
+        // no plot above (a strip first in its figure): nothing to hand over
+        panels[1].range = Some(((1.0, 2.0), (0.0, 1.0)));
+        share_time_axis(&mut panels, 0, Some(&lay));
+        assert_eq!(panels[0].range, None);
     }
 
     #[test]

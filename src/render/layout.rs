@@ -150,8 +150,16 @@ pub struct PlotLayout {
     /// `(entry, row centre-left position)`.
     pub legend: Vec<(LegendEntry, [f32; 2])>,
     pub colorbar_rect: Option<[f32; 4]>,
-    /// Top of the plot's title (its x comes from the plot area, kept in `panel`).
-    pub title_y: f32,
+    /// Top of the plot's title (its x comes from the plot area, kept in `panel`);
+    /// `None` where there is no title or the panel is too short for one
+    /// ([`MIN_TITLED_PLOT`]).
+    pub title_y: Option<f32>,
+    /// The x extent the title stays within: the panel's, or a shared-axis strip's
+    /// up to its plot area's right edge (right of it may stand the legend of the
+    /// plot above, reaching down beside the strip).
+    pub title_x: (f32, f32),
+    /// The x tick labels and title are drawn ([`Plot2D::x_labels_on_next`] off).
+    pub x_labels: bool,
     /// The panel the plot was laid out in (titles stay inside it).
     pub panel: [f32; 4],
 }
@@ -226,38 +234,81 @@ pub fn layout_plot(
     panel: [f32; 4],
     view: Option<((f64, f64), (f64, f64))>,
 ) -> PlotLayout {
-    layout_plot_aligned(plot, panel, view, None)
+    layout_plot_aligned(plot, panel, view, Stacking::default())
 }
 
-/// [`layout_plot`] with the plot area's x extent `(left, right)` fixed (a strip
-/// that shares the time axis of the plot above it).
+/// The time axis a strip shares with the plot above it: the plot area's x extent
+/// in points and its x range.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SharedX {
+    pub extent: (f32, f32),
+    pub range: (f64, f64),
+}
+
+impl SharedX {
+    /// The time axis of the plot laid out as `lay`.
+    pub fn of(lay: &PlotLayout) -> Self {
+        let t = &lay.transform;
+        Self {
+            extent: (t.rect[0], t.rect[2]),
+            range: t.x_range,
+        }
+    }
+}
+
+/// Height in points a panel's plot area keeps at least before its title is dropped:
+/// the explorer's error strip under the response, with all seven views on, had room
+/// for its title and its plot but not for its time axis labels, which were clipped
+/// (its y title still names it).
+pub const MIN_TITLED_PLOT: f32 = 40.0;
+
+/// How a plot stacks with its neighbours in a figure.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Stacking {
+    /// The time axis of the plot above, which this strip shares.
+    pub shared_x: Option<SharedX>,
+    /// The bottom (in points) of the strip below that shares this plot's time axis:
+    /// the legend column, which names the styles of both, may reach down beside it.
+    pub strip_bottom: Option<f32>,
+}
+
+/// [`layout_plot`] stacked with its neighbours ([`Stacking`]): a strip under a plot
+/// takes that plot's x extent and x range; a plot above a strip may put its legend
+/// beside both.
 pub fn layout_plot_aligned(
     plot: &Plot2D,
     panel: [f32; 4],
     view: Option<((f64, f64), (f64, f64))>,
-    x_extent: Option<(f32, f32)>,
+    stacking: Stacking,
 ) -> PlotLayout {
+    let shared = stacking.shared_x;
     use metrics::*;
     let (auto_x, auto_y) = data_ranges(plot);
     let (mut xr, mut yr) = view.unwrap_or((
         plot.x_axis.range.unwrap_or(auto_x),
         plot.y_axis.range.unwrap_or(auto_y),
     ));
+    if let Some(sh) = shared {
+        xr = sh.range;
+    }
     if xr.1 <= xr.0 || !xr.0.is_finite() || !xr.1.is_finite() {
         xr = auto_x;
     }
     if yr.1 <= yr.0 || !yr.0.is_finite() || !yr.1.is_finite() {
         yr = auto_y;
     }
+    let x_extent = shared.map(|sh| sh.extent);
 
     let [px0, py0, px1, py1] = panel;
-    let top = py0
-        + if plot.title.is_empty() {
-            8.0
+    let x_labels = !plot.x_labels_on_next;
+    let bottom = py1
+        - if x_labels {
+            TICK_FONT + LABEL_FONT + 16.0
         } else {
-            TITLE_FONT + 12.0
+            TICK_LEN + 4.0
         };
-    let bottom = py1 - (TICK_FONT + LABEL_FONT + 16.0);
+    let titled = !plot.title.is_empty() && bottom - (py0 + TITLE_FONT + 12.0) >= MIN_TITLED_PLOT;
+    let top = py0 + if titled { TITLE_FONT + 12.0 } else { 8.0 };
 
     // Reserve the y tick label width from the first guess of ticks.
     let y_ticks_guess = nice_ticks(yr, ((bottom - top) / 45.0).max(2.0) as usize);
@@ -313,9 +364,30 @@ pub fn layout_plot_aligned(
         0.35
     };
     let width = px1 - px0;
+    // As many rows as the panel holds below the plot's top (the column may reach
+    // into the x labels' margin, and beside a strip below that shares the time
+    // axis), then more columns: a taller legend ran over the strip's title and data
+    // with all seven explorer views on.
+    let column_bottom = stacking.strip_bottom.unwrap_or(py1).max(py1);
+    let column_rows = ((column_bottom - top - 10.0) / LEGEND_ROW).floor().max(1.0) as usize;
+    // Stacked strips that share a legend width keep one column where more would be
+    // wider than that width, so that their plot areas still line up (the column then
+    // runs on into the margin of the x labels, as it did before).
     let beside = |entries: &[LegendEntry], share: f32| {
-        let w = column_of(entries);
-        (x_extent.is_none() && w <= share * width).then_some(w)
+        let mut rows = column_rows.min(entries.len());
+        let w = if rows == entries.len() {
+            column_of(entries)
+        } else {
+            let (_, w, _) = legend_columns(entries, rows, 0.0);
+            match plot.legend_width {
+                Some(shared) if w + 4.0 > shared => {
+                    rows = entries.len();
+                    column_of(entries)
+                }
+                shared => (w + 4.0).max(shared.unwrap_or(0.0)),
+            }
+        };
+        (x_extent.is_none() && w <= share * width).then_some(Column { width: w, rows })
     };
     let fitted = |rect: [f32; 4]| {
         let (x, y) = fit_aspect(plot, rect, xr0, yr0);
@@ -329,8 +401,8 @@ pub fn layout_plot_aligned(
     // (the entries as shown, and where)
     let placement = if full.is_empty() {
         None
-    } else if let Some(w) = beside(&full, share) {
-        Some((full, Placement::Column(w)))
+    } else if let Some(c) = beside(&full, share) {
+        Some((full, Placement::Column(c)))
     } else if let Some(p) = inside_legend(plot, &inside, &full, 0.6) {
         Some((full, p))
     } else {
@@ -342,14 +414,14 @@ pub fn layout_plot_aligned(
             })
             .collect();
         let p = match beside(&compact, share.max(0.4)) {
-            Some(w) => Placement::Column(w),
+            Some(c) => Placement::Column(c),
             None => inside_legend(plot, &inside, &compact, 0.5)
                 .unwrap_or_else(|| forced_legend(plot, &inside, &compact)),
         };
         Some((compact, p))
     };
     let column_w = match &placement {
-        Some((_, Placement::Column(w))) => *w,
+        Some((_, Placement::Column(c))) => c.width,
         _ => 0.0,
     };
     let mut rect = area(column_w);
@@ -357,8 +429,8 @@ pub fn layout_plot_aligned(
     let mut legend_rect = None;
     if let Some((entries, p)) = placement {
         let (offsets, r) = match p {
-            Placement::Column(w) => {
-                let (offsets, bw, bh) = legend_columns(&entries, entries.len(), w);
+            Placement::Column(Column { width, rows }) => {
+                let (offsets, bw, bh) = legend_columns(&entries, rows, width);
                 let (lx, ly) = (rect[2] + 8.0, rect[1]);
                 (offsets, [lx, ly, lx + bw, ly + bh])
             }
@@ -398,7 +470,9 @@ pub fn layout_plot_aligned(
         legend_rect,
         legend,
         colorbar_rect,
-        title_y: py0 + 4.0,
+        title_y: titled.then_some(py0 + 4.0),
+        title_x: (px0, if shared.is_some() { rect[2] } else { px1 }),
+        x_labels,
         panel,
     }
 }
@@ -431,10 +505,18 @@ pub fn compact_label(label: &str) -> &str {
     label
 }
 
+/// A legend right of the plot: the width it takes, and its rows (more entries go
+/// into further columns).
+#[derive(Clone, Copy)]
+struct Column {
+    width: f32,
+    rows: usize,
+}
+
 /// Where a legend goes.
 enum Placement {
-    /// Its column right of the plot, this wide.
-    Column(f32),
+    /// Right of the plot.
+    Column(Column),
     /// A box in a corner of the plot: the entries' offsets and the box.
     Corner(Vec<[f32; 2]>, [f32; 4]),
     /// Rows above the plot, which gives up their height: the offsets and the band's

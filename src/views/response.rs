@@ -187,18 +187,21 @@ pub fn response_panels(
     let plot = |p: Plot2D| PanelContent::Plot2D(Box::new(p));
     if !full {
         // The short error strip sits right under the response, whose legend names
-        // the same styles: a legend of its own would cover most of the strip.
+        // the same styles (and stands beside both where it goes beside): a legend
+        // of its own would cover most of the strip.
         err.lines.iter_mut().for_each(|l| l.label = None);
         err.bands.iter_mut().for_each(|b| b.label = None);
-        err.title.push_str(", styles as above");
-        // the same time axis as the response, wherever its legend went
+        // the same time axis as the response, wherever its legend went: its labels
+        // under the strip only, and the response's margin for them given to the
+        // strip (which in the explorer's short panels had no room for them)
         err.align_with_previous = true;
+        out.x_labels_on_next = true;
         panels.push(Panel {
-            rect: [x0, y0, x1, y0 + 0.66 * h],
+            rect: [x0, y0, x1, y0 + 0.62 * h],
             content: plot(out),
         });
         panels.push(Panel {
-            rect: [x0, y0 + 0.66 * h, x1, y1],
+            rect: [x0, y0 + 0.62 * h, x1, y1],
             content: plot(err),
         });
         return panels;

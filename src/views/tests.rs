@@ -171,7 +171,7 @@ fn views_without_a_composite_say_they_are_empty() {
 #[test]
 fn small_panels_keep_their_legends_off_the_data_and_the_strips_aligned() {
     use crate::render::figure::panel_layout;
-    use crate::render::layout::PlotLayout;
+    use crate::render::layout::{PlotLayout, metrics};
     use crate::render::{Figure, FigureView};
     // the data points of panel `k` (lines and markers) under its legend box
     let covered = |fig: &Figure, k: usize, lay: &PlotLayout| {
@@ -206,7 +206,9 @@ fn small_panels_keep_their_legends_off_the_data_and_the_strips_aligned() {
             title: None,
             ..figure(&s, View::Locus, &opts)
         };
+        // (450 × 200: a cell of the explorer with all seven views on)
         for (w, h) in [
+            (450.0, 200.0),
             (450.0, 300.0),
             (560.0, 330.0),
             (700.0, 420.0),
@@ -228,11 +230,40 @@ fn small_panels_keep_their_legends_off_the_data_and_the_strips_aligned() {
             );
             let (pr, er) = (out.transform.rect, err.transform.rect);
             assert_eq!(
-                (er[0], er[2]),
-                (pr[0], pr[2]),
+                (er[0], er[2], err.transform.x_range),
+                (pr[0], pr[2], out.transform.x_range),
                 "{name} at {w}×{h}: the error strip's time axis is not the response's"
             );
             assert!(err.legend_rect.is_none());
+            // the legend keeps off both plots and inside the pair's panels; the time
+            // axis is labelled once, under the strip, and its labels fit there
+            assert!(
+                lr[1] >= 0.0 && lr[3] <= h,
+                "{name} at {w}×{h}: legend {lr:?} leaves the panels"
+            );
+            let overlaps =
+                |p: [f32; 4]| lr[0] < p[2] && lr[2] > p[0] && lr[1] < p[3] && lr[3] > p[1];
+            assert!(
+                (lr[0] >= pr[0] && lr[2] <= pr[2] && lr[1] >= pr[1] && lr[3] <= pr[3])
+                    || (!overlaps(pr) && !overlaps(er)),
+                "{name} at {w}×{h}: legend {lr:?} beside the response {pr:?} runs over \
+                 the strip {er:?}"
+            );
+            assert!(!out.x_labels && err.x_labels);
+            let labels_bottom =
+                er[3] + metrics::TICK_LEN + metrics::TICK_FONT + 6.0 + metrics::LABEL_FONT;
+            assert!(
+                labels_bottom <= h,
+                "{name} at {w}×{h}: the strip's time labels end at {labels_bottom}, below \
+                 its panel"
+            );
+            if let Some(top) = err.title_y {
+                assert!(top + metrics::TITLE_FONT <= er[1], "{name} at {w}×{h}");
+                assert!(
+                    err.title_x.1 <= pr[2],
+                    "{name} at {w}×{h}: title under the legend"
+                );
+            }
 
             let lay = panel_layout(rect, &locus, 0, &view).expect("locus plot");
             assert_eq!(
