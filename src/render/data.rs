@@ -114,10 +114,29 @@ impl Axis {
     }
     /// `"label [unit]"`, or just the label.
     pub fn title(&self) -> String {
-        if self.unit.is_empty() {
-            self.label.clone()
+        Self::with_unit(&self.label, &self.unit)
+    }
+
+    /// [`Axis::title`] with the words before a defining equation dropped, for a
+    /// panel too small for the whole: "fast clock phase φ = Im τ₁ [rad]" → "φ = Im τ₁
+    /// [rad]". A label without " = " stays whole.
+    pub fn compact_title(&self) -> String {
+        let label = match self.label.find(" = ") {
+            Some(eq) => {
+                let head = &self.label[..eq];
+                let symbol = head.rfind(' ').map_or(0, |i| i + 1);
+                &self.label[symbol..]
+            }
+            None => &self.label,
+        };
+        Self::with_unit(label, &self.unit)
+    }
+
+    fn with_unit(label: &str, unit: &str) -> String {
+        if unit.is_empty() {
+            label.to_string()
         } else {
-            format!("{} [{}]", self.label, self.unit)
+            format!("{label} [{unit}]")
         }
     }
 }

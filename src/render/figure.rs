@@ -906,9 +906,299 @@ pub fn surface_viewport(s: &Surface3D, panel: Rect) -> Rect {
     r
 }
 
+/// The axes of a surface panel as laid out for one viewport: lines, ticks and the
+/// texts with their centres.
+struct SurfaceAxes {
+    lines: Vec<[Pos2; 2]>,
+    texts: Vec<AxisText>,
+}
+
+struct AxisText {
+    center: Pos2,
+    galley: std::sync::Arc<egui::Galley>,
+    /// Turned upright (the title of an axis that runs steeply on screen).
+    upright: bool,
+    /// An axis title, not a tick label.
+    title: bool,
+}
+
+impl AxisText {
+    /// Its box on screen.
+    fn rect(&self) -> Rect {
+        let s = self.galley.size();
+        let size = if self.upright { Vec2::new(s.y, s.x) } else { s };
+        Rect::from_center_size(self.center, size)
+    }
+}
+
+/// The projection of box coordinates to screen points in the viewport `vr` (None
+/// behind the camera).
+fn surface_projection(vp: glam::Mat4, vr: Rect) -> impl Fn(glam::Vec3) -> Option<Pos2> {
+    move |p: glam::Vec3| {
+        let c = vp * p.extend(1.0);
+        (c.w > 1e-4).then(|| {
+            let n = c.truncate() / c.w;
+            Pos2::new(
+                vr.min.x + (n.x + 1.0) * 0.5 * vr.width(),
+                vr.min.y + (1.0 - n.y) * 0.5 * vr.height(),
+            )
+        })
+    }
+}
+
+/// Axis edges on the floor nearest the viewer and the z axis at the left-back corner,
+/// with ticks and labels on the side away from the floor's centre, along the screen
+/// normal of each axis. Each label is pushed out by its own extent along that normal
+/// (half its width where the axis runs steeply on screen, half its height where it
+/// runs flat), and the title clears the widest tick label, so no text overlaps the
+/// axis or another label whatever the camera.
+fn surface_axes(
+    painter: &egui::Painter,
+    s: &Surface3D,
+    cam: &OrbitCamera,
+    vr: Rect,
+    zr: (f64, f64),
+    compact: bool,
+) -> SurfaceAxes {
+    let title = |a: &crate::render::data::Axis| {
+        if compact {
+            a.compact_title()
+        } else {
+            a.title()
+        }
+    };
+    let vp = cam.view_proj(vr.width() / vr.height());
+    let project = surface_projection(vp, vr);
+    let eye = cam.eye();
+    let ys = if eye.y >= 0.0 { 1.0 } else { -1.0 };
+    let xs = if eye.x >= 0.0 { 1.0 } else { -1.0 };
+    let zf = -crate::render::surface::BOX[2];
+    let center = project(glam::Vec3::new(0.0, 0.0, zf)).unwrap_or(vr.center());
+    let font = FontId::proportional(metrics::TICK_FONT);
+    let label_font = FontId::proportional(metrics::LABEL_FONT);
+    let extent = |size: Vec2, n: Vec2| 0.5 * (n.x.abs() * size.x + n.y.abs() * size.y);
+    let mut out = SurfaceAxes {
+        lines: Vec::new(),
+        texts: Vec::new(),
+    };
+    let mut axis = |from: glam::Vec3,
+                    to: glam::Vec3,
+                    range: (f64, f64),
+                    title: String,
+                    world: &dyn Fn(f64) -> glam::Vec3| {
+        let (Some(a), Some(b)) = (project(from), project(to)) else {
+            return;
+        };
+        out.lines.push([a, b]);
+        let mid = Pos2::new(0.5 * (a.x + b.x), 0.5 * (a.y + b.y));
+        let along = b - a;
+        let mut n = if along.length() > 1e-3 {
+            Vec2::new(-along.y, along.x).normalized()
+        } else {
+            (mid - center).normalized()
+        };
+        if n.dot(mid - center) < 0.0 {
+            n = -n;
+        }
+        let ticks = nice_ticks(range, 5);
+        let mut reach = 4.0f32;
+        for &v in &ticks {
+            if let Some(p) = project(world(v)) {
+                out.lines.push([p, p + n * 4.0]);
+                let galley = painter.layout_no_wrap(format_tick(v, &ticks), font.clone(), TEXT);
+                let e = extent(galley.size(), n);
+                out.texts.push(AxisText {
+                    center: p + n * (7.0 + e),
+                    galley,
+                    upright: false,
+                    title: false,
+                });
+                reach = reach.max(7.0 + 2.0 * e);
+            }
+        }
+        // a title along a steep axis is turned upright, like a 2D plot's y title
+        let upright = along.y.abs() > 2.0 * along.x.abs();
+        let galley = painter.layout_no_wrap(title, label_font.clone(), TEXT);
+        let size = if upright {
+            Vec2::new(galley.size().y, galley.size().x)
+        } else {
+            galley.size()
+        };
+        out.texts.push(AxisText {
+            center: mid + n * (reach + 6.0 + extent(size, n)),
+            galley,
+            upright,
+            title: true,
+        });
+    };
+    let xw = |v: f64| {
+        to_box(
+            s,
+            zr,
+            [v, if ys > 0.0 { s.y_range.1 } else { s.y_range.0 }, zr.0],
+        )
+    };
+    axis(
+        glam::Vec3::new(-1.0, ys, zf),
+        glam::Vec3::new(1.0, ys, zf),
+        s.x_range,
+        title(&s.x_axis),
+        &xw,
+    );
+    let yw = |v: f64| {
+        to_box(
+            s,
+            zr,
+            [if xs > 0.0 { s.x_range.1 } else { s.x_range.0 }, v, zr.0],
+        )
+    };
+    axis(
+        glam::Vec3::new(xs, -1.0, zf),
+        glam::Vec3::new(xs, 1.0, zf),
+        s.y_range,
+        title(&s.y_axis),
+        &yw,
+    );
+    let zx = if xs > 0.0 { s.x_range.1 } else { s.x_range.0 };
+    let zy = if ys > 0.0 { s.y_range.0 } else { s.y_range.1 };
+    let zw = |v: f64| to_box(s, zr, [zx, zy, v]);
+    axis(zw(zr.0), zw(zr.1), zr, title(&s.z_axis), &zw);
+    out
+}
+
+/// The viewport whose axes' texts all stay in `room`: the camera frames the box at a
+/// fixed share of the viewport's height, while the texts keep their size in points,
+/// so in a small panel they ran out of it (and, pushed back in, onto each other: the
+/// two floor axes' titles, the z title over its tick labels). Each pass scales the
+/// viewport, keeping its aspect, by what the texts' extent asks of the room, and moves
+/// it so that they sit inside (the texts do not scale, so a few passes converge on
+/// it); a panel whose texts fit keeps the whole room. Where the whole titles do not
+/// fit, the compact ones ([`Axis::compact_title`](crate::render::data::Axis::compact_title))
+/// try again. The viewport may reach past the room where nothing of the box is.
+fn fit_surface_viewport(
+    painter: &egui::Painter,
+    s: &Surface3D,
+    cam: &OrbitCamera,
+    room: Rect,
+    zr: (f64, f64),
+) -> (Rect, SurfaceAxes) {
+    let fit = |compact: bool| {
+        let mut vr = room;
+        let mut axes = surface_axes(painter, s, cam, vr, zr, compact);
+        for _ in 0..8 {
+            let Some(b) = texts_bounds(&axes.texts) else {
+                break;
+            };
+            if room.expand(0.5).contains_rect(b) {
+                let crowded = titles_overlap(&axes.texts);
+                return (vr, axes, crowded);
+            }
+            let scale = (room.width() / b.width())
+                .min(room.height() / b.height())
+                .min(1.0);
+            let c = vr.center();
+            let scaled = Rect::from_min_max(c + (b.min - c) * scale, c + (b.max - c) * scale);
+            let shift = Vec2::new(
+                push_inside((scaled.min.x, scaled.max.x), (room.min.x, room.max.x)),
+                push_inside((scaled.min.y, scaled.max.y), (room.min.y, room.max.y)),
+            );
+            let next = Rect::from_center_size(c + shift, vr.size() * scale);
+            // (a panel too small for its labels keeps a usable box)
+            if next.height() < 0.4 * room.height() {
+                break;
+            }
+            vr = next;
+            axes = surface_axes(painter, s, cam, vr, zr, compact);
+        }
+        let inside = texts_bounds(&axes.texts).is_none_or(|b| room.expand(0.5).contains_rect(b));
+        let crowded = !inside || titles_overlap(&axes.texts);
+        (vr, axes, crowded)
+    };
+    let (mut vr, mut axes, crowded) = fit(false);
+    if crowded {
+        (vr, axes, _) = fit(true);
+    }
+    keep_titles_apart(&mut axes.texts, room);
+    (vr, axes)
+}
+
+/// The shift that moves the span `(lo, hi)` inside `(room_lo, room_hi)` (centres it
+/// where it is wider), with a 1-point gap.
+fn push_inside((lo, hi): (f32, f32), (room_lo, room_hi): (f32, f32)) -> f32 {
+    if hi - lo > room_hi - room_lo {
+        0.5 * (room_lo + room_hi) - 0.5 * (lo + hi)
+    } else if lo < room_lo {
+        room_lo - lo + 1.0
+    } else if hi > room_hi {
+        room_hi - hi - 1.0
+    } else {
+        0.0
+    }
+}
+
+/// The box around all the texts.
+fn texts_bounds(texts: &[AxisText]) -> Option<Rect> {
+    texts.iter().map(AxisText::rect).reduce(|a, b| a.union(b))
+}
+
+/// Whether two axis titles overlap.
+fn titles_overlap(texts: &[AxisText]) -> bool {
+    let titles: Vec<Rect> = texts
+        .iter()
+        .filter(|t| t.title)
+        .map(AxisText::rect)
+        .collect();
+    titles
+        .iter()
+        .enumerate()
+        .any(|(k, a)| titles[k + 1..].iter().any(|b| a.intersects(*b)))
+}
+
+/// The axis titles moved inside `room` where they still stick out, then apart
+/// sideways where two overlap (in a panel too small for the fit, the two floor
+/// axes' titles were pushed onto each other).
+fn keep_titles_apart(texts: &mut [AxisText], room: Rect) {
+    let inside = |t: &mut AxisText| {
+        let half = 0.5 * t.rect().size();
+        let clamp = |v: f32, lo: f32, hi: f32, h: f32| {
+            if hi - lo > 2.0 * h {
+                v.clamp(lo + h, hi - h)
+            } else {
+                0.5 * (lo + hi)
+            }
+        };
+        t.center = Pos2::new(
+            clamp(t.center.x, room.min.x, room.max.x, half.x),
+            clamp(t.center.y, room.min.y, room.max.y, half.y),
+        );
+    };
+    let titles: Vec<usize> = (0..texts.len()).filter(|&i| texts[i].title).collect();
+    for &i in &titles {
+        inside(&mut texts[i]);
+    }
+    for (k, &i) in titles.iter().enumerate() {
+        for &j in &titles[k + 1..] {
+            let (a, b) = (texts[i].rect(), texts[j].rect());
+            if !a.intersects(b) {
+                continue;
+            }
+            let overlap = a.max.x.min(b.max.x) - a.min.x.max(b.min.x);
+            let (left, right) = if a.center().x <= b.center().x {
+                (i, j)
+            } else {
+                (j, i)
+            };
+            texts[left].center.x -= 0.5 * overlap + 2.0;
+            texts[right].center.x += 0.5 * overlap + 2.0;
+            inside(&mut texts[left]);
+            inside(&mut texts[right]);
+        }
+    }
+}
+
 fn paint_surface(painter: &egui::Painter, s: &Surface3D, panel: Rect, cam: &OrbitCamera, ppp: f32) {
-    let vr = surface_viewport(s, panel);
-    if vr.width() < 4.0 || vr.height() < 4.0 {
+    let room = surface_viewport(s, panel);
+    if room.width() < 4.0 || room.height() < 4.0 {
         return;
     }
     if !s.title.is_empty() {
@@ -916,10 +1206,12 @@ fn paint_surface(painter: &egui::Painter, s: &Surface3D, panel: Rect, cam: &Orbi
             painter,
             &s.title,
             metrics::TITLE_FONT,
-            Pos2::new(vr.center().x, panel.min.y + 4.0),
+            Pos2::new(room.center().x, panel.min.y + 4.0),
             (panel.min.x, panel.max.x),
         );
     }
+    let zr = height_range(s);
+    let (vr, axes) = fit_surface_viewport(painter, s, cam, room, zr);
     let aspect = vr.width() / vr.height();
     let mut data = PanelDrawData {
         surface: Some(SurfaceDrawData::build(s, cam, aspect)),
@@ -930,25 +1222,8 @@ fn paint_surface(painter: &egui::Painter, s: &Surface3D, panel: Rect, cam: &Orbi
         .as_ref()
         .map(|d| d.view_proj)
         .unwrap_or_default();
-    let zr = height_range(s);
-    // Project box coordinates to screen points; None behind the camera.
-    let project = |p: glam::Vec3| -> Option<Pos2> {
-        let c = vp * p.extend(1.0);
-        (c.w > 1e-4).then(|| {
-            let n = c.truncate() / c.w;
-            Pos2::new(
-                vr.min.x + (n.x + 1.0) * 0.5 * vr.width(),
-                vr.min.y + (1.0 - n.y) * 0.5 * vr.height(),
-            )
-        })
-    };
-    let eye = cam.eye();
-    // Axis edges on the floor nearest the viewer, z axis at the left-back corner.
-    let ys = if eye.y >= 0.0 { 1.0 } else { -1.0 };
-    let xs = if eye.x >= 0.0 { 1.0 } else { -1.0 };
+    let project = surface_projection(vp, vr);
     let zf = -crate::render::surface::BOX[2];
-    let center = project(glam::Vec3::new(0.0, 0.0, zf)).unwrap_or(vr.center());
-    let axis_stroke = Stroke::new(1.0, AXIS);
     let floor = [
         (-1.0, -1.0),
         (1.0, -1.0),
@@ -965,103 +1240,23 @@ fn paint_surface(painter: &egui::Painter, s: &Surface3D, panel: Rect, cam: &Orbi
         }
     }
     let font = FontId::proportional(metrics::TICK_FONT);
-    let label_font = FontId::proportional(metrics::LABEL_FONT);
-    // An axis: its line, ticks and labels on the side away from the floor's centre,
-    // along the screen normal of the axis. Each label is pushed out by its own extent
-    // along that normal (half its width where the axis runs steeply on screen, half
-    // its height where it runs flat), and the title clears the widest tick label, so
-    // no text overlaps the axis or another label whatever the camera.
-    let extent = |size: Vec2, n: Vec2| 0.5 * (n.x.abs() * size.x + n.y.abs() * size.y);
-    let axis = |from: glam::Vec3,
-                to: glam::Vec3,
-                range: (f64, f64),
-                title: String,
-                world: &dyn Fn(f64) -> glam::Vec3| {
-        let (Some(a), Some(b)) = (project(from), project(to)) else {
-            return;
-        };
-        painter.line_segment([a, b], axis_stroke);
-        let mid = Pos2::new(0.5 * (a.x + b.x), 0.5 * (a.y + b.y));
-        let along = b - a;
-        let mut n = if along.length() > 1e-3 {
-            Vec2::new(-along.y, along.x).normalized()
+    for line in &axes.lines {
+        painter.line_segment(*line, Stroke::new(1.0, AXIS));
+    }
+    for t in axes.texts {
+        if t.upright {
+            let text = t.galley.text().to_string();
+            vertical_text(
+                painter,
+                t.center,
+                &text,
+                FontId::proportional(metrics::LABEL_FONT),
+                TEXT,
+            );
         } else {
-            (mid - center).normalized()
-        };
-        if n.dot(mid - center) < 0.0 {
-            n = -n;
+            painter.galley(t.center - 0.5 * t.galley.size(), t.galley, TEXT);
         }
-        let ticks = nice_ticks(range, 5);
-        let mut reach = 4.0f32;
-        for &v in &ticks {
-            if let Some(p) = project(world(v)) {
-                painter.line_segment([p, p + n * 4.0], axis_stroke);
-                let galley = painter.layout_no_wrap(format_tick(v, &ticks), font.clone(), TEXT);
-                let e = extent(galley.size(), n);
-                let c = p + n * (7.0 + e);
-                painter.galley(c - 0.5 * galley.size(), galley, TEXT);
-                reach = reach.max(7.0 + 2.0 * e);
-            }
-        }
-        // a title along a steep axis is turned upright, like a 2D plot's y title, and
-        // kept inside the panel
-        let steep = along.y.abs() > 2.0 * along.x.abs();
-        let galley = painter.layout_no_wrap(title.clone(), label_font.clone(), TEXT);
-        let size = if steep {
-            Vec2::new(galley.size().y, galley.size().x)
-        } else {
-            galley.size()
-        };
-        let c = mid + n * (reach + 6.0 + extent(size, n));
-        let inside = |v: f32, lo: f32, hi: f32, half: f32| {
-            if hi - lo > 2.0 * half {
-                v.clamp(lo + half, hi - half)
-            } else {
-                v
-            }
-        };
-        let c = Pos2::new(
-            inside(c.x, panel.min.x, panel.max.x, 0.5 * size.x),
-            inside(c.y, panel.min.y, panel.max.y, 0.5 * size.y),
-        );
-        if steep {
-            vertical_text(painter, c, &title, label_font.clone(), TEXT);
-        } else {
-            painter.galley(c - 0.5 * galley.size(), galley, TEXT);
-        }
-    };
-    let xw = |v: f64| {
-        to_box(
-            s,
-            zr,
-            [v, if ys > 0.0 { s.y_range.1 } else { s.y_range.0 }, zr.0],
-        )
-    };
-    axis(
-        glam::Vec3::new(-1.0, ys, zf),
-        glam::Vec3::new(1.0, ys, zf),
-        s.x_range,
-        s.x_axis.title(),
-        &xw,
-    );
-    let yw = |v: f64| {
-        to_box(
-            s,
-            zr,
-            [if xs > 0.0 { s.x_range.1 } else { s.x_range.0 }, v, zr.0],
-        )
-    };
-    axis(
-        glam::Vec3::new(xs, -1.0, zf),
-        glam::Vec3::new(xs, 1.0, zf),
-        s.y_range,
-        s.y_axis.title(),
-        &yw,
-    );
-    let zx = if xs > 0.0 { s.x_range.1 } else { s.x_range.0 };
-    let zy = if ys > 0.0 { s.y_range.0 } else { s.y_range.1 };
-    let zw = |v: f64| to_box(s, zr, [zx, zy, v]);
-    axis(zw(zr.0), zw(zr.1), zr, s.z_axis.title(), &zw);
+    }
 
     // 3D curves, projected on the CPU, drawn over the surface.
     let ox = vr.min.x;
@@ -1103,7 +1298,7 @@ fn paint_surface(painter: &egui::Painter, s: &Surface3D, panel: Rect, cam: &Orbi
         vr.height() * ppp,
     ];
     painter
-        .with_clip_rect(vr.intersect(painter.clip_rect()))
+        .with_clip_rect(vr.intersect(panel).intersect(painter.clip_rect()))
         .add(egui_wgpu::Callback::new_paint_callback(
             vr,
             PanelCallback::new(data, vpx),
@@ -1129,11 +1324,12 @@ fn paint_surface(painter: &egui::Painter, s: &Surface3D, panel: Rect, cam: &Orbi
         }
     }
     if s.colorbar {
+        // in the room kept for it, right of the texts (the viewport may have moved in)
         let r = Rect::from_min_max(
-            Pos2::new(vr.max.x + 8.0, vr.min.y + 0.15 * vr.height()),
+            Pos2::new(room.max.x + 8.0, room.min.y + 0.15 * room.height()),
             Pos2::new(
-                vr.max.x + 8.0 + metrics::COLORBAR_WIDTH,
-                vr.max.y - 0.15 * vr.height(),
+                room.max.x + 8.0 + metrics::COLORBAR_WIDTH,
+                room.max.y - 0.15 * room.height(),
             ),
         );
         paint_colorbar(painter, r, s.colormap, zr, &s.z_axis.title());
@@ -1147,6 +1343,67 @@ mod tests {
     /// Every character half the font size wide.
     fn mono(t: &str, size: f32) -> f32 {
         t.chars().count() as f32 * 0.5 * size
+    }
+
+    /// In the explorer's panels at 1100 × 700 (about 320 × 230 points) the surface's
+    /// two floor titles overprinted each other and the z title its tick labels.
+    #[test]
+    fn a_small_surface_panel_keeps_its_axis_texts_inside_and_apart() {
+        use crate::render::data::Axis;
+        let mut s = crate::render::demo::demo_surface();
+        s.x_axis = Axis::new("slow clock τ₀ = t", "s");
+        s.y_axis = Axis::new("fast clock phase φ = Im τ₁", "rad");
+        s.z_axis = Axis::new("mode contribution", "ft/s");
+        let ctx = egui::Context::default();
+        let out = ctx.run_ui(egui::RawInput::default(), |ui| {
+            let painter = ui.ctx().layer_painter(egui::LayerId::background());
+            for (w, h, compact) in [(320.0, 230.0, true), (900.0, 600.0, false)] {
+                let panel = Rect::from_min_size(Pos2::ZERO, egui::vec2(w, h));
+                let room = surface_viewport(&s, panel);
+                let (vr, axes) =
+                    fit_surface_viewport(&painter, &s, &s.camera, room, height_range(&s));
+                let aspect = |r: Rect| r.width() / r.height();
+                assert!((aspect(vr) - aspect(room)).abs() < 1e-3 && vr.height() <= room.height());
+                let rects: Vec<(Rect, bool)> =
+                    axes.texts.iter().map(|t| (t.rect(), t.title)).collect();
+                for (r, _) in &rects {
+                    assert!(
+                        room.expand(0.5).contains_rect(*r),
+                        "{w}×{h}: {r:?} sticks out"
+                    );
+                }
+                // no title over another text
+                for (i, (a, title)) in rects.iter().enumerate() {
+                    for (b, _) in &rects[i + 1..] {
+                        assert!(!(*title && a.intersects(*b)), "{w}×{h}: {a:?} over {b:?}");
+                    }
+                }
+                let shown: Vec<String> = axes
+                    .texts
+                    .iter()
+                    .filter(|t| t.title)
+                    .map(|t| t.galley.text().to_string())
+                    .collect();
+                let full = shown.iter().any(|t| t.starts_with("fast clock phase"));
+                assert_eq!(full, !compact, "{w}×{h}: {shown:?}");
+                assert!(shown.iter().any(|t| t.starts_with("φ = Im τ₁") == compact));
+            }
+        });
+        out.drop_without_applying_deltas();
+    }
+
+    #[test]
+    fn compact_axis_titles_keep_the_symbol_and_its_definition() {
+        use crate::render::data::Axis;
+        let a = Axis::new("fast clock phase φ = Im τ₁", "rad");
+        assert_eq!(a.compact_title(), "φ = Im τ₁ [rad]");
+        assert_eq!(
+            Axis::new("slow clock τ₀ = t", "s").compact_title(),
+            "τ₀ = t [s]"
+        );
+        assert_eq!(Axis::new("x = y", "").compact_title(), "x = y");
+        let plain = Axis::new("mode contribution", "ft/s");
+        assert_eq!(plain.compact_title(), plain.title());
     }
 
     #[test]
