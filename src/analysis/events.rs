@@ -195,23 +195,6 @@ pub fn find(dec: &Decoupler, s: &Samples, t: &[f64]) -> Events {
         sing_times.push(t[len - 1]);
     }
     sing_times.extend(touching_zeros(dec, &det, t));
-    // A sample that the decoupling refused (|det O| below its singular threshold)
-    // next to a located zero is the singular point to within that threshold's
-    // reach (~1e-13 of det O's time scale): t_s is put on it, so that the clocks
-    // treat it as a singular point on a grid sample. (t_s two rounding steps off a
-    // refused sample had left every clock past it unset: the sample had no roots,
-    // and the interval rules around t_s need either roots or t_s at the sample.)
-    for ts in sing_times.iter_mut() {
-        let nearest = ((*ts - t[0]) / h).round();
-        if nearest >= 0.0 && (nearest as usize) < len {
-            let j = nearest as usize;
-            if s.eq[j].is_none() && (t[j] - *ts).abs() <= SNAP_TO_SAMPLE {
-                *ts = t[j];
-            }
-        }
-    }
-    sing_times.sort_by(f64::total_cmp);
-    sing_times.dedup_by(|a, b| (*a - *b).abs() < 1e-12);
 
     // --- transition points: the number of real roots changes -------------------
     let mut trans = Vec::new();
@@ -333,6 +316,25 @@ pub fn find(dec: &Decoupler, s: &Samples, t: &[f64]) -> Events {
             }
         }
     }
+    // A sample that the decoupling refused (|det O| below its singular threshold)
+    // next to a located zero is the singular point to within that threshold's
+    // reach (~1e-13 of det O's time scale): t_s is put on it, so that the clocks
+    // treat it as a singular point on a grid sample. (t_s two rounding steps off a
+    // refused sample had left every clock past it unset: the sample had no roots,
+    // and the interval rules around t_s need either roots or t_s at the sample. A
+    // zero found just beyond an end sample the decoupling refused is that end's:
+    // located 1e-15 s past time.end, it had been left out of the window.)
+    for ts in sing_times.iter_mut() {
+        let nearest = ((*ts - t[0]) / h).round();
+        if nearest >= 0.0 && (nearest as usize) < len {
+            let j = nearest as usize;
+            if s.eq[j].is_none() && (t[j] - *ts).abs() <= SNAP_TO_SAMPLE {
+                *ts = t[j];
+            }
+        }
+    }
+    sing_times.sort_by(f64::total_cmp);
+    sing_times.dedup_by(|a, b| (*a - *b).abs() < 1e-12);
     for ts in sing_times {
         let w = window(ts);
         match singular_event(dec, s, t, ts, w) {

@@ -2273,3 +2273,63 @@ fn a_window_far_from_t_0_loses_precision_and_says_so() {
     let exact_err = max_rel(&every(&far.responses.exact), &every(&base.responses.exact));
     assert!(exact_err > 1e-8, "{exact_err:.1e}");
 }
+
+/// A window that ends on a singular point reports it. Found by a sweep of unseen
+/// scenarios: where det O's zero was located a rounding step past the last sample
+/// (which the decoupling had refused), it fell outside the window and was dropped,
+/// and the pole branch's clock at the end stayed finite and arbitrary.
+#[test]
+fn a_window_ending_on_a_singular_point_reports_it() {
+    // (the sweep's case: a linear deceleration, the 3-DOF w equation, t_s ≈ 17.539 s)
+    let text = r#"
+name = "decelerating, 3-DOF w"
+dof = 3
+output = "w"
+[time]
+start = 12.161188705189812
+end = 20.0
+samples = 401
+[velocity]
+law = "linear"
+v0 = 104.50709151644031
+accel = -1.0556865630138996
+[derivatives]
+X_u = { num = [-0.14414631897942934] }
+Z_w = { num = [0.3744753278756424, 0.0014089977019740819] }
+M_q = { num = [-0.36195490092370564, 0.004101817565875073, 4.090226283224564e-05] }
+M_u = { num = [0.01733409689387767, -0.0001897652535038717] }
+Z_u = { num = [0.1376832600851298, -0.0010365456547006037, 7.92452719249029e-06] }
+M_w = { num = [-0.007542374722899561, 2.7159302306882224e-05, 5.176190379045953e-07] }
+[initial]
+output = [-0.2, 0.035, 0.006, -0.0003]
+"#;
+    let mut sc = Scenario::from_toml_str(text, "end-on-singular.toml").expect("parses");
+    let wide = solve(&sc).expect("solves");
+    let ts = wide.singular_points[0].t;
+    assert!((ts - 17.538991831032973).abs() < 1e-6, "t_s = {ts}");
+    let mut missed = Vec::new();
+    for samples in [101, 201, 301, 401, 501, 801, 1001, 2001] {
+        sc.time.end = ts;
+        sc.time.samples = samples;
+        let sol = solve(&sc).expect("solves");
+        let last = sol.t.len() - 1;
+        match sol.singular_points.first() {
+            Some(sp) => {
+                assert!(
+                    (sp.t - ts).abs() <= 1e-9,
+                    "{samples}: {} against {ts}",
+                    sp.t
+                );
+                assert!(
+                    sol.clocks[last].get(sp.branch).is_some_and(|c| c.is_none()),
+                    "{samples}: the pole branch has a clock at the singular point"
+                );
+            }
+            None => missed.push(samples),
+        }
+    }
+    assert!(
+        missed.is_empty(),
+        "t_s = {ts} s not reported with samples {missed:?}"
+    );
+}
