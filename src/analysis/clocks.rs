@@ -894,6 +894,19 @@ fn adaptive_sums(
     b: &Knot,
     n: usize,
 ) -> Option<PieceSums> {
+    adaptive_sums_predicted(dec, (param, pole, pair), a, b, n, false)
+}
+
+/// [`adaptive_sums`], the pole branch of `pole` predicted by its (t − t_s) k where
+/// `pole_predict` ([`Piece::predict`]).
+fn adaptive_sums_predicted(
+    dec: &Decoupler,
+    (param, pole, pair): (Param, Option<&SingularEvent>, Option<(usize, usize)>),
+    a: &Knot,
+    b: &Knot,
+    n: usize,
+    pole_predict: bool,
+) -> Option<PieceSums> {
     let mut acc = [[C64::new(0.0, 0.0); MAX_ORDER]; 3];
     let mut budget = ADAPTIVE_BISECTIONS;
     let mut piece = Piece {
@@ -902,6 +915,7 @@ fn adaptive_sums(
         pole,
         pair,
         n,
+        pole_predict,
         budget: &mut budget,
         acc: &mut acc,
     };
@@ -949,11 +963,42 @@ struct Piece<'a, 'm> {
     /// is not integrable there (the pair carries ln γ), and is left out (zero).
     pair: Option<(usize, usize)>,
     n: usize,
+    /// The pole branch predicted by the Hermite interpolant of (t − t_s) k, smooth
+    /// where k ~ ρ/(t − t_s) is not (a piece with t_s at an end).
+    pole_predict: bool,
     budget: &'a mut u32,
     acc: &'a mut PieceSums,
 }
 
 impl Piece<'_, '_> {
+    /// The roots at the fraction u of [a, b] ([`Knot::predict`]; the pole branch by
+    /// its (t − t_s) k where [`Piece::pole_predict`]).
+    fn predict(&self, a: &Knot, b: &Knot, u: f64) -> Roots {
+        let mut p = Knot::predict(a, b, u, self.n);
+        if let (true, Some(sp), Param::Time) = (self.pole_predict, self.pole, self.param) {
+            let (i, ts) = (sp.point.branch, sp.point.t);
+            // w = (t − t_s) k and dw/dt = k + (t − t_s) dk/dt at both ends
+            let w = |k: &Knot| {
+                (
+                    C64::new(k.x - ts, 0.0) * k.k[i],
+                    k.k[i] + (k.x - ts) * k.dk[i],
+                )
+            };
+            let ((wa, da), (wb, db)) = (w(a), w(b));
+            let h = b.x - a.x;
+            let (u2, u3) = (u * u, u * u * u);
+            let wu = wa * (2.0 * u3 - 3.0 * u2 + 1.0)
+                + da * (h * (u3 - 2.0 * u2 + u))
+                + wb * (-2.0 * u3 + 3.0 * u2)
+                + db * (h * (u3 - u2));
+            let k = wu / (a.x + u * h - ts);
+            if finite(k) {
+                p[i] = k;
+            }
+        }
+        p
+    }
+
     /// 5-point Gauss–Legendre over the piece [a, b], the roots solved at its nodes
     /// from the Hermite predictions.
     fn gauss5(&self, a: &Knot, b: &Knot) -> Option<PieceSums> {
@@ -963,7 +1008,7 @@ impl Piece<'_, '_> {
         for (u, &w) in GAUSS5.x.iter().zip(GAUSS5.w) {
             let x = a.x + u * h;
             let tn = self.param.t(x);
-            let p = point_at(self.dec, tn, &Knot::predict(a, b, *u, n))?;
+            let p = point_at(self.dec, tn, &self.predict(a, b, *u))?;
             let jac = w * h * self.param.dt(x);
             for i in 0..n {
                 let q = &p.partials[i];
@@ -992,7 +1037,7 @@ impl Piece<'_, '_> {
         let n = self.n;
         *self.budget = self.budget.saturating_sub(1);
         let xm = 0.5 * (a.x + b.x);
-        let pm = point_at(self.dec, self.param.t(xm), &Knot::predict(a, b, 0.5, n))?;
+        let pm = point_at(self.dec, self.param.t(xm), &self.predict(a, b, 0.5))?;
         let m = Knot::new(self.param, xm, pm.roots, &pm.partials, n);
         let left = self.gauss5(a, &m)?;
         let right = self.gauss5(&m, b)?;
@@ -1630,8 +1675,9 @@ fn segment_distance(p: C64, q: C64) -> f64 {
 /// are added back integrated exactly (as [`gl_interval`] does): where
 /// [`near_coalescence`] finds the fixed rule unable to resolve k (a windows reaches
 /// up to [`events::WINDOW_STEPS`] steps, and a near-miss 0.7 steps off the axis 0.35 s
-/// after a singular point had left the clocks 1.8e-7 off). `None` for the interval
-/// that holds t_s or where a node has no solution.
+/// after a singular point had left the clocks 1.8e-7 off). The interval that holds
+/// t_s goes to [`singular_holding_adaptive`]. `None` where a node has no solution,
+/// and for an interval with t_s at an end (the fixed rule's, whose nodes are off it).
 fn singular_adaptive(
     dec: &Decoupler,
     s: &Samples,
@@ -1641,6 +1687,9 @@ fn singular_adaptive(
 ) -> Option<Deltas> {
     let n = s.n;
     let (ta, tb, ts) = (t[j], t[j + 1], sp.point.t);
+    if ta < ts && ts < tb {
+        return singular_holding_adaptive(dec, s, t, j, sp);
+    }
     if ta <= ts && ts <= tb {
         return None;
     }
@@ -1652,6 +1701,73 @@ fn singular_adaptive(
         (dk[i] + pk, da[i] + pa, None)
     }))
 }
+
+/// (Δτ, Δ ln A) over the interval [t_j, t_{j+1}] that holds t_s, where the grid does
+/// not resolve it: [`adaptive_sums`] on the integrands less their pole parts over
+/// [t_j, t_s − δ] and [t_s + δ, t_{j+1}], the pole branch predicted by its (t − t_s) k;
+/// across [t_s − δ, t_s + δ] the regular parts' mean at its ends times 2δ (O(δ³)); the
+/// pole parts integrated exactly. (The fixed rule, the interval cut at t_s, had left
+/// the clocks of a 3-DOF θ case on 7 to 31 samples, a 0.83 s tanh schedule and t_s in
+/// the first 2–10 s step, 1e-2 off, whatever the step.) δ from 1e-6 of the step up,
+/// where the decoupling allows it (refused next to a zero of det O of higher order).
+fn singular_holding_adaptive(
+    dec: &Decoupler,
+    s: &Samples,
+    t: &[f64],
+    j: usize,
+    sp: &SingularEvent,
+) -> Option<Deltas> {
+    let n = s.n;
+    let (ta, tb, ts) = (t[j], t[j + 1], sp.point.t);
+    let (ra, rb) = (s.roots[j]?, s.roots[j + 1]?);
+    let a = Knot::new(Param::Time, ta, ra, &s.partials[j]?, n);
+    let b = Knot::new(Param::Time, tb, rb, &s.partials[j + 1]?, n);
+    let pole = sp.point.branch;
+    // the roots at x next to t_s, the pole branch scaled by 1/(t − t_s) from the end
+    // sample on its side
+    let near = |x: f64, te: f64, re: Roots| {
+        let mut pred = re;
+        pred[pole] = re[pole] * ((te - ts) / (x - ts));
+        point_at(dec, x, &pred)
+    };
+    let first = HOLDING_GAP.min(1e-3 * (tb - ta));
+    let (delta, pl, pr) = [first, 10.0 * first, 100.0 * first]
+        .into_iter()
+        .filter(|&d| d < 0.05 * (tb - ta))
+        .find_map(|delta| Some((delta, near(ts - delta, ta, ra)?, near(ts + delta, tb, rb)?)))?;
+    let l = Knot::new(Param::Time, ts - delta, pl.roots, &pl.partials, n);
+    let r = Knot::new(Param::Time, ts + delta, pr.roots, &pr.partials, n);
+    let piece = (Param::Time, Some(sp), None);
+    let [lk, la, _] = adaptive_sums_predicted(dec, piece, &a, &l, n, true)?;
+    let [rk, r_a, _] = adaptive_sums_predicted(dec, piece, &r, &b, n, true)?;
+    Some(deltas(n, |i| {
+        // the regular parts at t_s ∓ δ, and the rate of k's
+        let regular = |p: &Point, k: &Knot, d: f64| {
+            (
+                p.roots[i] - sp.res_k[i] / d,
+                k.dk[i] + sp.res_k[i] / (d * d),
+                g_amp_of(&p.partials[i]) - sp.res_lna[i] / d,
+            )
+        };
+        let ((kl, dl, al), (kr, dr, ar)) = (regular(&pl, &l, -delta), regular(&pr, &r, delta));
+        // the trapezoid across t_s, with its end correction for k (O(δ⁵)), without
+        // for ln A (O(δ³), ≤ 1e-9 of its second derivative)
+        let middle_k = delta * (kl + kr) - (delta * delta / 3.0) * (dr - dl);
+        let [pk, pa, _] = pole_integrals(sp, ta, tb, i);
+        (
+            lk[i] + rk[i] + middle_k + pk,
+            la[i] + r_a[i] + delta * (al + ar) + pa,
+            None,
+        )
+    }))
+}
+
+/// The half-width δ (s) of the gap across t_s that [`singular_holding_adaptive`]
+/// bridges by a trapezoid, at most a thousandth of the step: nearer t_s the
+/// decoupling is too ill-conditioned for the regular parts k − ρ/(t − t_s), which
+/// came out 2e-8 off at δ = 4e-8 s on a 0.04 s step (2e-12 at 4e-5 s, against the
+/// fixed rule on a step it resolves).
+const HOLDING_GAP: f64 = 1e-3;
 
 #[cfg(test)]
 mod tests {
