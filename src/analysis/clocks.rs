@@ -1708,8 +1708,9 @@ fn singular_adaptive(
 /// across [t_s − δ, t_s + δ] the regular parts' mean at its ends times 2δ (O(δ³)); the
 /// pole parts integrated exactly. (The fixed rule, the interval cut at t_s, had left
 /// the clocks of a 3-DOF θ case on 7 to 31 samples, a 0.83 s tanh schedule and t_s in
-/// the first 2–10 s step, 1e-2 off, whatever the step.) δ from 1e-6 of the step up,
-/// where the decoupling allows it (refused next to a zero of det O of higher order).
+/// the first 2–10 s step, 1e-2 off, whatever the step.) δ is [`HOLDING_GAP`] or a
+/// thousandth of the step, ten times that where the decoupling refuses it (next to a
+/// zero of det O of higher order), up to a twentieth of the step.
 fn singular_holding_adaptive(
     dec: &Decoupler,
     s: &Samples,
