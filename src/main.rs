@@ -41,17 +41,23 @@ struct Cli {
 enum Command {
     /// Compute everything and write the JSON of export.md.
     Export {
+        /// The scenario file (TOML, scenario.md).
+        #[arg(value_name = "SCENARIO.toml")]
         scenario: PathBuf,
-        #[arg(long)]
+        /// Where to write the JSON (standard output without it).
+        #[arg(long, value_name = "FILE.json")]
         out: Option<PathBuf>,
     },
     /// Render one view headless to PNG.
     Render {
+        /// The scenario file (TOML, scenario.md).
+        #[arg(value_name = "SCENARIO.toml")]
         scenario: PathBuf,
         /// locus, response, surface, impulse or all
         #[arg(long)]
         view: String,
-        #[arg(long)]
+        /// The PNG to write.
+        #[arg(long, value_name = "FILE.png")]
         out: PathBuf,
         /// Image size WxH in pixels (default: a size that suits the view).
         #[arg(long)]
@@ -65,6 +71,8 @@ enum Command {
     },
     /// Time the full recompute.
     Bench {
+        /// The scenario file (TOML, scenario.md).
+        #[arg(value_name = "SCENARIO.toml")]
         scenario: PathBuf,
         /// Timed recomputes (1 … 1000000).
         #[arg(long, default_value_t = 50, value_parser = clap::value_parser!(u32).range(1..=1_000_000))]

@@ -142,6 +142,43 @@ fn key_at(text: &str, offset: usize) -> String {
     path.join(".")
 }
 
+/// serde's "expected …" in the words of the file format rather than of Rust's types
+/// ("expected struct RawRational" had reached the user).
+fn plain_types(message: &str) -> String {
+    const WORDS: [(&str, &str); 9] = [
+        (
+            "expected struct RawRational",
+            "expected a table { num = [...], den = [...] }",
+        ),
+        (
+            "expected struct RawState",
+            "expected a table { u, w, theta, q }",
+        ),
+        ("expected struct ", "expected a table"),
+        ("expected i64", "expected an integer"),
+        ("expected u64", "expected an integer"),
+        ("expected usize", "expected an integer"),
+        ("expected f64", "expected a number"),
+        ("expected a sequence", "expected an array [...]"),
+        ("invalid type: map", "invalid type: table"),
+    ];
+    let mut out = message.to_string();
+    for (rust, plain) in WORDS {
+        if let Some(at) = out.find(rust) {
+            // a struct's name runs to the end of its word
+            let end = if rust == "expected struct " {
+                out[at + rust.len()..]
+                    .find(|c: char| !c.is_alphanumeric() && c != '_')
+                    .map_or(out.len(), |e| at + rust.len() + e)
+            } else {
+                at + rust.len()
+            };
+            out.replace_range(at..end, plain);
+        }
+    }
+    out
+}
+
 /// serde's message names the field (`missing field `end``, `unknown field `foo``);
 /// the span places it.
 fn serde_problem(e: toml::de::Error, text: &str) -> Problem {
@@ -150,7 +187,7 @@ fn serde_problem(e: toml::de::Error, text: &str) -> Problem {
         .as_ref()
         .map(|s| key_at(text, s.start))
         .unwrap_or_default();
-    let msg = e.message().trim().to_string();
+    let msg = plain_types(e.message().trim());
     // "unknown field `X`" / "missing field `X`": append the field to the table's path.
     for pat in ["unknown field `", "missing field `"] {
         if let Some(rest) = msg.strip_prefix(pat)

@@ -122,6 +122,48 @@ fn singular_law_and_vanishing_denominator() {
     assert_eq!(e.key, "velocity.accel", "{e}");
 }
 
+/// A value of the wrong type is named in the file's words, not Rust's: "expected
+/// struct RawRational", "expected i64" and "expected f64" had reached the user.
+#[test]
+fn wrong_types_are_named_in_the_file_format_s_words() {
+    let cases = [
+        ("dof = 3", "dof = \"three\"", "dof", "expected an integer"),
+        (
+            "samples = 2001",
+            "samples = 2.5",
+            "time.samples",
+            "expected an integer",
+        ),
+        (
+            "end = 60.0",
+            "end = \"60\"",
+            "time.end",
+            "expected a number",
+        ),
+        (
+            "X_u = { num = [-0.2] }",
+            "X_u = -0.2",
+            "derivatives.X_u",
+            "expected a table { num = [...], den = [...] }",
+        ),
+        (
+            "X_u = { num = [-0.2] }",
+            "X_u = { num = 1.0 }",
+            "derivatives.X_u",
+            "expected an array [...]",
+        ),
+    ];
+    for (from, to, key, words) in cases {
+        assert!(GOOD.contains(from), "{from}");
+        let e = err(&GOOD.replace(from, to));
+        assert_eq!(e.key, key, "{to}: {e}");
+        assert!(e.message.contains(words), "{to}: {e}");
+        for rust in ["struct", "Raw", "i64", "f64", "sequence"] {
+            assert!(!e.message.contains(rust), "{to}: {e}");
+        }
+    }
+}
+
 #[test]
 fn message_names_file_key_and_line() {
     let e = err(&GOOD.replace("dof = 3", "dof = 5"));
