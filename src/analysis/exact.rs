@@ -19,6 +19,34 @@ pub const TOLERANCE: Tolerance = Tolerance {
 pub struct Initial {
     pub x0: [f64; 4],
     pub y0: [f64; MAX_ORDER],
+    /// Why x0 is less accurate than the exact response's tolerance, if it is
+    /// ([`MAX_INITIAL_ERROR`]).
+    pub warning: Option<String>,
+}
+
+/// The relative error of x0 from `initial.output` (about ε times the condition number
+/// of O(time.start)) above which the user is told: the exact response's tolerance is
+/// 1e-8, and a window started 1e-6 s after a singular point had x0 1.2e-8 off
+/// (condition number ~1e8; 50-digit arithmetic for the check), unannounced.
+pub const MAX_INITIAL_ERROR: f64 = 1e-9;
+
+/// Skeel's condition number ‖ |O⁻¹| |O| |x| ‖∞ / ‖x‖∞ of the solve O x = y for O's
+/// leading n × n block: the bound on x's relative error per unit rounding of a
+/// backward-stable solve, blind to the scales of O's rows (y, y′, y″, … have units
+/// of their own: the 2-norm condition number had put the case above 500× too high).
+fn condition_number(o: &[[f64; MAX_ORDER]; MAX_ORDER], x: &[f64], n: usize) -> f64 {
+    let m = nalgebra::DMatrix::from_fn(n, n, |i, j| o[i][j]);
+    let Some(inv) = m.clone().try_inverse() else {
+        return f64::INFINITY;
+    };
+    let ax: Vec<f64> = (0..n)
+        .map(|i| (0..n).map(|j| m[(i, j)].abs() * x[j].abs()).sum())
+        .collect();
+    let top = (0..n)
+        .map(|i| (0..n).map(|k| inv[(i, k)].abs() * ax[k]).sum::<f64>())
+        .fold(0.0f64, f64::max);
+    let size = x[..n].iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    if size > 0.0 { top / size } else { 1.0 }
 }
 
 /// Maps the scenario's initial condition to the state (through O(start)⁻¹ for the
@@ -48,14 +76,30 @@ pub fn initial_state(s: &Scenario, dec: &Decoupler) -> Result<Initial, AnalysisE
             for (k, &i) in idx.iter().enumerate() {
                 x0[i] = xs[k];
             }
-            Ok(Initial { x0, y0: b })
+            let cond = condition_number(&o, &xs, n);
+            let error = cond * f64::EPSILON;
+            let warning = (error > MAX_INITIAL_ERROR).then(|| {
+                format!(
+                    "initial.output is mapped to the state through O(time.start)⁻¹, whose \
+                     condition number is {cond:.1e} (time.start = {t0} s lies close to a \
+                     singular point, or the output barely sees part of the state there): \
+                     the initial state, and the exact response and the approximations \
+                     with it, may be off by up to {error:.0e} of their size; give \
+                     initial.state instead, or start the window farther from it"
+                )
+            });
+            Ok(Initial { x0, y0: b, warning })
         }
         InitialCondition::State(x) => {
             let mut y0 = [0.0; MAX_ORDER];
             for k in 0..n {
                 y0[k] = (0..n).map(|j| o[k][j] * x[idx[j]]).sum();
             }
-            Ok(Initial { x0: *x, y0 })
+            Ok(Initial {
+                x0: *x,
+                y0,
+                warning: None,
+            })
         }
     }
 }

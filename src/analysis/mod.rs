@@ -143,6 +143,7 @@ pub fn solve_timed(scenario: &Scenario) -> Result<(Solution, StageTimes), Analys
     let integrals = clocks::integrate(&dec, &samples, &ev, &sol.t);
     lap(2);
     let init = exact::initial_state(scenario, &dec)?;
+    sol.warnings.extend(init.warning.clone());
     let ex = exact::integrate_state(&scenario.model, &init.x0, &sol.t, grid.start);
     if let Some(e) = &ex.stopped {
         sol.warnings.push(format!(

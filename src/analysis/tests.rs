@@ -2401,3 +2401,67 @@ state = {{ u = -0.35, w = 0.74, theta = 0.00076, q = 0.0089 }}
         );
     }
 }
+
+/// initial.output next to a singular point is mapped through an ill-conditioned
+/// O(time.start)⁻¹: the user is told how far off that leaves the initial state. (A
+/// sweep's 3-DOF θ case, its window started 1e-6 s after t_s, had x0 1.2e-8 off,
+/// 50-digit arithmetic for the check, against the exact response's 1e-8, and said
+/// nothing.)
+#[test]
+fn an_ill_conditioned_initial_output_is_warned_of() {
+    const TEXT: &str = r#"
+name = "θ next to a singular point"
+dof = 3
+output = "theta"
+[time]
+start = 11.691956345236783
+end = 63.921
+samples = 401
+[velocity]
+law = "tanh"
+v0 = 8.327744698926335
+v1 = 113.67116813776663
+t_scale = 12.29242131794362
+[derivatives]
+X_u = { num = [-0.09573469255848349] }
+Z_w = { num = [-0.4204107494896282] }
+M_q = { num = [-0.33154118417233003, -0.0010129145996754998, -1.6224694941136947e-05] }
+M_u = { num = [-0.01560764286043162, 0.00014206455836702944] }
+Z_u = { num = [-0.08867354084750075, 0.00045389001660142475] }
+M_w = { num = [-0.0048861028036093455, -3.462433033589204e-05, -2.3030896116592033e-07] }
+X_w = { num = [0.02613674179914557, -0.00043147728352896635, -3.020380936815257e-06] }
+[initial]
+output = [1.0, 0.0, 0.0, 0.0]
+"#;
+    let warned = |sc: &Scenario| {
+        let sol = solve(sc).expect("solves");
+        sol.warnings
+            .iter()
+            .find(|w| w.starts_with("initial.output is mapped"))
+            .cloned()
+    };
+    let mut sc = Scenario::from_toml_str(TEXT, "near-singular.toml").expect("parses");
+    let w = warned(&sc).expect("a warning 1e-6 s after t_s");
+    let cond: f64 = w
+        .split("condition number is ")
+        .nth(1)
+        .and_then(|r| r.split(' ').next())
+        .and_then(|c| c.parse().ok())
+        .unwrap_or_else(|| panic!("no condition number in {w}"));
+    // the bound it states covers the 1.2e-8 measured
+    assert!(cond * f64::EPSILON >= 1.2e-8, "{w}");
+    // a second later the warning goes; the state form needs no solve
+    sc.time.start += 1.0;
+    assert_eq!(warned(&sc), None, "1 s after t_s");
+    sc.time.start -= 1.0;
+    sc.initial = InitialCondition::State([0.0, 0.0, 0.0, 1.0]);
+    assert_eq!(warned(&sc), None, "initial.state");
+    // and none of the shipped cases warns
+    for name in [
+        "table1-3dof-u-mw1",
+        "table1-3dof-theta-mw1",
+        "table1-2dof-u",
+    ] {
+        assert_eq!(warned(&shipped(name)), None, "{name}");
+    }
+}
