@@ -69,10 +69,22 @@ struct RawInitial {
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 struct RawState {
-    u: Spanned<f64>,
-    w: Spanned<f64>,
-    theta: Spanned<f64>,
-    q: Spanned<f64>,
+    // optional here so that one message can name every missing component (serde
+    // names only the first)
+    u: Option<Spanned<f64>>,
+    w: Option<Spanned<f64>>,
+    theta: Option<Spanned<f64>>,
+    q: Option<Spanned<f64>>,
+}
+
+/// "`a`", "`a` and `b`", "`a`, `b` and `c`".
+fn and_list(items: &[&str]) -> String {
+    let quoted: Vec<String> = items.iter().map(|i| format!("`{i}`")).collect();
+    match quoted.split_last() {
+        Some((last, [])) => last.clone(),
+        Some((last, rest)) => format!("{} and {last}", rest.join(", ")),
+        None => String::new(),
+    }
 }
 
 fn at(key: impl Into<String>, span: Range<usize>, message: impl Into<String>) -> Problem {
@@ -327,14 +339,31 @@ pub(super) fn parse(text: &str) -> Result<Scenario, Problem> {
             ));
         }
         (Some(y), None) => InitialCondition::Output(nums("initial.output", y)?),
-        (None, Some(s)) => {
-            let s = s.get_ref();
-            InitialCondition::State([
-                num("initial.state.u", &s.u)?,
-                num("initial.state.w", &s.w)?,
-                num("initial.state.theta", &s.theta)?,
-                num("initial.state.q", &s.q)?,
-            ])
+        (None, Some(state)) => {
+            let s = state.get_ref();
+            let parts = [("u", &s.u), ("w", &s.w), ("theta", &s.theta), ("q", &s.q)];
+            let missing: Vec<&str> = parts
+                .iter()
+                .filter(|(_, v)| v.is_none())
+                .map(|(k, _)| *k)
+                .collect();
+            if !missing.is_empty() {
+                return Err(at(
+                    "initial.state",
+                    state.span(),
+                    format!(
+                        "missing {}: the state needs all of u, w, theta and q",
+                        and_list(&missing)
+                    ),
+                ));
+            }
+            let mut x = [0.0; 4];
+            for (slot, (k, v)) in x.iter_mut().zip(parts) {
+                if let Some(v) = v {
+                    *slot = num(&format!("initial.state.{k}"), v)?;
+                }
+            }
+            InitialCondition::State(x)
         }
     };
 

@@ -164,6 +164,24 @@ fn wrong_types_are_named_in_the_file_format_s_words() {
     }
 }
 
+/// Every missing component of `initial.state` is named at once (serde named only
+/// the first: "missing field `w`").
+#[test]
+fn a_partial_initial_state_names_all_it_lacks() {
+    let from = "output = [0.0, 1.0, 0.0, 0.0]";
+    assert!(GOOD.contains(from));
+    let e = err(&GOOD.replace(from, "state = { u = 1.0, theta = 0.1 }"));
+    assert_eq!(e.key, "initial.state", "{e}");
+    assert!(e.message.contains("missing `w` and `q`"), "{e}");
+    let e = err(&GOOD.replace(from, "state = { q = 0.0 }"));
+    assert!(e.message.contains("missing `u`, `w` and `theta`"), "{e}");
+    // complete, it parses; a non-finite component is still named on its own
+    let full = GOOD.replace(from, "state = { u = 1.0, w = 0.0, theta = 0.1, q = 0.0 }");
+    assert!(Scenario::from_toml_str(&full, "case.toml").is_ok());
+    let e = err(&GOOD.replace(from, "state = { u = nan, w = 0.0, theta = 0.1, q = 0.0 }"));
+    assert_eq!(e.key, "initial.state.u", "{e}");
+}
+
 #[test]
 fn message_names_file_key_and_line() {
     let e = err(&GOOD.replace("dof = 3", "dof = 5"));
