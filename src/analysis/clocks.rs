@@ -857,16 +857,9 @@ impl Knot {
     /// rate is not finite): the predictions the root solver matches branches to.
     fn predict(a: &Knot, b: &Knot, u: f64, n: usize) -> Roots {
         let h = b.x - a.x;
-        let (u2, u3) = (u * u, u * u * u);
-        let (h00, h10, h01, h11) = (
-            2.0 * u3 - 3.0 * u2 + 1.0,
-            u3 - 2.0 * u2 + u,
-            -2.0 * u3 + 3.0 * u2,
-            u3 - u2,
-        );
         let mut p = a.k;
         for i in 0..n {
-            let cubic = a.k[i] * h00 + a.dk[i] * (h * h10) + b.k[i] * h01 + b.dk[i] * (h * h11);
+            let cubic = hermite((a.k[i], a.dk[i]), (b.k[i], b.dk[i]), h, u);
             p[i] = if finite(cubic) {
                 cubic
             } else {
@@ -875,6 +868,16 @@ impl Knot {
         }
         p
     }
+}
+
+/// The cubic Hermite interpolant at the fraction u of a piece `h` long, from the
+/// value and rate at each end.
+fn hermite((va, ra): (C64, C64), (vb, rb): (C64, C64), h: f64, u: f64) -> C64 {
+    let (u2, u3) = (u * u, u * u * u);
+    va * (2.0 * u3 - 3.0 * u2 + 1.0)
+        + ra * (h * (u3 - 2.0 * u2 + u))
+        + vb * (-2.0 * u3 + 3.0 * u2)
+        + rb * (h * (u3 - u2))
 }
 
 /// (∫ k_i, ∫ d ln A_i/dt, ∫ d ln γ_i/dt) per branch over one piece.
@@ -984,14 +987,8 @@ impl Piece<'_, '_> {
                     k.k[i] + (k.x - ts) * k.dk[i],
                 )
             };
-            let ((wa, da), (wb, db)) = (w(a), w(b));
             let h = b.x - a.x;
-            let (u2, u3) = (u * u, u * u * u);
-            let wu = wa * (2.0 * u3 - 3.0 * u2 + 1.0)
-                + da * (h * (u3 - 2.0 * u2 + u))
-                + wb * (-2.0 * u3 + 3.0 * u2)
-                + db * (h * (u3 - u2));
-            let k = wu / (a.x + u * h - ts);
+            let k = hermite(w(a), w(b), h, u) / (a.x + u * h - ts);
             if finite(k) {
                 p[i] = k;
             }

@@ -2338,13 +2338,11 @@ output = [-0.2, 0.035, 0.006, -0.0003]
 /// Found by a sweep of unseen scenarios: a 3-DOF θ case on a 0.83 s tanh schedule,
 /// t_s = 1.99 s in the first step of a 7- to 31-sample grid; the fixed rule on that
 /// step (cut at t_s) left every clock after it 1e-2 off a 601-sample grid's, whatever
-/// the step. Tolerance 1e-7 of 1 + |τ|: the grids' own clocks agree to ~2e-8 here
+/// the step. Tolerance 1e-7 of max(1, |τ|): the grids' own clocks agree to ~2e-8 here
 /// (601 against 2401 samples), on a schedule this fast.
 #[test]
 fn clocks_across_a_singular_point_in_a_long_step_do_not_depend_on_the_grid() {
-    let text = |samples: usize| {
-        format!(
-            r#"
+    const TEXT: &str = r#"
 name = "quick tanh, 3-DOF θ"
 dof = 3
 output = "theta"
@@ -2352,52 +2350,36 @@ g = 9.81
 [time]
 start = 0.0
 end = 65.1362
-samples = {samples}
+samples = SAMPLES
 [velocity]
 law = "tanh"
 v0 = 181.23939391266043
 v1 = 13.216789607449119
 t_scale = 0.8266268796738405
 [derivatives]
-X_u = {{ num = [0.14585589290946419, 0.00047697896390819445, 4.504152764360447e-06] }}
-Z_w = {{ num = [0.1649846586103662] }}
-M_q = {{ num = [-0.4065699411558541, 0.0006263112323456336, 7.423674632680683e-06] }}
-M_u = {{ num = [0.011827077069128791, 6.680664183367681e-05] }}
-Z_u = {{ num = [0.07962565414634032, 0.0007729150561686059, -4.250636270063401e-06] }}
-M_w = {{ num = [0.008987269898127344] }}
-M_wdot = {{ num = [-0.0025442806988581995, -6.880245196375431e-06] }}
-X_w = {{ num = [0.011725449914427994] }}
+X_u = { num = [0.14585589290946419, 0.00047697896390819445, 4.504152764360447e-06] }
+Z_w = { num = [0.1649846586103662] }
+M_q = { num = [-0.4065699411558541, 0.0006263112323456336, 7.423674632680683e-06] }
+M_u = { num = [0.011827077069128791, 6.680664183367681e-05] }
+Z_u = { num = [0.07962565414634032, 0.0007729150561686059, -4.250636270063401e-06] }
+M_w = { num = [0.008987269898127344] }
+M_wdot = { num = [-0.0025442806988581995, -6.880245196375431e-06] }
+X_w = { num = [0.011725449914427994] }
 [initial]
-state = {{ u = -0.35, w = 0.74, theta = 0.00076, q = 0.0089 }}
-"#
-        )
-    };
-    let solved = |samples: usize| {
-        let sc = Scenario::from_toml_str(&text(samples), "quick-tanh.toml").expect("parses");
-        solve(&sc).expect("solves")
-    };
-    let fine = solved(601);
+state = { u = -0.35, w = 0.74, theta = 0.00076, q = 0.0089 }
+"#;
+    let fine = solve_text(TEXT, 601);
     let ts = fine.singular_points[0].t;
     assert!((1.9..2.1).contains(&ts), "t_s = {ts}");
     for samples in [7, 13, 31] {
-        let coarse = solved(samples);
+        let coarse = solve_text(TEXT, samples);
         assert!(coarse.t[1] > ts, "t_s is in the first step");
-        let stride = 600 / (samples - 1);
-        let mut worst = (0.0f64, 0.0);
-        for (j, row) in coarse.clocks.iter().enumerate().skip(1) {
-            for (a, b) in row.iter().zip(fine.clocks[j * stride].iter()) {
-                let (a, b) = (a.expect("a clock"), b.expect("a clock"));
-                let off = (a - b).norm() / (1.0 + b.norm());
-                if off > worst.0 {
-                    worst = (off, coarse.t[j]);
-                }
-            }
-        }
+        let every = coarse.clocks.iter().all(|r| r.iter().all(Option::is_some));
+        assert!(every, "{samples} samples: a clock is missing");
+        let (e, t) = clock_disagreement(&coarse, &fine);
         assert!(
-            worst.0 <= 1e-7,
-            "{samples} samples: clocks {:.1e} off the 601-sample grid's at t = {} s",
-            worst.0,
-            worst.1
+            e <= 1e-7,
+            "{samples} samples: clocks {e:.1e} off the 601-sample grid's at t = {t} s"
         );
     }
 }

@@ -18,7 +18,7 @@ use crate::render::data::{
 };
 use crate::render::heatmap::HeatmapDrawData;
 use crate::render::layout::{
-    PlotLayout, SharedX, Stacking, format_tick, layout_plot_aligned, metrics, nice_ticks,
+    PlotLayout, SharedX, Stacking, format_tick, layout_plot_stacked, metrics, nice_ticks,
 };
 use crate::render::lines::{LineDrawData, LineStyle, LineVertex};
 use crate::render::markers::{MarkerDrawData, MarkerInstance, shape_id};
@@ -101,15 +101,19 @@ pub fn paint_figure(
                 let before = previous.take();
                 let layout =
                     |views: &[PanelView]| plot_layout(area, figure, index, views, before.as_ref());
-                if over && let Some(lay) = layout(&view.panels) {
-                    let moved =
-                        interact_2d(&response, pointer, scroll, &lay, &mut view.panels[index]);
-                    if moved && plot.align_with_previous {
-                        share_time_axis(&mut view.panels, index, before.as_ref());
-                        ui.ctx().request_repaint();
+                let mut lay = layout(&view.panels);
+                if over && let Some(l) = &lay {
+                    let moved = interact_2d(&response, pointer, scroll, l, &mut view.panels[index]);
+                    if moved {
+                        if plot.align_with_previous {
+                            share_time_axis(&mut view.panels, index, before.as_ref());
+                            ui.ctx().request_repaint();
+                        }
+                        // laid out again with the view it moved to
+                        lay = layout(&view.panels);
                     }
                 }
-                if let Some(lay) = layout(&view.panels) {
+                if let Some(lay) = lay {
                     paint_plot(&painter, plot, &lay, ppp);
                     previous = Some(lay);
                 }
@@ -266,7 +270,7 @@ fn plot_layout(
         shared_x,
         strip_bottom,
     };
-    Some(layout_plot_aligned(plot, to_arr(prect), range, stacking))
+    Some(layout_plot_stacked(plot, to_arr(prect), range, stacking))
 }
 
 fn to_arr(r: Rect) -> [f32; 4] {
@@ -324,7 +328,6 @@ fn share_time_axis(panels: &mut [PanelView], index: usize, above: Option<&PlotLa
         .map(|(x, _)| (x, above.transform.y_range));
 }
 
-/// Text rotated 90° counter-clockwise, centred at `center`.
 /// [`vertical_text`] at most `room` long: smaller, then cut at a word
 /// ([`fit_title`]); the y titles and colour-bar labels of the explorer's short
 /// panels ran off them.
@@ -334,8 +337,19 @@ fn vertical_fitted(painter: &egui::Painter, center: Pos2, text: &str, size: f32,
     vertical_text(painter, center, &shown, FontId::proportional(font), TEXT);
 }
 
+/// Text rotated 90° counter-clockwise, centred at `center`.
 fn vertical_text(painter: &egui::Painter, center: Pos2, text: &str, font: FontId, color: Color32) {
     let galley = painter.layout_no_wrap(text.to_string(), font, color);
+    paint_upright(painter, center, galley, color);
+}
+
+/// A laid-out text rotated 90° counter-clockwise, centred at `center`.
+fn paint_upright(
+    painter: &egui::Painter,
+    center: Pos2,
+    galley: std::sync::Arc<egui::Galley>,
+    color: Color32,
+) {
     let pos = center - galley.size() * 0.5;
     painter.add(
         egui::epaint::TextShape::new(pos, galley, color)
@@ -1245,14 +1259,7 @@ fn paint_surface(painter: &egui::Painter, s: &Surface3D, panel: Rect, cam: &Orbi
     }
     for t in axes.texts {
         if t.upright {
-            let text = t.galley.text().to_string();
-            vertical_text(
-                painter,
-                t.center,
-                &text,
-                FontId::proportional(metrics::LABEL_FONT),
-                TEXT,
-            );
+            paint_upright(painter, t.center, t.galley, TEXT);
         } else {
             painter.galley(t.center - 0.5 * t.galley.size(), t.galley, TEXT);
         }

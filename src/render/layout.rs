@@ -234,7 +234,7 @@ pub fn layout_plot(
     panel: [f32; 4],
     view: Option<((f64, f64), (f64, f64))>,
 ) -> PlotLayout {
-    layout_plot_aligned(plot, panel, view, Stacking::default())
+    layout_plot_stacked(plot, panel, view, Stacking::default())
 }
 
 /// The time axis a strip shares with the plot above it: the plot area's x extent
@@ -275,14 +275,14 @@ pub struct Stacking {
 /// [`layout_plot`] stacked with its neighbours ([`Stacking`]): a strip under a plot
 /// takes that plot's x extent and x range; a plot above a strip may put its legend
 /// beside both.
-pub fn layout_plot_aligned(
+pub fn layout_plot_stacked(
     plot: &Plot2D,
     panel: [f32; 4],
     view: Option<((f64, f64), (f64, f64))>,
     stacking: Stacking,
 ) -> PlotLayout {
-    let shared = stacking.shared_x;
     use metrics::*;
+    let shared = stacking.shared_x;
     let (auto_x, auto_y) = data_ranges(plot);
     let (mut xr, mut yr) = view.unwrap_or((
         plot.x_axis.range.unwrap_or(auto_x),
