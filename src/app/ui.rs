@@ -1035,7 +1035,7 @@ impl Explorer {
                 }
             });
             ui.separator();
-            ui.label("Views: drag to pan, scroll or pinch to zoom, double-click to reset (the error strip pans and zooms in time with the response above it); drag the 3-D locus to orbit. Hover a branch or trace for its values.");
+            ui.label("Views: drag to pan, scroll or pinch to zoom, double-click to reset (the error strip pans and zooms in time with the response above it); drag the 3-D locus to orbit. Hover a branch or trace for its values; a legend that lies over the data in a small panel fades while the pointer is on it.");
             ui.label("Edits recompute on a background thread; a bad value shows a message and the last good result stays.");
         });
         self.help_open = open;

@@ -114,7 +114,13 @@ pub fn paint_figure(
                     }
                 }
                 if let Some(lay) = lay {
-                    paint_plot(&painter, plot, &lay, ppp);
+                    // a legend over the data fades while the pointer is on it
+                    let on_legend = over
+                        && pointer.zip(lay.legend_rect).is_some_and(|(p, r)| {
+                            p.x >= r[0] && p.x <= r[2] && p.y >= r[1] && p.y <= r[3]
+                        });
+                    let fade = on_legend && lay.legend_over_plot();
+                    paint_plot(&painter, plot, &lay, ppp, fade);
                     previous = Some(lay);
                 }
             }
@@ -357,7 +363,15 @@ fn paint_upright(
     );
 }
 
-fn paint_plot(painter: &egui::Painter, plot: &Plot2D, lay: &PlotLayout, ppp: f32) {
+/// `fade_legend`: the legend is drawn faint (the pointer is on a legend box that
+/// lies over the data, so that the data under it can be read).
+fn paint_plot(
+    painter: &egui::Painter,
+    plot: &Plot2D,
+    lay: &PlotLayout,
+    ppp: f32,
+    fade_legend: bool,
+) {
     let t = lay.transform;
     let pr = Rect::from_min_max(
         Pos2::new(t.rect[0], t.rect[1]),
@@ -540,8 +554,14 @@ fn paint_plot(painter: &egui::Painter, plot: &Plot2D, lay: &PlotLayout, ppp: f32
     // Legend.
     if let Some(lr) = lay.legend_rect {
         let lr = Rect::from_min_max(Pos2::new(lr[0], lr[1]), Pos2::new(lr[2], lr[3]));
-        // Translucent, so a legend inside a narrow plot still shows the data.
-        painter.rect_filled(lr, 3.0, Color32::from_rgba_unmultiplied(250, 250, 250, 215));
+        // Translucent, so a legend inside a narrow plot still shows the data; faint
+        // while the pointer is on it there.
+        let alpha = if fade_legend { LEGEND_FADE } else { 1.0 };
+        painter.rect_filled(
+            lr,
+            3.0,
+            Color32::from_rgba_unmultiplied(250, 250, 250, 215).gamma_multiply(alpha),
+        );
         painter.rect_stroke(
             lr,
             3.0,
@@ -553,7 +573,7 @@ fn paint_plot(painter: &egui::Painter, plot: &Plot2D, lay: &PlotLayout, ppp: f32
             let y = pos[1];
             let x0 = pos[0];
             let x1 = x0 + metrics::LEGEND_SWATCH - 6.0;
-            let col = c32(e.color);
+            let col = c32(e.color).gamma_multiply(alpha);
             match &e.kind {
                 LegendKind::Line => {
                     let stroke = Stroke::new(2.0, col);
@@ -590,7 +610,7 @@ fn paint_plot(painter: &egui::Painter, plot: &Plot2D, lay: &PlotLayout, ppp: f32
                 Align2::LEFT_CENTER,
                 &e.label,
                 font.clone(),
-                TEXT,
+                TEXT.gamma_multiply(alpha),
             );
         }
     }
@@ -607,6 +627,9 @@ fn paint_plot(painter: &egui::Painter, plot: &Plot2D, lay: &PlotLayout, ppp: f32
         );
     }
 }
+
+/// How much of a legend over the data shows while the pointer is on it.
+const LEGEND_FADE: f32 = 0.15;
 
 fn legend_marker(painter: &egui::Painter, c: Pos2, shape: MarkerShape, filled: bool, col: Color32) {
     let s = Stroke::new(1.8, col);

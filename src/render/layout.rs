@@ -164,6 +164,16 @@ pub struct PlotLayout {
     pub panel: [f32; 4],
 }
 
+impl PlotLayout {
+    /// The legend box lies over the plot area (a corner box, the small panels' last
+    /// resort: it may hide data there), not beside or above it.
+    pub fn legend_over_plot(&self) -> bool {
+        let p = self.transform.rect;
+        self.legend_rect
+            .is_some_and(|l| l[0] < p[2] && l[2] > p[0] && l[1] < p[3] && l[3] > p[1])
+    }
+}
+
 /// Fallback data range: finite extents of everything drawn, padded by 4 %.
 pub fn data_ranges(plot: &Plot2D) -> ((f64, f64), (f64, f64)) {
     let mut bx = Bounds::default();

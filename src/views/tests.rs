@@ -164,6 +164,80 @@ fn views_without_a_composite_say_they_are_empty() {
     assert!(!note(&impulse_plot(&full, &opts)));
 }
 
+/// The data points of panel `k` of `fig` (lines and markers) under its legend box.
+fn legend_covered(
+    fig: &crate::render::Figure,
+    k: usize,
+    lay: &crate::render::layout::PlotLayout,
+) -> usize {
+    let PanelContent::Plot2D(p) = &fig.panels[k].content else {
+        panic!("panel {k} is not a 2D plot")
+    };
+    let Some([x0, y0, x1, y1]) = lay.legend_rect.map(|r| r.map(f64::from)) else {
+        return 0;
+    };
+    let [px0, py0, px1, py1] = lay.transform.rect.map(f64::from);
+    let points = p.lines.iter().flat_map(|l| l.points.iter().copied());
+    points
+        .chain(p.markers.iter().map(|m| m.pos))
+        .filter(|q| q[0].is_finite() && q[1].is_finite())
+        .map(|q| lay.transform.to_screen(q))
+        .filter(|s| s[0] >= px0 && s[0] <= px1 && s[1] >= py0 && s[1] <= py1)
+        .filter(|s| s[0] >= x0 && s[0] <= x1 && s[1] >= y0 && s[1] <= y1)
+        .count()
+}
+
+/// Below the sizes the explorer's default layout gives (its four views at 1100 × 700
+/// points: cells of about 310 × 235), a legend may have to go over the data; the
+/// explorer then fades it while the pointer is on it ([`PlotLayout::legend_over_plot`]
+/// says when). Every legend that covers data must be one that fades, and one beside
+/// the plot must not.
+///
+/// [`PlotLayout::legend_over_plot`]: crate::render::layout::PlotLayout::legend_over_plot
+#[test]
+fn a_legend_that_covers_data_is_one_that_fades_under_the_pointer() {
+    use crate::render::figure::panel_layout;
+    use crate::render::{Figure, FigureView};
+    let mut covering = 0;
+    for name in ["table1-3dof-u-mw1", "table1-2dof-u"] {
+        let s = sol(name);
+        let opts = ViewOptions::default();
+        let response = Figure {
+            panels: response_panels(&s, &opts, [0.0, 0.0, 1.0, 1.0], false),
+            title: None,
+        };
+        let locus = Figure {
+            title: None,
+            ..figure(&s, View::Locus, &opts)
+        };
+        for (w, h) in [
+            (240.0, 180.0),
+            (310.0, 235.0),
+            (450.0, 300.0),
+            (1000.0, 600.0),
+        ] {
+            let rect = egui::Rect::from_min_size(egui::Pos2::ZERO, egui::vec2(w, h));
+            let view = FigureView::default();
+            for fig in [&response, &locus] {
+                let lay = panel_layout(rect, fig, 0, &view).expect("a 2D plot");
+                let lr = lay.legend_rect.expect("a legend");
+                let p = lay.transform.rect;
+                let beside = lr[0] >= p[2] || lr[3] <= p[1];
+                assert_eq!(lay.legend_over_plot(), !beside, "{name} at {w}×{h}");
+                if legend_covered(fig, 0, &lay) > 0 {
+                    covering += 1;
+                    assert!(
+                        lay.legend_over_plot(),
+                        "{name} at {w}×{h}: legend {lr:?} covers data but would not fade"
+                    );
+                }
+            }
+        }
+    }
+    // (the small cells do make legends cover data: the check above ran)
+    assert!(covering > 0);
+}
+
 /// The explorer's panels are a quarter of its window (about 450 × 300 points at the
 /// default 1400 × 900): there the response's legend went over its data, the locus's
 /// over the roots near the origin, and the error strip's time axis must still line
@@ -171,26 +245,9 @@ fn views_without_a_composite_say_they_are_empty() {
 #[test]
 fn small_panels_keep_their_legends_off_the_data_and_the_strips_aligned() {
     use crate::render::figure::panel_layout;
-    use crate::render::layout::{PlotLayout, metrics};
+    use crate::render::layout::metrics;
     use crate::render::{Figure, FigureView};
-    // the data points of panel `k` (lines and markers) under its legend box
-    let covered = |fig: &Figure, k: usize, lay: &PlotLayout| {
-        let PanelContent::Plot2D(p) = &fig.panels[k].content else {
-            panic!("panel {k} is not a 2D plot")
-        };
-        let Some([x0, y0, x1, y1]) = lay.legend_rect.map(|r| r.map(f64::from)) else {
-            return 0;
-        };
-        let [px0, py0, px1, py1] = lay.transform.rect.map(f64::from);
-        let points = p.lines.iter().flat_map(|l| l.points.iter().copied());
-        points
-            .chain(p.markers.iter().map(|m| m.pos))
-            .filter(|q| q[0].is_finite() && q[1].is_finite())
-            .map(|q| lay.transform.to_screen(q))
-            .filter(|s| s[0] >= px0 && s[0] <= px1 && s[1] >= py0 && s[1] <= py1)
-            .filter(|s| s[0] >= x0 && s[0] <= x1 && s[1] >= y0 && s[1] <= y1)
-            .count()
-    };
+    let covered = legend_covered;
     for name in [
         "table1-3dof-u-mw1",
         "table1-3dof-theta-mw1",
