@@ -187,6 +187,23 @@ fn legend_covered(
         .count()
 }
 
+/// The response (with its error strip) and the locus of a shipped case as the
+/// explorer lays them out in a cell of its own, without figure titles.
+fn explorer_cells(name: &str) -> (crate::render::Figure, crate::render::Figure) {
+    use crate::render::Figure;
+    let s = sol(name);
+    let opts = ViewOptions::default();
+    let response = Figure {
+        panels: response_panels(&s, &opts, [0.0, 0.0, 1.0, 1.0], false),
+        title: None,
+    };
+    let locus = Figure {
+        title: None,
+        ..figure(&s, View::Locus, &opts)
+    };
+    (response, locus)
+}
+
 /// Below the sizes the explorer's default layout gives (its four views at 1100 × 700
 /// points: cells of about 310 × 235), a legend may have to go over the data; the
 /// explorer then fades it while the pointer is on it ([`PlotLayout::legend_over_plot`]
@@ -196,20 +213,11 @@ fn legend_covered(
 /// [`PlotLayout::legend_over_plot`]: crate::render::layout::PlotLayout::legend_over_plot
 #[test]
 fn a_legend_that_covers_data_is_one_that_fades_under_the_pointer() {
+    use crate::render::FigureView;
     use crate::render::figure::panel_layout;
-    use crate::render::{Figure, FigureView};
     let mut covering = 0;
     for name in ["table1-3dof-u-mw1", "table1-2dof-u"] {
-        let s = sol(name);
-        let opts = ViewOptions::default();
-        let response = Figure {
-            panels: response_panels(&s, &opts, [0.0, 0.0, 1.0, 1.0], false),
-            title: None,
-        };
-        let locus = Figure {
-            title: None,
-            ..figure(&s, View::Locus, &opts)
-        };
+        let (response, locus) = explorer_cells(name);
         for (w, h) in [
             (240.0, 180.0),
             (310.0, 235.0),
@@ -244,25 +252,16 @@ fn a_legend_that_covers_data_is_one_that_fades_under_the_pointer() {
 /// up with the response's.
 #[test]
 fn small_panels_keep_their_legends_off_the_data_and_the_strips_aligned() {
+    use crate::render::FigureView;
     use crate::render::figure::panel_layout;
     use crate::render::layout::metrics;
-    use crate::render::{Figure, FigureView};
     let covered = legend_covered;
     for name in [
         "table1-3dof-u-mw1",
         "table1-3dof-theta-mw1",
         "table1-2dof-u",
     ] {
-        let s = sol(name);
-        let opts = ViewOptions::default();
-        let response = Figure {
-            panels: response_panels(&s, &opts, [0.0, 0.0, 1.0, 1.0], false),
-            title: None,
-        };
-        let locus = Figure {
-            title: None,
-            ..figure(&s, View::Locus, &opts)
-        };
+        let (response, locus) = explorer_cells(name);
         // (450 × 200: a cell of the explorer with all seven views on)
         for (w, h) in [
             (450.0, 200.0),
