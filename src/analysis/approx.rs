@@ -126,6 +126,13 @@ pub fn fill(
         }
     }
 
+    // mate[i]: the weight-0 partner of a weight-2 branch i
+    let mut mate = [usize::MAX; MAX_ORDER];
+    for (j, &i) in partner.iter().enumerate() {
+        if i != usize::MAX {
+            mate[i] = j;
+        }
+    }
     let mut clocks = Vec::with_capacity(len);
     let mut amplitudes = Vec::with_capacity(len);
     for j in 0..len {
@@ -248,6 +255,17 @@ pub fn fill(
         let lf_row = &ig.ln_fk[j];
         let amp_row = &sol.amplitudes[j];
         let fk_row = s.partials[j].as_ref();
+        // branch k's term of each sum, from its e^τ (shared by the three): fast c e^τ,
+        // composite c A e^τ, γ = 1 c e^τ e^{−½ Ln F_k}; `None` where a value is missing
+        let term = |k: usize, e_tau: C64, sum: usize| -> Option<C64> {
+            match sum {
+                0 => Some(cf[k] * e_tau),
+                1 => amp_row[k].map(|a| cc[k] * a * e_tau),
+                _ => lf_row[k]
+                    .zip(fk_row)
+                    .map(|(lf, p)| cc[k] * e_tau * inv_sqrt_fk(p[k].fk, lf)),
+            }
+        };
         for i in 0..n {
             let w = weight[i];
             if w == 0.0 {
@@ -255,20 +273,41 @@ pub fn fill(
             }
             let Some(tau) = tau_row[i] else {
                 for l in lack.iter_mut() {
-                    l.get_or_insert((i, "clock τ"));
+                    l.get_or_insert((i, MISSING[0]));
                 }
                 continue;
             };
-            // e^τ once, for all three: composite = c A e^τ, γ = 1: c e^τ e^{−½ Ln F_k}
             let e_tau = exp_c(tau);
-            y[0] += w * (cf[i] * e_tau).re;
-            match amp_row[i] {
-                Some(a) => y[1] += w * (cc[i] * a * e_tau).re,
-                None => _ = lack[1].get_or_insert((i, "amplitude")),
-            }
-            match (lf_row[i], fk_row) {
-                (Some(lf), Some(p)) => y[2] += w * (cc[i] * e_tau * inv_sqrt_fk(p[i].fk, lf)).re,
-                _ => _ = lack[2].get_or_insert((i, "Ln ∂F/∂k")),
+            // A pair's partner counts as the conjugate term only in a sum whose inputs
+            // for it are the exact conjugates of this branch's; else it is summed on
+            // its own. Past a singular point both Ln F_k have turned the same way
+            // (along t + i0, export.md), so the pair's γ = 1 terms are no longer
+            // conjugate: 2 Re of one had given a real sum where the convention's is
+            // imaginary (an unseen 3-DOF u back-transition: RMS error 1.84 where the
+            // reference's is 1.0).
+            let m = mate[i];
+            let conj = |row: &[Option<C64>]| row[m] == row[i].map(|z| z.conj());
+            let paired = w == 2.0 && conj(&tau_row[..]);
+            let paired_in = [paired, paired && conj(amp_row), paired && conj(&lf_row[..])];
+            let mut e_tau_m = None;
+            for sum in 0..3 {
+                let Some(z) = term(i, e_tau, sum) else {
+                    lack[sum].get_or_insert((i, MISSING[sum]));
+                    continue;
+                };
+                if w == 1.0 || paired_in[sum] {
+                    y[sum] += w * z.re;
+                    continue;
+                }
+                let Some(tm) = tau_row[m] else {
+                    lack[sum].get_or_insert((m, MISSING[0]));
+                    continue;
+                };
+                let em = *e_tau_m.get_or_insert_with(|| exp_c(tm));
+                match term(m, em, sum) {
+                    Some(zm) => y[sum] += z.re + zm.re,
+                    None => _ = lack[sum].get_or_insert((m, MISSING[sum])),
+                }
             }
         }
         let mut v: [Option<f64>; 3] =
@@ -312,6 +351,9 @@ pub fn fill(
     sol.responses.composite = comp;
     sol.responses.composite_gamma1 = g1;
 }
+
+/// What a sum lacks where a branch's term is missing: fast, composite, γ = 1.
+const MISSING: [&str; 3] = ["clock τ", "amplitude", "Ln ∂F/∂k"];
 
 /// Below this relative gap between two roots at time.start the Vandermonde system of
 /// the c_i is ill-conditioned (its condition grows like 1/gap): on Table 1's 3-DOF u

@@ -374,6 +374,61 @@ fn singular_point_of_the_three_dof_u_equation() {
     assert!(sol.responses.composite[after].is_some());
 }
 
+/// export.md: for `composite_gamma1`, (∂F/∂k)^{−1/2} of every branch is continued
+/// along t + i0 through a singular point. Each finite branch's ∂F/∂k holds the
+/// factor k_i − k_p of the pole branch k_p ≈ r/(t − t_s), so its argument turns by π
+/// there and its (∂F/∂k)^{−1/2} by a quarter turn, the same way for both roots of a
+/// complex pair; the pole branch's term turns by a quarter turn too. A sum that was
+/// real before t_s (no transition point before it: the terms of a pair conjugate)
+/// is therefore imaginary after it: its real part, the reported value, is zero up to
+/// the next transition point, where the pair's (∂F/∂k)^{−1/2} turn again. (The
+/// shipped reference of the 3-DOF u case has it at ≤ 1e-30 there.) The paper's two
+/// 3-DOF u cases with M_w row (i) are such: t_s = 11.43 s before t_c = 16.36 s, and
+/// t_s = 22.86 s before t_c = 30.37 s with V = 150 t/(20 + t). The code before this
+/// test summed a pair as 2 Re of one term, also where the turn had made the terms
+/// no longer conjugate: values of the size of the response there (up to 14 on the
+/// first case), and on an unseen back-transition from 150 to 10 ft/s an RMS error
+/// 1.84 times the response's where the convention's is 1.0.
+#[test]
+fn past_a_singular_point_the_gamma1_sum_is_imaginary_until_the_next_transition() {
+    let cases = [
+        shipped("table1-3dof-u-mw1"),
+        shipped("table1-3dof-u-mw1-caption20"),
+    ];
+    for s in &cases {
+        let sol = solve(s).expect("solves");
+        let [sp] = &sol.singular_points[..] else {
+            panic!("{}: one singular point expected", s.name)
+        };
+        let next_tc = sol
+            .transition_points
+            .iter()
+            .map(|tr| tr.t)
+            .find(|&tc| tc > sp.t)
+            .unwrap_or(f64::INFINITY);
+        let peak = exact_peak(&sol);
+        let g1 = &sol.responses.composite_gamma1;
+        let (mut zero, mut before) = (0, 0.0f64);
+        for (j, &t) in sol.t.iter().enumerate() {
+            let Some(y) = g1[j] else { continue };
+            if t < sp.t - 0.5 {
+                before = before.max(y.abs());
+            } else if t > sp.t + 0.1 && t < next_tc - 0.1 {
+                // rounding of the pair's two terms cancelling: ~1e-16 of the terms
+                assert!(
+                    y.abs() <= 1e-12 * peak,
+                    "{} t = {t}: γ = 1 sum {y:e} (peak of the response {peak})",
+                    s.name
+                );
+                zero += 1;
+            }
+        }
+        assert!(zero > 100, "{}: {zero} samples checked", s.name);
+        // (before t_s the sum is real and of the response's size)
+        assert!(before > 0.05 * peak, "{}: {before} before t_s", s.name);
+    }
+}
+
 #[test]
 fn branches_are_continuous_on_the_paper_cases() {
     // No swaps: each step of a branch is at most a few times its neighbouring steps,
