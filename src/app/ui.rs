@@ -1036,6 +1036,7 @@ impl Explorer {
             });
             ui.separator();
             ui.label("Views: drag to pan, scroll or pinch to zoom, double-click to reset (the error strip pans and zooms in time with the response above it); drag the 3-D locus to orbit. Hover a branch or trace for its values; a legend that lies over the data in a small panel fades while the pointer is on it.");
+            ui.label("Past a singular point the γ = 1 sum is continued along t + i0 (export.md's convention), which turns all its terms the same way: its real part, the value drawn, is then ≈ 0 (the legend says \"≈ 0 past t_s\").");
             ui.label("Edits recompute on a background thread; a bad value shows a message and the last good result stays.");
         });
         self.help_open = open;

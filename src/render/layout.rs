@@ -583,7 +583,14 @@ fn corner_columns(t: &PlotTransform, entries: &[LegendEntry]) -> (Vec<[f32; 2]>,
 
 /// The width of one legend entry: swatch, label and gap.
 fn entry_width(e: &LegendEntry) -> f32 {
-    metrics::LEGEND_SWATCH + text_width(&e.label, metrics::LEGEND_FONT) + 14.0
+    legend_entry_width(&e.label)
+}
+
+/// The width of a legend entry with this label (swatch, label and gap): what a
+/// view needs to give stacked strips one legend width that holds every entry
+/// ([`Plot2D::legend_width`]).
+pub fn legend_entry_width(label: &str) -> f32 {
+    metrics::LEGEND_SWATCH + text_width(label, metrics::LEGEND_FONT) + 14.0
 }
 
 /// The width of a legend column holding `entries`.

@@ -4,6 +4,7 @@
 use super::locus::output_name;
 use super::{Style, ViewOptions};
 use crate::analysis::{Solution, relative_rms_error};
+use crate::render::layout::legend_entry_width;
 use crate::render::{
     Axis, Color, LineSeries, Panel, PanelContent, Plot2D, RefLine, RefLineKind, VBand,
 };
@@ -71,6 +72,41 @@ fn max_abs(v: &[Option<f64>]) -> f64 {
     )
 }
 
+/// Below this fraction of the exact response's peak the γ = 1 sum counts as zero.
+const GAMMA1_ZERO: f64 = 1e-3;
+
+/// The γ = 1 sum is ≈ 0 (below [`GAMMA1_ZERO`] of the exact response's peak) on at
+/// least nine in ten of its samples from the first singular point to the next one
+/// (or the window's end): export.md continues every branch's (∂F/∂k)^{−1/2} along
+/// t + i0 there, which turns all of them by a quarter turn the same way, so a sum
+/// that was real before t_s has a real part of zero after it, up to the next
+/// transition point (and small past it on the paper's cases). The legend says so,
+/// so that the flat line reads as the convention, not as a failure of the program.
+pub fn gamma1_vanishes_past_singular(sol: &Solution) -> bool {
+    let Some(ts) = sol.singular_points.first().map(|p| p.t) else {
+        return false;
+    };
+    let next = sol
+        .singular_points
+        .iter()
+        .map(|p| p.t)
+        .filter(|&x| x > ts)
+        .fold(f64::INFINITY, f64::min);
+    let peak = max_abs(&sol.responses.exact);
+    let values: Vec<f64> = sol
+        .t
+        .iter()
+        .zip(&sol.responses.composite_gamma1)
+        .filter(|(t, _)| **t > ts && **t < next)
+        .filter_map(|(_, y)| *y)
+        .collect();
+    let zero = values
+        .iter()
+        .filter(|y| y.abs() <= GAMMA1_ZERO * peak)
+        .count();
+    values.len() >= 10 && 10 * zero >= 9 * values.len()
+}
+
 /// The response strips inside `area` (normalized figure rect). `full` adds the
 /// state and V(t) strips beneath.
 pub fn response_panels(
@@ -108,11 +144,24 @@ pub fn response_panels(
             .width(1.8)
             .label(err_label("fast clock only", &r.fast)),
     );
+    let mut gamma1_label = err_label("composite, γ = 1", &r.composite_gamma1);
+    if gamma1_vanishes_past_singular(sol) {
+        // inside the parentheses, so that a small panel's compact label drops it, and
+        // no longer than the bridge window's entry, so that the stacked strips keep
+        // their legends beside them at 800 points
+        gamma1_label = match relative_rms_error(&r.composite_gamma1, &r.exact) {
+            Some(e) => format!(
+                "composite, γ = 1 (RMS {}, ≈ 0 past t_s)",
+                super::locus::fmt(e)
+            ),
+            None => "composite, γ = 1 (≈ 0 past t_s)".into(),
+        };
+    }
     out.lines.push(
         LineSeries::new(series(t, r.composite_gamma1.iter().copied()), Style::GAMMA1)
             .dash(&Style::GAMMA1_DASH)
             .width(1.6)
-            .label(err_label("composite, γ = 1", &r.composite_gamma1)),
+            .label(gamma1_label),
     );
     out.lines.push(
         LineSeries::new(series(t, r.exact.iter().copied()), Style::EXACT)
@@ -252,9 +301,17 @@ pub fn response_panels(
         .label("V"),
     );
     let fr = [0.0, 0.33, 0.52, 0.70, 0.85, 1.0];
-    for (k, mut p) in [out, err, uw, th, v].into_iter().enumerate() {
-        // one legend column width for the stacked strips: their time axes align
-        p.legend_width = Some(300.0);
+    let strips = [out, err, uw, th, v];
+    // one legend column width for the stacked strips, so that their time axes
+    // align: 300 points, or the widest entry of any of them if wider (the γ = 1
+    // entry's note "≈ 0 past t_s")
+    let legend_width = strips
+        .iter()
+        .flat_map(|p| p.legend_entries())
+        .map(|e| legend_entry_width(&e.label))
+        .fold(300.0f32, f32::max);
+    for (k, mut p) in strips.into_iter().enumerate() {
+        p.legend_width = Some(legend_width);
         panels.push(Panel {
             rect: [x0, y0 + fr[k] * h, x1, y0 + fr[k + 1] * h],
             content: plot(p),

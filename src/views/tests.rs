@@ -91,6 +91,50 @@ fn response_view_has_a_legend_entry_for_every_curve_and_exact_range() {
     assert!((hi - 1.3 * m).abs() < 1e-12 && (lo + 1.3 * m).abs() < 1e-12);
 }
 
+/// Past a singular point the γ = 1 sum is ≈ 0 by export.md's convention (see
+/// `gamma1_vanishes_past_singular`): the legend says so where it is, and only there.
+/// The 3-DOF u case's sum is zero to rounding from t_s = 11.43 s to t_c = 16.36 s
+/// and below 1e-4 of the response after it; the 2-DOF u and the M_w row (ii) cases
+/// have no singular point.
+#[test]
+fn the_gamma1_legend_says_where_the_sum_vanishes_past_a_singular_point() {
+    use crate::render::layout::compact_label;
+    for (name, vanishes) in [
+        ("table1-3dof-u-mw1", true),
+        ("table1-3dof-u-mw1-caption20", true),
+        ("table1-2dof-u", false),
+        ("table1-3dof-u-mw2", false),
+    ] {
+        let s = sol(name);
+        assert_eq!(
+            super::response::gamma1_vanishes_past_singular(&s),
+            vanishes,
+            "{name}"
+        );
+        let panels = response_panels(&s, &ViewOptions::default(), [0.0, 0.0, 1.0, 1.0], false);
+        let PanelContent::Plot2D(p) = &panels[0].content else {
+            panic!()
+        };
+        let label = p
+            .lines
+            .iter()
+            .filter_map(|l| l.label.as_deref())
+            .find(|l| l.starts_with("composite, γ = 1"))
+            .expect("a γ = 1 line");
+        assert_eq!(label.contains("≈ 0 past t_s"), vanishes, "{name}: {label}");
+        assert_eq!(compact_label(label), "composite, γ = 1", "{name}: {label}");
+    }
+    // the same sum with every value after t_s sizeable is not ≈ 0
+    let mut s = sol("table1-3dof-u-mw1");
+    let ts = s.singular_points[0].t;
+    for (t, y) in s.t.iter().zip(&mut s.responses.composite_gamma1) {
+        if *t > ts {
+            *y = y.map(|_| 1.0);
+        }
+    }
+    assert!(!super::response::gamma1_vanishes_past_singular(&s));
+}
+
 #[test]
 fn surface_trajectory_height_is_the_mode_contribution() {
     let s = sol("table1-2dof-u");
