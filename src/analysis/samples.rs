@@ -483,13 +483,19 @@ impl Samples {
     /// differently on different grids, and after a complex pair turns back into two
     /// real roots the choice matters (the pair's clocks then have different real
     /// parts if they entered from two real roots, and the composite moved by half its
-    /// size between grids of 801 and 3201 samples). The choice is fixed here, as
-    /// if the transition were passed along t + i0 (export.md's convention at singular
-    /// points): with (k_a − k_b)² ≈ D'·(t − t_c) continued above t_c, the root with
-    /// Im k > 0 on the complex side is the larger real root on the real side, in
-    /// either direction. A branch that breaks the rule trades columns with its
-    /// partner from the sample after the transition to the end of the grid, so every
-    /// branch stays continuous.
+    /// size between grids of 801 and 3201 samples). The choice is fixed here: the
+    /// root with Im k > 0 on the complex side is the larger real root on the real
+    /// side, in either direction. With (k_a − k_b)² ≈ D'·(t − t_c) that is the
+    /// continuation along t + i0 where a pair returns to the real axis and along
+    /// t − i0 where it leaves it, so that a root that enters a complex excursion as
+    /// the larger real root leaves it as the larger one (t + i0 at both ends would
+    /// swap them). The reference export of the paper's 3-DOF θ case, whose pair
+    /// turns complex at 1.13 s and real at 3.15 s, makes the same choice: its clocks
+    /// past 3.15 s differ by 0.1 under the other (export.md's "the reported real part
+    /// does not depend on it" holds for one transition, not for such an excursion).
+    /// A branch that breaks the rule trades columns with its partner from the sample
+    /// after the transition to the end of the grid, so every branch stays
+    /// continuous.
     ///
     /// A step that may hold two transition points — its realness change unclear, or
     /// `hidden` (from [`hidden_crossing`]) — is followed on finer steps

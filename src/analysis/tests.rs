@@ -559,6 +559,34 @@ fn singular_start_is_a_clear_error() {
 /// elimination meets a zero pivot, and det O / Hadamard's bound came out NaN — a
 /// message that said "|det O| is NaN of its Hadamard bound", and a singular point
 /// the sign-change scan missed. Both now see the 0.
+/// Table 1's M_u = 0.015 − 0.0001 V vanishes at the paper's cruise speed V = 150
+/// ft/s, and the 2-DOF θ equation's det O is a multiple of M_u (θ couples to the
+/// rest only through M_u u): every 2-DOF θ back-transition that starts from 150 ft/s
+/// is singular at its start. Its output initial conditions are refused with the way
+/// out (initial.state, or a later start), which then solve.
+#[test]
+fn a_two_dof_theta_back_transition_from_cruise_is_singular_at_its_start() {
+    let mut s = shipped("table1-2dof-theta");
+    s.model.law = VelocityLaw::Linear {
+        v0: 150.0,
+        accel: -2.5,
+    };
+    s.time.start = 0.0;
+    match solve(&s) {
+        Err(e @ AnalysisError::SingularAtStart { t, .. }) => {
+            assert_eq!(t, 0.0);
+            assert!(e.to_string().contains("initial.state"), "{e}");
+        }
+        other => panic!("expected SingularAtStart, got {other:?}"),
+    }
+    let mut state = s.clone();
+    state.initial = InitialCondition::State([1.0, 0.0, 0.0, 0.0]);
+    assert!(solve(&state).is_ok());
+    let mut later = s;
+    later.time.start = 0.5;
+    assert!(solve(&later).is_ok());
+}
+
 #[test]
 fn an_exactly_singular_start_is_a_zero_not_a_nan() {
     let mut s = scenario(
