@@ -303,7 +303,9 @@ pub fn fill(
                     lack[sum].get_or_insert((m, MISSING[0]));
                     continue;
                 };
-                let em = *e_tau_m.get_or_insert_with(|| exp_c(tm));
+                // (e^τ of a conjugate clock is the conjugate, exactly: no exponential)
+                let em =
+                    *e_tau_m.get_or_insert_with(|| if paired { e_tau.conj() } else { exp_c(tm) });
                 match term(m, em, sum) {
                     Some(zm) => y[sum] += z.re + zm.re,
                     None => _ = lack[sum].get_or_insert((m, MISSING[sum])),
