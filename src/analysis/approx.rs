@@ -289,6 +289,21 @@ pub fn fill(
             let conj = |row: &[Option<C64>]| row[m] == row[i].map(|z| z.conj());
             let paired = w == 2.0 && conj(&tau_row[..]);
             let paired_in = [paired, paired && conj(amp_row), paired && conj(&lf_row[..])];
+            if w == 1.0 || paired_in == [true; 3] {
+                // (the common case, straight through: each term once, with its weight)
+                y[0] += w * (cf[i] * e_tau).re;
+                match amp_row[i] {
+                    Some(a) => y[1] += w * (cc[i] * a * e_tau).re,
+                    None => _ = lack[1].get_or_insert((i, MISSING[1])),
+                }
+                match (lf_row[i], fk_row) {
+                    (Some(lf), Some(p)) => {
+                        y[2] += w * (cc[i] * e_tau * inv_sqrt_fk(p[i].fk, lf)).re
+                    }
+                    _ => _ = lack[2].get_or_insert((i, MISSING[2])),
+                }
+                continue;
+            }
             let mut e_tau_m = None;
             for sum in 0..3 {
                 let Some(z) = term(i, e_tau, sum) else {
