@@ -310,7 +310,7 @@ pub fn fill(
                     lack[sum].get_or_insert((i, MISSING[sum]));
                     continue;
                 };
-                if w == 1.0 || paired_in[sum] {
+                if paired_in[sum] {
                     y[sum] += w * z.re;
                     continue;
                 }

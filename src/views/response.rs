@@ -144,19 +144,20 @@ pub fn response_panels(
             .width(1.8)
             .label(err_label("fast clock only", &r.fast)),
     );
-    let mut gamma1_label = err_label("composite, γ = 1", &r.composite_gamma1);
-    if gamma1_vanishes_past_singular(sol) {
-        // inside the parentheses, so that a small panel's compact label drops it, and
-        // no longer than the bridge window's entry, so that the stacked strips keep
-        // their legends beside them at 800 points
-        gamma1_label = match relative_rms_error(&r.composite_gamma1, &r.exact) {
+    // the note inside the parentheses, so that a small panel's compact label drops
+    // it, and no longer than the bridge window's entry, so that the stacked strips
+    // keep their legends beside them at 800 points
+    let gamma1_label = if gamma1_vanishes_past_singular(sol) {
+        match relative_rms_error(&r.composite_gamma1, &r.exact) {
             Some(e) => format!(
                 "composite, γ = 1 (RMS {}, ≈ 0 past t_s)",
                 super::locus::fmt(e)
             ),
             None => "composite, γ = 1 (≈ 0 past t_s)".into(),
-        };
-    }
+        }
+    } else {
+        err_label("composite, γ = 1", &r.composite_gamma1)
+    };
     out.lines.push(
         LineSeries::new(series(t, r.composite_gamma1.iter().copied()), Style::GAMMA1)
             .dash(&Style::GAMMA1_DASH)
