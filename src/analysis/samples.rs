@@ -417,7 +417,7 @@ impl Samples {
         let mut depth = 0usize;
         let mut prev_t = t.first().copied().unwrap_or(0.0);
         let mut prev_h = f64::NAN;
-        // the equations first, four samples at a time; the roots then follow in order
+        // the equations first, a lane batch at a time; the roots then follow in order
         let equations = dec.at_all(t);
         // steps whose ends may hide two transition points ([`hidden_crossing`])
         let mut hidden: Vec<usize> = Vec::new();

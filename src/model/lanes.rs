@@ -1,9 +1,13 @@
-//! Four real instants at once: a [`Field`] whose every operation acts lane by lane.
+//! Several real instants at once: a [`Field`] whose every operation acts lane by lane.
 //!
 //! The decoupling runs the same branch-free jet arithmetic at every grid sample,
-//! so evaluating four samples in the lanes of one value lets the compiler emit
-//! vector instructions (two SSE2 or one AVX register per operation) and shares
-//! the loop and plan overhead of the rows recursion among four samples. Only
+//! so evaluating [`LANES`] samples in the lanes of one value lets the compiler emit
+//! vector instructions and shares the loop and plan overhead of the rows recursion
+//! among them. The lane count is the target's vector width: four (two SSE2 or one
+//! AVX2 register per operation), eight where AVX-512 is enabled (one register; on
+//! this project's AVX-512 machine the decoupling + roots stage went from 0.65 to
+//! 0.58 ms with eight, while an AVX2 build on the same machine gained nothing from
+//! eight over four). Only
 //! what that recursion needs is meaningful here: the per-lane arithmetic and
 //! `tanh`. The scalar queries of [`Field`] (`magnitude`, `re`, …) answer for the
 //! whole value (the largest lane, lane 0) and are not used to branch on a lane:
@@ -16,12 +20,18 @@
 use super::jet::Field;
 use std::ops::{Add, AddAssign, Div, Mul, MulAssign, Neg, Sub, SubAssign};
 
-/// The number of lanes of [`Lanes`].
+/// The number of lanes of [`Lanes`]: one AVX-512 register of `f64`s where the build
+/// has it (`target-cpu=native` on such a machine), else one AVX2 register's.
+#[cfg(target_feature = "avx512f")]
+pub const LANES: usize = 8;
+/// The number of lanes of [`Lanes`]: one AVX2 register of `f64`s (two SSE2 ones).
+#[cfg(not(target_feature = "avx512f"))]
 pub const LANES: usize = 4;
 
-/// Four `f64`s operated on element-wise.
+/// [`LANES`] `f64`s operated on element-wise, aligned to a vector register.
 #[derive(Clone, Copy, Debug, PartialEq)]
-#[repr(C, align(32))]
+#[cfg_attr(target_feature = "avx512f", repr(C, align(64)))]
+#[cfg_attr(not(target_feature = "avx512f"), repr(C, align(32)))]
 pub struct Lanes(pub [f64; LANES]);
 
 impl Lanes {
@@ -117,7 +127,7 @@ mod tests {
     /// at lane i's input, bit for bit (the same operations in the same order).
     #[test]
     fn every_lane_is_the_scalar_computation() {
-        let t = [0.3, 1.7, -2.5, 40.0];
+        let t: [f64; LANES] = std::array::from_fn(|i| [0.3, 1.7, -2.5, 40.0][i % 4] + i as f64);
         let f = |x: Jet<f64, 5>| (x * x - Jet::constant(3.0)) / (x + Jet::constant(10.0));
         let g = |x: Jet<Lanes, 5>| {
             (x * x - Jet::constant(Lanes::splat(3.0))) / (x + Jet::constant(Lanes::splat(10.0)))

@@ -6,7 +6,7 @@
 //! pivots. The pivot row is brought up by compare-and-swap on every row below
 //! (the largest |M₀[i][k]| ends in row k, as in partial pivoting), written with a
 //! lane-wise select instead of a branch, so the same code solves one real or complex
-//! instant, or four real instants in the lanes of [`Lanes`] (where each lane
+//! instant, or several real instants in the lanes of [`Lanes`] (where each lane
 //! pivots on its own values).
 
 use crate::model::{Field, LANES, Lanes};
@@ -193,12 +193,12 @@ mod tests {
     #[test]
     fn lanes_solve_each_lane_as_the_scalar_does() {
         let (m0, m1, r0, r1) = system();
-        // lane l scales row l of M₀ down, so each lane pivots differently
+        // lane l scales row l mod 4 of M₀ down, so the lanes pivot differently
         let lanes = |m: [[f64; 4]; 4], sc: bool| -> [[Lanes; 4]; 4] {
             std::array::from_fn(|i| {
                 std::array::from_fn(|j| {
                     Lanes(std::array::from_fn(|l| {
-                        m[i][j] * if sc && i == l { 1e-3 } else { 1.0 }
+                        m[i][j] * if sc && i == l % 4 { 1e-3 } else { 1.0 }
                     }))
                 })
             })
@@ -207,7 +207,7 @@ mod tests {
         let (x0, x1, det) = solve_first_order(lanes(m0, true), lanes(m1, false), vec(r0), vec(r1));
         for l in 0..LANES {
             let mut m0l = m0;
-            m0l[l] = m0l[l].map(|x| x * 1e-3);
+            m0l[l % 4] = m0l[l % 4].map(|x| x * 1e-3);
             let (s0, s1, sd) = solve_first_order(m0l, m1, r0, r1);
             for i in 0..4 {
                 assert_eq!(x0[i].0[l], s0[i], "lane {l} x0[{i}]");

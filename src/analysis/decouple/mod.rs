@@ -16,7 +16,7 @@
 //! exactly n + 1 terms and every loop unrolls; and the products c_k[i] A[i][j] are
 //! planned once per scenario from the structural zeros of A and of the rows (the
 //! same recursion run on [`Shape`]), a constant entry of A costing a scaling rather
-//! than a convolution. On the grid ([`Decoupler::at_all`]) four samples share one
+//! than a convolution. On the grid ([`Decoupler::at_all`]) four or eight samples share one
 //! pass in the lanes of [`Lanes`], which the compiler vectorises: the 3-DOF u
 //! equation takes ~0.2 µs a sample there, half the time of one at a time (perf;
 //! the instruction count is not lower, the vector code retires more per cycle).
@@ -259,8 +259,8 @@ impl<'m> Decoupler<'m> {
         Self::finish(a0, a1, det, hadamard2.sqrt(), t.re())
     }
 
-    /// [`Self::at`] at every instant of `t`, four at a time in the lanes of
-    /// [`Lanes`]: the rows recursion and the solve run once per four samples (each
+    /// [`Self::at`] at every instant of `t`, [`LANES`] at a time in the lanes of
+    /// [`Lanes`]: the rows recursion and the solve run once per lane batch (each
     /// lane pivoting on its own values). Lane arithmetic is the scalar arithmetic in
     /// the same order, so the results are those of `at`, bit for bit.
     pub fn at_all(&self, t: &[f64]) -> Vec<Result<EquationPoint<f64>, Singular>> {
