@@ -149,9 +149,68 @@ fn key_at(text: &str, offset: usize) -> String {
         let key = line[..eq].trim();
         if offset >= line_start + eq && !key.is_empty() && !key.starts_with('#') {
             path.push(key.to_string());
+            // (empty where the offset is on the `=` itself)
+            path.extend(inner_path(
+                line.get(eq + 1..offset - line_start).unwrap_or(""),
+            ));
         }
     }
     path.join(".")
+}
+
+/// The keys and array indices that lead from a value's start to its end (`text`, a
+/// line's value up to the offset): `{ num = [-0.1, "a"` gives `num[1]`, so that a
+/// bad element inside an inline table is named, not only the line's key (which
+/// had named `derivatives.X_u` for a string among its `num`).
+fn inner_path(text: &str) -> Vec<String> {
+    // one frame per open `{` or `[`: the key last set in a table, the index in an array
+    enum Frame {
+        Table(Option<String>),
+        Array(usize),
+    }
+    let mut stack: Vec<Frame> = Vec::new();
+    let (mut word, mut in_string) = (String::new(), false);
+    for c in text.chars() {
+        if in_string {
+            in_string = c != '"';
+            continue;
+        }
+        match c {
+            '"' => in_string = true,
+            '{' => stack.push(Frame::Table(None)),
+            '[' => stack.push(Frame::Array(0)),
+            '}' | ']' => _ = stack.pop(),
+            ',' => match stack.last_mut() {
+                Some(Frame::Array(i)) => *i += 1,
+                // the next key begins
+                Some(Frame::Table(key)) => *key = None,
+                None => {}
+            },
+            '=' => {
+                if let Some(Frame::Table(key)) = stack.last_mut() {
+                    *key = Some(word.trim().to_string());
+                }
+            }
+            _ => {}
+        }
+        if c.is_alphanumeric() || c == '_' {
+            word.push(c);
+        } else if c != ' ' {
+            word.clear();
+        }
+    }
+    let mut path: Vec<String> = Vec::new();
+    for frame in stack {
+        match frame {
+            Frame::Table(Some(key)) => path.push(key),
+            Frame::Table(None) => {}
+            Frame::Array(i) => match path.last_mut() {
+                Some(last) => last.push_str(&format!("[{i}]")),
+                None => path.push(format!("[{i}]")),
+            },
+        }
+    }
+    path
 }
 
 /// serde's "expected …" in the words of the file format rather than of Rust's types

@@ -146,11 +146,30 @@ fn wrong_types_are_named_in_the_file_format_s_words() {
             "derivatives.X_u",
             "expected a table { num = [...], den = [...] }",
         ),
+        // inside an inline table: the key and the element, not only the line's key
         (
             "X_u = { num = [-0.2] }",
             "X_u = { num = 1.0 }",
-            "derivatives.X_u",
+            "derivatives.X_u.num",
             "expected an array [...]",
+        ),
+        (
+            "X_u = { num = [-0.2] }",
+            "X_u = { num = [-0.2, \"a\"] }",
+            "derivatives.X_u.num[1]",
+            "expected a number",
+        ),
+        (
+            "X_u = { num = [-0.2] }",
+            "X_u = { num = [-0.2], den = [1.0, \"b\"] }",
+            "derivatives.X_u.den[1]",
+            "expected a number",
+        ),
+        (
+            "output = [0.0, 1.0, 0.0, 0.0]",
+            "state = { u = 1.0, w = \"0\", theta = 0.0, q = 0.0 }",
+            "initial.state.w",
+            "expected a number",
         ),
     ];
     for (from, to, key, words) in cases {
