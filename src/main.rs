@@ -103,7 +103,9 @@ fn analysis_failure(path: &Path, e: AnalysisError) -> Failure {
         AnalysisError::SingularAtStart { .. } | AnalysisError::OverflowAtStart { .. } => {
             "time.start"
         }
-        AnalysisError::InitialOverflow { .. } => "initial.output",
+        AnalysisError::InitialOverflow { .. } | AnalysisError::NoEquation { .. } => {
+            "initial.output"
+        }
         AnalysisError::Invalid(m) => {
             return Failure::BadInput(format!("{}: {m}", path.display()));
         }

@@ -158,6 +158,52 @@ fn overflowing_initial_values_exit_2_with_key_and_line() {
     );
 }
 
+/// An output that misses part of the state (M_w and Z_u zero in 3-DOF u: O has rank
+/// 3 everywhere): its initial values cannot fix the state, exit 2 at
+/// `initial.output`; given the state instead, the export runs (exit 0) and warns of
+/// the rank once, with no singular points (each sample had been listed as one).
+#[test]
+fn an_output_blind_to_part_of_the_state_exits_2_or_warns() {
+    let blind = [
+        (
+            "M_w = { num = [0.0, 1.3333333333333333e-4, -1.6666666666666667e-6] }",
+            "",
+        ),
+        ("Z_u = { num = [0.0, -0.25], den = [10.0, 1.0] }", ""),
+    ];
+    let out = export_edited("table1-3dof-u-mw1.toml", "blind.toml", &blind);
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    let line = line_of("table1-3dof-u-mw1.toml", "output = [");
+    assert!(
+        err.contains(&format!("blind.toml:{line}:"))
+            && err.contains("key `initial.output`")
+            && err.contains("rank 3 of 4"),
+        "{err}"
+    );
+    let state = (
+        "output = [0.0, 1.0, 0.0, 0.0]",
+        "state = { u = 1.0, w = 0.0, theta = 0.0, q = 0.0 }",
+    );
+    let out = export_edited(
+        "table1-3dof-u-mw1.toml",
+        "blind-state.toml",
+        &[blind[0], blind[1], state],
+    );
+    assert_eq!(out.status.code(), Some(0));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(err.matches("rank 3 of 4").count(), 1, "{err}");
+    let json: serde_json::Value = serde_json::from_slice(&out.stdout).expect("json");
+    assert_eq!(json["singular_points"].as_array().map(Vec::len), Some(0));
+    assert!(
+        json["responses"]["exact"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .all(|y| y.is_f64())
+    );
+}
+
 /// A window whose grid would overflow: exit 2 at `time.end` (it had exported a
 /// grid of nulls and warnings at t = inf).
 #[test]

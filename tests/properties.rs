@@ -136,12 +136,16 @@ proptest! {
                 }
             }
             // from a physical state nothing needs O⁻¹, so a valid scenario must solve;
-            // from the output form only a singular start may refuse it
+            // from the output form only a singular start, or an O singular throughout
+            // (an output that misses part of the state), may refuse it
             Err(e) => {
                 prop_assert!(!e.to_string().is_empty());
-                let singular_start = matches!(e, AnalysisError::SingularAtStart { .. });
+                let singular = matches!(
+                    e,
+                    AnalysisError::SingularAtStart { .. } | AnalysisError::NoEquation { .. }
+                );
                 prop_assert!(
-                    singular_start && matches!(s.initial, InitialCondition::Output(_)),
+                    singular && matches!(s.initial, InitialCondition::Output(_)),
                     "a valid scenario failed: {e}"
                 );
             }

@@ -159,7 +159,9 @@ pub fn fill(
         // the decoupling refused the first sample: det O is zero there, exactly (V = 0
         // with M_w = 0) or to rounding (M_u = 0.015 − 0.0001 V at V = 150)
         let singular_start = s.eq.first().is_some_and(|e| e.is_none());
-        sol.warnings.push(if singular_start {
+        // (no equation anywhere: the solve's warning says why)
+        let nowhere = s.eq.iter().all(Option::is_none);
+        let warning = if singular_start {
             format!(
                 "time.start = {t0} s is a singular point of the decoupled equation: it \
                  has no coefficients or roots there, so the frozen, fast and composite \
@@ -168,7 +170,10 @@ pub fn fill(
             )
         } else {
             "no roots at time.start: approximations unavailable".into()
-        });
+        };
+        if !nowhere {
+            sol.warnings.push(warning);
+        }
         sol.responses.fast = vec![None; len];
         sol.responses.composite = vec![None; len];
         sol.responses.composite_gamma1 = vec![None; len];
@@ -187,9 +192,10 @@ pub fn fill(
     } else if let Some(gap) = closest_start_gap(&k0, n).filter(|&g| g < NEAR_DOUBLE) {
         sol.warnings.push(format!(
             "two characteristic roots nearly coincide at time.start (|k_a − k_b| = \
-             {gap:.1e} of their size): the window starts at a transition point, the c_i \
-             of the multiple-scales approximations are ill-conditioned and the sums \
-             unreliable; start the window away from it"
+             {gap:.1e} of their size): the window starts at or next to a transition \
+             point, or the roots are repeated there; the c_i of the multiple-scales \
+             approximations are ill-conditioned and the sums unreliable (start the \
+             window away from a transition point)"
         ));
     }
     let h = if len > 1 { sol.t[1] - sol.t[0] } else { 1.0 };
@@ -210,19 +216,20 @@ pub fn fill(
     // sample (a transition point at time.end is not in the window's events)
     let mut on_double_root = Vec::new();
     let near = |tc: f64| ((tc - sol.t[0]) / h).round();
+    let reach = transition_null_reach(h);
     let candidates = ev
         .transitions
         .iter()
         .map(|tr| near(tr.point.t))
         .filter(|&x| x >= 0.0 && x < len as f64)
-        .map(|x| x as usize)
-        .chain((len > 1).then_some(len - 1));
+        .map(|x| x as usize);
     for j in candidates {
-        if s.double_root(j)
-            .is_some_and(|(d, _)| d < transition_null_reach(h))
-        {
+        if s.double_root(j).is_some_and(|(d, _)| d < reach) {
             on_double_root.push(j);
         }
+    }
+    if s.double_root_at_end(reach).is_some() {
+        on_double_root.push(len - 1);
     }
     if on_double_root.contains(&(len - 1))
         && !ev

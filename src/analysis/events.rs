@@ -248,8 +248,7 @@ pub fn find(dec: &Decoupler, s: &Samples, t: &[f64]) -> Events {
     if len >= 2
         && !trans.iter().any(|(p, _)| p.t >= t[len - 2])
         && let (Some(before), Some(last)) = (s.roots[len - 2], s.roots[len - 1])
-        && let Some((d, (a, b))) = s.double_root(len - 1)
-        && d < super::approx::transition_null_reach(h)
+        && let Some((_, (a, b))) = s.double_root_at_end(super::approx::transition_null_reach(h))
     {
         let kc = C64::new(0.5 * (last[a] + last[b]).re, 0.0);
         let mut roots_at = last;

@@ -53,11 +53,26 @@ pub use solution::{
     relative_rms_error,
 };
 
-use crate::scenario::Scenario;
+use crate::scenario::{InitialCondition, Scenario};
 
 /// Why a scenario could not be solved. Each variant says where.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub enum AnalysisError {
+    #[error(
+        "the {output} output does not see the whole state: O = [c₀ … c_{{n−1}}] has rank \
+         {rank} of {n} throughout the window ({start} … {end} s), so {output} obeys an \
+         equation of order {rank}, not the order-{n} equation this program decouples, and \
+         its initial values cannot fix the state (some coupling of the model is zero \
+         there); give `initial.state` instead: the exact response is then computed",
+        n = order
+    )]
+    NoEquation {
+        output: &'static str,
+        order: usize,
+        rank: usize,
+        start: f64,
+        end: f64,
+    },
     #[error(
         "the decoupled {output} equation is singular at time.start = {t}: |det O| is \
          {det_rel:.1e} of its Hadamard bound (below {limit:.0e}, O is numerically singular), so \
@@ -82,8 +97,13 @@ pub enum AnalysisError {
          state that is not finite (the values are too large for f64)"
     )]
     InitialOverflow { t: f64, output: &'static str },
-    #[error("the characteristic roots could not be found at t = {t}")]
-    RootsFailed { t: f64 },
+    #[error(
+        "the characteristic roots could not be found at t = {t}: neither Newton nor \
+         Aberth's iteration converged on k^n + a_(n−1) k^(n−1) + … + a₀ with a₀ … a_(n−1) \
+         = {coefficients:?} (where these span hundreds of orders of magnitude the roots' \
+         powers leave f64's range)"
+    )]
+    RootsFailed { t: f64, coefficients: Vec<f64> },
     #[error("the scenario is invalid: {0}")]
     Invalid(String),
 }
@@ -136,8 +156,40 @@ pub fn solve_timed(scenario: &Scenario) -> Result<(Solution, StageTimes), Analys
 
     let samples = samples::Samples::compute(&dec, &sol.t)?;
     sol.warnings.extend(samples.coarse_grid_warning(&sol.t));
+    // no equation anywhere: O is singular at every sample and between them, which is
+    // no set of singular points (it had listed every sample as one) but an output
+    // that misses part of the state
+    let rank = samples
+        .eq
+        .iter()
+        .all(Option::is_none)
+        .then(|| dec.identically_singular(grid.start, grid.end))
+        .flatten();
+    if let Some(rank) = rank {
+        let (output, order) = (scenario.output.name(), dec.order());
+        if matches!(scenario.initial, InitialCondition::Output(_)) {
+            return Err(AnalysisError::NoEquation {
+                output,
+                order,
+                rank,
+                start: grid.start,
+                end: grid.end,
+            });
+        }
+        sol.warnings.push(format!(
+            "the {output} output does not see the whole state: O = [c₀ … c_{{n−1}}] has \
+             rank {rank} of {order} throughout the window, so {output} obeys an equation of \
+             order {rank}, not the order-{order} equation this program decouples (some \
+             coupling of the model is zero there); the coefficients, roots, clocks and \
+             approximations are null, the exact response and state are computed"
+        ));
+    }
     lap(0);
-    let ev = events::find(&dec, &samples, &sol.t);
+    let ev = if rank.is_some() {
+        events::Events::default()
+    } else {
+        events::find(&dec, &samples, &sol.t)
+    };
     sol.warnings.extend(ev.warnings.iter().cloned());
     lap(1);
     let integrals = clocks::integrate(&dec, &samples, &ev, &sol.t);

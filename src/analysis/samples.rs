@@ -361,15 +361,45 @@ impl Samples {
         (p90 > COARSE_HK).then(|| {
             let span = t[len - 1] - t[0];
             let want = (span * p90 / h / 0.25).ceil() as u64 + 1;
+            let max = crate::scenario::TimeGrid::MAX_SAMPLES as u64;
+            // (beyond the scenario's limit the window must shrink instead)
+            let remedy = if want <= max {
+                format!("use at least {want} samples")
+            } else {
+                let most = span * (max - 1) as f64 / (want - 1) as f64;
+                let most = if most >= 1e-2 {
+                    format!("{most:.3}")
+                } else {
+                    format!("{most:.2e}")
+                };
+                format!(
+                    "that would take {want} samples, above the limit of {max}: shorten the \
+                     window to {most} s or less at {max} samples"
+                )
+            };
             format!(
                 "the samples are far apart for these dynamics: h = {h:.3} s while the roots \
                  reach |k| = {:.3} 1/s on a tenth of them (h·|k| = {p90:.2}); the sampled \
                  responses and locus do not show what happens between samples, and where \
                  the roots change fast between them (at transition and singular points) \
-                 the branches may be joined wrongly; use at least {want} samples",
+                 the branches may be joined wrongly; {remedy}",
                 p90 / h
             )
         })
+    }
+
+    /// The pair on a double root at the last sample (within `reach` s of it, by
+    /// [`Self::double_root`]) that was not on one a step before: a transition point
+    /// at time.end, which no change of realness shows. A root double all along (the
+    /// triple root 0 of k³, every derivative zero) has none, and had been reported
+    /// one there.
+    pub fn double_root_at_end(&self, reach: f64) -> Option<(f64, (usize, usize))> {
+        let len = self.roots.len();
+        if len < 2 {
+            return None;
+        }
+        let found = self.double_root(len - 1).filter(|&(d, _)| d < reach)?;
+        (!self.double_root(len - 2).is_some_and(|(d, _)| d < reach)).then_some(found)
     }
 
     /// The distance (s) from t_j to the nearest double root of a pair, linearly
@@ -442,7 +472,10 @@ impl Samples {
                 None => roots::initial_guess(&e.a.map(|x| C64::new(x, 0.0)), n),
             };
             let mut r =
-                roots::solve_matched(&e.a, n, &pred).ok_or(AnalysisError::RootsFailed { t: tj })?;
+                roots::solve_matched(&e.a, n, &pred).ok_or_else(|| AnalysisError::RootsFailed {
+                    t: tj,
+                    coefficients: e.a[..n].to_vec(),
+                })?;
             if let Some(rp) = &prev {
                 // a root can pass through ∞ only where det O vanishes in the step
                 keep_real_order(rp, &mut r, n, pole_possible(prev_det, e.det_rel));

@@ -2530,3 +2530,177 @@ output = [1.0, 0.0, 0.0, 0.0]
         assert_eq!(warned(&shipped(name)), None, "{name}");
     }
 }
+
+/// An output that does not see the whole state (an unseen sweep's 3-DOF u with
+/// M_w ≡ 0 and Z_u ≡ 0: w drives neither u, θ nor q; and 3-DOF w at V ≡ 0, where
+/// Z_u(0) = 0 and V q vanish, so w' = Z_w w alone): det O is zero everywhere, the
+/// order-n equation exists nowhere. Every sample had been listed as a singular point,
+/// with the advice to start the window after one. Now the rank of O says what
+/// happens — u obeys a 3rd-order equation, w a 1st-order one (the exact ranks of
+/// these models) — with state initial values the exact response is still computed,
+/// and with output ones the refusal says to give the state.
+#[test]
+fn an_output_that_misses_part_of_the_state_has_no_equation_and_says_so() {
+    let mw1 = "M_w = { num = [0.0, 1.3333333333333333e-4, -1.6666666666666667e-6] }";
+    let zu = "Z_u = { num = [0.0, -0.25], den = [10.0, 1.0] }";
+    let state = "state = { u = 1.0, w = 0.5, theta = 0.0, q = 0.0 }";
+    let u_blind = shipped_text("table1-3dof-u-mw1", &[(mw1, ""), (zu, "")]);
+    let w_hover = shipped_text(
+        "table1-3dof-u-mw1",
+        &[
+            ("output = \"u\"", "output = \"w\""),
+            (
+                "law = \"hyperbolic\"\nv0 = 0.0\nv1 = 150.0\nt_half = 10.0",
+                "law = \"linear\"\nv0 = 0.0\naccel = 0.0",
+            ),
+        ],
+    );
+    for (text, output, rank) in [(&u_blind, "u", 3), (&w_hover, "w", 1)] {
+        let with_state = text.replace("output = [0.0, 1.0, 0.0, 0.0]", state);
+        let sc = Scenario::from_toml_str(&with_state, "case.toml").expect("valid");
+        let sol = solve(&sc).expect("solves with the state given");
+        assert!(sol.singular_points.is_empty(), "{output}");
+        assert!(sol.transition_points.is_empty(), "{output}");
+        let note = format!("has rank {rank} of 4 throughout the window");
+        assert!(warns(&sol, &note), "{output}: {:?}", sol.warnings);
+        assert!(!warns(&sol, "singular point"), "{:?}", sol.warnings);
+        assert!(sol.coefficients.iter().all(Option::is_none));
+        assert!(sol.responses.composite.iter().all(Option::is_none));
+        let exact = every(&sol.responses.exact);
+        assert_eq!(
+            exact.len(),
+            sol.t.len(),
+            "{output}: the exact response is whole"
+        );
+        assert!(exact.iter().all(|y| y.is_finite()));
+        // the output form is refused with what to do instead
+        let sc = Scenario::from_toml_str(text, "case.toml").expect("valid");
+        match solve(&sc) {
+            Err(e @ AnalysisError::NoEquation { .. }) => {
+                assert_eq!(
+                    e,
+                    AnalysisError::NoEquation {
+                        output,
+                        order: 4,
+                        rank,
+                        start: 1.0,
+                        end: 60.0
+                    }
+                );
+                assert!(e.to_string().contains("give `initial.state`"), "{e}");
+            }
+            other => panic!("{output}: {other:?}"),
+        }
+    }
+    // a model whose det O only has zeros is no such case: the shipped M_w (i) case
+    // has its singular point at 800/70 s, and so does the same case from t = 0 on
+    let dec_of =
+        |sc: &Scenario| Decoupler::new(&sc.model, sc.output).identically_singular(0.0, 60.0);
+    assert_eq!(dec_of(&shipped("table1-3dof-u-mw1")), None);
+    let sc = Scenario::from_toml_str(&u_blind, "case.toml").expect("valid");
+    assert_eq!(dec_of(&sc), Some(3));
+}
+
+/// Every derivative zero (an unseen 2-DOF u case): u''' = 0, the triple root 0 all
+/// along. A transition point had been reported at time.end (the pair is double
+/// there, as at every sample) and a warning that two roots coalesce there; a root
+/// double all along has no transition. A transition that does fall on time.end is
+/// still held (`a_transition_point_on_a_sample_or_on_time_end_is_held`).
+#[test]
+fn a_root_that_is_double_all_along_has_no_transition_point() {
+    let mut text = shipped_text("table1-2dof-u", &[("samples = 2001", "samples = SAMPLES")]);
+    for line in [
+        "X_u = { num = [-0.2] }",
+        "M_q = { num = [-0.1, -0.0034] }",
+        "M_u = { num = [0.015, -0.0001] }",
+    ] {
+        assert_eq!(text.matches(line).count(), 1, "{line}");
+        text = text.replace(line, "");
+    }
+    let sol = solve_text(&text, 201);
+    assert!(
+        sol.transition_points.is_empty(),
+        "{:?}",
+        sol.transition_points
+    );
+    assert!(!warns(&sol, "coalesce at time.end"), "{:?}", sol.warnings);
+    assert!(
+        sol.roots
+            .iter()
+            .flatten()
+            .all(|r| r.iter().all(|k| k.norm() == 0.0))
+    );
+}
+
+/// Dynamics too fast for any grid the format allows over the window (an unseen
+/// case at V ≈ 1e5 ft/s: roots −370 ± 25820i 1/s over 10 s): the coarse-grid
+/// warning had asked for 1175426 samples, above the limit of 1 000 000. It now says
+/// how short a window that limit resolves, and that window is long enough.
+#[test]
+fn the_coarse_grid_warning_never_asks_for_more_samples_than_allowed() {
+    let text = shipped_text(
+        "table1-2dof-u",
+        &[
+            ("end = 60.0", "end = END"),
+            (
+                "M_q = { num = [-0.1, -0.0034] }",
+                "M_q = { num = [-0.1, -1.0] }",
+            ),
+            ("samples = 2001", "samples = SAMPLES"),
+        ],
+    );
+    let sol = solve_text(&text.replace("END", "3000.0"), 401);
+    let w = sol
+        .warnings
+        .iter()
+        .find(|w| w.contains("far apart"))
+        .expect("a coarse grid");
+    assert!(w.contains("above the limit of 1000000"), "{w}");
+    let most: f64 = w
+        .rsplit("shorten the window to ")
+        .next()
+        .and_then(|x| x.split(' ').next())
+        .and_then(|x| x.parse().ok())
+        .expect("a window length");
+    // (the start is 0: that length is the end)
+    let sc = Scenario::from_toml_str(
+        &text
+            .replace("END", &most.to_string())
+            .replace("SAMPLES", "1000000"),
+        "case.toml",
+    )
+    .expect("valid");
+    let probe = samples::Samples::compute(&Decoupler::new(&sc.model, sc.output), &sc.time.times())
+        .expect("roots");
+    assert!(
+        probe.coarse_grid_warning(&sc.time.times()).is_none(),
+        "{most} s"
+    );
+}
+
+/// Coefficients beyond f64's reach for the root finder (an unseen case: X_u =
+/// −1e-200, M_u = 1e-300, so a₀ ≈ 3e-299 and roots of size 1e-150): the message had
+/// said only that the roots could not be found; it now shows the polynomial.
+#[test]
+fn a_root_finder_failure_shows_the_polynomial() {
+    let text = shipped_text(
+        "table1-2dof-u",
+        &[
+            ("X_u = { num = [-0.2] }", "X_u = { num = [-1e-200] }"),
+            (
+                "M_u = { num = [0.015, -0.0001] }",
+                "M_u = { num = [1e-300] }",
+            ),
+        ],
+    );
+    let sc = Scenario::from_toml_str(&text, "case.toml").expect("valid");
+    match solve(&sc) {
+        Err(e @ AnalysisError::RootsFailed { .. }) => {
+            let m = e.to_string();
+            assert!(m.contains("a₀ … a_(n−1) = [3.22e-299"), "{m}");
+        }
+        // (a root finder that copes is better still)
+        Ok(sol) => assert!(sol.roots[0].is_some()),
+        Err(other) => panic!("{other}"),
+    }
+}

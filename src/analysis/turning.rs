@@ -1068,9 +1068,13 @@ const POLE_REACH: f64 = 10.0;
 /// find depend on the grid (t_scale = 0.01 s from t = 0: one point on 1001 and 2001
 /// samples, at different places, none on 4001).
 pub fn law_pole_warning(law: &VelocityLaw, start: f64, end: f64) -> Option<String> {
-    let VelocityLaw::Tanh { t_scale, .. } = *law else {
+    // (v0 = v1 is a constant V: the poles' residues vanish, and there are none)
+    let VelocityLaw::Tanh { v0, v1, t_scale } = *law else {
         return None;
     };
+    if v0 == v1 {
+        return None;
+    }
     let first = std::f64::consts::FRAC_PI_2 * t_scale.abs();
     let off = if start <= 0.0 && 0.0 <= end {
         0.0
@@ -1890,8 +1894,8 @@ mod tests {
     use super::*;
 
     /// The tanh poles' warning: only where they lie in the strip (π t_scale/2 ≤ 3 s)
-    /// and near the window (within 10 t_scale), and on a solve it reaches the
-    /// warnings.
+    /// and near the window (within 10 t_scale), not for a constant V, and on a solve
+    /// it reaches the warnings.
     #[test]
     fn the_tanh_poles_are_warned_of_where_they_reach_the_strip() {
         let tanh = |t_scale: f64| VelocityLaw::Tanh {
@@ -1905,6 +1909,13 @@ mod tests {
         // above the strip, or far from the window
         assert!(law_pole_warning(&tanh(3.0), 0.0, 60.0).is_none());
         assert!(law_pole_warning(&tanh(1.0), 20.0, 60.0).is_none());
+        // a constant V (v0 = v1) has no poles, where its t_scale would put them
+        let constant = VelocityLaw::Tanh {
+            v0: 60.0,
+            v1: 60.0,
+            t_scale: 1.0,
+        };
+        assert!(law_pole_warning(&constant, 0.0, 40.0).is_none());
         let hyperbolic = shipped("table1-2dof-u").model.law;
         assert!(law_pole_warning(&hyperbolic, 0.0, 60.0).is_none());
         let mut s = shipped("table1-2dof-u");

@@ -37,6 +37,11 @@ pub const MAX_ORDER: usize = 4;
 /// singular: a_j would carry fewer than ~3 correct digits.
 pub const SINGULAR_REL_DET: f64 = 1e-13;
 
+/// A singular value of the row-scaled O below this fraction of the largest counts
+/// as zero in [`Decoupler::observability_rank`]: well above the rounding of an exact
+/// zero (~1e-16), and the det O of [`SINGULAR_REL_DET`] is the product of all n.
+pub const RANK_TOL: f64 = 1e-9;
+
 /// The scalar equation y^(n) + a_{n−1} y^(n−1) + … + a₀ y = 0 at one instant.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct EquationPoint<T: Field> {
@@ -240,6 +245,43 @@ impl<'m> Decoupler<'m> {
             o
         }
         with_order!(self.order(), N => go::<N, { N + 1 }>(self, t))
+    }
+
+    /// The numerical rank of O(t): its singular values above [`RANK_TOL`] of the
+    /// largest once each row c_k is scaled to unit length (the rows carry the units
+    /// of y, y′, y″, …). Below the order where the output does not see the whole
+    /// state: it then obeys an equation of that lower order.
+    pub fn observability_rank(&self, t: f64) -> usize {
+        let n = self.order();
+        let o = self.observability(t);
+        let m = nalgebra::DMatrix::from_fn(n, n, |i, j| {
+            let norm = o[i][..n].iter().map(|x| x * x).sum::<f64>().sqrt();
+            if norm > 0.0 { o[i][j] / norm } else { 0.0 }
+        });
+        let sv = m.singular_values();
+        let top = sv.max();
+        if !(top.is_finite() && top > 0.0) {
+            return 0;
+        }
+        sv.iter().filter(|&&x| x > RANK_TOL * top).count()
+    }
+
+    /// Where det O vanishes identically on [start, end] — at every probe, spread
+    /// at irrational fractions of the window so that no grid holds them — the rank
+    /// of O there (the largest at the probes, below the order). `None` where O is
+    /// regular at a probe, or its rows overflow there.
+    pub fn identically_singular(&self, start: f64, end: f64) -> Option<usize> {
+        const PROBES: [f64; 4] = [0.1234567, 0.3819660, 0.6180340, 0.8765432];
+        let mut rank = 0;
+        for f in PROBES {
+            let t = start + f * (end - start);
+            let d = self.det_rel(t);
+            if !(d.is_finite() && d.abs() < SINGULAR_REL_DET) {
+                return None;
+            }
+            rank = rank.max(self.observability_rank(t));
+        }
+        (rank < self.order()).then_some(rank)
     }
 
     /// The scalar equation at t, or [`Singular`] where det O vanishes.
