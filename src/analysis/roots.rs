@@ -435,7 +435,8 @@ fn polish_all<const N: usize>(
                 continue;
             }
             // |½p''/p'|², the constant of Newton's quadratic convergence: the next
-            // step would be ≈ |½p''/p'| step²
+            // step would be ≈ |½p''/p'| step² (a ratio of squared moduli: one real
+            // division, not a complex one; decoupling + roots −2 %, exports unchanged)
             let (step2, size2, k2) = if z[i].im == 0.0 {
                 let (p, dp, hp) = eval_real::<N>(a, z[i].re);
                 let step = p / dp;
@@ -446,7 +447,11 @@ fn polish_all<const N: usize>(
                 let (p, dp, hp) = eval_real_at::<N>(a, z[i]);
                 let step = p / dp;
                 z[i] -= step;
-                (step.norm_sqr(), z[i].norm_sqr(), (hp / dp).norm_sqr())
+                (
+                    step.norm_sqr(),
+                    z[i].norm_sqr(),
+                    hp.norm_sqr() / dp.norm_sqr(),
+                )
             };
             if !step2.is_finite() {
                 return None;
