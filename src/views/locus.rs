@@ -18,10 +18,19 @@ pub fn locus_plot(sol: &Solution, opts: &ViewOptions) -> Plot2D {
     let t1 = sol.t.last().copied().unwrap_or(1.0);
     let trange = (t0, t1.max(t0 + 1e-9));
     let mut plot = Plot2D {
-        title: format!(
-            "Characteristic roots k_i(t) of the {} equation",
-            output_name(sol)
-        ),
+        // (with no roots anywhere the title says so: an empty plane says nothing)
+        title: if sol.roots.iter().all(Option::is_none) {
+            format!(
+                "Characteristic roots of the {} equation: none, no equation (see the \
+                 warnings)",
+                output_name(sol)
+            )
+        } else {
+            format!(
+                "Characteristic roots k_i(t) of the {} equation",
+                output_name(sol)
+            )
+        },
         x_axis: Axis::new("Re k", "1/s"),
         y_axis: Axis::new("Im k", "1/s"),
         equal_aspect: true,

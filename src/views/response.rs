@@ -120,8 +120,11 @@ pub fn response_panels(
     let name = output_name(sol);
     let unit = sol.output.map(|o| o.unit()).unwrap_or("");
     let ymax = max_abs(&r.exact).max(1e-12);
+    // (an approximation null at every sample is said to be, not left to an entry
+    // with nothing drawn: a start on a singular point, an output with no equation)
     let err_label = |n: &str, a: &[Option<f64>]| match relative_rms_error(a, &r.exact) {
         Some(e) => format!("{n} (RMS error {})", super::locus::fmt(e)),
+        None if a.iter().all(Option::is_none) => format!("{n} (null throughout)"),
         None => n.to_string(),
     };
 

@@ -208,6 +208,46 @@ fn views_without_a_composite_say_they_are_empty() {
     assert!(!note(&impulse_plot(&full, &opts)));
 }
 
+/// An output with no equation anywhere (3-DOF u with M_w and Z_u zero, from the
+/// state): the locus says it has no roots and why to look at the warnings, and the
+/// response legend says which approximations are null throughout — the exact
+/// response alone is drawn. The paper's case gets neither note.
+#[test]
+fn views_of_an_output_with_no_equation_say_what_is_missing() {
+    let p = format!(
+        "{}/assets/scenarios/table1-3dof-u-mw1.toml",
+        env!("CARGO_MANIFEST_DIR")
+    );
+    let mut s = Scenario::from_file(std::path::Path::new(&p)).unwrap();
+    for d in [crate::model::Derivative::Mw, crate::model::Derivative::Zu] {
+        s.model
+            .derivatives
+            .set(d, crate::model::Rational::constant(0.0));
+    }
+    s.initial = crate::scenario::InitialCondition::State([1.0, 0.0, 0.0, 0.0]);
+    let blind = solve(&s).unwrap();
+    let full = sol("table1-3dof-u-mw1");
+    let opts = ViewOptions::default();
+    assert!(
+        locus_plot(&blind, &opts)
+            .title
+            .contains("none, no equation")
+    );
+    assert!(!locus_plot(&full, &opts).title.contains("none"));
+    let labels = |sol: &Solution| -> Vec<String> {
+        let panels = response_panels(sol, &opts, [0.0, 0.0, 1.0, 1.0], false);
+        let PanelContent::Plot2D(p) = &panels[0].content else {
+            panic!("a plot");
+        };
+        p.legend_entries().into_iter().map(|e| e.label).collect()
+    };
+    let nulls = |l: &[String]| l.iter().filter(|x| x.contains("null throughout")).count();
+    let blind_labels = labels(&blind);
+    // frozen, fast, composite, γ = 1 and bridged
+    assert_eq!(nulls(&blind_labels), 5, "{blind_labels:?}");
+    assert_eq!(nulls(&labels(&full)), 0);
+}
+
 /// The data points of panel `k` of `fig` (lines and markers) under its legend box.
 fn legend_covered(
     fig: &crate::render::Figure,
