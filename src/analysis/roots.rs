@@ -483,7 +483,11 @@ fn polish_all<const N: usize>(
 /// the nearest other prediction, and the roots are distinct — otherwise the caller
 /// falls back to Aberth's simultaneous iteration (which is also what finds a real
 /// pair that has just turned complex, or the reverse).
-fn newton_from<const N: usize>(a: &[f64], pred: &Roots) -> Option<Roots> {
+///
+/// Also says whether the roots are already as [`realify`] leaves them — what
+/// [`already_real`] answers, without its search for the conjugates this routine
+/// made itself.
+fn newton_from<const N: usize>(a: &[f64], pred: &Roots) -> Option<(Roots, bool)> {
     let mut z = *pred;
     let sep2 = nearest2(pred, N);
     // the partner of an exact conjugate pair (Im < 0) is filled in afterwards
@@ -494,17 +498,43 @@ fn newton_from<const N: usize>(a: &[f64], pred: &Roots) -> Option<Roots> {
     });
     let lead: [bool; MAX_ORDER] = std::array::from_fn(|i| i < N && partner[i].is_none());
     polish_all::<N>(a, &mut z, &lead)?;
+    let mut moved2 = 0.0f64;
     for i in 0..N {
-        if lead[i] && !((z[i] - pred[i]).norm_sqr() < sep2[i] / 9.0) {
-            return None;
+        if lead[i] {
+            let d2 = (z[i] - pred[i]).norm_sqr();
+            if !(d2 < sep2[i] / 9.0) {
+                return None;
+            }
+            moved2 = moved2.max(d2);
         }
     }
+    let mut mated = [false; MAX_ORDER];
     for i in 0..N {
         if let Some(j) = partner[i] {
             z[i] = z[j].conj();
+            mated[j] = true;
         }
     }
-    distinct(&z, N).then_some(z)
+    // Distinct by the triangle inequality where no root moved by more than a quarter
+    // of the closest predictions' distance (a partner moved as its lead did): every
+    // two are then half that distance apart, which here is far above [`distinct`]'s
+    // threshold (a bound, not the test: the exact test runs where it is not met).
+    let closest2 = sep2[..N].iter().fold(f64::INFINITY, |m, &d| m.min(d));
+    let size2 = z[..N].iter().fold(0.0f64, |m, x| m.max(x.norm_sqr()));
+    let apart = moved2 <= closest2 / 16.0 && closest2 > 4e-15 * (1.0 + size2);
+    if !(apart || distinct(&z, N)) {
+        return None;
+    }
+    // [`already_real`]: a pair this routine made has its exact conjugate, so only the
+    // size of its imaginary part is left to test (once, for the lead: the partner's
+    // is the same number); any other complex root is tested in full
+    let real = (0..N).all(|i| {
+        z[i].im == 0.0
+            || partner[i].is_some()
+            || (z[i].im.abs() > 1e-9 * (1.0 + abs(z[i]))
+                && (mated[i] || (0..N).any(|j| j != i && z[j] == z[i].conj())))
+    });
+    Some((z, real))
 }
 
 /// All roots of a monic polynomial with complex coefficients (the characteristic
@@ -560,7 +590,9 @@ fn newton_complex(a: &[C64], n: usize, pred: &Roots) -> Option<Roots> {
 }
 
 /// True when every root is exactly real or has an exact conjugate among the others
-/// (nothing for [`realify`] to do).
+/// (nothing for [`realify`] to do). The general path's test; [`newton_from`] answers
+/// it for its own roots, and the tests hold the two to the same answer.
+#[cfg(test)]
 fn already_real(z: &[C64], n: usize) -> bool {
     (0..n).all(|i| {
         z[i].im == 0.0
@@ -586,8 +618,8 @@ pub fn solve_matched(a_real: &[f64], n: usize, pred: &Roots) -> Option<Roots> {
     } else {
         None
     };
-    if let Some(mut z) = newton {
-        if !already_real(&z, n) {
+    if let Some((mut z, real)) = newton {
+        if !real {
             realify(&mut z, n, &complex());
         }
         return Some(z);
@@ -690,6 +722,79 @@ fn partials_n<const N: usize>(a: &[f64], da: &[f64], k: C64) -> Partials {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// [`newton_from`]'s shortcuts against the full tests they stand for: its
+    /// "already real" flag is [`already_real`]'s answer, and it accepts only distinct
+    /// roots, on random real quartics and cubics (real roots, conjugate pairs, pairs
+    /// close to the real axis or to each other) from predictions near the roots —
+    /// with the conjugate symmetry kept or broken.
+    #[test]
+    fn newton_from_answers_as_the_full_tests_do() {
+        let mut seed = 0x2545_f491_4f6c_dd1du64;
+        let mut uniform = move || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let (mut accepted, mut complex_cases, mut to_realify) = (0, 0, 0);
+        for case in 0..4000 {
+            let n = if case % 2 == 0 { 4 } else { 3 };
+            let mut r: Vec<C64> = Vec::new();
+            while r.len() < n {
+                let re = 4.0 * uniform() - 2.0;
+                if r.len() + 2 <= n && uniform() < 0.5 {
+                    // a pair, sometimes within 1e-9 of the real axis
+                    let im = if uniform() < 0.1 {
+                        1e-10
+                    } else {
+                        2.0 * uniform()
+                    };
+                    r.push(C64::new(re, im));
+                    r.push(C64::new(re, -im));
+                } else {
+                    r.push(C64::new(re, 0.0));
+                }
+            }
+            let c = super::super::fixtures::monic_from_roots(&r);
+            let a: Vec<f64> = c.iter().map(|x| x.re).collect();
+            let scale = 10f64.powf(-2.0 - 8.0 * uniform());
+            let keep = uniform() < 0.7;
+            let mut pred = [C64::new(0.0, 0.0); MAX_ORDER];
+            for i in 0..n {
+                let d = C64::new(uniform() - 0.5, uniform() - 0.5) * scale;
+                pred[i] = if r[i].im == 0.0 {
+                    C64::new(r[i].re + d.re, 0.0)
+                } else {
+                    r[i] + d
+                };
+            }
+            if keep {
+                for i in 1..n {
+                    if r[i].im < 0.0 && r[i - 1] == r[i].conj() {
+                        pred[i] = pred[i - 1].conj();
+                    }
+                }
+            }
+            let got = if n == 4 {
+                newton_from::<4>(&a, &pred)
+            } else {
+                newton_from::<3>(&a, &pred)
+            };
+            if let Some((z, real)) = got {
+                accepted += 1;
+                complex_cases += usize::from(z[..n].iter().any(|x| x.im != 0.0));
+                to_realify += usize::from(!real);
+                assert_eq!(real, already_real(&z, n), "case {case}: {:?}", &z[..n]);
+                assert!(distinct(&z, n), "case {case}: {:?}", &z[..n]);
+            }
+        }
+        // the comparison must have been made, on complex roots too, both answers
+        assert!(
+            accepted > 2000 && complex_cases > 1000 && to_realify > 100,
+            "{accepted} {complex_cases} {to_realify}"
+        );
+    }
 
     #[test]
     fn quartic_with_known_roots() {
