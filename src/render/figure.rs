@@ -938,9 +938,24 @@ pub fn surface_viewport(s: &Surface3D, panel: Rect) -> Rect {
         r.min.y += metrics::TITLE_FONT + 8.0;
     }
     if s.colorbar {
-        r.max.x -= 70.0;
+        r.max.x -= surface_colorbar_room(s, r.height());
     }
     r
+}
+
+/// The width kept right of a surface's viewport for its colour bar: the gap and the
+/// bar, its tick labels (estimated as [`paint_colorbar`] will choose them for a bar
+/// 0.7 of `height` tall) and its upright label — 70 points at least. A fixed 70 had
+/// let the label of a bar with ticks like 1.0e-12 run into the next panel's axis
+/// title.
+fn surface_colorbar_room(s: &Surface3D, height: f32) -> f32 {
+    let range = crate::render::surface::height_range(s);
+    let ticks = nice_ticks(range, ((0.7 * height / 40.0) as usize).clamp(2, 8));
+    let w = ticks
+        .iter()
+        .map(|t| crate::render::layout::text_width(&format_tick(*t, &ticks), metrics::TICK_FONT))
+        .fold(0.0f32, f32::max);
+    (8.0 + metrics::COLORBAR_WIDTH + 10.0 + w + metrics::LABEL_FONT + 4.0).max(70.0)
 }
 
 /// The axes of a surface panel as laid out for one viewport: lines, ticks and the
@@ -1369,6 +1384,31 @@ fn paint_surface(painter: &egui::Painter, s: &Surface3D, panel: Rect, cam: &Orbi
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A surface's colour bar keeps room for its tick labels and upright label: with
+    /// heights of order 1e-12 (ticks like "8.0e-13", an unseen stiff case) the fixed
+    /// 70 points had let its label run into the next panel; with ticks of a digit or
+    /// two the room stays 70.
+    #[test]
+    fn a_surface_colour_bar_keeps_room_for_its_labels() {
+        let panel = Rect::from_min_max(Pos2::new(0.0, 0.0), Pos2::new(700.0, 500.0));
+        let surface = |range: (f64, f64)| Surface3D {
+            z_range: Some(range),
+            colorbar: true,
+            ..Default::default()
+        };
+        let room = |range| panel.shrink(4.0).max.x - surface_viewport(&surface(range), panel).max.x;
+        assert_eq!(room((0.0, 1.0)), 70.0);
+        assert_eq!(room((-10.0, 10.0)), 70.0);
+        // the bar (8 + 14), the ticks' gap (10), "8.0e-13" (7 characters) and the
+        // label's line (12.5)
+        let tick = crate::render::layout::text_width("8.0e-13", metrics::TICK_FONT);
+        assert!(
+            room((0.0, 1e-12)) >= 8.0 + 14.0 + 10.0 + tick + 12.5,
+            "{}",
+            room((0.0, 1e-12))
+        );
+    }
 
     /// Every character half the font size wide.
     fn mono(t: &str, size: f32) -> f32 {
