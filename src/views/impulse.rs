@@ -8,6 +8,10 @@ use crate::render::{
     Axis, Color, ColorBar, Colormap, Heatmap, Plot2D, RefLine, RefLineKind, TextLabel,
 };
 
+/// Below this many samples the map's cells are seconds wide and it shows little but
+/// the diagonal: it says so.
+const MIN_SAMPLES: usize = 8;
+
 pub fn impulse_plot(sol: &Solution, opts: &ViewOptions) -> Plot2D {
     let len = sol.t.len();
     let g = opts.impulse_grid.clamp(8, 600).min(len.max(2));
@@ -62,12 +66,19 @@ pub fn impulse_plot(sol: &Solution, opts: &ViewOptions) -> Plot2D {
         }),
         ..Default::default()
     };
-    if mags.is_empty() {
-        // nothing finite to colour (e.g. time.start is a singular point, so no
-        // clocks or amplitudes): say so in the plot rather than leave it blank
+    // nothing finite to colour (e.g. time.start is a singular point, so no clocks or
+    // amplitudes), or a grid too short to show a map (2 samples had drawn the
+    // diagonal alone): say so in the plot rather than leave it blank
+    let note = if mags.is_empty() {
+        Some("empty: the composite has no clocks or amplitudes (see the warnings)".into())
+    } else {
+        (len < MIN_SAMPLES)
+            .then(|| format!("{len} samples: too few for a map (at least {MIN_SAMPLES})"))
+    };
+    if let Some(text) = note {
         plot.annotations.push(TextLabel {
             pos: [t0 + 0.04 * (t1 - t0), t0 + 0.75 * (t1 - t0)],
-            text: "empty: the composite has no clocks or amplitudes (see the warnings)".into(),
+            text,
             color: Color::rgb(90, 90, 90),
         });
     }

@@ -107,6 +107,11 @@ pub fn gamma1_vanishes_past_singular(sol: &Solution) -> bool {
     values.len() >= 10 && 10 * zero >= 9 * values.len()
 }
 
+/// An approximation null on this fraction of the samples or more says so in its
+/// legend entry (the nulls next to a singular or transition point, a few samples,
+/// stay below it).
+const NULL_NOTE: f64 = 0.05;
+
 /// The response strips inside `area` (normalized figure rect). `full` adds the
 /// state and V(t) strips beneath.
 pub fn response_panels(
@@ -122,8 +127,22 @@ pub fn response_panels(
     let ymax = max_abs(&r.exact).max(1e-12);
     // (an approximation null at every sample is said to be, not left to an entry
     // with nothing drawn: a start on a singular point, an output with no equation)
+    // (and one null on a part of the window says on how much: its RMS error is over
+    // the rest — a bridged response null past a window that starts on t_s had read
+    // "RMS error 1.15e-13")
     let err_label = |n: &str, a: &[Option<f64>]| match relative_rms_error(a, &r.exact) {
-        Some(e) => format!("{n} (RMS error {})", super::locus::fmt(e)),
+        Some(e) => {
+            let err = super::locus::fmt(e);
+            let null = a.iter().filter(|y| y.is_none()).count() as f64 / a.len().max(1) as f64;
+            if null >= NULL_NOTE {
+                format!(
+                    "{n} (RMS error {err} where not null, null on {:.0} %)",
+                    100.0 * null
+                )
+            } else {
+                format!("{n} (RMS error {err})")
+            }
+        }
         None if a.iter().all(Option::is_none) => format!("{n} (null throughout)"),
         None => n.to_string(),
     };

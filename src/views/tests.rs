@@ -206,6 +206,32 @@ fn views_without_a_composite_say_they_are_empty() {
     assert!(note(&impulse_plot(&empty, &opts)));
     assert!(!mode_surface(&full, &opts).title.contains("empty"));
     assert!(!note(&impulse_plot(&full, &opts)));
+    // its bridged response exists only over its bridge window (nothing to continue
+    // from past it): the legend says on how much of the window it is null
+    let panels = response_panels(&empty, &opts, [0.0, 0.0, 1.0, 1.0], false);
+    let PanelContent::Plot2D(p) = &panels[0].content else {
+        panic!("a plot");
+    };
+    let labels: Vec<String> = p.legend_entries().into_iter().map(|e| e.label).collect();
+    assert!(
+        labels
+            .iter()
+            .any(|l| l.starts_with("bridged") && l.contains("null on 47 %")),
+        "{labels:?}"
+    );
+    // a grid of 2 samples (an unseen sweep's) says it is too short for the map
+    let mut short = s.clone();
+    short.time.start = 1.0;
+    short.time.samples = 2;
+    let two = solve(&short).unwrap();
+    let plot = impulse_plot(&two, &opts);
+    assert!(
+        plot.annotations
+            .iter()
+            .any(|a| a.text.starts_with("2 samples: too few")),
+        "{:?}",
+        plot.annotations
+    );
 }
 
 /// An output with no equation anywhere (3-DOF u with M_w and Z_u zero, from the
