@@ -951,11 +951,22 @@ pub fn surface_viewport(s: &Surface3D, panel: Rect) -> Rect {
 fn surface_colorbar_room(s: &Surface3D, height: f32) -> f32 {
     let range = crate::render::surface::height_range(s);
     let ticks = nice_ticks(range, ((0.7 * height / 40.0) as usize).clamp(2, 8));
+    // (a sign or a point is about half a digit wide: `text_width`'s digit width for
+    // every character had taken "-0.5" for 26 points, and a small panel's room had
+    // shrunk for nothing)
     let w = ticks
         .iter()
-        .map(|t| crate::render::layout::text_width(&format_tick(*t, &ticks), metrics::TICK_FONT))
+        .map(|t| {
+            let label = format_tick(*t, &ticks);
+            let narrow = label
+                .chars()
+                .filter(|c| matches!(c, '.' | '-' | '+'))
+                .count();
+            crate::render::layout::text_width(&label, metrics::TICK_FONT)
+                - 0.5 * narrow as f32 * metrics::TICK_FONT * metrics::CHAR_WIDTH
+        })
         .fold(0.0f32, f32::max);
-    (8.0 + metrics::COLORBAR_WIDTH + 10.0 + w + metrics::LABEL_FONT + 4.0).max(70.0)
+    (8.0 + metrics::COLORBAR_WIDTH + 10.0 + w + metrics::LABEL_FONT).max(70.0)
 }
 
 /// The axes of a surface panel as laid out for one viewport: lines, ticks and the
@@ -1400,9 +1411,9 @@ mod tests {
         let room = |range| panel.shrink(4.0).max.x - surface_viewport(&surface(range), panel).max.x;
         assert_eq!(room((0.0, 1.0)), 70.0);
         assert_eq!(room((-10.0, 10.0)), 70.0);
-        // the bar (8 + 14), the ticks' gap (10), "8.0e-13" (7 characters) and the
-        // label's line (12.5)
-        let tick = crate::render::layout::text_width("8.0e-13", metrics::TICK_FONT);
+        // the bar (8 + 14), the ticks' gap (10), "8.0e-13" (5 characters and 2 of
+        // half their width) and the label's line (12.5)
+        let tick = crate::render::layout::text_width("8.0e13", metrics::TICK_FONT);
         assert!(
             room((0.0, 1e-12)) >= 8.0 + 14.0 + 10.0 + tick + 12.5,
             "{}",
