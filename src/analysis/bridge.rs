@@ -44,6 +44,8 @@ pub const ETA_BRIDGE: f64 = 0.5;
 pub const REACH: f64 = 2.0;
 /// A window edge closer than this (s) to a singular point is pushed past it.
 pub const SINGULAR_MARGIN: f64 = 1.0;
+/// Windows closer than this (s) are merged into one.
+pub const MERGE_GAP: f64 = 1.0;
 
 /// A point to bridge: its time on the real axis and the two branches that mix.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -169,7 +171,11 @@ pub fn windows(
         let mut merged: Vec<(usize, usize)> = Vec::new();
         for win in w {
             match merged.last_mut() {
-                Some(last) if win.0 <= last.1 => last.1 = last.1.max(win.1),
+                // overlapping, or apart by less than MERGE_GAP: a hand-off to the
+                // composite for a step or two and back gains nothing and moved with
+                // the grid (an unseen 3-DOF w case: one window on 1001 samples, two
+                // 0.02 s apart on 4001, and the second started from the composite)
+                Some(last) if t[win.0] - t[last.1] < MERGE_GAP => last.1 = last.1.max(win.1),
                 _ => merged.push(win),
             }
         }

@@ -331,3 +331,70 @@ fn bridged_meets_the_issue_target_on_the_shipped_cases_with_turning_points() {
         }
     }
 }
+
+/// Bridge windows apart by a step or two are one (an unseen 3-DOF w case with X_w
+/// and M_ẇ, tanh law): on 4001 samples its window had split into [0, 10.33] and
+/// [10.35, 23.62], the composite took over for the step between, and the second
+/// window started from the composite's state — the bridged response then differed
+/// from the 1001-sample grid's by 3.4e-5 of its peak. Now both grids have one window,
+/// with edges within 0.05 s, and their bridged responses agree to 1e-5 of the peak at
+/// the shared samples (measured 1.1e-6).
+#[test]
+fn bridge_windows_a_step_apart_are_merged_on_every_grid() {
+    const TEXT: &str = r#"
+name = "3-DOF w with X_w and M_wdot"
+dof = 3
+output = "w"
+[time]
+start = 0.0
+end = 40.0
+samples = SAMPLES
+[velocity]
+law = "tanh"
+v0 = 10.0
+v1 = 160.0
+t_scale = 8.0
+[derivatives]
+X_u = { num = [-0.2] }
+Z_w = { num = [-0.1, -0.004] }
+M_q = { num = [-0.1, -0.0034] }
+M_u = { num = [0.015, -0.0001] }
+Z_u = { num = [0.0, -0.25], den = [10.0, 1.0] }
+M_w = { num = [-0.005, 0.0, -6.666666666666667e-07] }
+X_w = { num = [0.02, 0.0001] }
+M_wdot = { num = [-0.002, -1e-05] }
+[initial]
+output = [0.0, 1.0, 0.0, 0.0]
+"#;
+    let solve_at = |n: usize| {
+        let sc = Scenario::from_toml_str(&TEXT.replace("SAMPLES", &n.to_string()), "case.toml")
+            .expect("valid");
+        solve(&sc).expect("solves")
+    };
+    let (coarse, fine) = (solve_at(1001), solve_at(4001));
+    assert_eq!(
+        coarse.bridge_windows.len(),
+        1,
+        "{:?}",
+        coarse.bridge_windows
+    );
+    assert_eq!(fine.bridge_windows.len(), 1, "{:?}", fine.bridge_windows);
+    let (a, b) = (coarse.bridge_windows[0], fine.bridge_windows[0]);
+    assert!(
+        (a.0 - b.0).abs() < 0.05 && (a.1 - b.1).abs() < 0.05,
+        "{a:?} {b:?}"
+    );
+    let peak = every(&fine.responses.exact)
+        .iter()
+        .fold(0.0f64, |m, y| m.max(y.abs()));
+    for (j, y) in coarse.responses.bridged.iter().enumerate() {
+        let (Some(y), Some(z)) = (y, fine.responses.bridged[4 * j]) else {
+            continue;
+        };
+        assert!(
+            (y - z).abs() <= 1e-5 * peak,
+            "t = {}: {y} vs {z}",
+            coarse.t[j]
+        );
+    }
+}
