@@ -9,8 +9,11 @@ use crate::render::{
     Axis, Color, LineSeries, Panel, PanelContent, Plot2D, RefLine, RefLineKind, VBand,
 };
 
-/// The bridged approximation's line and its windows' shading.
-const BRIDGED: Color = Color::rgb(204, 121, 167);
+/// The bridged approximation's line and its windows' shading: the palette's sky blue
+/// (it had the γ = 1 sum's reddish purple, told apart by the dash alone, and in the
+/// error strip the two were hard to tell from each other and from the fast clock's
+/// vermillion).
+const BRIDGED: Color = Color::PALETTE[5];
 const BRIDGED_DASH: [f32; 4] = [3.0, 2.0, 3.0, 6.0];
 const BRIDGE_BAND: Color = BRIDGED.with_alpha(28);
 

@@ -120,8 +120,10 @@ pub fn mode_surface(sol: &Solution, opts: &ViewOptions) -> Surface3D {
         Some(k) => format!("real mode {mode} (k = {:.3} at start)", k.re),
         None => format!("mode {mode}"),
     };
-    // an empty box would say nothing: the title says why it is empty
-    let title = if env.iter().any(Option::is_some) {
+    // an empty box would say nothing: the title says why it is empty (and it has no
+    // colour bar, whose 0 … 1 would be a scale of nothing)
+    let empty = !env.iter().any(Option::is_some);
+    let title = if !empty {
         format!("Extended space (Fig. 1): {mode_name}")
     } else {
         "Extended space (Fig. 1): empty, the composite has no clocks or amplitudes \
@@ -160,7 +162,7 @@ pub fn mode_surface(sol: &Solution, opts: &ViewOptions) -> Surface3D {
             distance: 5.2,
             ..OrbitCamera::default()
         },
-        colorbar: true,
+        colorbar: !empty,
     }
 }
 

@@ -203,6 +203,7 @@ fn views_without_a_composite_say_they_are_empty() {
     let note =
         |p: &crate::render::Plot2D| p.annotations.iter().any(|a| a.text.starts_with("empty"));
     assert!(mode_surface(&empty, &opts).title.contains("empty"));
+    assert!(!mode_surface(&empty, &opts).colorbar && mode_surface(&full, &opts).colorbar);
     assert!(note(&impulse_plot(&empty, &opts)));
     assert!(!mode_surface(&full, &opts).title.contains("empty"));
     assert!(!note(&impulse_plot(&full, &opts)));
