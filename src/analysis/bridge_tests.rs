@@ -16,7 +16,7 @@
 //! - bridged = exact to 1e-8 inside a window that starts at time.start: both are the
 //!   same equations from the same state at DOP853's tolerance.
 
-use super::fixtures::{G, every, scenario, shipped};
+use super::fixtures::{G, every, scenario, shipped, solve_text};
 use super::*;
 use crate::model::{Derivative, Derivatives, Dof, Output, Rational, VelocityLaw};
 use crate::scenario::{InitialCondition, Scenario};
@@ -366,12 +366,7 @@ M_wdot = { num = [-0.002, -1e-05] }
 [initial]
 output = [0.0, 1.0, 0.0, 0.0]
 "#;
-    let solve_at = |n: usize| {
-        let sc = Scenario::from_toml_str(&TEXT.replace("SAMPLES", &n.to_string()), "case.toml")
-            .expect("valid");
-        solve(&sc).expect("solves")
-    };
-    let (coarse, fine) = (solve_at(1001), solve_at(4001));
+    let (coarse, fine) = (solve_text(TEXT, 1001), solve_text(TEXT, 4001));
     assert_eq!(
         coarse.bridge_windows.len(),
         1,
@@ -384,9 +379,7 @@ output = [0.0, 1.0, 0.0, 0.0]
         (a.0 - b.0).abs() < 0.05 && (a.1 - b.1).abs() < 0.05,
         "{a:?} {b:?}"
     );
-    let peak = every(&fine.responses.exact)
-        .iter()
-        .fold(0.0f64, |m, y| m.max(y.abs()));
+    let peak = max_abs(&every(&fine.responses.exact));
     for (j, y) in coarse.responses.bridged.iter().enumerate() {
         let (Some(y), Some(z)) = (y, fine.responses.bridged[4 * j]) else {
             continue;

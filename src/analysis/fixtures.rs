@@ -76,3 +76,10 @@ pub fn every(v: &[Option<f64>]) -> Vec<f64> {
         .map(|(j, y)| y.unwrap_or_else(|| panic!("no value at sample {j}")))
         .collect()
 }
+
+/// Solves a scenario file's text with `samples = SAMPLES` set to `samples`.
+pub fn solve_text(text: &str, samples: usize) -> super::Solution {
+    let text = text.replace("SAMPLES", &samples.to_string());
+    let sc = Scenario::from_toml_str(&text, "case.toml").expect("valid");
+    super::solve(&sc).expect("solves")
+}

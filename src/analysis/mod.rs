@@ -59,12 +59,9 @@ use crate::scenario::{InitialCondition, Scenario};
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub enum AnalysisError {
     #[error(
-        "the {output} output does not see the whole state: O = [c₀ … c_{{n−1}}] has rank \
-         {rank} of {n} throughout the window ({start} … {end} s), so {output} obeys an \
-         equation of order {rank}, not the order-{n} equation this program decouples, and \
-         its initial values cannot fix the state (some coupling of the model is zero \
-         there); give `initial.state` instead: the exact response is then computed",
-        n = order
+        "{} (window {start} … {end} s), and its initial values cannot fix the state; give \
+         `initial.state` instead: the exact response is then computed",
+        no_equation(output, *rank, *order)
     )]
     NoEquation {
         output: &'static str,
@@ -106,6 +103,17 @@ pub enum AnalysisError {
     RootsFailed { t: f64, coefficients: Vec<f64> },
     #[error("the scenario is invalid: {0}")]
     Invalid(String),
+}
+
+/// What an output that misses part of the state obeys ([`AnalysisError::NoEquation`]
+/// and the warning of a solve from the state say it alike).
+fn no_equation(output: &str, rank: usize, order: usize) -> String {
+    format!(
+        "the {output} output does not see the whole state: O = [c₀ … c_{{n−1}}] has rank \
+         {rank} of {order} throughout the window, so {output} obeys an equation of order \
+         {rank}, not the order-{order} equation this program decouples (some coupling of \
+         the model is zero there)"
+    )
 }
 
 /// The pipeline's stages, in order, with the names `vtol bench` prints.
@@ -177,11 +185,9 @@ pub fn solve_timed(scenario: &Scenario) -> Result<(Solution, StageTimes), Analys
             });
         }
         sol.warnings.push(format!(
-            "the {output} output does not see the whole state: O = [c₀ … c_{{n−1}}] has \
-             rank {rank} of {order} throughout the window, so {output} obeys an equation of \
-             order {rank}, not the order-{order} equation this program decouples (some \
-             coupling of the model is zero there); the coefficients, roots, clocks and \
-             approximations are null, the exact response and state are computed"
+            "{}; the coefficients, roots, clocks and approximations are null, the exact \
+             response and state are computed",
+            no_equation(output, rank, order)
         ));
     }
     lap(0);

@@ -10,7 +10,7 @@
 //! - `CONSTANT_REL` 1e-9: for constant coefficients every approximation is exact; the
 //!   residue is the integrator's error.
 
-use super::fixtures::{every, scenario, shipped};
+use super::fixtures::{every, scenario, shipped, solve_text};
 use super::*;
 use crate::model::{Derivative, Derivatives, Dof, Output, Rational, VelocityLaw};
 use crate::scenario::{InitialCondition, Scenario, TimeGrid};
@@ -2124,13 +2124,6 @@ fn shipped_text(name: &str, edits: &[(&str, &str)]) -> String {
         text = text.replacen(line, with, 1);
     }
     text
-}
-
-/// Solves a scenario file's text with `samples = SAMPLES` set to `samples`.
-fn solve_text(text: &str, samples: usize) -> Solution {
-    let text = text.replace("SAMPLES", &samples.to_string());
-    let sc = Scenario::from_toml_str(&text, "case.toml").expect("valid");
-    solve(&sc).expect("solves")
 }
 
 /// A near-miss of two real roots on an unseen 3-DOF θ case (linear law, M_ẇ set): the

@@ -672,6 +672,11 @@ fn legend_marker(painter: &egui::Painter, c: Pos2, shape: MarkerShape, filled: b
 }
 
 /// A vertical colour bar in `r` with ticks and the rotated label to its right.
+/// The ticks of a colour bar `height` points tall: one per 40 points, 2 to 8.
+fn colorbar_ticks(range: (f64, f64), height: f32) -> Vec<f64> {
+    nice_ticks(range, ((height / 40.0) as usize).clamp(2, 8))
+}
+
 fn paint_colorbar(
     painter: &egui::Painter,
     r: Rect,
@@ -695,7 +700,7 @@ fn paint_colorbar(
     }
     painter.add(Shape::mesh(mesh));
     painter.rect_stroke(r, 0.0, Stroke::new(1.0, AXIS), StrokeKind::Outside);
-    let ticks = nice_ticks(range, ((r.height() / 40.0) as usize).clamp(2, 8));
+    let ticks = colorbar_ticks(range, r.height());
     let font = FontId::proportional(metrics::TICK_FONT);
     let mut w = 0.0f32;
     for &v in &ticks {
@@ -950,7 +955,7 @@ pub fn surface_viewport(s: &Surface3D, panel: Rect) -> Rect {
 /// title.
 fn surface_colorbar_room(s: &Surface3D, height: f32) -> f32 {
     let range = crate::render::surface::height_range(s);
-    let ticks = nice_ticks(range, ((0.7 * height / 40.0) as usize).clamp(2, 8));
+    let ticks = colorbar_ticks(range, 0.7 * height);
     // (a sign or a point is about half a digit wide: `text_width`'s digit width for
     // every character had taken "-0.5" for 26 points, and a small panel's room had
     // shrunk for nothing)

@@ -21,8 +21,7 @@ pub fn locus_plot(sol: &Solution, opts: &ViewOptions) -> Plot2D {
         // (with no roots anywhere the title says so: an empty plane says nothing)
         title: if sol.roots.iter().all(Option::is_none) {
             format!(
-                "Characteristic roots of the {} equation: none, no equation (see the \
-                 warnings)",
+                "Characteristic roots of the {} equation: none, no equation (see the warnings)",
                 output_name(sol)
             )
         } else {
