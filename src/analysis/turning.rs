@@ -594,24 +594,39 @@ pub const CHEB_MAX: usize = 48;
 /// at the polished double root).
 pub const CHEB_TAIL: f64 = 1e-9;
 /// Relative tolerance of the quadrature of √(i P) on the interpolant, per unit σ of
-/// the scale √|P|max · Im t*^{3/2}: three orders below η's 1e-7, and cheap (no root
-/// solves; ~80k instructions a turning point on table1-3dof-u-mw1).
-const SMOOTH_TOL: f64 = 1e-10;
+/// the scale √|P|max · Im t*^{3/2}. It bounds the difference between a panel's
+/// 8-point rule and its halves', and the halves (accepted) are far more accurate
+/// than that: at 1e-8 η moved by ≤ 3e-11 relative from 1e-10 on the 109 turning
+/// points of the shipped and unseen cases, and table1-3dof-u-mw1 evaluates the
+/// interpolant 623 times instead of 803 (no root solves; looser bounds save few
+/// more: 587 at 1e-6, where η moves by 1e-7).
+const SMOOTH_TOL: f64 = 1e-8;
 /// Equal panels in σ the quadrature on the interpolant starts from: each is split
 /// once at least (its two halves checked against it), so 4 had cost ≥ 108
 /// evaluations of the interpolant's √ where 2 cost ≥ 54; η moved by ≤ 1.5e-13
 /// relative on the shipped and unseen cases.
 const SMOOTH_PANELS: usize = 2;
 
-/// Σ c_k T_k(s) by Clenshaw's recurrence.
-fn clenshaw(c: &[C64], s: f64) -> C64 {
-    let (mut b1, mut b2) = (C64::new(0.0, 0.0), C64::new(0.0, 0.0));
+/// Σ c_k T_k(s) by Clenshaw's recurrence, at `M` points at once. One recurrence is
+/// latency-bound (each step waits for the last, ~50 steps for η's interpolants):
+/// run in lockstep, the points' chains overlap. Each point's arithmetic is the
+/// single recurrence's, in the same order.
+fn clenshaw_many<const M: usize>(c: &[C64], s: [f64; M]) -> [C64; M] {
+    let zero = C64::new(0.0, 0.0);
+    let (mut b1, mut b2) = ([zero; M], [zero; M]);
     for &ck in c[1..].iter().rev() {
-        let b0 = ck + 2.0 * s * b1 - b2;
-        b2 = b1;
-        b1 = b0;
+        for q in 0..M {
+            let b0 = ck + 2.0 * s[q] * b1[q] - b2[q];
+            b2[q] = b1[q];
+            b1[q] = b0;
+        }
     }
-    c[0] + s * b1 - b2
+    std::array::from_fn(|q| c[0] + s[q] * b1[q] - b2[q])
+}
+
+/// Σ c_k T_k(s) at one point.
+fn clenshaw(c: &[C64], s: f64) -> C64 {
+    clenshaw_many(c, [s])[0]
 }
 
 /// √z on the principal branch, without the polar form `C64::sqrt` goes through.
@@ -635,9 +650,13 @@ struct Smooth<'c> {
 }
 
 impl Smooth<'_> {
-    /// w at σ, its sign continued from `prev`.
-    fn w(&self, sig: f64, prev: C64) -> C64 {
-        let p = clenshaw(self.c, 1.0 - 2.0 * sig * sig / self.y);
+    /// The Chebyshev variable s of the interpolant at σ (u = Im t = y − σ²).
+    fn s_of(&self, sig: f64) -> f64 {
+        1.0 - 2.0 * sig * sig / self.y
+    }
+
+    /// w = √(i P) from P, its sign continued from `prev`.
+    fn branch(p: C64, prev: C64) -> C64 {
         let w = csqrt(C64::new(-p.im, p.re));
         if (w - prev).norm_sqr() > (w + prev).norm_sqr() {
             -w
@@ -646,18 +665,24 @@ impl Smooth<'_> {
         }
     }
 
+    /// w at σ, its sign continued from `prev`.
+    fn w(&self, sig: f64, prev: C64) -> C64 {
+        Self::branch(clenshaw(self.c, self.s_of(sig)), prev)
+    }
+
     /// Σ over the 8 Gauss–Legendre nodes of [lo, hi] (ascending), from w(lo) = `w_lo`:
-    /// the sum and w(hi).
+    /// the sum and w(hi). The interpolant is evaluated at the nine points at once.
     fn panel(&self, lo: f64, hi: f64, w_lo: C64) -> (C64, C64) {
         let (c, h) = (0.5 * (lo + hi), 0.5 * (hi - lo));
+        let sig: [f64; 9] = std::array::from_fn(|q| if q < 8 { c + h * GL_X[q] } else { hi });
+        let p = clenshaw_many(self.c, sig.map(|x| self.s_of(x)));
         let mut w = w_lo;
         let mut sum = C64::new(0.0, 0.0);
         for q in 0..GL_X.len() {
-            let sig = c + h * GL_X[q];
-            w = self.w(sig, w);
-            sum += h * GL_W[q] * sig * sig * w;
+            w = Self::branch(p[q], w);
+            sum += h * GL_W[q] * sig[q] * sig[q] * w;
         }
-        (sum, self.w(hi, w))
+        (sum, Self::branch(p[8], w))
     }
 
     /// ∫ over [lo, hi] whose panel value is `whole`, bisected until the halves agree
@@ -852,14 +877,21 @@ fn strength_smooth(
         }
         // the continuous √ must agree with the followed roots, up to one overall sign
         // (σ_j continued from the nearest panel end below it)
+        // (the interpolant at the nodes eight at a time: the checks are independent)
+        let sigs: Vec<f64> = (1..=m).map(|j| (y - u_of(m, j)).max(0.0).sqrt()).collect();
+        let mut p_nodes: Vec<C64> = Vec::with_capacity(m);
+        for chunk in sigs.chunks(8) {
+            let s8: [f64; 8] = std::array::from_fn(|q| sm.s_of(chunk[q.min(chunk.len() - 1)]));
+            p_nodes.extend_from_slice(&clenshaw_many(&c, s8)[..chunk.len()]);
+        }
         let mut sign = 0.0;
         let mut e = 0;
         for j in 1..=m {
-            let sig = (y - u_of(m, j)).max(0.0).sqrt();
+            let sig = sigs[j - 1];
             while e + 1 < sm.ends.len() && sm.ends[e + 1].0 <= sig {
                 e += 1;
             }
-            let wj = sm.w(sig, sm.ends[e].1);
+            let wj = Smooth::branch(p_nodes[j - 1], sm.ends[e].1);
             let q = d[j] / (sig * wj);
             let sj = if (q - 1.0).norm() < 1e-6 {
                 1.0
