@@ -929,61 +929,65 @@ fn seeds(s: &Samples, t: &[f64]) -> Vec<Seeds> {
     let len = t.len();
     let mut out: Vec<Seeds> = Vec::new();
     let same = |x: C64, y: C64| roots::abs(x - y) <= 1e-9 * (1.0 + roots::abs(x));
-    // |k_a − k_b|² (its minima are those of the gap, without a square root per
-    // sample), NaN where a sample has no roots: every comparison with it fails
-    let mut gap: Vec<f64> = vec![f64::NAN; len];
-    for a in 0..n {
-        for b in a + 1..n {
-            for (g, r) in gap.iter_mut().zip(&s.roots) {
-                *g = r.map_or(f64::NAN, |r| (r[a] - r[b]).norm_sqr());
+    // |k_a − k_b|² of every pair (its minima are those of the gap, without a square
+    // root per sample), pair by pair, filled in one pass over the roots; NaN where a
+    // sample has no roots: every comparison with it fails
+    let pairs: Vec<(usize, usize)> = (0..n)
+        .flat_map(|a| (a + 1..n).map(move |b| (a, b)))
+        .collect();
+    let mut gaps: Vec<f64> = vec![f64::NAN; pairs.len() * len];
+    for (j, r) in s.roots.iter().enumerate() {
+        if let Some(r) = r {
+            for (p, &(a, b)) in pairs.iter().enumerate() {
+                gaps[p * len + j] = (r[a] - r[b]).norm_sqr();
             }
-            for j in 1..len.saturating_sub(1) {
-                let (g0, g1, g2) = (gap[j - 1], gap[j], gap[j + 1]);
-                if !(g1 < g0 && g1 <= g2 && g0.is_finite() && g2.is_finite())
-                    || rounding_level(&gap, j)
-                {
+        }
+    }
+    for (p, &(a, b)) in pairs.iter().enumerate() {
+        let gap = &gaps[p * len..(p + 1) * len];
+        for j in 1..len.saturating_sub(1) {
+            let (g0, g1, g2) = (gap[j - 1], gap[j], gap[j + 1]);
+            // (one branch, rarely taken: the tests combined without short-circuits)
+            let minimum = (g1 < g0) & (g1 <= g2) & g0.is_finite() & g2.is_finite();
+            if !minimum || rounding_level(gap, j) {
+                continue;
+            }
+            let tm = t[j];
+            let mut group = Seeds {
+                fits: Vec::new(),
+                blind: [0.3, 1.0, 2.5].map(|im| C64::new(tm, im)).to_vec(),
+            };
+            // quadratic through (k_a − k_b)² at j − m, j, j + m
+            for m in [1usize, 8, 32] {
+                if j < m || j + m >= len {
                     continue;
                 }
-                let tm = t[j];
-                let mut group = Seeds {
-                    fits: Vec::new(),
-                    blind: [0.3, 1.0, 2.5].map(|im| C64::new(tm, im)).to_vec(),
+                let sq = |jj: usize| s.roots[jj].map(|r| (r[a] - r[b]) * (r[a] - r[b]));
+                let (Some(gm), Some(g0), Some(gp)) = (sq(j - m), sq(j), sq(j + m)) else {
+                    continue;
                 };
-                // quadratic through (k_a − k_b)² at j − m, j, j + m
-                for m in [1usize, 8, 32] {
-                    if j < m || j + m >= len {
-                        continue;
-                    }
-                    let sq = |jj: usize| s.roots[jj].map(|r| (r[a] - r[b]) * (r[a] - r[b]));
-                    let (Some(gm), Some(g0), Some(gp)) = (sq(j - m), sq(j), sq(j + m)) else {
-                        continue;
-                    };
-                    let hm = t[j + m] - t[j];
-                    // g(τ) ≈ g0 + c1 τ + c2 τ², τ = t − t_m
-                    let c1 = (gp - gm) / (2.0 * hm);
-                    let c2 = (gp - 2.0 * g0 + gm) / (2.0 * hm * hm);
-                    if c2.norm() == 0.0 {
-                        continue;
-                    }
-                    let disc = (c1 * c1 - 4.0 * c2 * g0).sqrt();
-                    for z in [(-c1 + disc) / (2.0 * c2), (-c1 - disc) / (2.0 * c2)] {
-                        let seed = C64::new(tm, 0.0) + z;
-                        if seed.re.is_finite()
-                            && seed.im.is_finite()
-                            && seed.im.abs() <= 2.0 * MAX_IM
-                        {
-                            group.fits.push(C64::new(seed.re, seed.im.abs().max(1e-3)));
-                        }
+                let hm = t[j + m] - t[j];
+                // g(τ) ≈ g0 + c1 τ + c2 τ², τ = t − t_m
+                let c1 = (gp - gm) / (2.0 * hm);
+                let c2 = (gp - 2.0 * g0 + gm) / (2.0 * hm * hm);
+                if c2.norm() == 0.0 {
+                    continue;
+                }
+                let disc = (c1 * c1 - 4.0 * c2 * g0).sqrt();
+                for z in [(-c1 + disc) / (2.0 * c2), (-c1 - disc) / (2.0 * c2)] {
+                    let seed = C64::new(tm, 0.0) + z;
+                    if seed.re.is_finite() && seed.im.is_finite() && seed.im.abs() <= 2.0 * MAX_IM {
+                        group.fits.push(C64::new(seed.re, seed.im.abs().max(1e-3)));
                     }
                 }
-                let repeat = out.iter().any(|g| {
-                    same(g.blind[0], group.blind[0])
-                        && g.fits.len() == group.fits.len()
-                        && g.fits.iter().zip(&group.fits).all(|(&x, &y)| same(x, y))
-                });
-                if !repeat {
-                    out.push(group);
-                }
+            }
+            let repeat = out.iter().any(|g| {
+                same(g.blind[0], group.blind[0])
+                    && g.fits.len() == group.fits.len()
+                    && g.fits.iter().zip(&group.fits).all(|(&x, &y)| same(x, y))
+            });
+            if !repeat {
+                out.push(group);
             }
         }
     }
