@@ -556,6 +556,12 @@ pub fn solve_matched_complex(a: &[C64], n: usize, pred: &Roots) -> Option<Roots>
     Some(match_to(pred, &z, n))
 }
 
+/// Newton from each prediction, the roots in lockstep (as [`polish_all`]: their
+/// iterations are independent, and run one root after the other each waited on its
+/// own Horner chain and division). A root is done once its step is at the rounding
+/// level or one step after a step below 1e-7 relative; `None` if one does not
+/// converge in 10 steps, leaves a third of the way to the nearest other prediction,
+/// or the roots are not distinct.
 fn newton_complex(a: &[C64], n: usize, pred: &Roots) -> Option<Roots> {
     if !pred[..n]
         .iter()
@@ -565,10 +571,14 @@ fn newton_complex(a: &[C64], n: usize, pred: &Roots) -> Option<Roots> {
     }
     let mut z = *pred;
     let sep2 = nearest2(pred, n);
-    for i in 0..n {
-        let mut last = false;
-        let mut done = false;
-        for _ in 0..10 {
+    // 0: running, 1: last step, 2: done
+    let mut state = [0u8; MAX_ORDER];
+    for _ in 0..10 {
+        let mut running = false;
+        for i in 0..n {
+            if state[i] == 2 {
+                continue;
+            }
             let (p, dp) = eval_monic(a, n, z[i]);
             let step = p / dp;
             if !(step.re.is_finite() && step.im.is_finite()) {
@@ -576,13 +586,21 @@ fn newton_complex(a: &[C64], n: usize, pred: &Roots) -> Option<Roots> {
             }
             z[i] -= step;
             let (s2, z2) = (step.norm_sqr(), z[i].norm_sqr());
-            if last || s2 <= TOL2 * z2 {
-                done = true;
-                break;
+            if state[i] == 1 || s2 <= TOL2 * z2 {
+                state[i] = 2;
+            } else {
+                if s2 <= CLOSE2 * z2 {
+                    state[i] = 1;
+                }
+                running = true;
             }
-            last = s2 <= CLOSE2 * z2;
         }
-        if !done || !((z[i] - pred[i]).norm_sqr() < sep2[i] / 9.0) {
+        if !running {
+            break;
+        }
+    }
+    for i in 0..n {
+        if state[i] != 2 || !((z[i] - pred[i]).norm_sqr() < sep2[i] / 9.0) {
             return None;
         }
     }
