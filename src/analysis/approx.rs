@@ -84,7 +84,7 @@ pub fn fill(
     ev: &Events,
     y0: &[f64; MAX_ORDER],
     _dec: &Decoupler,
-) {
+) -> ClockExponentials {
     let n = s.n;
     let len = sol.t.len();
     sol.responses.frozen = frozen(s, y0, &sol.t).unwrap_or_else(|norm| {
@@ -177,7 +177,7 @@ pub fn fill(
         sol.responses.fast = vec![None; len];
         sol.responses.composite = vec![None; len];
         sol.responses.composite_gamma1 = vec![None; len];
-        return;
+        return ClockExponentials::default();
     };
     let ones = [C64::new(1.0, 0.0); MAX_ORDER];
     let a0: Option<Vec<C64>> = a0.iter().copied().collect();
@@ -209,6 +209,7 @@ pub fn fill(
     let mut fast = Vec::with_capacity(len);
     let mut comp = Vec::with_capacity(len);
     let mut g1 = Vec::with_capacity(len);
+    let mut e_taus = ClockExponentials(Vec::with_capacity(len));
     // why each sum (fast, composite, γ = 1) is null where it is, for the warnings
     let mut logs = [NullLog::default(); 3];
     let available = [has_f, has_c, has_c];
@@ -253,9 +254,11 @@ pub fn fill(
             fast.push(None);
             comp.push(None);
             g1.push(None);
+            e_taus.0.push([NAN; MAX_ORDER]);
             continue;
         }
         let mut y = [0.0; 3];
+        let mut e_row = [NAN; MAX_ORDER];
         // per sum, the first branch whose clock, amplitude or Ln F_k is missing
         let mut lack: [Option<(usize, &'static str)>; 3] = [None; 3];
         let tau_row = &ig.tau[j];
@@ -285,6 +288,7 @@ pub fn fill(
                 continue;
             };
             let e_tau = exp_c(tau);
+            e_row[i] = e_tau;
             // A pair's partner counts as the conjugate term only in a sum whose inputs
             // for it are the exact conjugates of this branch's; else it is summed on
             // its own. Past a singular point both Ln F_k have turned the same way
@@ -295,6 +299,9 @@ pub fn fill(
             let m = mate[i];
             let conj = |row: &[Option<C64>]| row[m] == row[i].map(|z| z.conj());
             let paired = w == 2.0 && conj(&tau_row[..]);
+            if paired {
+                e_row[m] = e_tau.conj();
+            }
             let paired_in = [paired, paired && conj(amp_row), paired && conj(&lf_row[..])];
             if w == 1.0 || paired_in == [true; 3] {
                 // (the common case, straight through: each term once, with its weight)
@@ -328,6 +335,7 @@ pub fn fill(
                 // (e^τ of a conjugate clock is the conjugate, exactly: no exponential)
                 let em =
                     *e_tau_m.get_or_insert_with(|| if paired { e_tau.conj() } else { exp_c(tm) });
+                e_row[m] = em;
                 match term(m, em, sum) {
                     Some(zm) => y[sum] += z.re + zm.re,
                     None => _ = lack[sum].get_or_insert((m, MISSING[sum])),
@@ -342,6 +350,7 @@ pub fn fill(
         fast.push(v[0]);
         comp.push(v[1]);
         g1.push(v[2]);
+        e_taus.0.push(e_row);
     }
     let frozen = &sol.responses.frozen;
     let frozen_overflow = frozen
@@ -374,7 +383,18 @@ pub fn fill(
     sol.responses.fast = fast;
     sol.responses.composite = comp;
     sol.responses.composite_gamma1 = g1;
+    e_taus
 }
+
+/// e^{τ_i} of every branch at every sample, as the sums took them (NaN where a sum
+/// took none: next to a singular point, or a clock missing), for the bridged
+/// response's composite stretches ([`super::bridge`]), which would otherwise take
+/// every exponential again.
+#[derive(Clone, Debug, Default)]
+pub struct ClockExponentials(pub Vec<[C64; MAX_ORDER]>);
+
+/// No value (an exponential not taken).
+const NAN: C64 = C64::new(f64::NAN, f64::NAN);
 
 /// What a sum lacks where a branch's term is missing: fast, composite, γ = 1.
 const MISSING: [&str; 3] = ["clock τ", "amplitude", "Ln ∂F/∂k"];

@@ -25,7 +25,7 @@
 //!   (clocks referred to t_b, so no e^{τ(t_b)} overflows). The same B is used both
 //!   ways, so leaving and re-entering the composite at one instant is the identity.
 
-use super::approx::singular_null_reach;
+use super::approx::{ClockExponentials, exp_c, singular_null_reach};
 use super::clocks::g_amp;
 use super::decouple::{Decoupler, MAX_ORDER, solve_small};
 use super::events::Events;
@@ -263,6 +263,46 @@ fn terms_from(
     Some(e)
 }
 
+/// [`terms_from`] from the sums' e^{τ_i(t_j)} (`e_tau`, [`ClockExponentials`]) and
+/// `inv_ref` = e^{−τ_i(t_ref)}: c_i A_i e^{τ_i} e^{−τ_i(t_ref)}, two products instead of
+/// an exponential a branch (the bridged stage 0.19 → 0.14 ms on table1-3dof-u-mw1,
+/// whose composite stretch after its window is 956 samples). A branch whose stored
+/// exponential is missing, or where either factor is outside [`REUSE_RANGE`] (near
+/// overflow or underflow, where their product need not be), takes the exponential
+/// of the referred clock as [`terms_from`] does.
+pub(super) fn terms_reusing(
+    sol: &Solution,
+    c: &[C64],
+    j: usize,
+    tr: &[C64; MAX_ORDER],
+    e_tau: &[C64; MAX_ORDER],
+    inv_ref: &[C64; MAX_ORDER],
+) -> Option<[C64; MAX_ORDER]> {
+    let n = c.len();
+    let amp = sol.amplitudes.get(j)?;
+    let clk = sol.clocks.get(j)?;
+    let mut e = [C64::new(0.0, 0.0); MAX_ORDER];
+    for i in 0..n {
+        let a = amp.get(i).copied().flatten()?;
+        let usable = |z: C64| REUSE_RANGE.contains(&z.norm_sqr());
+        let referred = if usable(e_tau[i]) && usable(inv_ref[i]) {
+            e_tau[i] * inv_ref[i]
+        } else {
+            exp_c(clk.get(i).copied().flatten()? - tr[i])
+        };
+        e[i] = c[i] * (a * referred);
+        if !(e[i].re.is_finite() && e[i].im.is_finite()) {
+            return None;
+        }
+    }
+    Some(e)
+}
+
+/// |z|² of both factors of [`terms_reusing`]'s product, e^τ and e^{−τ(t_ref)}: within
+/// e^{±320} each (1e±139), so that the product, within e^{±640}, neither overflows
+/// nor leaves the normal range (e^{±708}).
+const REUSE_RANGE: std::ops::Range<f64> = 1e-278..1e278;
+
 /// The approximation's y, y', … at sample j: Re Σ c_i A_i e^{τ_i − τ_i(t_ref)} B_{m,i}.
 pub(super) fn output_derivatives(
     sol: &Solution,
@@ -310,6 +350,7 @@ pub fn fill(
     init: &Initial,
     model: &LinearModel,
     dec: &Decoupler,
+    e_tau: &ClockExponentials,
 ) {
     let len = sol.t.len();
     let n = sol.order;
@@ -399,11 +440,16 @@ pub fn fill(
         let Some(tr) = reference_clocks(sol, *jr).filter(|_| c.len() == n) else {
             continue;
         };
+        let inv_ref: [C64; MAX_ORDER] = std::array::from_fn(|i| exp_c(-tr[i]));
         for j in jb + 1..next {
             if near_singular(t[j]) {
                 continue;
             }
-            out[j] = terms_from(sol, c, j, &tr).and_then(|e| {
+            let e = match e_tau.0.get(j) {
+                Some(row) => terms_reusing(sol, c, j, &tr, row, &inv_ref),
+                None => terms_from(sol, c, j, &tr),
+            };
+            out[j] = e.and_then(|e| {
                 let y: f64 = e[..n].iter().map(|z| z.re).sum();
                 y.is_finite().then_some(y)
             });

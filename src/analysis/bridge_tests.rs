@@ -275,6 +275,65 @@ fn leaving_and_reentering_the_composite_at_one_instant_is_the_identity() {
 }
 
 #[test]
+fn composite_stretches_reuse_the_sums_exponentials_to_rounding() {
+    // After a window the bridged response is Σ c_i A_i e^{τ_i(t) − τ_i(t_ref)}; it
+    // takes e^{τ_i(t)} from the sums (approx::fill) times e^{−τ_i(t_ref)} instead of
+    // one exponential a term. Against the exponential of the difference: the same to
+    // 1e-12 of the term sizes (the phases Im τ reach ~100 rad here, whose rounding
+    // the product carries: ~1e-14), and exactly that where no exponential is stored.
+    let s = shipped("table1-3dof-u-mw1");
+    let dec = Decoupler::new(&s.model, s.output);
+    let sol = solve(&s).expect("solves");
+    let smp = samples::Samples::compute(&dec, &sol.t).unwrap();
+    let ev = events::find(&dec, &smp, &sol.t);
+    let ig = clocks::integrate(&dec, &smp, &ev, &sol.t);
+    let init = exact::initial_state(&s, &dec).unwrap();
+    let mut again = sol.clone();
+    let stored = approx::fill(&mut again, &smp, &ig, &ev, &init.y0, &dec);
+    let n = sol.order;
+    assert_eq!(stored.0.len(), sol.t.len());
+    // what is stored is e^τ of the exported clocks
+    let mut reused = 0;
+    for (row, clk) in stored.0.iter().zip(&sol.clocks) {
+        for i in 0..n {
+            if row[i].re.is_nan() {
+                continue;
+            }
+            let tau = clk[i].expect("a clock where an exponential was taken");
+            assert_eq!(row[i], approx::exp_c(tau));
+            reused += 1;
+        }
+    }
+    assert!(reused > 3 * sol.t.len(), "{reused} exponentials stored");
+    let c = &sol.c_composite;
+    let missing = [C64::new(f64::NAN, f64::NAN); decouple::MAX_ORDER];
+    for jr in [700usize, 1300] {
+        let tr: [C64; decouple::MAX_ORDER] =
+            std::array::from_fn(|i| sol.clocks[jr].get(i).copied().flatten().unwrap_or_default());
+        let inv_ref = tr.map(|z| approx::exp_c(-z));
+        for j in (jr..sol.t.len()).step_by(23) {
+            let direct = bridge::terms(&sol, c, j, jr).unwrap();
+            let reusing =
+                bridge::terms_reusing(&sol, &c[..n], j, &tr, &stored.0[j], &inv_ref).unwrap();
+            let size: f64 = direct[..n].iter().map(|z| z.norm()).sum();
+            for i in 0..n {
+                assert!(
+                    (reusing[i] - direct[i]).norm() <= 1e-12 * size,
+                    "t = {} from {}: {} vs {}",
+                    sol.t[j],
+                    sol.t[jr],
+                    reusing[i],
+                    direct[i]
+                );
+            }
+            let fallback =
+                bridge::terms_reusing(&sol, &c[..n], j, &tr, &missing, &inv_ref).unwrap();
+            assert_eq!(fallback[..n], direct[..n]);
+        }
+    }
+}
+
+#[test]
 fn bridged_is_the_composite_where_nothing_needs_bridging() {
     // No transition point and no complex turning point with η ≤ ½: no window, and
     // `bridged` is the composite sample for sample.

@@ -212,7 +212,7 @@ pub fn solve_timed(scenario: &Scenario) -> Result<(Solution, StageTimes), Analys
     sol.responses.exact = ex.x[scenario.output.state_index()].clone();
     sol.state = ex.x;
     lap(3);
-    approx::fill(&mut sol, &samples, &integrals, &ev, &init.y0, &dec);
+    let e_tau = approx::fill(&mut sol, &samples, &integrals, &ev, &init.y0, &dec);
     lap(4);
     let search = turning::search(&dec, &samples, &ev, &sol.t);
     sol.warnings.extend(search.warnings());
@@ -223,7 +223,15 @@ pub fn solve_timed(scenario: &Scenario) -> Result<(Solution, StageTimes), Analys
     ));
     sol.complex_turning_points = search.points;
     lap(5);
-    bridge::fill(&mut sol, &samples, &ev, &init, &scenario.model, &dec);
+    bridge::fill(
+        &mut sol,
+        &samples,
+        &ev,
+        &init,
+        &scenario.model,
+        &dec,
+        &e_tau,
+    );
     lap(6);
 
     sol.coefficients = samples
