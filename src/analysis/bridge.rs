@@ -130,13 +130,28 @@ pub fn windows(
     let h = t[1] - t[0];
     let idx = |x: f64| (((x - t[0]) / h).round().max(0.0) as usize).min(len - 1);
     let mut w: Vec<(usize, usize)> = Vec::new();
+    // |k_a − k_b|/2 of a pair at a sample, taken once (NaN until then: the values are
+    // finite): each step of a walk reads two samples, and the centres of one pair
+    // walk over the same ones
+    let mut half_gaps: Vec<((usize, usize), Vec<f64>)> = Vec::new();
     for c in centres {
         let (a, b) = c.branches;
-        let f = |j: usize| -> f64 {
-            s.roots[j]
-                .map(|r| 0.5 * super::roots::abs(r[a] - r[b]))
-                .filter(|v| v.is_finite())
-                .unwrap_or(0.0)
+        let at = match half_gaps.iter().position(|(pair, _)| *pair == (a, b)) {
+            Some(k) => k,
+            None => {
+                half_gaps.push(((a, b), vec![f64::NAN; len]));
+                half_gaps.len() - 1
+            }
+        };
+        let gap = &mut half_gaps[at].1;
+        let mut f = |j: usize| -> f64 {
+            if gap[j].is_nan() {
+                gap[j] = s.roots[j]
+                    .map(|r| 0.5 * super::roots::abs(r[a] - r[b]))
+                    .filter(|v| v.is_finite())
+                    .unwrap_or(0.0);
+            }
+            gap[j]
         };
         let jc = idx(c.t);
         let (mut lo, mut acc) = (jc, 0.0);
