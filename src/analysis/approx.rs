@@ -7,7 +7,8 @@
 //! - composite: Σ c_i A_i e^{τ_i}, A_i = (∂F/∂k)^{−1/2} γ_i (Eq. 2.12, γ of Eq. 2.13);
 //! - composite_gamma1: Σ c_i (∂F/∂k)^{−1/2} e^{τ_i}.
 //!
-//! Cost: per sample and branch one e^{τ_i}, shared by the three sums, and one
+//! Cost: per sample and branch one e^{τ_i}, shared by the three sums (and returned,
+//! [`ClockExponentials`], for the bridged response's composite stretches), and one
 //! amplitude e^{ln A_i} (stored); the conjugate partner of a pair (weight 0 in the
 //! sums) takes the conjugate amplitude instead of a second exponential. The γ = 1
 //! factor e^{−½ Ln F_k} needs no exponential: it is (−1)^m / √F_k with m the winding
