@@ -578,12 +578,6 @@ fn snap(x: f64) -> f64 {
 /// where a branch passes through infinity.
 pub fn locus_branches(dec: &Decoupler, s: &Samples, ev: &Events, t: &[f64]) -> Vec<RootBranch> {
     let n = s.n;
-    let mut pts: Vec<Vec<Option<(f64, C64)>>> = vec![Vec::with_capacity(t.len() + 64); n];
-    for (j, &tj) in t.iter().enumerate() {
-        for (i, b) in pts.iter_mut().enumerate() {
-            b.push(s.roots[j].map(|r| (tj, r[i])));
-        }
-    }
     let h = if t.len() > 1 { t[1] - t[0] } else { 1.0 };
     let mut extra: Vec<(f64, Roots)> = Vec::new();
     for tr in &ev.transitions {
@@ -614,7 +608,13 @@ pub fn locus_branches(dec: &Decoupler, s: &Samples, ev: &Events, t: &[f64]) -> V
     // the extra points and the breaks, sorted once, merged into the (sorted) samples
     extra.sort_by(|a, b| a.0.total_cmp(&b.0));
     let mut out = Vec::with_capacity(n);
-    for (i, b) in pts.into_iter().enumerate() {
+    for i in 0..n {
+        // the grid's samples with roots, in order (read straight from the samples: a
+        // table of them per branch first had cost a copy of each)
+        let grid = t
+            .iter()
+            .zip(&s.roots)
+            .filter_map(|(&tj, r)| r.map(|r| (tj, r[i])));
         let mut side: Vec<(f64, Option<C64>)> =
             extra.iter().map(|(x, r)| (*x, Some(r[i]))).collect();
         for sp in ev.singular_points() {
@@ -623,9 +623,9 @@ pub fn locus_branches(dec: &Decoupler, s: &Samples, ev: &Events, t: &[f64]) -> V
             }
         }
         side.sort_by(|a, b| a.0.total_cmp(&b.0));
-        let mut points = Vec::with_capacity(b.len() + side.len());
+        let mut points = Vec::with_capacity(t.len() + side.len());
         let mut q = side.into_iter().peekable();
-        for (tt, k) in b.into_iter().flatten() {
+        for (tt, k) in grid {
             while let Some(&(x, e)) = q.peek()
                 && x < tt
             {
