@@ -232,7 +232,13 @@ pub(super) fn basis(s: &Samples, j: usize, i: usize, n: usize) -> Option<[C64; M
 
 /// The composite's terms c_i A_i(t_j) e^{τ_i(t_j) − τ_i(t_ref)}.
 pub(super) fn terms(sol: &Solution, c: &[C64], j: usize, jr: usize) -> Option<[C64; MAX_ORDER]> {
-    terms_from(sol, c.get(..sol.order)?, j, &reference_clocks(sol, jr)?)
+    terms_from(
+        sol,
+        c.get(..sol.order)?,
+        j,
+        &reference_clocks(sol, jr)?,
+        None,
+    )
 }
 
 /// τ_i(t_ref) of every branch at sample `jr`, or `None` if one is missing.
@@ -244,18 +250,32 @@ fn reference_clocks(sol: &Solution, jr: usize) -> Option<[C64; MAX_ORDER]> {
     Some(tr)
 }
 
-/// [`terms`] with the reference clocks `tr` already read. Branches whose amplitude
+/// The sums' e^{τ_i(t_j)} at one sample ([`ClockExponentials`]) and e^{−τ_i(t_ref)}:
+/// with them a term is two products instead of an exponential (the bridged stage
+/// 0.19 → 0.14 ms on table1-3dof-u-mw1, whose composite stretch after its window is
+/// 956 samples).
+#[derive(Clone, Copy)]
+pub(super) struct Stored<'a> {
+    pub e_tau: &'a [C64; MAX_ORDER],
+    pub inv_ref: &'a [C64; MAX_ORDER],
+}
+
+/// [`terms`] with the reference clocks `tr` already read. A branch takes
+/// e^{τ − τ_ref} from `stored` where both factors are inside [`REUSE_RANGE`] (near
+/// overflow or underflow their product need not be); else branches whose amplitude
 /// and referred clock are exactly conjugate to an earlier branch's (a conjugate
 /// pair) reuse that branch's A e^{τ − τ_ref}, conjugated: one exponential per pair.
-fn terms_from(
+pub(super) fn terms_from(
     sol: &Solution,
     c: &[C64],
     j: usize,
     tr: &[C64; MAX_ORDER],
+    stored: Option<Stored>,
 ) -> Option<[C64; MAX_ORDER]> {
     let n = c.len();
     let amp = sol.amplitudes.get(j)?;
     let clk = sol.clocks.get(j)?;
+    let usable = |z: C64| REUSE_RANGE.contains(&z.norm_sqr());
     let mut ae = [C64::new(0.0, 0.0); MAX_ORDER];
     let mut arg = [C64::new(0.0, 0.0); MAX_ORDER];
     let mut a_of = [C64::new(0.0, 0.0); MAX_ORDER];
@@ -263,10 +283,15 @@ fn terms_from(
     for i in 0..n {
         let a = amp.get(i).copied().flatten()?;
         let d = clk.get(i).copied().flatten()? - tr[i];
-        let conj_of = (0..i).find(|&p| arg[p] == d.conj() && a_of[p] == a.conj());
-        ae[i] = match conj_of {
-            Some(p) => ae[p].conj(),
-            None => a * super::approx::exp_c(d),
+        let reused = stored
+            .filter(|st| usable(st.e_tau[i]) && usable(st.inv_ref[i]))
+            .map(|st| a * (st.e_tau[i] * st.inv_ref[i]));
+        ae[i] = match reused {
+            Some(x) => x,
+            None => match (0..i).find(|&p| arg[p] == d.conj() && a_of[p] == a.conj()) {
+                Some(p) => ae[p].conj(),
+                None => a * exp_c(d),
+            },
         };
         arg[i] = d;
         a_of[i] = a;
@@ -278,42 +303,7 @@ fn terms_from(
     Some(e)
 }
 
-/// [`terms_from`] from the sums' e^{τ_i(t_j)} (`e_tau`, [`ClockExponentials`]) and
-/// `inv_ref` = e^{−τ_i(t_ref)}: c_i A_i e^{τ_i} e^{−τ_i(t_ref)}, two products instead of
-/// an exponential a branch (the bridged stage 0.19 → 0.14 ms on table1-3dof-u-mw1,
-/// whose composite stretch after its window is 956 samples). A branch whose stored
-/// exponential is missing, or where either factor is outside [`REUSE_RANGE`] (near
-/// overflow or underflow, where their product need not be), takes the exponential
-/// of the referred clock as [`terms_from`] does.
-pub(super) fn terms_reusing(
-    sol: &Solution,
-    c: &[C64],
-    j: usize,
-    tr: &[C64; MAX_ORDER],
-    e_tau: &[C64; MAX_ORDER],
-    inv_ref: &[C64; MAX_ORDER],
-) -> Option<[C64; MAX_ORDER]> {
-    let n = c.len();
-    let amp = sol.amplitudes.get(j)?;
-    let clk = sol.clocks.get(j)?;
-    let mut e = [C64::new(0.0, 0.0); MAX_ORDER];
-    for i in 0..n {
-        let a = amp.get(i).copied().flatten()?;
-        let usable = |z: C64| REUSE_RANGE.contains(&z.norm_sqr());
-        let referred = if usable(e_tau[i]) && usable(inv_ref[i]) {
-            e_tau[i] * inv_ref[i]
-        } else {
-            exp_c(clk.get(i).copied().flatten()? - tr[i])
-        };
-        e[i] = c[i] * (a * referred);
-        if !(e[i].re.is_finite() && e[i].im.is_finite()) {
-            return None;
-        }
-    }
-    Some(e)
-}
-
-/// |z|² of both factors of [`terms_reusing`]'s product, e^τ and e^{−τ(t_ref)}: within
+/// |z|² of both factors of [`terms_from`]'s stored product, e^τ and e^{−τ(t_ref)}: within
 /// e^{±320} each (1e±139), so that the product, within e^{±640}, neither overflows
 /// nor leaves the normal range (e^{±708}).
 const REUSE_RANGE: std::ops::Range<f64> = 1e-278..1e278;
@@ -460,11 +450,11 @@ pub fn fill(
             if near_singular(t[j]) {
                 continue;
             }
-            let e = match e_tau.0.get(j) {
-                Some(row) => terms_reusing(sol, c, j, &tr, row, &inv_ref),
-                None => terms_from(sol, c, j, &tr),
-            };
-            out[j] = e.and_then(|e| {
+            let stored = e_tau.0.get(j).map(|e_tau| Stored {
+                e_tau,
+                inv_ref: &inv_ref,
+            });
+            out[j] = terms_from(sol, c, j, &tr, stored).and_then(|e| {
                 let y: f64 = e[..n].iter().map(|z| z.re).sum();
                 y.is_finite().then_some(y)
             });

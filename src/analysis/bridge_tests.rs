@@ -313,8 +313,11 @@ fn composite_stretches_reuse_the_sums_exponentials_to_rounding() {
         let inv_ref = tr.map(|z| approx::exp_c(-z));
         for j in (jr..sol.t.len()).step_by(23) {
             let direct = bridge::terms(&sol, c, j, jr).unwrap();
-            let reusing =
-                bridge::terms_reusing(&sol, &c[..n], j, &tr, &stored.0[j], &inv_ref).unwrap();
+            let from_sums = bridge::Stored {
+                e_tau: &stored.0[j],
+                inv_ref: &inv_ref,
+            };
+            let reusing = bridge::terms_from(&sol, &c[..n], j, &tr, Some(from_sums)).unwrap();
             let size: f64 = direct[..n].iter().map(|z| z.norm()).sum();
             for i in 0..n {
                 assert!(
@@ -326,8 +329,11 @@ fn composite_stretches_reuse_the_sums_exponentials_to_rounding() {
                     direct[i]
                 );
             }
-            let fallback =
-                bridge::terms_reusing(&sol, &c[..n], j, &tr, &missing, &inv_ref).unwrap();
+            let none_stored = bridge::Stored {
+                e_tau: &missing,
+                inv_ref: &inv_ref,
+            };
+            let fallback = bridge::terms_from(&sol, &c[..n], j, &tr, Some(none_stored)).unwrap();
             assert_eq!(fallback[..n], direct[..n]);
         }
     }
