@@ -9,14 +9,16 @@
 //!
 //! Cost: per sample and branch one e^{τ_i}, shared by the three sums (and returned,
 //! [`ClockExponentials`], for the bridged response's composite stretches), and one
-//! amplitude e^{ln A_i} (stored); the conjugate partner of a pair (weight 0 in the
-//! sums) takes the conjugate amplitude instead of a second exponential. The γ = 1
-//! factor e^{−½ Ln F_k} needs no exponential: it is (−1)^m / √F_k with m the winding
-//! count of the continued logarithm ([`inv_sqrt_fk`]). The exponentials use an
-//! inlined sine/cosine ([`exp_c`]).
+//! amplitude e^{ln A_i} (stored). The γ = 1 factor e^{−½ Ln F_k} needs no
+//! exponential: it is (−1)^m / √F_k with m the winding count of the continued
+//! logarithm ([`inv_sqrt_fk`]). All three are taken for every sample first, a
+//! vector of lanes at a time ([`super::elementary`], [`inv_sqrt_fk_all`]): one at a
+//! time they had been a third of the stage (the 3-DOF u case: 0.197 → 0.167 ms).
 
 use super::clocks::Integrals;
 use super::decouple::{Decoupler, MAX_ORDER};
+pub(super) use super::elementary::exp_c;
+use super::elementary::exp_c_all;
 use super::events::Events;
 use super::roots::Roots;
 use super::samples::Samples;
@@ -134,26 +136,34 @@ pub fn fill(
             mate[i] = j;
         }
     }
-    let mut clocks = Vec::with_capacity(len);
-    let mut amplitudes = Vec::with_capacity(len);
-    for j in 0..len {
-        clocks.push(Row::new(ig.tau[j], n));
-        let la = &ig.ln_a[j];
-        let mut row = [None; MAX_ORDER];
-        for i in 0..n {
-            let p = partner[i];
-            let a = match la[i] {
-                None => None,
-                // the weight-0 partner of a conjugate pair: exp commutes with conj
-                Some(z) if p < i && la[p] == Some(z.conj()) => row[p].map(|a: C64| a.conj()),
-                Some(z) => Some(exp_c(z)),
-            };
-            row[i] = a;
-        }
-        amplitudes.push(Row::new(row, n));
-    }
-    sol.clocks = clocks;
-    sol.amplitudes = amplitudes;
+    // every exponential and γ = 1 factor first, a vector of lanes at a time
+    // ([`super::elementary`]); entry j·n + i is sample j's branch i, NaN where an
+    // input is missing (and never read there)
+    let flat = |rows: &[[Option<C64>; MAX_ORDER]]| -> Vec<C64> {
+        rows.iter()
+            .flat_map(|r| r[..n].iter().map(|z| z.unwrap_or(NAN)))
+            .collect()
+    };
+    let amp_all = exp_c_all(&flat(&ig.ln_a));
+    let e_all = exp_c_all(&flat(&ig.tau));
+    let fk_flat: Vec<C64> = s
+        .partials
+        .iter()
+        .flat_map(|p| (0..n).map(move |i| p.as_ref().map_or(NAN, |p| p[i].fk)))
+        .collect();
+    let isq_all = inv_sqrt_fk_all(&fk_flat, &flat(&ig.ln_fk));
+    sol.clocks = ig.tau.iter().map(|r| Row::new(*r, n)).collect();
+    // (a conjugate pair's amplitudes come out exactly conjugate: the exponential is
+    // symmetric, [`exp_c`])
+    sol.amplitudes = ig
+        .ln_a
+        .iter()
+        .zip(amp_all.chunks_exact(n.max(1)))
+        .map(|(la, amp)| {
+            let row = std::array::from_fn(|i| if i < n { la[i].map(|_| amp[i]) } else { None });
+            Row::new(row, n)
+        })
+        .collect();
 
     let (Some(k0), Some(a0)) = (k0, sol.amplitudes.first()) else {
         let t0 = sol.t.first().copied().unwrap_or(0.0);
@@ -274,7 +284,7 @@ pub fn fill(
                 1 => amp_row[k].map(|a| cc[k] * a * e_tau),
                 _ => lf_row[k]
                     .zip(fk_row)
-                    .map(|(lf, p)| cc[k] * e_tau * inv_sqrt_fk(p[k].fk, lf)),
+                    .map(|_| cc[k] * e_tau * isq_all[j * n + k]),
             }
         };
         for i in 0..n {
@@ -282,13 +292,13 @@ pub fn fill(
             if w == 0.0 {
                 continue;
             }
-            let Some(tau) = tau_row[i] else {
+            if tau_row[i].is_none() {
                 for l in lack.iter_mut() {
                     l.get_or_insert((i, MISSING[0]));
                 }
                 continue;
-            };
-            let e_tau = exp_c(tau);
+            }
+            let e_tau = e_all[j * n + i];
             e_row[i] = e_tau;
             // A pair's partner counts as the conjugate term only in a sum whose inputs
             // for it are the exact conjugates of this branch's; else it is summed on
@@ -312,9 +322,7 @@ pub fn fill(
                     None => _ = lack[1].get_or_insert((i, MISSING[1])),
                 }
                 match (lf_row[i], fk_row) {
-                    (Some(lf), Some(p)) => {
-                        y[2] += w * (cc[i] * e_tau * inv_sqrt_fk(p[i].fk, lf)).re
-                    }
+                    (Some(_), Some(_)) => y[2] += w * (cc[i] * e_tau * isq_all[j * n + i]).re,
                     _ => _ = lack[2].get_or_insert((i, MISSING[2])),
                 }
                 continue;
@@ -329,13 +337,18 @@ pub fn fill(
                     y[sum] += w * z.re;
                     continue;
                 }
-                let Some(tm) = tau_row[m] else {
+                if tau_row[m].is_none() {
                     lack[sum].get_or_insert((m, MISSING[0]));
                     continue;
-                };
+                }
                 // (e^τ of a conjugate clock is the conjugate, exactly: no exponential)
-                let em =
-                    *e_tau_m.get_or_insert_with(|| if paired { e_tau.conj() } else { exp_c(tm) });
+                let em = *e_tau_m.get_or_insert_with(|| {
+                    if paired {
+                        e_tau.conj()
+                    } else {
+                        e_all[j * n + m]
+                    }
+                });
                 e_row[m] = em;
                 match term(m, em, sum) {
                     Some(zm) => y[sum] += z.re + zm.re,
@@ -462,20 +475,34 @@ impl NullLog {
 /// overflows nor underflows the exponential is taken.
 #[inline]
 fn inv_sqrt_fk(fk: C64, ln_fk: C64) -> C64 {
-    use std::f64::consts::{FRAC_PI_2, TAU};
-    let (a, b) = (fk.re, fk.im);
-    let big = a.abs().max(b.abs());
-    if !(1e-150..1e150).contains(&big) {
+    if !in_sqrt_range(fk) {
         return exp_c(-0.5 * ln_fk);
     }
+    inv_sqrt_kernel(fk, ln_fk)
+}
+
+/// Where [`inv_sqrt_kernel`] holds: |F_k|² neither overflows nor underflows (false
+/// for NaN).
+#[inline(always)]
+fn in_sqrt_range(fk: C64) -> bool {
+    (1e-150..1e150).contains(&fk.re.abs().max(fk.im.abs()))
+}
+
+/// [`inv_sqrt_fk`] where [`in_sqrt_range`] holds, branch-free (the lanes of
+/// [`inv_sqrt_fk_all`] vectorise).
+#[inline(always)]
+fn inv_sqrt_kernel(fk: C64, ln_fk: C64) -> C64 {
+    use std::f64::consts::{FRAC_PI_2, TAU};
+    let (a, b) = (fk.re, fk.im);
     let r = (a * a + b * b).sqrt();
-    // principal √F_k = u + iv, computed without cancellation
+    // principal √F_k = u + iv without cancellation: s = √(½(r + |a|)) is u for
+    // a ≥ 0 (then v = b/2u) and |v| for a < 0 (then u = |b|/2|v|)
+    let sq = (0.5 * (r + a.abs())).sqrt();
+    let d = b / (2.0 * sq);
     let (u, v) = if a >= 0.0 {
-        let u = (0.5 * (r + a)).sqrt();
-        (u, b / (2.0 * u))
+        (sq, d)
     } else {
-        let v = (0.5 * (r - a)).sqrt();
-        (b.abs() / (2.0 * v), v.copysign(b))
+        (d.abs(), sq.copysign(b))
     };
     let off = if b.is_sign_negative() {
         FRAC_PI_2
@@ -487,6 +514,39 @@ fn inv_sqrt_fk(fk: C64, ln_fk: C64) -> C64 {
     let sign = if m & 1 == 0 { 1.0 } else { -1.0 };
     let f = sign / r;
     C64::new(u * f, -v * f)
+}
+
+/// [`inv_sqrt_fk`] of every pair, [`LANES`](crate::model::LANES) at a time (a lane
+/// outside the kernel's range taken again one at a time). Equal to the map of
+/// `inv_sqrt_fk`, bit for bit.
+fn inv_sqrt_fk_all(fk: &[C64], ln_fk: &[C64]) -> Vec<C64> {
+    use crate::model::LANES;
+    let mut out = Vec::with_capacity(fk.len());
+    let mut chunks = fk.chunks_exact(LANES).zip(ln_fk.chunks_exact(LANES));
+    for (f, l) in &mut chunks {
+        let mut w = [C64::new(0.0, 0.0); LANES];
+        let mut ok = true;
+        for q in 0..LANES {
+            ok &= in_sqrt_range(f[q]);
+            w[q] = inv_sqrt_kernel(f[q], l[q]);
+        }
+        if !ok {
+            for q in 0..LANES {
+                if !in_sqrt_range(f[q]) {
+                    w[q] = inv_sqrt_fk(f[q], l[q]);
+                }
+            }
+        }
+        out.extend_from_slice(&w);
+    }
+    let done = out.len();
+    out.extend(
+        fk[done..]
+            .iter()
+            .zip(&ln_fk[done..])
+            .map(|(&f, &l)| inv_sqrt_fk(f, l)),
+    );
+    out
 }
 
 /// e₁ᵀ exp(C (t_j − t₀)) Y₀, stepping with exp(C h) on the uniform grid (the
@@ -532,113 +592,9 @@ fn frozen(s: &Samples, y0: &[f64; MAX_ORDER], t: &[f64]) -> Result<Vec<Option<f6
     Ok(out)
 }
 
-/// e^z = e^{Re z} (cos Im z + i sin Im z) with an inlined sine/cosine.
-///
-/// The approximations take two complex exponentials per branch and sample (the
-/// amplitude and e^τ), and the libm sine and cosine were most of their cost. Here
-/// Im z is reduced by the nearest multiple of π/2 (Cody–Waite, π/2 split in a 33-bit
-/// head and a tail, exact products for |Im z| < 2^19 π/2) and the fdlibm/musl
-/// kernels (degree 13 sine, degree 14 cosine, error < 1 ulp on [−π/4, π/4]) are
-/// evaluated there; the reduction's tail is dropped, an absolute error below
-/// 2^−53 — no larger than the rounding of Im z itself. Larger or non-finite Im z
-/// falls back to the library.
-#[inline]
-pub(super) fn exp_c(z: C64) -> C64 {
-    let r = z.re.exp();
-    if z.im == 0.0 {
-        // the clock of a real branch: cos 0 = 1 exactly, and +0 for the sine, which
-        // is what the kernel below gives for either zero
-        return C64::new(r, 0.0);
-    }
-    let (s, c) = sin_cos(z.im);
-    C64::new(r * c, r * s)
-}
-
-/// sin x and cos x; see [`exp_c`].
-#[inline]
-#[allow(clippy::excessive_precision)] // the kernel coefficients as published
-pub(super) fn sin_cos(x: f64) -> (f64, f64) {
-    use std::f64::consts::FRAC_2_PI;
-    const PIO2_1: f64 = 1.570_796_326_734_125_614_17; // first 33 bits of π/2
-    const PIO2_1T: f64 = 6.077_100_506_506_192_249_30e-11; // π/2 − PIO2_1
-    const TOINT: f64 = 6_755_399_441_055_744.0; // 1.5 · 2^52: adding rounds to an integer
-    if !(x.abs() < 8.0e5) {
-        return x.sin_cos();
-    }
-    let k = x * FRAC_2_PI + TOINT - TOINT;
-    let r = (x - k * PIO2_1) - k * PIO2_1T;
-    let z = r * r;
-    // musl __sin (with y = 0)
-    const S1: f64 = -1.666_666_666_666_663_243_48e-1;
-    const S2: f64 = 8.333_333_333_322_489_461_24e-3;
-    const S3: f64 = -1.984_126_982_985_794_931_34e-4;
-    const S4: f64 = 2.755_731_370_707_006_767_89e-6;
-    const S5: f64 = -2.505_076_025_340_686_341_95e-8;
-    const S6: f64 = 1.589_690_995_211_550_102_21e-10;
-    let w = z * z;
-    let sr = S2 + z * (S3 + z * S4) + z * w * (S5 + z * S6);
-    let v = z * r;
-    let sn = r + v * (S1 + z * sr);
-    // musl __cos (with y = 0)
-    const C1: f64 = 4.166_666_666_666_660_190_37e-2;
-    const C2: f64 = -1.388_888_888_887_410_957_49e-3;
-    const C3: f64 = 2.480_158_728_947_672_941_78e-5;
-    const C4: f64 = -2.755_731_435_139_066_330_35e-7;
-    const C5: f64 = 2.087_572_321_298_174_827_90e-9;
-    const C6: f64 = -1.135_964_755_778_819_482_65e-11;
-    let cr = z * (C1 + z * (C2 + z * C3)) + w * w * (C4 + z * (C5 + z * C6));
-    let hz = 0.5 * z;
-    let wc = 1.0 - hz;
-    let cs = wc + (((1.0 - wc) - hz) + z * cr);
-    match (k as i64) & 3 {
-        0 => (sn, cs),
-        1 => (cs, -sn),
-        2 => (-sn, -cs),
-        _ => (-cs, sn),
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn sin_cos_agrees_with_the_library_to_rounding() {
-        // absolute error of a few ulp of 1, across quadrants, signs and the
-        // fallback range
-        let mut x = -2.0e6;
-        while x < 2.0e6 {
-            for y in [x, x * 1e-6, x * 1e-3, x + std::f64::consts::FRAC_PI_4] {
-                let (s, c) = sin_cos(y);
-                let (s0, c0) = y.sin_cos();
-                assert!((s - s0).abs() <= 4e-16, "sin {y}: {s} vs {s0}");
-                assert!((c - c0).abs() <= 4e-16, "cos {y}: {c} vs {c0}");
-            }
-            x += 1_234.567_891;
-        }
-        assert_eq!(sin_cos(0.0), (0.0, 1.0));
-        assert!(sin_cos(f64::NAN).0.is_nan());
-    }
-
-    #[test]
-    fn exp_c_is_the_complex_exponential() {
-        for (re, im) in [(0.0, 0.0), (1.5, -2.0), (-30.0, 400.0), (5.0, -1e5)] {
-            let z = C64::new(re, im);
-            let (a, b) = (exp_c(z), z.exp());
-            assert!((a - b).norm() <= 1e-15 * b.norm(), "{z}: {a} vs {b}");
-        }
-        // conjugate arguments give exactly conjugate values (the pairs rely on it)
-        let z = C64::new(0.3, 17.25);
-        assert_eq!(exp_c(z.conj()), exp_c(z).conj());
-        // a real argument (the shortcut) gives the library's e^x and exactly what
-        // the kernel gives for a zero angle, down to the sign of the zero
-        for z in [C64::new(-2.5, 0.0), C64::new(-2.5, -0.0)] {
-            let e = exp_c(z);
-            let (s, c) = sin_cos(z.im);
-            assert_eq!(e.re, z.re.exp() * c);
-            assert_eq!(e.im.to_bits(), (z.re.exp() * s).to_bits());
-        }
-    }
 
     #[test]
     fn inv_sqrt_fk_is_exp_of_minus_half_the_continued_log() {

@@ -5,7 +5,7 @@
 //! ([`clocks`]), the approximations ([`approx`]) and the exact integral ([`exact`],
 //! on the DOP853 integrator of [`ode`]), the complex turning points ([`turning`]) and
 //! the bridged approximation across them ([`bridge`]). The fixed quadrature rules
-//! live in [`quadrature`].
+//! live in [`quadrature`], e^x and sin/cos in vector lanes in [`elementary`].
 
 /// Evaluates `$call` with the const `$N` bound to the order `$n` (1 … 4; larger
 /// takes 4, the largest order a decoupling produces), so that a routine generic in
@@ -38,6 +38,7 @@ pub mod approx;
 pub mod bridge;
 pub mod clocks;
 pub mod decouple;
+pub mod elementary;
 pub mod events;
 pub mod exact;
 pub mod ode;
