@@ -486,9 +486,11 @@ fn polish_all<const N: usize>(
 ///
 /// Also says whether the roots are already as [`realify`] leaves them — what
 /// [`already_real`] answers, without its search for the conjugates this routine
-/// made itself.
-fn newton_from<const N: usize>(a: &[f64], pred: &Roots) -> Option<(Roots, bool)> {
-    let mut z = *pred;
+/// made itself. The roots go into `z` (written whatever the outcome): a returned
+/// (roots, flag) pair had been copied through the stack in overlapping pieces, which
+/// stalled the loads that read it back (store forwarding fails across them).
+fn newton_from<const N: usize>(a: &[f64], pred: &Roots, z: &mut Roots) -> Option<bool> {
+    *z = *pred;
     let sep2 = nearest2(pred, N);
     // the partner of an exact conjugate pair (Im < 0) is filled in afterwards
     let partner: [Option<usize>; MAX_ORDER] = std::array::from_fn(|i| {
@@ -497,7 +499,7 @@ fn newton_from<const N: usize>(a: &[f64], pred: &Roots) -> Option<(Roots, bool)>
             .flatten()
     });
     let lead: [bool; MAX_ORDER] = std::array::from_fn(|i| i < N && partner[i].is_none());
-    polish_all::<N>(a, &mut z, &lead)?;
+    polish_all::<N>(a, z, &lead)?;
     let mut moved2 = 0.0f64;
     for i in 0..N {
         if lead[i] {
@@ -522,7 +524,7 @@ fn newton_from<const N: usize>(a: &[f64], pred: &Roots) -> Option<(Roots, bool)>
     let closest2 = sep2[..N].iter().fold(f64::INFINITY, |m, &d| m.min(d));
     let size2 = z[..N].iter().fold(0.0f64, |m, x| m.max(x.norm_sqr()));
     let apart = moved2 <= closest2 / 16.0 && closest2 > 4e-15 * (1.0 + size2);
-    if !(apart || distinct(&z, N)) {
+    if !(apart || distinct(z, N)) {
         return None;
     }
     // [`already_real`]: a pair this routine made has its exact conjugate, so only the
@@ -534,7 +536,7 @@ fn newton_from<const N: usize>(a: &[f64], pred: &Roots) -> Option<(Roots, bool)>
             || (z[i].im.abs() > 1e-9 * (1.0 + abs(z[i]))
                 && (mated[i] || (0..N).any(|j| j != i && z[j] == z[i].conj())))
     });
-    Some((z, real))
+    Some(real)
 }
 
 /// All roots of a monic polynomial with complex coefficients (the characteristic
@@ -631,19 +633,20 @@ pub fn solve_matched(a_real: &[f64], n: usize, pred: &Roots) -> Option<Roots> {
         }
         a
     };
+    let mut z = *pred;
     let newton = if finite_pred {
-        with_order!(n, N => newton_from::<N>(a_real, pred))
+        with_order!(n, N => newton_from::<N>(a_real, pred, &mut z))
     } else {
         None
     };
-    if let Some((mut z, real)) = newton {
+    if let Some(real) = newton {
         if !real {
             realify(&mut z, n, &complex());
         }
         return Some(z);
     }
     let a = complex();
-    let mut z = *pred;
+    z = *pred;
     if !finite_pred {
         z = initial_guess(&a, n);
     }
@@ -794,12 +797,13 @@ mod tests {
                     }
                 }
             }
+            let mut z = pred;
             let got = if n == 4 {
-                newton_from::<4>(&a, &pred)
+                newton_from::<4>(&a, &pred, &mut z)
             } else {
-                newton_from::<3>(&a, &pred)
+                newton_from::<3>(&a, &pred, &mut z)
             };
-            if let Some((z, real)) = got {
+            if let Some(real) = got {
                 accepted += 1;
                 complex_cases += usize::from(z[..n].iter().any(|x| x.im != 0.0));
                 to_realify += usize::from(!real);

@@ -436,9 +436,11 @@ impl Samples {
     pub fn compute(dec: &Decoupler, t: &[f64]) -> Result<Self, AnalysisError> {
         let n = dec.order();
         let len = t.len();
-        let mut eqs = Vec::with_capacity(len);
-        let mut rts: Vec<Option<Roots>> = Vec::with_capacity(len);
-        let mut parts = Vec::with_capacity(len);
+        // (filled in place, and the equations read in place and stored once at the
+        // end: a value built on the stack and pushed, or moved through the loop, was
+        // copied in overlapping pieces that stalled the loads reading it back)
+        let mut rts: Vec<Option<Roots>> = vec![None; len];
+        let mut parts: Vec<Option<[Partials; MAX_ORDER]>> = vec![None; len];
         let mut prev: Option<Roots> = None;
         let mut prev_det = 0.0f64;
         // dk at the last valid samples, newest first, on equal steps ending at prev_t:
@@ -451,11 +453,8 @@ impl Samples {
         let equations = dec.at_all(t);
         // steps whose ends may hide two transition points ([`hidden_crossing`])
         let mut hidden: Vec<usize> = Vec::new();
-        for (&tj, eq) in t.iter().zip(equations) {
+        for (j, (&tj, eq)) in t.iter().zip(&equations).enumerate() {
             let Ok(e) = eq else {
-                eqs.push(None);
-                rts.push(None);
-                parts.push(None);
                 // the next step is unequal: the history restarts there
                 prev_h = f64::NAN;
                 continue;
@@ -481,28 +480,27 @@ impl Samples {
                 keep_real_order(rp, &mut r, n, pole_possible(prev_det, e.det_rel));
             }
             prev_det = e.det_rel;
-            let p = partials_all(&e, &r);
+            let p = parts[j].insert(partials_all(e, &r));
             history.rotate_right(1);
-            history[0] = rates(&p, n);
+            history[0] = rates(p, n);
             // the step from the previous sample, if it has roots: two transitions in it
             // that its ends do not show? (the rates are at hand here)
             if let Some(rp) = &prev
-                && rts.last().is_some_and(|x: &Option<Roots>| x.is_some())
+                && j > 0
+                && rts[j - 1].is_some()
                 && hidden_crossing(rp, &history[1], &r, &history[0], h, n)
             {
-                hidden.push(rts.len() - 1);
+                hidden.push(j - 1);
             }
             depth = (depth + 1).min(AB_ORDER);
             prev_h = if prev.is_some() { h } else { f64::NAN };
             prev = Some(r);
             prev_t = tj;
-            eqs.push(Some(e));
-            rts.push(Some(r));
-            parts.push(Some(p));
+            rts[j] = Some(r);
         }
         let mut samples = Self {
             n,
-            eq: eqs,
+            eq: equations.into_iter().map(Result::ok).collect(),
             roots: rts,
             partials: parts,
             resolved: Vec::new(),
