@@ -387,18 +387,29 @@ impl Ring {
     fn at(&self, k: usize) -> &GridRow {
         &self.0[k & 7]
     }
+    /// (written in place: a row built on the stack and copied in had its copy
+    /// stall on the loads of the pieces just stored, perf)
     fn fill(&mut self, s: &Samples, k: usize) {
-        self.0[k & 7] = grid_row(s, k);
+        grid_row_into(s, k, &mut self.0[k & 7]);
     }
 }
 
+/// Sample j's [`GridRow`].
 fn grid_row(s: &Samples, j: usize) -> GridRow {
     let mut row = GridRow {
         q: [NAN; MAX_ORDER],
         g: [NAN; MAX_ORDER],
     };
+    grid_row_into(s, j, &mut row);
+    row
+}
+
+/// Sample j's [`GridRow`] into `row`.
+fn grid_row_into(s: &Samples, j: usize, row: &mut GridRow) {
+    row.q = [NAN; MAX_ORDER];
+    row.g = [NAN; MAX_ORDER];
     let (Some(Some(p)), Some(Some(r))) = (s.partials.get(j), s.roots.get(j)) else {
-        return row;
+        return;
     };
     for i in 0..s.n {
         // the second root of an exact conjugate pair has the conjugate partials, so
@@ -414,7 +425,6 @@ fn grid_row(s: &Samples, j: usize) -> GridRow {
             row.g[i] = g;
         }
     }
-    row
 }
 
 pub fn integrate(dec: &Decoupler, s: &Samples, ev: &Events, t: &[f64]) -> Integrals {

@@ -255,13 +255,22 @@ pub fn rates(p: &[Partials; MAX_ORDER], n: usize) -> Roots {
 }
 
 pub fn partials_all(eq: &EquationPoint<f64>, r: &Roots) -> [Partials; MAX_ORDER] {
-    let zero = C64::new(0.0, 0.0);
-    let mut p = [Partials {
-        fk: zero,
-        fkk: zero,
-        ft: zero,
-        fkt: zero,
-    }; MAX_ORDER];
+    let mut p = [ZERO_PARTIALS; MAX_ORDER];
+    partials_into(eq, r, &mut p);
+    p
+}
+
+const ZERO_PARTIALS: Partials = Partials {
+    fk: C64::new(0.0, 0.0),
+    fkk: C64::new(0.0, 0.0),
+    ft: C64::new(0.0, 0.0),
+    fkt: C64::new(0.0, 0.0),
+};
+
+/// [`partials_all`] into `p` (zero on entry past the first n), where a returned
+/// table would be copied: the copy of one built on the stack stalled on the loads
+/// of the pieces just stored (perf).
+fn partials_into(eq: &EquationPoint<f64>, r: &Roots, p: &mut [Partials; MAX_ORDER]) {
     for i in 0..eq.n {
         // real coefficients: the partials at a conjugate root are the conjugates
         p[i] = match roots::earlier_conjugate(r, i) {
@@ -274,7 +283,6 @@ pub fn partials_all(eq: &EquationPoint<f64>, r: &Roots) -> [Partials; MAX_ORDER]
             None => roots::partials(&eq.a, &eq.da, eq.n, r[i]),
         };
     }
-    p
 }
 
 /// The equation and roots at t, matched to the branch predictions `pred`.
@@ -480,7 +488,8 @@ impl Samples {
                 keep_real_order(rp, &mut r, n, pole_possible(prev_det, e.det_rel));
             }
             prev_det = e.det_rel;
-            let p = parts[j].insert(partials_all(e, &r));
+            let p = parts[j].insert([ZERO_PARTIALS; MAX_ORDER]);
+            partials_into(e, &r, p);
             history.rotate_right(1);
             history[0] = rates(p, n);
             // the step from the previous sample, if it has roots: two transitions in it
