@@ -444,11 +444,12 @@ impl Samples {
     pub fn compute(dec: &Decoupler, t: &[f64]) -> Result<Self, AnalysisError> {
         let n = dec.order();
         let len = t.len();
-        // (filled in place, and the equations read in place and stored once at the
-        // end: a value built on the stack and pushed, or moved through the loop, was
-        // copied in overlapping pieces that stalled the loads reading it back)
-        let mut rts: Vec<Option<Roots>> = vec![None; len];
-        let mut parts: Vec<Option<[Partials; MAX_ORDER]>> = vec![None; len];
+        // (the partials written in place, and the equations read in place and stored
+        // once at the end: a value built on the stack and pushed, or moved through the
+        // loop, was copied in overlapping pieces that stalled the loads reading it
+        // back; one entry pushed per sample, so entry j is sample j's)
+        let mut rts: Vec<Option<Roots>> = Vec::with_capacity(len);
+        let mut parts: Vec<Option<[Partials; MAX_ORDER]>> = Vec::with_capacity(len);
         let mut prev: Option<Roots> = None;
         let mut prev_det = 0.0f64;
         // dk at the last valid samples, newest first, on equal steps ending at prev_t:
@@ -463,6 +464,8 @@ impl Samples {
         let mut hidden: Vec<usize> = Vec::new();
         for (j, (&tj, eq)) in t.iter().zip(&equations).enumerate() {
             let Ok(e) = eq else {
+                rts.push(None);
+                parts.push(None);
                 // the next step is unequal: the history restarts there
                 prev_h = f64::NAN;
                 continue;
@@ -488,6 +491,7 @@ impl Samples {
                 keep_real_order(rp, &mut r, n, pole_possible(prev_det, e.det_rel));
             }
             prev_det = e.det_rel;
+            parts.push(None);
             let p = parts[j].insert([ZERO_PARTIALS; MAX_ORDER]);
             partials_into(e, &r, p);
             history.rotate_right(1);
@@ -505,7 +509,7 @@ impl Samples {
             prev_h = if prev.is_some() { h } else { f64::NAN };
             prev = Some(r);
             prev_t = tj;
-            rts[j] = Some(r);
+            rts.push(Some(r));
         }
         let mut samples = Self {
             n,
