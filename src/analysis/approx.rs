@@ -139,19 +139,13 @@ pub fn fill(
     // every exponential and γ = 1 factor first, a vector of lanes at a time
     // ([`super::elementary`]); entry j·n + i is sample j's branch i, NaN where an
     // input is missing (and never read there)
-    let flat = |rows: &[[Option<C64>; MAX_ORDER]]| -> Vec<C64> {
-        rows.iter()
-            .flat_map(|r| r[..n].iter().map(|z| z.unwrap_or(NAN)))
-            .collect()
-    };
-    let amp_all = exp_c_all(&flat(&ig.ln_a));
-    let e_all = exp_c_all(&flat(&ig.tau));
-    let fk_flat: Vec<C64> = s
-        .partials
-        .iter()
-        .flat_map(|p| (0..n).map(move |i| p.as_ref().map_or(NAN, |p| p[i].fk)))
-        .collect();
-    let isq_all = inv_sqrt_fk_all(&fk_flat, &flat(&ig.ln_fk));
+    let amp_all = exp_c_all(&gather(len, n, |j, i| ig.ln_a[j][i].unwrap_or(NAN)));
+    let e_all = exp_c_all(&gather(len, n, |j, i| ig.tau[j][i].unwrap_or(NAN)));
+    let fk_flat = gather(len, n, |j, i| {
+        s.partials[j].as_ref().map_or(NAN, |p| p[i].fk)
+    });
+    let ln_fk_flat = gather(len, n, |j, i| ig.ln_fk[j][i].unwrap_or(NAN));
+    let isq_all = inv_sqrt_fk_all(&fk_flat, &ln_fk_flat);
     sol.clocks = ig.tau.iter().map(|r| Row::new(*r, n)).collect();
     // (a conjugate pair's amplitudes come out exactly conjugate: the exponential is
     // symmetric, [`exp_c`])
@@ -398,6 +392,18 @@ pub fn fill(
     sol.responses.composite = comp;
     sol.responses.composite_gamma1 = g1;
     e_taus
+}
+
+/// `f(j, i)` for samples j < len and branches i < n, at j·n + i. (By index: collected
+/// through `flat_map`, these gathers had cost as much as the exponentials, perf.)
+fn gather(len: usize, n: usize, f: impl Fn(usize, usize) -> C64) -> Vec<C64> {
+    let mut out = vec![NAN; len * n];
+    for (j, o) in out.chunks_exact_mut(n.max(1)).enumerate() {
+        for (i, x) in o.iter_mut().enumerate() {
+            *x = f(j, i);
+        }
+    }
+    out
 }
 
 /// e^{τ_i} of every branch at every sample, as the sums took them (NaN where a sum
