@@ -679,7 +679,7 @@ const LN_A_TOL: f64 = 1e-7;
 /// its test, and the amplitude of one branch came out 6.4e-4 off, six times the
 /// disagreement of the coarser grids around it. `false` where a value of the
 /// stencil is not finite, or the grid has fewer than five samples.
-#[inline]
+#[inline(always)] // (out of line with its two callers, like [`unresolved`]: 2 % by perf)
 fn ln_a_unresolved(ring: &Ring, j: usize, i: usize, len: usize, h: f64) -> bool {
     if len < 5 {
         return false;
