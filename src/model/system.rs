@@ -97,6 +97,7 @@ impl LinearModel {
     }
 
     /// The full 4×4 A(t) as jets (orders 0 … N − 1 exact).
+    #[inline]
     pub fn a_jet<T: Field, const N: usize>(&self, t: T) -> JetMatrix<T, N> {
         let mut a = [[Jet::zero(); 4]; 4];
         self.a_jet_into(t, &mut a);
@@ -160,7 +161,9 @@ impl LinearModel {
     }
 
     /// A(t) values only, for the integrator's right-hand side: the same
-    /// construction on one-term jets.
+    /// construction on one-term jets. (Inlined into the right-hand side: returned,
+    /// the matrix went through memory twice a stage.)
+    #[inline]
     pub fn a_value(&self, t: f64) -> [[f64; 4]; 4] {
         let a = self.a_jet::<f64, 1>(t);
         std::array::from_fn(|i| std::array::from_fn(|j| a[i][j].value()))
