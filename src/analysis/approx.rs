@@ -214,7 +214,6 @@ pub fn fill(
     let mut fast = Vec::with_capacity(len);
     let mut comp = Vec::with_capacity(len);
     let mut g1 = Vec::with_capacity(len);
-    let mut e_taus = ClockExponentials(Vec::with_capacity(len));
     // why each sum (fast, composite, γ = 1) is null where it is, for the warnings
     let mut logs = [NullLog::default(); 3];
     let available = [has_f, has_c, has_c];
@@ -250,20 +249,20 @@ pub fn fill(
             sol.t[len - 1]
         ));
     }
-    for j in 0..len {
-        let tj = sol.t[j];
-        if singular
+    let near_singular = |tj: f64| {
+        singular
             .iter()
             .any(|&ts| (tj - ts).abs() < singular_null_reach(h))
-        {
+    };
+    for j in 0..len {
+        let tj = sol.t[j];
+        if near_singular(tj) {
             fast.push(None);
             comp.push(None);
             g1.push(None);
-            e_taus.0.push([NAN; MAX_ORDER]);
             continue;
         }
         let mut y = [0.0; 3];
-        let mut e_row = [NAN; MAX_ORDER];
         // per sum, the first branch whose clock, amplitude or Ln F_k is missing
         let mut lack: [Option<(usize, &'static str)>; 3] = [None; 3];
         let tau_row = &ig.tau[j];
@@ -293,7 +292,6 @@ pub fn fill(
                 continue;
             }
             let e_tau = e_all[j * n + i];
-            e_row[i] = e_tau;
             // A pair's partner counts as the conjugate term only in a sum whose inputs
             // for it are the exact conjugates of this branch's; else it is summed on
             // its own. Past a singular point both Ln F_k have turned the same way
@@ -304,9 +302,6 @@ pub fn fill(
             let m = mate[i];
             let conj = |row: &[Option<C64>]| row[m] == row[i].map(|z| z.conj());
             let paired = w == 2.0 && conj(&tau_row[..]);
-            if paired {
-                e_row[m] = e_tau.conj();
-            }
             let paired_in = [paired, paired && conj(amp_row), paired && conj(&lf_row[..])];
             if w == 1.0 || paired_in == [true; 3] {
                 // (the common case, straight through: each term once, with its weight)
@@ -321,7 +316,6 @@ pub fn fill(
                 }
                 continue;
             }
-            let mut e_tau_m = None;
             for sum in 0..3 {
                 let Some(z) = term(i, e_tau, sum) else {
                     lack[sum].get_or_insert((i, MISSING[sum]));
@@ -335,16 +329,7 @@ pub fn fill(
                     lack[sum].get_or_insert((m, MISSING[0]));
                     continue;
                 }
-                // (e^τ of a conjugate clock is the conjugate, exactly: no exponential)
-                let em = *e_tau_m.get_or_insert_with(|| {
-                    if paired {
-                        e_tau.conj()
-                    } else {
-                        e_all[j * n + m]
-                    }
-                });
-                e_row[m] = em;
-                match term(m, em, sum) {
+                match term(m, e_all[j * n + m], sum) {
                     Some(zm) => y[sum] += z.re + zm.re,
                     None => _ = lack[sum].get_or_insert((m, MISSING[sum])),
                 }
@@ -358,7 +343,6 @@ pub fn fill(
         fast.push(v[0]);
         comp.push(v[1]);
         g1.push(v[2]);
-        e_taus.0.push(e_row);
     }
     let frozen = &sol.responses.frozen;
     let frozen_overflow = frozen
@@ -391,7 +375,17 @@ pub fn fill(
     sol.responses.fast = fast;
     sol.responses.composite = comp;
     sol.responses.composite_gamma1 = g1;
-    e_taus
+    // the sums' e^τ, but none next to a singular point (the sums took none there)
+    ClockExponentials(
+        e_all
+            .chunks_exact(n.max(1))
+            .zip(&sol.t)
+            .map(|(e, &tj)| {
+                let skip = near_singular(tj);
+                std::array::from_fn(|i| if i < n && !skip { e[i] } else { NAN })
+            })
+            .collect(),
+    )
 }
 
 /// `f(j, i)` for samples j < len and branches i < n, at j·n + i. (By index: collected
@@ -406,7 +400,7 @@ fn gather(len: usize, n: usize, f: impl Fn(usize, usize) -> C64) -> Vec<C64> {
     out
 }
 
-/// e^{τ_i} of every branch at every sample, as the sums took them (NaN where a sum
+/// e^{τ_i} of every branch at every sample, as the sums took them (NaN where they
 /// took none: next to a singular point, or a clock missing), for the bridged
 /// response's composite stretches ([`super::bridge`]), which would otherwise take
 /// every exponential again.
