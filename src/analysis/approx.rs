@@ -18,7 +18,7 @@
 use super::clocks::Integrals;
 use super::decouple::{Decoupler, MAX_ORDER};
 pub(super) use super::elementary::exp_c;
-use super::elementary::exp_c_all;
+use super::elementary::{exp_c_all, map_lanes};
 use super::events::Events;
 use super::roots::Roots;
 use super::samples::Samples;
@@ -139,13 +139,12 @@ pub fn fill(
     // every exponential and γ = 1 factor first, a vector of lanes at a time
     // ([`super::elementary`]); entry j·n + i is sample j's branch i, NaN where an
     // input is missing (and never read there)
-    let amp_all = exp_c_all(&gather(len, n, |j, i| ig.ln_a[j][i].unwrap_or(NAN)));
-    let e_all = exp_c_all(&gather(len, n, |j, i| ig.tau[j][i].unwrap_or(NAN)));
-    let fk_flat = gather(len, n, |j, i| {
-        s.partials[j].as_ref().map_or(NAN, |p| p[i].fk)
-    });
-    let ln_fk_flat = gather(len, n, |j, i| ig.ln_fk[j][i].unwrap_or(NAN));
-    let isq_all = inv_sqrt_fk_all(&fk_flat, &ln_fk_flat);
+    let amp_all = exp_c_all(&gather(len, n, NAN, |j, i| ig.ln_a[j][i].unwrap_or(NAN)));
+    let e_all = exp_c_all(&gather(len, n, NAN, |j, i| ig.tau[j][i].unwrap_or(NAN)));
+    let isq_all = inv_sqrt_fk_all(&gather(len, n, (NAN, NAN), |j, i| {
+        let fk = s.partials[j].as_ref().map_or(NAN, |p| p[i].fk);
+        (fk, ig.ln_fk[j][i].unwrap_or(NAN))
+    }));
     sol.clocks = ig.tau.iter().map(|r| Row::new(*r, n)).collect();
     // (a conjugate pair's amplitudes come out exactly conjugate: the exponential is
     // symmetric, [`exp_c`])
@@ -390,8 +389,8 @@ pub fn fill(
 
 /// `f(j, i)` for samples j < len and branches i < n, at j·n + i. (By index: collected
 /// through `flat_map`, these gathers had cost as much as the exponentials, perf.)
-fn gather(len: usize, n: usize, f: impl Fn(usize, usize) -> C64) -> Vec<C64> {
-    let mut out = vec![NAN; len * n];
+fn gather<T: Copy>(len: usize, n: usize, fill: T, f: impl Fn(usize, usize) -> T) -> Vec<T> {
+    let mut out = vec![fill; len * n];
     for (j, o) in out.chunks_exact_mut(n.max(1)).enumerate() {
         for (i, x) in o.iter_mut().enumerate() {
             *x = f(j, i);
@@ -516,37 +515,15 @@ fn inv_sqrt_kernel(fk: C64, ln_fk: C64) -> C64 {
     C64::new(u * f, -v * f)
 }
 
-/// [`inv_sqrt_fk`] of every pair, [`LANES`](crate::model::LANES) at a time (a lane
-/// outside the kernel's range taken again one at a time). Equal to the map of
-/// `inv_sqrt_fk`, bit for bit.
-fn inv_sqrt_fk_all(fk: &[C64], ln_fk: &[C64]) -> Vec<C64> {
-    use crate::model::LANES;
-    let mut out = Vec::with_capacity(fk.len());
-    let mut chunks = fk.chunks_exact(LANES).zip(ln_fk.chunks_exact(LANES));
-    for (f, l) in &mut chunks {
-        let mut w = [C64::new(0.0, 0.0); LANES];
-        let mut ok = true;
-        for q in 0..LANES {
-            ok &= in_sqrt_range(f[q]);
-            w[q] = inv_sqrt_kernel(f[q], l[q]);
-        }
-        if !ok {
-            for q in 0..LANES {
-                if !in_sqrt_range(f[q]) {
-                    w[q] = inv_sqrt_fk(f[q], l[q]);
-                }
-            }
-        }
-        out.extend_from_slice(&w);
-    }
-    let done = out.len();
-    out.extend(
-        fk[done..]
-            .iter()
-            .zip(&ln_fk[done..])
-            .map(|(&f, &l)| inv_sqrt_fk(f, l)),
-    );
-    out
+/// [`inv_sqrt_fk`] of every (F_k, Ln F_k) pair in vector lanes
+/// ([`super::elementary::map_lanes`]), bit for bit.
+fn inv_sqrt_fk_all(pairs: &[(C64, C64)]) -> Vec<C64> {
+    map_lanes(
+        pairs,
+        |(fk, _)| in_sqrt_range(fk),
+        |(fk, lf)| inv_sqrt_kernel(fk, lf),
+        |(fk, lf)| inv_sqrt_fk(fk, lf),
+    )
 }
 
 /// e₁ᵀ exp(C (t_j − t₀)) Y₀, stepping with exp(C h) on the uniform grid (the

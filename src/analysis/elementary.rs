@@ -134,42 +134,61 @@ pub fn exp_c(z: C64) -> C64 {
     C64::new(r * c, r * s)
 }
 
-/// [`exp_c`] of every element, [`LANES`] at a time: the kernels run on all lanes of
-/// a chunk (vector code), and a lane outside their ranges is then taken again by
-/// the scalar function. Equal to `z.iter().map(exp_c)`, bit for bit.
-pub fn exp_c_all(z: &[C64]) -> Vec<C64> {
-    let mut out = Vec::with_capacity(z.len());
-    let mut chunks = z.chunks_exact(LANES);
+/// `scalar` of every element, [`LANES`] at a time: `kernel` runs on every lane of a
+/// chunk (branch-free, so the compiler emits vector code), and a lane that
+/// `in_range` refuses is taken again by `scalar`, as is the remainder after the
+/// chunks. Equal to `x.iter().map(scalar)` bit for bit where `kernel` is `scalar`'s
+/// own arithmetic on the inputs `in_range` accepts (it must give some value, any,
+/// on the others).
+#[inline(always)]
+pub fn map_lanes<I: Copy, O: Copy + Default>(
+    x: &[I],
+    in_range: impl Fn(I) -> bool,
+    kernel: impl Fn(I) -> O,
+    scalar: impl Fn(I) -> O,
+) -> Vec<O> {
+    let mut out = Vec::with_capacity(x.len());
+    let mut chunks = x.chunks_exact(LANES);
     for ch in &mut chunks {
-        let (mut re, mut im) = ([0.0; LANES], [0.0; LANES]);
-        for l in 0..LANES {
-            re[l] = ch[l].re;
-            im[l] = ch[l].im;
-        }
+        let mut w = [O::default(); LANES];
         let mut ok = true;
         for l in 0..LANES {
-            ok &= re[l].abs() <= EXP_RANGE && im[l].abs() < TRIG_RANGE;
-        }
-        let mut w = [C64::new(0.0, 0.0); LANES];
-        for l in 0..LANES {
-            // (clamped so that an out-of-range lane computes harmless numbers; it
-            // is replaced below)
-            let r = exp_kernel(re[l].clamp(-EXP_RANGE, EXP_RANGE));
-            let (s, c) = sin_cos_kernel(if im[l].abs() < TRIG_RANGE { im[l] } else { 0.0 });
-            let real = im[l] == 0.0;
-            w[l] = C64::new(if real { r } else { r * c }, if real { 0.0 } else { r * s });
+            ok &= in_range(ch[l]);
+            w[l] = kernel(ch[l]);
         }
         if !ok {
             for l in 0..LANES {
-                if !(re[l].abs() <= EXP_RANGE && im[l].abs() < TRIG_RANGE) {
-                    w[l] = exp_c(ch[l]);
+                if !in_range(ch[l]) {
+                    w[l] = scalar(ch[l]);
                 }
             }
         }
         out.extend_from_slice(&w);
     }
-    out.extend(chunks.remainder().iter().map(|&x| exp_c(x)));
+    out.extend(chunks.remainder().iter().map(|&v| scalar(v)));
     out
+}
+
+/// Where [`exp_c`] takes both kernels.
+#[inline(always)]
+fn in_exp_c_range(z: C64) -> bool {
+    z.re.abs() <= EXP_RANGE && z.im.abs() < TRIG_RANGE
+}
+
+/// [`exp_c`] of every element in vector lanes ([`map_lanes`]), bit for bit.
+pub fn exp_c_all(z: &[C64]) -> Vec<C64> {
+    map_lanes(
+        z,
+        in_exp_c_range,
+        |z| {
+            // (clamped so that a refused lane computes harmless numbers)
+            let r = exp_kernel(z.re.clamp(-EXP_RANGE, EXP_RANGE));
+            let (s, c) = sin_cos_kernel(if z.im.abs() < TRIG_RANGE { z.im } else { 0.0 });
+            let real = z.im == 0.0;
+            C64::new(if real { r } else { r * c }, if real { 0.0 } else { r * s })
+        },
+        exp_c,
+    )
 }
 
 #[cfg(test)]
