@@ -2044,6 +2044,91 @@ fn amplitudes_across_two_transition_points_in_one_step_match_a_grid_that_separat
     }
 }
 
+/// Table 1's 3-DOF θ case with X_u × 2.74447 (an unseen case; the product in f64:
+/// the decimal −0.548894 puts the nodes elsewhere and misses it): its pair turns complex
+/// at 6.55210 s and back at 6.55439 s, 2.3e-3 s apart in one 0.03 s step of 2001
+/// samples. Bisecting the σ piece from the first point towards it, a node 3.7e-14 s
+/// from t_c met the pair rounded into one real double root: ½ F_kt/F_k read 1.4e15
+/// (it is ~5e7 i there), the pair's ln γ came out 272 too large, and the composite
+/// 1e117 from 6.57 s on, on 2001 samples only (1001 and 3001 were right). A piece
+/// whose nodes do not resolve the pair now keeps the estimate of the nodes that do:
+/// the amplitudes agree with 4001 samples' to 1e-4 (measured 2.4e-6, at 21.6 s: the
+/// grid's own error), and the composite stays within its other grids' 0.95 max |exact|.
+#[test]
+fn a_pair_rounded_into_one_root_at_a_node_does_not_enter_its_amplitude() {
+    let on = |samples: usize| {
+        let mut s = shipped("table1-3dof-theta-mw1");
+        s.model
+            .derivatives
+            .set(Derivative::Xu, Rational::constant(-0.2 * 2.74447));
+        s.time.samples = samples;
+        solve(&s).expect("solves")
+    };
+    let (sol, fine) = (on(2001), on(4001));
+    let close: Vec<f64> = sol.transition_points.iter().map(|p| p.t).collect();
+    assert!(
+        close.windows(2).any(|w| w[1] - w[0] < 3e-3),
+        "two transition points within one step: {close:?}"
+    );
+    let (e, t) = amplitude_disagreement(&sol, &fine);
+    assert!(e <= 1e-4, "amplitudes differ by {e:.2e} at t = {t}");
+    let max = |v: &[Option<f64>]| v.iter().flatten().fold(0.0f64, |m, x| m.max(x.abs()));
+    let ratio = max(&sol.responses.composite) / max(&sol.responses.exact);
+    assert!(ratio < 1.0, "max |composite| / max |exact| = {ratio:.3e}");
+}
+
+/// Table 1's 3-DOF u case with M_w row (ii), its window moved so that a sample falls
+/// on the transition point (t_c = 5.0758913 s, the 200th step of 0.025 s; an unseen
+/// case). The σ piece from that sample, which is t_c, bisected into nodes where the
+/// pair is rounded into one root, and the pair's amplitude was lost from there on:
+/// the composite was null at 2200 of the 2401 samples (warned as "could not be
+/// carried"). The piece now keeps the estimate of its resolved nodes: at most a
+/// sample null next to t_c, and the composite within 1e-6 of max |exact| of the grid
+/// moved by 1e-9 s (measured 2.4e-9).
+#[test]
+fn a_transition_point_on_a_sample_does_not_lose_the_pairs_amplitude() {
+    let on = |shift: f64| {
+        let mut s = shipped("table1-3dof-u-mw2");
+        s.time = TimeGrid {
+            start: 0.07589133104410628 + shift,
+            end: 60.075891331044105 + shift,
+            samples: 2401,
+        };
+        solve(&s).expect("solves")
+    };
+    let (sol, moved) = (on(0.0), on(1e-9));
+    let tc = sol.transition_points[0].t;
+    assert!(
+        sol.t.iter().any(|&x| (x - tc).abs() < 1e-12),
+        "t_c = {tc} on a sample"
+    );
+    let nulls = sol
+        .responses
+        .composite
+        .iter()
+        .filter(|x| x.is_none())
+        .count();
+    assert!(nulls <= 1, "composite null at {nulls} samples");
+    let scale = sol
+        .responses
+        .exact
+        .iter()
+        .flatten()
+        .fold(0.0f64, |m, x| m.max(x.abs()));
+    let worst = sol
+        .responses
+        .composite
+        .iter()
+        .zip(&moved.responses.composite)
+        .filter_map(|(a, b)| Some((a.as_ref()? - b.as_ref()?).abs()))
+        .fold(0.0f64, f64::max);
+    assert!(
+        worst <= 1e-6 * scale,
+        "composite moves by {:.2e}",
+        worst / scale
+    );
+}
+
 /// A pair that is complex for only part of one grid step, its two transition points
 /// 0.1 s and 0.38 s apart, on the resonant M_q case: w on 241 samples (0.25 s steps:
 /// (k_a − k_b)² fell from 0.15, and its cubic Hermite dipped only to 0.018, above

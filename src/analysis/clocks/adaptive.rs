@@ -5,7 +5,7 @@
 use super::*;
 use crate::analysis::decouple::{Decoupler, MAX_ORDER};
 use crate::analysis::events::SingularEvent;
-use crate::analysis::roots::{Partials, Roots};
+use crate::analysis::roots::{self, Partials, Roots};
 use crate::analysis::samples::{Samples, point_at, rates};
 use num_complex::Complex64 as C64;
 
@@ -138,6 +138,7 @@ pub(super) fn adaptive_sums_predicted(
         pole_predict,
         budget: &mut budget,
         acc: &mut acc,
+        unresolved: false,
     };
     let whole = piece.gauss5(a, b)?;
     piece.bisect(a, b, whole, ADAPTIVE_TOL, ADAPTIVE_DEPTH)?;
@@ -193,7 +194,24 @@ pub(super) struct Piece<'a, 'm> {
     pub(super) pole_predict: bool,
     pub(super) budget: &'a mut u32,
     pub(super) acc: &'a mut PieceSums,
+    /// Set by [`Piece::gauss5`] where a node met the `pair` closer than
+    /// [`PAIR_RESOLVED`]: its integrands there are rounding, not values.
+    pub(super) unresolved: bool,
 }
+
+/// The closest the coalescing `pair` of a σ piece may come at a node, relative to
+/// 1 + |k|, for its integrands to be read there. Polished roots of a nearly double
+/// root are good only to ~ε/gap, so F_k of the pair carries a relative error ~ε/gap²
+/// (1e-4 at this bound), and once rounding closes the gap (the two become one real
+/// double root) F_k is rounding itself: bisecting towards t_c on an unseen 3-DOF θ
+/// case with two transition points 2.3e-3 s apart in one 0.03 s step (X_u × 2.74447
+/// on Table 1's), a node 3.7e-14 s from t_c read ½ F_kt/F_k = 1.4e15 where it is
+/// ~5e7 i, the pair's ln γ came out 272 too large, and the composite 1e117 from there
+/// on; with a sample on t_c (Table 1's 3-DOF u (ii), window moved) the piece from it
+/// failed and the composite was null for the rest of the window. The shipped cases'
+/// nodes keep the pair ≥ 4.5e-4 apart; a piece whose nodes would not is left to the
+/// estimate of its parent's, which did ([`Piece::bisect`]).
+pub(super) const PAIR_RESOLVED: f64 = 1e-6;
 
 impl Piece<'_, '_> {
     /// The roots at the fraction u of [a, b] ([`Knot::predict`]; the pole branch by
@@ -220,7 +238,9 @@ impl Piece<'_, '_> {
 
     /// 5-point Gauss–Legendre over the piece [a, b], the roots solved at its nodes
     /// from the Hermite predictions.
-    pub(super) fn gauss5(&self, a: &Knot, b: &Knot) -> Option<PieceSums> {
+    /// `None` where a root solve fails, or the pair is not resolved at a node
+    /// ([`PAIR_RESOLVED`], which sets [`Piece::unresolved`]).
+    pub(super) fn gauss5(&mut self, a: &Knot, b: &Knot) -> Option<PieceSums> {
         let n = self.n;
         let h = b.x - a.x;
         let mut sums = [[C64::new(0.0, 0.0); MAX_ORDER]; 3];
@@ -228,6 +248,13 @@ impl Piece<'_, '_> {
             let x = a.x + u * h;
             let tn = self.param.t(x);
             let p = point_at(self.dec, tn, &self.predict(a, b, *u))?;
+            if let Some((pa, pb)) = self.pair
+                && roots::abs(p.roots[pa] - p.roots[pb])
+                    < PAIR_RESOLVED * (1.0 + roots::abs(p.roots[pa]))
+            {
+                self.unresolved = true;
+                return None;
+            }
             let jac = w * h * self.param.dt(x);
             for i in 0..n {
                 let q = &p.partials[i];
@@ -265,8 +292,20 @@ impl Piece<'_, '_> {
         let xm = 0.5 * (a.x + b.x);
         let pm = point_at(self.dec, self.param.t(xm), &self.predict(a, b, 0.5))?;
         let m = Knot::new(self.param, xm, pm.roots, &pm.partials, n);
-        let left = self.gauss5(a, &m)?;
-        let right = self.gauss5(&m, b)?;
+        // halves whose nodes come so near t_c that the pair is not resolved leave
+        // the piece to its one-piece estimate, from nodes where it is
+        let (left, right) = match (self.gauss5(a, &m), self.gauss5(&m, b)) {
+            (Some(l), Some(r)) => (l, r),
+            _ if std::mem::take(&mut self.unresolved) => {
+                for c in 0..3 {
+                    for i in 0..n {
+                        self.acc[c][i] += whole[c][i];
+                    }
+                }
+                return Some(());
+            }
+            _ => return None,
+        };
         let mut diff = 0.0f64;
         for (c, w) in whole.iter().enumerate() {
             for i in 0..n {
