@@ -2129,6 +2129,47 @@ fn a_transition_point_on_a_sample_does_not_lose_the_pairs_amplitude() {
     );
 }
 
+/// Table 1's 3-DOF u case (i) started 1e-9 s before its singular point t_s = 80/7 s
+/// (from the state; an unseen case). The first interval was cut at t_s into a piece
+/// of 1e-9 s whose nodes lay where O is numerically singular, so it had no clocks,
+/// and the fast and composite approximations were null at 1999 of 2001 samples,
+/// `bridged` from the end of its window on (58 %, unwarned). That interval is now
+/// integrated whole ([`clocks`]' `SPLIT_MIN`): the approximations are null only next
+/// to t_s, `bridged` nowhere, and the errors are those of the same case started
+/// 1e-6 s before t_s, whose piece was long enough (within 1e-3; measured < 1e-6).
+#[test]
+fn a_singular_point_a_hair_after_time_start_leaves_the_approximations_carried() {
+    let on = |before: f64| {
+        let mut s = shipped("table1-3dof-u-mw1");
+        s.time.start = 80.0 / 7.0 - before;
+        s.initial = InitialCondition::State([0.0, 1.0, 0.0, 0.0]);
+        solve(&s).expect("solves")
+    };
+    let (hair, far) = (on(1e-9), on(1e-6));
+    let ts = hair.singular_points[0].t;
+    assert!(ts - hair.t[0] < 2e-9, "t_s = {ts}, start {}", hair.t[0]);
+    let r = &hair.responses;
+    for (name, v) in [
+        ("fast", &r.fast),
+        ("composite", &r.composite),
+        ("composite_gamma1", &r.composite_gamma1),
+        ("bridged", &r.bridged),
+    ] {
+        let nulls = v.iter().filter(|x| x.is_none()).count();
+        assert!(nulls <= 3, "{name}: null at {nulls} samples");
+    }
+    let rms = |s: &Solution, v: &[Option<f64>]| {
+        relative_rms_error(v, &s.responses.exact).expect("an error")
+    };
+    for (a, b) in [
+        (&hair.responses.composite, &far.responses.composite),
+        (&hair.responses.bridged, &far.responses.bridged),
+    ] {
+        let (ea, eb) = (rms(&hair, a), rms(&far, b));
+        assert!((ea - eb).abs() <= 1e-3, "RMS error {ea:.5} against {eb:.5}");
+    }
+}
+
 /// A pair that is complex for only part of one grid step, its two transition points
 /// 0.1 s and 0.38 s apart, on the resonant M_q case: w on 241 samples (0.25 s steps:
 /// (k_a − k_b)² fell from 0.15, and its cubic Hermite dipped only to 0.018, above

@@ -74,6 +74,15 @@ pub(super) fn rule_for(ta: f64, tb: f64, te: f64, h: f64) -> &'static Rule {
     }
 }
 
+/// The shortest piece (a fraction of the step) [`gl_interval`] cuts an interval
+/// into at a singular point inside it. A t_s 1e-9 s after a sample (an unseen 3-DOF
+/// u case starting 1e-9 s before it) put the first piece's nodes within 1e-9 s of
+/// t_s, where the decoupling is refused: the interval had no clocks, and every
+/// approximation was null from there to the end of the window. Nearer an end than
+/// this, the interval is integrated whole; its nearest node is then 0.046 steps from
+/// t_s.
+pub(super) const SPLIT_MIN: f64 = 1e-3;
+
 /// Gauss quadrature ([`Rule`]) over [t_j, t_{j+1}] in t, with the pole parts at a
 /// singular point taken out and integrated exactly. Returns (Δτ, Δ ln A, —) per
 /// branch.
@@ -96,8 +105,12 @@ pub(super) fn gl_interval(
     // the interval that holds t_s in two pieces, so that no node falls on it (the
     // middle node of a step centred on a double zero of det O did, and the clocks
     // stopped there)
-    let split = sing.map(|sp| sp.point.t).filter(|&ts| ta < ts && ts < tb);
-    let rule = if split.is_some() { &GAUSS5 } else { rule };
+    // — unless t_s lies so near an end that the piece on that side would put its
+    // nodes where O is numerically singular ([`SPLIT_MIN`]): the regular part is
+    // smooth through t_s, and the whole interval's nodes keep away from it
+    let inside = sing.map(|sp| sp.point.t).filter(|&ts| ta < ts && ts < tb);
+    let split = inside.filter(|&ts| (ts - ta).min(tb - ts) > SPLIT_MIN * h.abs());
+    let rule = if inside.is_some() { &GAUSS5 } else { rule };
     let pieces = match split {
         Some(ts) => [(ta, ts), (ts, tb)],
         None => [(ta, tb); 2],
