@@ -460,5 +460,52 @@ pub fn fill(
             });
         }
     }
+    // (before the first window `bridged` is the composite, whose nulls its own
+    // warnings give)
+    sol.warnings
+        .extend(null_warning(&t[first..], &out[first..], near_singular));
     sol.responses.bridged = out;
+}
+
+/// The warning for `bridged` null from its first window on at samples other than
+/// those next to a singular point (`expected`, where the composite's own nulls are):
+/// a t_s 1e-9 s after time.start had left it null on 58 % of the window, and a
+/// start on t_s from the state (the composite null throughout, warned) on 47 %
+/// after its first window, and nothing said so.
+fn null_warning(t: &[f64], out: &[Option<f64>], expected: impl Fn(f64) -> bool) -> Option<String> {
+    let mut nulls = t
+        .iter()
+        .zip(out)
+        .filter(|(tj, y)| y.is_none() && !expected(**tj))
+        .map(|(tj, _)| *tj);
+    let first = nulls.next()?;
+    Some(format!(
+        "the bridged approximation is null at {} samples from t = {first:.6} s: past a \
+         bridge window it continues with the composite, which could not be re-fixed or \
+         carried there (or the state equations' integration across the window stopped)",
+        1 + nulls.count()
+    ))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::null_warning;
+
+    /// Counted from the first null that is not next to a singular point, those
+    /// excluded; no warning where every null is one of them.
+    #[test]
+    fn bridged_nulls_away_from_singular_points_are_warned_of() {
+        let t: Vec<f64> = (0..10).map(f64::from).collect();
+        let mut out: Vec<Option<f64>> = t.iter().map(|&x| Some(x)).collect();
+        out[2] = None;
+        let near = |x: f64| (x - 2.0).abs() < 0.5;
+        assert_eq!(null_warning(&t, &out, near), None);
+        for y in &mut out[6..] {
+            *y = None;
+        }
+        let w = null_warning(&t, &out, near).expect("a warning");
+        assert!(w.contains("null at 4 samples from t = 6.000000 s"), "{w}");
+        let w = null_warning(&t, &out, |_| false).expect("a warning");
+        assert!(w.contains("null at 5 samples from t = 2.000000 s"), "{w}");
+    }
 }
