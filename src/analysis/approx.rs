@@ -169,8 +169,9 @@ pub fn fill(
             format!(
                 "time.start = {t0} s is a singular point of the decoupled equation: it \
                  has no coefficients or roots there, so the frozen, fast and composite \
-                 approximations, all fixed at time.start, are null; start the window \
-                 after it"
+                 approximations, all fixed at time.start, are null, and so are the clocks \
+                 ∫_start k dt (`bridged`, which starts from the state, is computed); \
+                 start the window after it"
             )
         } else {
             "no roots at time.start: approximations unavailable".into()

@@ -233,6 +233,14 @@ pub fn solve_timed(scenario: &Scenario) -> Result<(Solution, StageTimes), Analys
         &dec,
         &e_tau,
     );
+    if samples.point(0).is_none() {
+        // a singular time.start: export.md's clocks ∫_start^t k dt do not exist (the
+        // pole branch's diverges), so neither they nor the amplitudes, referred to
+        // the first sample with an equation for `bridged` above, are exported
+        let none = Row::new([None; decouple::MAX_ORDER], sol.order);
+        sol.clocks.iter_mut().for_each(|r| *r = none);
+        sol.amplitudes.iter_mut().for_each(|r| *r = none);
+    }
     lap(6);
 
     sol.coefficients = samples

@@ -552,6 +552,15 @@ fn singular_start_is_a_clear_error() {
     assert_eq!(ts.len(), 2, "{ts:?}");
     assert_eq!(ts[0], 0.0);
     assert!((ts[1] - 80.0 / 7.0).abs() < 1e-9, "{ts:?}");
+    // ∫_start k dt does not exist from t_s (the pole branch's diverges): no clocks;
+    // `bridged` starts from the state and re-fixes its constants at its first
+    // window's far edge, where it reads the clocks as differences (it had been null
+    // from there, 47 % of the window: RMS now 4.6e-4)
+    assert!(sol.clocks.iter().all(|r| r.iter().all(Option::is_none)));
+    let nulls = sol.responses.bridged.iter().filter(|y| y.is_none()).count();
+    assert!(nulls <= 3, "bridged null at {nulls} samples");
+    let e = relative_rms_error(&sol.responses.bridged, &sol.responses.exact).expect("an error");
+    assert!(e <= 0.05, "bridged RMS error {e:.3e}");
 }
 
 /// From hover (V = 0 and Z_u = 0 at t = 0) the 3-DOF w equation's first two rows

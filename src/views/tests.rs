@@ -207,8 +207,8 @@ fn views_without_a_composite_say_they_are_empty() {
     assert!(note(&impulse_plot(&empty, &opts)));
     assert!(!mode_surface(&full, &opts).title.contains("empty"));
     assert!(!note(&impulse_plot(&full, &opts)));
-    // its bridged response exists only over its bridge window (nothing to continue
-    // from past it): the legend says on how much of the window it is null
+    // its bridged response starts from the state and continues past its window (it
+    // had been null there, 47 %, which the legend said): drawn whole, no null note
     let panels = response_panels(&empty, &opts, [0.0, 0.0, 1.0, 1.0], false);
     let PanelContent::Plot2D(p) = &panels[0].content else {
         panic!("a plot");
@@ -217,7 +217,7 @@ fn views_without_a_composite_say_they_are_empty() {
     assert!(
         labels
             .iter()
-            .any(|l| l.starts_with("bridged") && l.contains("null on 47 %")),
+            .any(|l| l.starts_with("bridged") && !l.contains("null")),
         "{labels:?}"
     );
     // a grid of 2 samples (an unseen sweep's) says it is too short for the map

@@ -90,25 +90,29 @@ pub fn integrate(dec: &Decoupler, s: &Samples, ev: &Events, t: &[f64]) -> Integr
         ln_a: vec![none; len],
         ln_fk,
     };
-    if len == 0 || s.point(0).is_none() {
+    // from the first sample with an equation: time.start itself, unless it is a
+    // singular point (then the approximations fixed there are null, but `bridged`,
+    // which re-fixes its constants at a window's far edge, reads the clocks from
+    // there on as differences)
+    let Some(j0) = (0..len).find(|&j| s.point(j).is_some()) else {
         return out;
-    }
+    };
     let h = if len > 1 { t[1] - t[0] } else { 1.0 };
 
     // --- the cumulative integrals -----------------------------------------------
     let mut tau = [Some(C64::new(0.0, 0.0)); MAX_ORDER];
     let mut ln_a: [Option<C64>; MAX_ORDER] =
-        std::array::from_fn(|i| out.ln_fk[0][i].map(|l| -0.5 * l));
+        std::array::from_fn(|i| out.ln_fk[j0][i].map(|l| -0.5 * l));
     // ln γ for a coalescing branch inside a transition window
     let mut ln_g: [Option<C64>; MAX_ORDER] = [None; MAX_ORDER];
-    out.tau[0][..n].copy_from_slice(&tau[..n]);
-    out.ln_a[0][..n].copy_from_slice(&ln_a[..n]);
+    out.tau[j0][..n].copy_from_slice(&tau[..n]);
+    out.ln_a[j0][..n].copy_from_slice(&ln_a[..n]);
     let mut ring = Ring::new();
-    for k in 0..4.min(len) {
+    for k in j0..(j0 + 4).min(len) {
         ring.fill(s, k);
     }
     let short = len < SHORT_GRID;
-    for j in 0..len.saturating_sub(1) {
+    for j in j0..len.saturating_sub(1) {
         // per interval: where windows overlap, the nearer event's
         let window = ev.window_of(j, t);
         // ln γ is carried only inside a transition's window: a window whose last
