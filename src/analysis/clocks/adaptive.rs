@@ -138,9 +138,8 @@ pub(super) fn adaptive_sums_predicted(
         pole_predict,
         budget: &mut budget,
         acc: &mut acc,
-        unresolved: false,
     };
-    let whole = piece.gauss5(a, b)?;
+    let whole = piece.gauss5(a, b).ok()?;
     piece.bisect(a, b, whole, ADAPTIVE_TOL, ADAPTIVE_DEPTH)?;
     Some(acc)
 }
@@ -194,9 +193,16 @@ pub(super) struct Piece<'a, 'm> {
     pub(super) pole_predict: bool,
     pub(super) budget: &'a mut u32,
     pub(super) acc: &'a mut PieceSums,
-    /// Set by [`Piece::gauss5`] where a node met the `pair` closer than
-    /// [`PAIR_RESOLVED`]: its integrands there are rounding, not values.
-    pub(super) unresolved: bool,
+}
+
+/// Why [`Piece::gauss5`] gave no sums.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(super) enum Unread {
+    /// The roots at a node could not be solved.
+    Solve,
+    /// A node met the `pair` closer than [`PAIR_RESOLVED`]: its integrands there are
+    /// rounding, not values.
+    Pair,
 }
 
 /// The closest the coalescing `pair` of a σ piece may come at a node, relative to
@@ -238,22 +244,20 @@ impl Piece<'_, '_> {
 
     /// 5-point Gauss–Legendre over the piece [a, b], the roots solved at its nodes
     /// from the Hermite predictions.
-    /// `None` where a root solve fails, or the pair is not resolved at a node
-    /// ([`PAIR_RESOLVED`], which sets [`Piece::unresolved`]).
-    pub(super) fn gauss5(&mut self, a: &Knot, b: &Knot) -> Option<PieceSums> {
+    /// [`Unread`] where a root solve fails, or the pair is not resolved at a node.
+    pub(super) fn gauss5(&self, a: &Knot, b: &Knot) -> Result<PieceSums, Unread> {
         let n = self.n;
         let h = b.x - a.x;
         let mut sums = [[C64::new(0.0, 0.0); MAX_ORDER]; 3];
         for (u, &w) in GAUSS5.x.iter().zip(GAUSS5.w) {
             let x = a.x + u * h;
             let tn = self.param.t(x);
-            let p = point_at(self.dec, tn, &self.predict(a, b, *u))?;
+            let p = point_at(self.dec, tn, &self.predict(a, b, *u)).ok_or(Unread::Solve)?;
             if let Some((pa, pb)) = self.pair
                 && roots::abs(p.roots[pa] - p.roots[pb])
                     < PAIR_RESOLVED * (1.0 + roots::abs(p.roots[pa]))
             {
-                self.unresolved = true;
-                return None;
+                return Err(Unread::Pair);
             }
             let jac = w * h * self.param.dt(x);
             for i in 0..n {
@@ -274,7 +278,16 @@ impl Piece<'_, '_> {
                 sums[2][i] += jac * gg;
             }
         }
-        Some(sums)
+        Ok(sums)
+    }
+
+    /// Adds one piece's sums to the accumulated ones.
+    fn add(&mut self, sums: &PieceSums) {
+        for c in 0..3 {
+            for i in 0..self.n {
+                self.acc[c][i] += sums[c][i];
+            }
+        }
     }
 
     /// Adds to the sums the integral over [a, b], of which `whole` is the one-piece
@@ -295,13 +308,9 @@ impl Piece<'_, '_> {
         // halves whose nodes come so near t_c that the pair is not resolved leave
         // the piece to its one-piece estimate, from nodes where it is
         let (left, right) = match (self.gauss5(a, &m), self.gauss5(&m, b)) {
-            (Some(l), Some(r)) => (l, r),
-            _ if std::mem::take(&mut self.unresolved) => {
-                for c in 0..3 {
-                    for i in 0..n {
-                        self.acc[c][i] += whole[c][i];
-                    }
-                }
+            (Ok(l), Ok(r)) => (l, r),
+            (Err(Unread::Pair), _) | (_, Err(Unread::Pair)) => {
+                self.add(&whole);
                 return Some(());
             }
             _ => return None,
@@ -313,11 +322,9 @@ impl Piece<'_, '_> {
             }
         }
         if diff <= tol || depth == 0 || *self.budget == 0 || !diff.is_finite() {
-            for c in 0..3 {
-                for i in 0..n {
-                    self.acc[c][i] += left[c][i] + right[c][i];
-                }
-            }
+            // (the halves summed first, as the sums always were)
+            let both = std::array::from_fn(|c| std::array::from_fn(|i| left[c][i] + right[c][i]));
+            self.add(&both);
             return Some(());
         }
         self.bisect(a, &m, left, 0.5 * tol, depth - 1)?;
