@@ -205,18 +205,23 @@ pub fn strength(
 /// Chebyshev–Lobatto intervals in u = Im t on [0, Im t*] at which the roots are solved
 /// for [`strength_smooth`] first; doubled (the old nodes are among the new) up to
 /// [`CHEB_MAX`] where the series has not converged. On table1-3dof-u-mw1 the tails at
-/// 12 are 2e-5, 2e-7, 5e-4, 2e-7 and 7e-12 (four of the five points go on to 24,
-/// where three are ≤ 3e-12 and one, 1.5e-9, goes on to 48: 5e-14). Started at 16,
-/// the series that 24 nodes settle took 32.
+/// 12 are 2e-5, 2e-7, 5e-4, 2e-7 and 7e-12: three of the five points stop there, two
+/// go on to 24 (≤ 3e-12 and 1.5e-9). Started at 16, the series that 24 nodes settle
+/// took 32.
 pub const CHEB_N: usize = 12;
 /// The most Chebyshev–Lobatto intervals before [`strength`] takes over.
 pub const CHEB_MAX: usize = 48;
 /// The Chebyshev series of P = (k_a − k_b)²/(t* − t) is accepted when its last three
-/// coefficients are below this fraction of its largest one. Accepted series gave η
-/// within 8e-13 relative of 64 refined direct panels on all 11 shipped turning
-/// points; the floor of the tail is ~1e-13 (it was 5e-11 before P(t*) was computed
-/// at the polished double root).
-pub const CHEB_TAIL: f64 = 1e-9;
+/// coefficients are below this fraction of its largest one. η is ∫ √(i P): a
+/// relative error ε in P moves it by about ε/2, and less where the tail is smooth in
+/// σ. At 1e-6 η moved by ≤ 7e-9 relative from 1e-9 on the 131 shipped and unseen
+/// scenarios of the A/B set (and agrees with 64 refined direct panels to 1e-8 on the
+/// shipped cases), η's purpose (η ≤ 0.5 opens a bridge window; it is shown to four
+/// digits) needs far less, and table1-3dof-u-mw1 solves the roots at 48 fewer
+/// complex t (the turning points 15 % faster). At 1e-9 the accepted series had
+/// agreed to 8e-13; the floor of the tail is ~1e-13 (it was 5e-11 before P(t*) was
+/// computed at the polished double root).
+pub const CHEB_TAIL: f64 = 1e-6;
 /// Relative tolerance of the quadrature of √(i P) on the interpolant, per unit σ of
 /// the scale √|P|max · Im t*^{3/2}. It bounds the difference between a panel's
 /// 8-point rule and its halves', and the halves (accepted) are far more accurate

@@ -453,7 +453,9 @@ fn the_census_count_equals_the_turning_points_reported() {
 }
 
 /// The interpolated η against the refined direct quadrature (64 adaptive panels)
-/// on the shipped cases with turning points, where it must not need the fallback.
+/// on the shipped cases with turning points, where it must not need the fallback: to
+/// 1e-8 relative (the interpolant's series is cut where its tail is 1e-6,
+/// [`super::strength::CHEB_TAIL`], which moves η by ~1e-9; at 1e-9 it had held 1e-9).
 #[test]
 fn interpolated_eta_agrees_with_the_refined_quadrature_on_shipped_cases() {
     let mut checked = 0;
@@ -468,7 +470,7 @@ fn interpolated_eta_agrees_with_the_refined_quadrature_on_shipped_cases() {
             let (e, br_s, k) = strength_smooth(&dec, &s, &t, p.t)
                 .unwrap_or_else(|| panic!("{case}: fallback at {}", p.t));
             assert!(
-                (e - e64).abs() <= 1e-9 * e64,
+                (e - e64).abs() <= 1e-8 * e64,
                 "{case} {}: {e} vs {e64}",
                 p.t
             );
