@@ -7,6 +7,8 @@
 //! - [`LineRenderer`], [`MarkerRenderer`], [`HeatmapRenderer`], [`SurfaceRenderer`]:
 //!   long-lived pipelines (one WGSL file each in `shaders/`), installed once with
 //!   [`install`] into egui-wgpu's callback resources.
+//! - [`labels`]: where marker labels go (inside the frame, off other text, markers
+//!   and curves).
 //! - [`headless`]: offscreen rendering to images and PNG.
 //! - [`snapshot`]: image comparison for tests.
 //!
@@ -50,6 +52,7 @@ pub mod figure;
 pub mod gpu;
 pub mod headless;
 pub mod heatmap;
+pub mod labels;
 pub mod layout;
 pub mod lines;
 pub mod markers;
