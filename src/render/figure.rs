@@ -17,6 +17,7 @@ use crate::render::data::{
     RefLineKind, Surface3D,
 };
 use crate::render::heatmap::HeatmapDrawData;
+use crate::render::labels;
 use crate::render::layout::{
     PlotLayout, SharedX, Stacking, format_tick, layout_plot_stacked, metrics, nice_ticks,
 };
@@ -435,46 +436,105 @@ fn paint_plot(
             );
         }
     }
-    // Marker labels and annotations. A label goes above and right of its marker,
-    // or — where that would cover a label already placed (turning points close
-    // together on the locus) — to the first free one of the other corners, or
-    // stacked above.
+    // Annotations, then the marker labels around them ([`labels`]: inside the
+    // frame, off other text, markers and curves, nearest their own marker; one
+    // label for markers drawn over each other). A marker outside the frame (panned
+    // away) has no label: shifted inside, it would name a place it is not.
     let small = FontId::proportional(metrics::TICK_FONT);
-    let mut placed: Vec<Rect> = Vec::new();
-    for m in &plot.markers {
-        if let Some(l) = &m.label {
-            let p = t.to_screen(m.pos);
-            let p = Pos2::new(p[0] as f32, p[1] as f32);
-            let off = m.size_px * 0.5 + 3.0;
-            let galley = clip.layout_no_wrap(l.clone(), small.clone(), TEXT);
-            let size = galley.size();
-            let (w, h) = (size.x, size.y);
-            // top-left corners of the candidate places
-            let mut spots = vec![
-                Pos2::new(p.x + off, p.y - off - h),
-                Pos2::new(p.x - off - w, p.y - off - h),
-                Pos2::new(p.x + off, p.y + off),
-                Pos2::new(p.x - off - w, p.y + off),
-            ];
-            spots.extend((1..=4).map(|k| Pos2::new(p.x + off, p.y - off - h * (k as f32 + 1.0))));
-            let rect = spots
-                .iter()
-                .map(|&min| Rect::from_min_size(min, size))
-                .find(|r| !placed.iter().any(|q| q.intersects(*r)))
-                .unwrap_or_else(|| Rect::from_min_size(spots[0], size));
-            clip.galley(rect.min, galley, TEXT);
-            placed.push(rect.expand(1.0));
-        }
-    }
+    let screen = |p: [f64; 2]| {
+        let p = t.to_screen(p);
+        [p[0] as f32, p[1] as f32]
+    };
+    let mut text: Vec<labels::Rect> = lay
+        .legend_rect
+        .filter(|_| lay.legend_over_plot())
+        .into_iter()
+        .collect();
     for a in &plot.annotations {
-        let p = t.to_screen(a.pos);
-        clip.text(
-            Pos2::new(p[0] as f32, p[1] as f32),
+        let [x, y] = screen(a.pos);
+        let r = clip.text(
+            Pos2::new(x, y),
             Align2::LEFT_BOTTOM,
             &a.text,
             small.clone(),
             c32(a.color),
         );
+        text.push(to_arr(r));
+    }
+    if plot.markers.iter().any(|m| m.label.is_some()) {
+        let frame = to_arr(pr);
+        let marks: Vec<labels::Mark> = plot
+            .markers
+            .iter()
+            .map(|m| {
+                let ([x, y], r) = (screen(m.pos), 0.5 * m.size_px);
+                let look = plot
+                    .markers
+                    .iter()
+                    .position(|o| (o.shape, o.filled, o.color) == (m.shape, m.filled, m.color))
+                    .unwrap_or(0);
+                labels::Mark {
+                    rect: [x - r, y - r, x + r, y + r],
+                    look,
+                }
+            })
+            .collect();
+        let curves: Vec<labels::Segment> = plot
+            .lines
+            .iter()
+            .flat_map(|l| l.points.windows(2).map(|w| [screen(w[0]), screen(w[1])]))
+            .collect();
+        let wanted: Vec<labels::MarkerLabel> = plot
+            .markers
+            .iter()
+            .zip(&marks)
+            .filter(|(_, k)| {
+                let b = k.rect;
+                b[2] >= frame[0] && b[0] <= frame[2] && b[3] >= frame[1] && b[1] <= frame[3]
+            })
+            .filter_map(|(m, k)| {
+                Some(labels::MarkerLabel {
+                    anchor: screen(m.pos),
+                    radius: 0.5 * m.size_px,
+                    look: k.look,
+                    text: m.label.clone()?,
+                })
+            })
+            .collect();
+        let merged = labels::merge_coincident(&wanted);
+        let galleys: Vec<_> = merged
+            .iter()
+            .map(|l| clip.layout_no_wrap(l.text.clone(), small.clone(), TEXT))
+            .collect();
+        let boxes: Vec<labels::LabelBox> = merged
+            .iter()
+            .zip(&galleys)
+            .map(|(l, g)| labels::LabelBox {
+                anchor: l.anchor,
+                radius: l.radius,
+                look: l.look,
+                size: [g.size().x, g.size().y],
+            })
+            .collect();
+        let scene = labels::Scene {
+            frame,
+            text: &text,
+            marks: &marks,
+            curves: &curves,
+        };
+        for ((r, g), b) in labels::place_labels(&scene, &boxes)
+            .into_iter()
+            .zip(galleys)
+            .zip(&boxes)
+        {
+            if let Some([p, q]) = labels::leader(b, r, &marks) {
+                clip.line_segment(
+                    [Pos2::new(p[0], p[1]), Pos2::new(q[0], q[1])],
+                    Stroke::new(0.8, AXIS),
+                );
+            }
+            clip.galley(Pos2::new(r[0], r[1]), g, TEXT);
+        }
     }
 
     // Frame, ticks, tick labels.
