@@ -314,8 +314,16 @@ pub struct LegendEntry {
 #[derive(Clone, Debug, PartialEq)]
 pub enum LegendKind {
     Line,
-    Marker { shape: MarkerShape, filled: bool },
+    Marker {
+        shape: MarkerShape,
+        filled: bool,
+    },
     Band,
+    /// A reference line (the stability boundary, damping rays, ωn circles, event
+    /// lines), drawn like [`Self::Line`]; the first rows a legend gives up where it
+    /// must be compact ([`super::layout`]: the explorer's small panels), where the
+    /// data need the room more.
+    Reference,
 }
 
 /// Free text at a data position.
@@ -378,8 +386,10 @@ pub struct Plot2D {
 
 impl Plot2D {
     /// Legend rows: one per labelled line, then markers with a `legend` text,
-    /// labelled bands and the extra entries, in drawing order; rows with the same
-    /// text are merged.
+    /// labelled bands, labelled reference lines and the extra entries, in drawing
+    /// order; rows with the same text are merged. (The reference lines' labels had
+    /// been drawn nowhere: the locus's damping rays and ωn circles and the impulse
+    /// map's dashed transition-point lines went unexplained.)
     pub fn legend_entries(&self) -> Vec<LegendEntry> {
         let mut out: Vec<LegendEntry> = Vec::new();
         let mut push = |e: LegendEntry| {
@@ -423,6 +433,16 @@ impl Plot2D {
                     color: b.color,
                     dash: None,
                     kind: LegendKind::Band,
+                });
+            }
+        }
+        for r in &self.ref_lines {
+            if let Some(label) = &r.label {
+                push(LegendEntry {
+                    label: label.clone(),
+                    color: r.color,
+                    dash: r.dash.clone(),
+                    kind: LegendKind::Reference,
                 });
             }
         }

@@ -635,7 +635,7 @@ fn paint_plot(
             let x1 = x0 + metrics::LEGEND_SWATCH - 6.0;
             let col = c32(e.color).gamma_multiply(alpha);
             match &e.kind {
-                LegendKind::Line => {
+                LegendKind::Line | LegendKind::Reference => {
                     let stroke = Stroke::new(2.0, col);
                     match &e.dash {
                         Some(d) if d.len() >= 2 => {

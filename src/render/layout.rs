@@ -2,7 +2,7 @@
 //! where the legend and colour bar go. No GPU, no egui: the same numbers drive the
 //! egui text, the GPU geometry and the geometry tests.
 
-use crate::render::data::{LegendEntry, Plot2D};
+use crate::render::data::{LegendEntry, LegendKind, Plot2D};
 
 /// Affine map from data coordinates to screen points (y down) inside `rect`.
 ///
@@ -358,7 +358,8 @@ pub fn layout_plot_stacked(
     //    would otherwise hide its most eventful stretch under the box), unless that
     //    would take more than 40 % of it;
     // then, for the explorer's small panels, with the compact labels
-    // ([`compact_label`]: the parenthetical remarks dropped):
+    // ([`compact_label`]: the parenthetical remarks dropped) and without the rows of
+    // the reference lines ([`LegendKind::Reference`]):
     // 4. the column, up to a larger share of the panel;
     // 5. and 6. the corner, and rows that may take half the plot's height (a short
     //    plot beats one whose data lie under the legend);
@@ -416,19 +417,23 @@ pub fn layout_plot_stacked(
     } else if let Some(p) = inside_legend(plot, &inside, &full, 0.6) {
         Some((full, p))
     } else {
+        // (without the reference lines' rows: the data need the room more)
         let compact: Vec<LegendEntry> = full
             .iter()
+            .filter(|e| e.kind != LegendKind::Reference)
             .map(|e| LegendEntry {
                 label: compact_label(&e.label).to_string(),
                 ..e.clone()
             })
             .collect();
-        let p = match beside(&compact, share.max(0.4)) {
-            Some(c) => Placement::Column(c),
-            None => inside_legend(plot, &inside, &compact, 0.5)
-                .unwrap_or_else(|| forced_legend(plot, &inside, &compact)),
-        };
-        Some((compact, p))
+        (!compact.is_empty()).then(|| {
+            let p = match beside(&compact, share.max(0.4)) {
+                Some(c) => Placement::Column(c),
+                None => inside_legend(plot, &inside, &compact, 0.5)
+                    .unwrap_or_else(|| forced_legend(plot, &inside, &compact)),
+            };
+            (compact, p)
+        })
     };
     let column_w = match &placement {
         Some((_, Placement::Column(c))) => c.width,

@@ -442,3 +442,32 @@ fn small_panels_keep_their_legends_off_the_data_and_the_strips_aligned() {
         }
     }
 }
+
+/// The reference lines say what they are: the locus's stability boundary, damping
+/// rays and ωn circles, and the impulse map's diagonal and dashed transition-point
+/// lines are in the legends (their labels had been drawn nowhere). A case without
+/// transition points lists none.
+#[test]
+fn reference_lines_are_in_the_legends() {
+    let opts = ViewOptions::default();
+    let labels = |p: &crate::render::Plot2D| -> Vec<String> {
+        p.legend_entries().into_iter().map(|e| e.label).collect()
+    };
+    let theta = sol("table1-3dof-theta-mw1");
+    let locus = labels(&locus_plot(&theta, &opts));
+    for want in ["stability boundary (Re k = 0)", "ζ = 0.2, 0.5, 0.8"] {
+        assert!(locus.iter().any(|l| l == want), "{want}: {locus:?}");
+    }
+    assert!(locus.iter().any(|l| l.starts_with("ωn = ")), "{locus:?}");
+    let impulse = labels(&impulse_plot(&theta, &opts));
+    for want in ["t = t_i", "transition point"] {
+        assert!(impulse.iter().any(|l| l == want), "{want}: {impulse:?}");
+    }
+    // one row for the three transition points' lines
+    assert_eq!(
+        impulse.iter().filter(|l| *l == "transition point").count(),
+        1
+    );
+    let plain = labels(&impulse_plot(&sol("table1-2dof-u"), &opts));
+    assert!(!plain.iter().any(|l| l == "transition point"), "{plain:?}");
+}
