@@ -298,20 +298,18 @@ fn candidates(l: &LabelBox) -> Vec<(Rect, u8)> {
 /// `r` moved the least to lie inside `frame` (to its left/top edge where it is
 /// wider/taller than the frame).
 fn shift_inside(r: Rect, frame: Rect) -> Rect {
-    let dx = if r[0] < frame[0] || r[2] - r[0] > frame[2] - frame[0] {
-        frame[0] - r[0]
-    } else if r[2] > frame[2] {
-        frame[2] - r[2]
-    } else {
-        0.0
+    // along one axis: [lo, hi] into [flo, fhi]
+    let shift = |lo: f32, hi: f32, flo: f32, fhi: f32| {
+        if lo < flo || hi - lo > fhi - flo {
+            flo - lo
+        } else if hi > fhi {
+            fhi - hi
+        } else {
+            0.0
+        }
     };
-    let dy = if r[1] < frame[1] || r[3] - r[1] > frame[3] - frame[1] {
-        frame[1] - r[1]
-    } else if r[3] > frame[3] {
-        frame[3] - r[3]
-    } else {
-        0.0
-    };
+    let dx = shift(r[0], r[2], frame[0], frame[2]);
+    let dy = shift(r[1], r[3], frame[1], frame[3]);
     [r[0] + dx, r[1] + dy, r[2] + dx, r[3] + dy]
 }
 
