@@ -357,9 +357,9 @@ pub fn layout_plot_stacked(
     // 3. rows above the plot, which then give up their height (a crowded response
     //    would otherwise hide its most eventful stretch under the box), unless that
     //    would take more than 40 % of it;
-    // then, for the explorer's small panels, with the compact labels
-    // ([`compact_label`]: the parenthetical remarks dropped) and without the rows of
-    // the reference lines ([`LegendKind::Reference`]):
+    // then 1.–3. again without the rows of the reference lines
+    // ([`LegendKind::Reference`]); then, for the explorer's small panels, also with
+    // the compact labels ([`compact_label`]: the parenthetical remarks dropped):
     // 4. the column, up to a larger share of the panel;
     // 5. and 6. the corner, and rows that may take half the plot's height (a short
     //    plot beats one whose data lie under the legend);
@@ -416,8 +416,18 @@ pub fn layout_plot_stacked(
         Some((full, Placement::Column(c)))
     } else if let Some(p) = inside_legend(plot, &inside, &full, 0.6) {
         Some((full, p))
+    } else if let Some(placed) = without_references(&full).and_then(|rest| {
+        // the same two places for the rows without the reference lines', which
+        // give way first: the data need the room more (the explorer's locus panel
+        // had gone to a narrow column of compact labels beside a narrower plot)
+        match beside(&rest, share) {
+            Some(c) => Some((rest, Placement::Column(c))),
+            None => inside_legend(plot, &inside, &rest, 0.6).map(|p| (rest, p)),
+        }
+    }) {
+        Some(placed)
     } else {
-        // (without the reference lines' rows: the data need the room more)
+        // (without the reference lines' rows)
         let compact: Vec<LegendEntry> = full
             .iter()
             .filter(|e| e.kind != LegendKind::Reference)
@@ -494,6 +504,17 @@ pub fn layout_plot_stacked(
 
 /// Gap between a corner legend and the plot's frame (points).
 const CORNER_INSET: f32 = 6.0;
+
+/// The legend rows other than the reference lines' ([`LegendKind::Reference`]),
+/// or `None` where there are none of those to drop (or nothing would be left).
+fn without_references(entries: &[LegendEntry]) -> Option<Vec<LegendEntry>> {
+    let rest: Vec<LegendEntry> = entries
+        .iter()
+        .filter(|e| e.kind != LegendKind::Reference)
+        .cloned()
+        .collect();
+    (!rest.is_empty() && rest.len() < entries.len()).then_some(rest)
+}
 
 /// A label without its parenthetical remarks, for a legend in a small panel:
 /// "composite, Eq. 2.12 (RMS error 0.0956)" → "composite, Eq. 2.12", "start, t = 1 s

@@ -471,3 +471,34 @@ fn reference_lines_are_in_the_legends() {
     let plain = labels(&impulse_plot(&sol("table1-2dof-u"), &opts));
     assert!(!plain.iter().any(|l| l == "transition point"), "{plain:?}");
 }
+
+/// Where a legend with its reference rows fits nowhere, those rows give way before
+/// the labels are shortened: the explorer's locus panel (about 450 × 310 points)
+/// keeps its full labels in rows above the plot, as it did before the reference
+/// rows existed, instead of a column of compact labels beside a narrower plot. A
+/// full-size locus keeps every row.
+#[test]
+fn reference_rows_give_way_before_the_labels_are_shortened() {
+    use crate::render::FigureView;
+    use crate::render::figure::panel_layout;
+    let (_, locus) = explorer_cells("table1-3dof-u-mw1");
+    let rows = |w: f32, h: f32| -> Vec<String> {
+        let rect = egui::Rect::from_min_size(egui::Pos2::ZERO, egui::vec2(w, h));
+        let lay = panel_layout(rect, &locus, 0, &FigureView::default()).expect("a locus plot");
+        lay.legend.into_iter().map(|(e, _)| e.label).collect()
+    };
+    let small = rows(450.0, 310.0);
+    assert!(
+        small.iter().any(|l| l == "root branch (colour: time)"),
+        "{small:?}"
+    );
+    assert!(
+        !small.iter().any(|l| l.starts_with("stability boundary")),
+        "{small:?}"
+    );
+    let large = rows(1200.0, 900.0);
+    assert!(
+        large.iter().any(|l| l == "stability boundary (Re k = 0)"),
+        "{large:?}"
+    );
+}
