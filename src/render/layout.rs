@@ -416,34 +416,43 @@ pub fn layout_plot_stacked(
         Some((full, Placement::Column(c)))
     } else if let Some(p) = inside_legend(plot, &inside, &full, 0.6) {
         Some((full, p))
-    } else if let Some(placed) = without_references(&full).and_then(|rest| {
-        // the same two places for the rows without the reference lines', which
-        // give way first: the data need the room more (the explorer's locus panel
-        // had gone to a narrow column of compact labels beside a narrower plot)
-        match beside(&rest, share) {
-            Some(c) => Some((rest, Placement::Column(c))),
-            None => inside_legend(plot, &inside, &rest, 0.6).map(|p| (rest, p)),
-        }
-    }) {
-        Some(placed)
     } else {
-        // (without the reference lines' rows)
-        let compact: Vec<LegendEntry> = full
+        // the rows without the reference lines', which give way first: the data
+        // need the room more
+        let rest: Vec<LegendEntry> = full
             .iter()
             .filter(|e| e.kind != LegendKind::Reference)
-            .map(|e| LegendEntry {
-                label: compact_label(&e.label).to_string(),
-                ..e.clone()
-            })
+            .cloned()
             .collect();
-        (!compact.is_empty()).then(|| {
-            let p = match beside(&compact, share.max(0.4)) {
-                Some(c) => Placement::Column(c),
-                None => inside_legend(plot, &inside, &compact, 0.5)
-                    .unwrap_or_else(|| forced_legend(plot, &inside, &compact)),
-            };
-            (compact, p)
-        })
+        // the same two places for them, with their full labels (the explorer's
+        // locus panel had gone to a narrow column of compact labels beside a
+        // narrower plot)
+        let uncut = (!rest.is_empty() && rest.len() < full.len())
+            .then(|| match beside(&rest, share) {
+                Some(c) => Some(Placement::Column(c)),
+                None => inside_legend(plot, &inside, &rest, 0.6),
+            })
+            .flatten();
+        match uncut {
+            Some(p) => Some((rest, p)),
+            None => {
+                let compact: Vec<LegendEntry> = rest
+                    .iter()
+                    .map(|e| LegendEntry {
+                        label: compact_label(&e.label).to_string(),
+                        ..e.clone()
+                    })
+                    .collect();
+                (!compact.is_empty()).then(|| {
+                    let p = match beside(&compact, share.max(0.4)) {
+                        Some(c) => Placement::Column(c),
+                        None => inside_legend(plot, &inside, &compact, 0.5)
+                            .unwrap_or_else(|| forced_legend(plot, &inside, &compact)),
+                    };
+                    (compact, p)
+                })
+            }
+        }
     };
     let column_w = match &placement {
         Some((_, Placement::Column(c))) => c.width,
@@ -504,17 +513,6 @@ pub fn layout_plot_stacked(
 
 /// Gap between a corner legend and the plot's frame (points).
 const CORNER_INSET: f32 = 6.0;
-
-/// The legend rows other than the reference lines' ([`LegendKind::Reference`]),
-/// or `None` where there are none of those to drop (or nothing would be left).
-fn without_references(entries: &[LegendEntry]) -> Option<Vec<LegendEntry>> {
-    let rest: Vec<LegendEntry> = entries
-        .iter()
-        .filter(|e| e.kind != LegendKind::Reference)
-        .cloned()
-        .collect();
-    (!rest.is_empty() && rest.len() < entries.len()).then_some(rest)
-}
 
 /// A label without its parenthetical remarks, for a legend in a small panel:
 /// "composite, Eq. 2.12 (RMS error 0.0956)" → "composite, Eq. 2.12", "start, t = 1 s
