@@ -479,11 +479,10 @@ fn paint_plot(
                 }
             })
             .collect();
-        let curves: Vec<labels::Segment> = plot
-            .lines
-            .iter()
-            .flat_map(|l| l.points.windows(2).map(|w| [screen(w[0]), screen(w[1])]))
-            .collect();
+        let mut curves: Vec<labels::Segment> = Vec::new();
+        for l in &plot.lines {
+            labels::curve_segments(l.points.iter().map(|&p| screen(p)), &mut curves);
+        }
         let wanted: Vec<labels::MarkerLabel> = plot
             .markers
             .iter()

@@ -136,6 +136,41 @@ fn name_of(text: &str) -> Option<&str> {
     text.find(" = ").map(|i| &text[..i])
 }
 
+/// Points closer than this (screen points) to the last kept one are left out of
+/// [`curve_segments`]: the curve moves by less than that, well inside a line's
+/// width, and a slow root's 2001 samples become a few hundred segments.
+pub const CURVE_STEP: f32 = 0.5;
+
+/// A curve's screen points as the segments [`place_labels`] avoids: a point within
+/// [`CURVE_STEP`] of the last kept one is skipped (the end of a run is kept), a
+/// non-finite point breaks the curve. On the 3-DOF u locus the labels had tested
+/// 8097 segments, most of them under a point long where the slow roots crawl, and
+/// the placement cost the explorer 1.7–3.4 ms a frame.
+pub fn curve_segments(points: impl IntoIterator<Item = [f32; 2]>, out: &mut Vec<Segment>) {
+    let mut kept: Option<[f32; 2]> = None;
+    let mut skipped: Option<[f32; 2]> = None;
+    for p in points {
+        if !(p[0].is_finite() && p[1].is_finite()) {
+            if let (Some(k), Some(q)) = (kept, skipped) {
+                out.push([k, q]);
+            }
+            (kept, skipped) = (None, None);
+            continue;
+        }
+        match kept {
+            Some(k) if dist(k, p) < CURVE_STEP => skipped = Some(p),
+            Some(k) => {
+                out.push([k, p]);
+                (kept, skipped) = (Some(p), None);
+            }
+            None => kept = Some(p),
+        }
+    }
+    if let (Some(k), Some(q)) = (kept, skipped) {
+        out.push([k, q]);
+    }
+}
+
 /// The rectangle of each label's text, in input order (the first placed get the
 /// places they like best: give the most important first).
 ///
@@ -182,7 +217,7 @@ pub fn place_labels(scene: &Scene, labels: &[LabelBox]) -> Vec<Rect> {
         let curves: Vec<Segment> = scene
             .curves
             .iter()
-            .filter(|s| length_inside(**s, reach) > 0.0)
+            .filter(|s| may_cross(**s, reach) && length_inside(**s, reach) > 0.0)
             .copied()
             .collect();
         let cost = |(r, ring): &(Rect, u8)| {
@@ -329,6 +364,18 @@ pub fn overlap(a: Rect, b: Rect) -> f32 {
         a[2].min(b[2]),
         a[3].min(b[3]),
     ])
+}
+
+/// Whether `s`'s bounding box meets `r` (edges included): where it does not,
+/// [`length_inside`] is 0, so the test sorts out the segments far from a label
+/// with four comparisons before the clipping's divisions (each label looks at every
+/// segment of the plot once).
+fn may_cross(s: Segment, r: Rect) -> bool {
+    let [a, b] = s;
+    a[0].max(b[0]) >= r[0]
+        && a[0].min(b[0]) <= r[2]
+        && a[1].max(b[1]) >= r[1]
+        && a[1].min(b[1]) <= r[3]
 }
 
 /// Length of the part of `s` inside `r` (Liang–Barsky clipping).
@@ -632,5 +679,106 @@ mod tests {
         assert_eq!(length_inside([[-5.0, 20.0], [15.0, 20.0]], r), 0.0);
         assert!((length_inside([[-1.0, -1.0], [11.0, 11.0]], r) - 200f32.sqrt()).abs() < 1e-4);
         assert_eq!(length_inside([[f32::NAN, 0.0], [5.0, 5.0]], r), 0.0);
+    }
+
+    proptest::proptest! {
+        /// The bounding-box test only sorts out segments the clipping gives 0: the
+        /// placement is the same with it as without (coordinates from a coarse
+        /// grid as well as anywhere, so that segments along an edge, touching a
+        /// corner or of zero length come up, where rounding would show).
+        #[test]
+        fn a_segment_the_box_test_rejects_has_nothing_inside(
+            grid in proptest::collection::vec(-3i8..=3, 8),
+            fine in proptest::collection::vec(-50.0f32..50.0, 8),
+            on_grid in proptest::bool::ANY,
+        ) {
+            let v: Vec<f32> = if on_grid {
+                grid.iter().map(|&g| f32::from(g) * 10.0).collect()
+            } else {
+                fine
+            };
+            let s = [[v[0], v[1]], [v[2], v[3]]];
+            let r = [v[4].min(v[5]), v[6].min(v[7]), v[4].max(v[5]), v[6].max(v[7])];
+            if !may_cross(s, r) {
+                proptest::prop_assert_eq!(length_inside(s, r), 0.0, "{:?} in {:?}", s, r);
+            }
+        }
+    }
+
+    #[test]
+    fn the_box_test_keeps_a_segment_through_a_rectangle_and_drops_one_beside_it() {
+        let r = [0.0, 0.0, 10.0, 10.0];
+        // through, along an edge, and from a corner out
+        for s in [
+            [[-5.0, 5.0], [15.0, 5.0]],
+            [[0.0, -5.0], [0.0, 15.0]],
+            [[10.0, 10.0], [20.0, 20.0]],
+        ] {
+            assert!(may_cross(s, r), "{s:?}");
+        }
+        // beside it, above it
+        assert!(!may_cross([[11.0, 0.0], [20.0, 10.0]], r));
+        assert!(!may_cross([[-5.0, -1.0], [15.0, -3.0]], r));
+        // a diagonal past the corner: its box meets the rectangle, so it is left
+        // to the clipping, which finds nothing inside
+        let past = [[8.0, -4.0], [14.0, 2.0]];
+        assert!(may_cross(past, r));
+        assert_eq!(length_inside(past, r), 0.0);
+    }
+
+    #[test]
+    fn a_dense_curve_keeps_its_ends_and_its_shape_in_few_segments() {
+        // 1001 points along a quarter circle of radius 40 (arc ≈ 63 points long)
+        let pts: Vec<[f32; 2]> = (0..=1000)
+            .map(|i| {
+                let a = std::f32::consts::FRAC_PI_2 * i as f32 / 1000.0;
+                [40.0 * a.cos(), 40.0 * a.sin()]
+            })
+            .collect();
+        let mut segs = Vec::new();
+        curve_segments(pts.iter().copied(), &mut segs);
+        assert!(
+            segs.len() <= 130 && segs.len() >= 100,
+            "{} segments",
+            segs.len()
+        );
+        assert_eq!(segs[0][0], pts[0]);
+        assert_eq!(segs[segs.len() - 1][1], pts[1000]);
+        // one connected polyline, and every point within CURVE_STEP of a vertex
+        for w in segs.windows(2) {
+            assert_eq!(w[0][1], w[1][0]);
+        }
+        for p in &pts {
+            let near = segs
+                .iter()
+                .flatten()
+                .map(|v| dist(*v, *p))
+                .fold(f32::MAX, f32::min);
+            assert!(
+                near < CURVE_STEP,
+                "{p:?} is {near} from the polyline's vertices"
+            );
+        }
+    }
+
+    #[test]
+    fn a_non_finite_point_breaks_the_curve_and_short_runs_survive() {
+        let nan = f32::NAN;
+        let pts = [
+            [0.0, 0.0],
+            [10.0, 0.0],
+            [nan, 0.0],
+            [20.0, 0.0],
+            [20.1, 0.0],
+            [f32::INFINITY, 1.0],
+            [30.0, 0.0],
+        ];
+        let mut segs = Vec::new();
+        curve_segments(pts, &mut segs);
+        // the run of a sub-step keeps its two ends; the lone point gives nothing
+        assert_eq!(
+            segs,
+            vec![[[0.0, 0.0], [10.0, 0.0]], [[20.0, 0.0], [20.1, 0.0]]]
+        );
     }
 }
