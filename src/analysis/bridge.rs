@@ -14,6 +14,13 @@
 //!   point is pushed past it (O(t) is nearly singular there, so neither the map from
 //!   the output's derivatives to the state nor the re-fit of the c_i is well
 //!   conditioned). Edges are snapped outward to grid samples.
+//! - **Where the time scales are not separated**, with no turning point in sight:
+//!   the expansion is one in the adiabatic ratio ε = |(k_a − k_b)'|/|k_a − k_b|² of
+//!   each pair, and where ε is not small the composite drifts however it is fixed
+//!   (a 3-DOF u case with a rational M_ẇ: a slow real root near zero next to a
+//!   complex pair of period 10–20 s while V sweeps on a 10 s scale, bridged RMS
+//!   0.52 from the end of its one window on). A stretch where ε rises above
+//!   [`EPS_OPEN`] is a window too, from and to where it is below [`EPS_EDGE`].
 //! - **Into a window** (t_a): the approximation's output derivatives
 //!   y^(m) = Re Σ c_i A_i e^{τ_i} B_{m,i} with B_m = k^m + m k^{m−1} L + ½m(m−1) k^{m−2} k'
 //!   (L = d ln A_i/dt, k' = −F_t/F_k: the composite's own derivatives to first order
@@ -31,6 +38,7 @@ use super::decouple::{Decoupler, MAX_ORDER, solve_small};
 use super::events::Events;
 use super::exact::{Initial, TOLERANCE, state_rhs};
 use super::ode;
+use super::roots::Partials;
 use super::samples::Samples;
 use super::solution::{ComplexTurningPoint, Solution};
 use crate::model::LinearModel;
@@ -44,6 +52,27 @@ pub const ETA_BRIDGE: f64 = 0.5;
 pub const REACH: f64 = 2.0;
 /// A window edge closer than this (s) to a singular point is pushed past it.
 pub const SINGULAR_MARGIN: f64 = 1.0;
+/// Where the composite is not trusted and the state equations are integrated
+/// instead, in windows of their own ([`unseparated`]): a stretch where the
+/// [`adiabatic_ratio`] rises above this.
+///
+/// The two thresholds, from the 131 shipped and unseen A/B scenarios (bridged RMS
+/// error): a window over every ratio above 0.1 changed eleven, ten for the better
+/// (a rational M_ẇ case 0.52 → 0.008, another 0.14 → 0.004, the largest initial
+/// values 0.148 → 0.002) but the caption's 3-DOF u case had 0.78 of its time
+/// integrated and another went 0.015 → 0.023; with 0.05, most of some cases was
+/// integrated and one with no turning point went 0.022 → 0.041; with 0.2 the
+/// rational case kept 0.075 and the caption's case went 0.049 → 0.092. The
+/// hand-over back to the composite at a window's far edge is itself an O(ε) error,
+/// so a window should open only where the ratio is large and close only where it
+/// has fallen well below: open at 0.2, close at 0.07, changed six, all for the
+/// better (0.52 → 0.0017 with 0.38 of the time integrated, 0.14 → 0.0014, 0.148 →
+/// 0.0005, the caption's case 0.049 → 0.044 with 0.54 integrated, an all-zero
+/// model's n-fold root from none to exact). The shipped cases' largest ratio
+/// outside their windows is 0.085, and none of them changed.
+pub const EPS_OPEN: f64 = 0.2;
+/// Where a window of [`EPS_OPEN`] ends: the ratio back below this.
+pub const EPS_EDGE: f64 = 0.07;
 /// Windows closer than this (s) are merged into one.
 pub const MERGE_GAP: f64 = 1.0;
 
@@ -166,6 +195,7 @@ pub fn windows(
         }
         w.push((lo, hi));
     }
+    w.extend(unseparated(s, t, &w));
     // push edges past singular points and merge, until nothing changes
     for _ in 0..8 {
         let before = w.clone();
@@ -200,6 +230,70 @@ pub fn windows(
         }
     }
     w
+}
+
+/// The largest adiabatic ratio ε = |(k_a − k_b)'| / |k_a − k_b|² of a pair at
+/// sample j, with k' = −F_t/F_k exact (`None` without an equation there). The
+/// multiple-scales expansion is one in ε: its first neglected terms, and the modes'
+/// coupling, are O(ε) relative (ε ~ (t − t_c)^{−3/2} next to a transition point,
+/// where it fails outright). NaN or ∞ at an exact double root.
+pub fn adiabatic_ratio(s: &Samples, j: usize) -> Option<f64> {
+    adiabatic_ratio2(s, j).map(f64::sqrt)
+}
+
+/// ε² of [`adiabatic_ratio`]: the windows compare it with the squared thresholds,
+/// no square root per pair (it runs at every sample outside the other windows).
+#[inline]
+fn adiabatic_ratio2(s: &Samples, j: usize) -> Option<f64> {
+    let (roots, partials) = (s.roots[j].as_ref()?, s.partials[j].as_ref()?);
+    Some(with_order!(s.n, N => ratio2_n::<N>(roots, partials)))
+}
+
+/// [`adiabatic_ratio2`] for a const order (the pairs' loops unroll).
+#[inline]
+fn ratio2_n<const N: usize>(roots: &[C64; MAX_ORDER], partials: &[Partials; MAX_ORDER]) -> f64 {
+    let dk: [C64; N] = std::array::from_fn(|i| -partials[i].ft / partials[i].fk);
+    let mut e = 0.0f64;
+    for a in 0..N {
+        for b in a + 1..N {
+            let g2 = (roots[a] - roots[b]).norm_sqr();
+            let r = (dk[a] - dk[b]).norm_sqr() / (g2 * g2);
+            // (NaN kept: `max` would drop it)
+            e = if r.is_nan() { r } else { e.max(r) };
+        }
+    }
+    e
+}
+
+/// Windows where the modes' time scales are not separated, outside the windows
+/// `taken` already: each run of grid samples with [`adiabatic_ratio`] above
+/// [`EPS_EDGE`] that reaches above [`EPS_OPEN`] somewhere (an exact double root, NaN,
+/// counts as above both), widened by a sample on each side.
+fn unseparated(s: &Samples, t: &[f64], taken: &[(usize, usize)]) -> Vec<(usize, usize)> {
+    let len = t.len();
+    let mut out = Vec::new();
+    // (first sample, largest ε²) of the run under way
+    let mut run: Option<(usize, f64)> = None;
+    for j in 0..=len {
+        let free = j < len && !taken.iter().any(|&(a, b)| a <= j && j <= b);
+        let e = free
+            .then(|| adiabatic_ratio2(s, j))
+            .flatten()
+            .map(|e| if e.is_nan() { f64::INFINITY } else { e })
+            .filter(|&e| e > EPS_EDGE * EPS_EDGE);
+        run = match (e, run) {
+            (Some(e), None) => Some((j, e)),
+            (Some(e), Some((a, peak))) => Some((a, peak.max(e))),
+            (None, Some((a, peak))) => {
+                if peak > EPS_OPEN * EPS_OPEN {
+                    out.push((a.saturating_sub(1), j.min(len - 1)));
+                }
+                None
+            }
+            (None, None) => None,
+        };
+    }
+    out
 }
 
 /// B_m of branch i at sample j (see the module doc); `None` where not finite.

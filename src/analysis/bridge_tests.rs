@@ -456,3 +456,111 @@ output = [0.0, 1.0, 0.0, 0.0]
         );
     }
 }
+
+/// An unseen 3-DOF u case with a rational M_ẇ: a transition point at 0.56 s, then a
+/// slow real root near zero beside a complex pair of period 10–20 s while V sweeps
+/// on a 10 s scale. Its one turning-point window ended at 1.86 s and `bridged` then
+/// drifted to RMS 0.52; the stretch where the adiabatic ratio exceeds
+/// [`bridge::EPS_OPEN`] is now integrated too (measured 0.0017 with 0.38 of the time
+/// integrated; the bound leaves room for the grid, not for the old drift).
+const RATIONAL_MWDOT: &str = r#"
+name = "3-DOF u with a rational M_wdot"
+dof = 3
+output = "u"
+[time]
+start = 0.0
+end = 60.0
+samples = SAMPLES
+[velocity]
+law = "hyperbolic"
+v0 = 0.0
+v1 = 150.0
+t_half = 10.0
+[derivatives]
+X_u = { num = [-0.2] }
+Z_w = { num = [-0.1, -0.004], den = [1.0, 0.001] }
+Z_u = { num = [0.0, -0.25], den = [10.0, 1.0] }
+M_q = { num = [-0.1, -0.0034] }
+M_u = { num = [0.015, -0.0001] }
+M_w = { num = [0.0, 0.00013333333333333334, -1.6666666666666667e-06] }
+M_wdot = { num = [-0.3, 0.002], den = [1.0, 0.01] }
+X_w = { num = [0.0, 0.001], den = [1.0, 0.02] }
+[initial]
+output = [0.0, 1.0, 0.0, 0.0]
+"#;
+
+#[test]
+fn bridged_integrates_where_the_time_scales_are_not_separated() {
+    let sol = solve_text(RATIONAL_MWDOT, 2001);
+    let e = relative_rms_error(&sol.responses.bridged, &sol.responses.exact).unwrap();
+    assert!(e <= 0.01, "bridged RMS {e}");
+    assert!(sol.bridged_fraction <= 0.5, "{}", sol.bridged_fraction);
+    // a window reaches well past the transition point's mixing zone, and inside it
+    // the ratio rose above EPS_OPEN, while where the composite is used it stays
+    // below it
+    let sc = Scenario::from_toml_str(&RATIONAL_MWDOT.replace("SAMPLES", "2001"), "c.toml")
+        .expect("valid");
+    let dec = Decoupler::new(&sc.model, sc.output);
+    let s = samples::Samples::compute(&dec, &sol.t).expect("samples");
+    let inside = |j: usize| {
+        sol.bridge_windows
+            .iter()
+            .any(|&(a, b)| a <= sol.t[j] && sol.t[j] <= b)
+    };
+    let eps = |j: usize| bridge::adiabatic_ratio(&s, j).unwrap();
+    let last = sol.bridge_windows.last().unwrap().1;
+    assert!(last > 10.0, "{:?}", sol.bridge_windows);
+    assert!((0..sol.t.len()).any(|j| inside(j) && sol.t[j] > 3.0 && eps(j) > bridge::EPS_OPEN));
+    for j in (0..sol.t.len()).filter(|&j| !inside(j)) {
+        assert!(
+            eps(j) <= bridge::EPS_OPEN,
+            "t = {}: ε = {}",
+            sol.t[j],
+            eps(j)
+        );
+    }
+}
+
+/// The adiabatic ratio from the exact rates −F_t/F_k against central differences
+/// of the roots on a fine grid (h = 3e-3 s), at samples of the 3-DOF u case where
+/// the difference has converged: where steps h and 2h agree to 4e-6 relative (the
+/// truncation of step h is a third of that gap; next to the singular point at
+/// 11.43 s, where a root goes through infinity, they do not, and the sample is left).
+#[test]
+fn adiabatic_ratio_is_the_gaps_rate_over_its_square() {
+    let mut sc = shipped("table1-3dof-u-mw1");
+    sc.time.samples = 20001;
+    let dec = Decoupler::new(&sc.model, sc.output);
+    let t = sc.time.times();
+    let s = samples::Samples::compute(&dec, &t).expect("samples");
+    let h = t[1] - t[0];
+    let ratio = |j: usize, step: usize| -> Option<f64> {
+        let (lo, mid, hi) = (s.roots[j - step]?, s.roots[j]?, s.roots[j + step]?);
+        let mut e = 0.0f64;
+        for a in 0..s.n {
+            for b in a + 1..s.n {
+                let g = mid[a] - mid[b];
+                let dg = ((hi[a] - hi[b]) - (lo[a] - lo[b])) / (2.0 * h * step as f64);
+                e = e.max(dg.norm() / g.norm_sqr());
+            }
+        }
+        Some(e)
+    };
+    let mut checked = 0;
+    for j in (500..t.len() - 2).step_by(700) {
+        let (Some(want), Some(coarse)) = (ratio(j, 1), ratio(j, 2)) else {
+            continue;
+        };
+        if (want - coarse).abs() > 4e-6 * want {
+            continue;
+        }
+        let got = bridge::adiabatic_ratio(&s, j).unwrap();
+        assert!(
+            (got - want).abs() <= 2e-6 * want,
+            "t = {}: {got} vs {want}",
+            t[j]
+        );
+        checked += 1;
+    }
+    assert!(checked >= 20, "{checked}");
+}
