@@ -56,20 +56,21 @@ pub const SINGULAR_MARGIN: f64 = 1.0;
 /// instead, in windows of their own ([`unseparated`]): a stretch where the
 /// [`adiabatic_ratio`] rises above this.
 ///
-/// The two thresholds, from the 131 shipped and unseen A/B scenarios (bridged RMS
-/// error): a window over every ratio above 0.1 changed eleven, ten for the better
-/// (a rational M_ẇ case 0.52 → 0.008, another 0.14 → 0.004, the largest initial
-/// values 0.148 → 0.002) but the caption's 3-DOF u case had 0.78 of its time
-/// integrated and another went 0.015 → 0.023; with 0.05, most of some cases was
-/// integrated and one with no turning point went 0.022 → 0.041; with 0.2 the
-/// rational case kept 0.075 and the caption's case went 0.049 → 0.092. The
-/// hand-over back to the composite at a window's far edge is itself an O(ε) error,
-/// so a window should open only where the ratio is large and close only where it
-/// has fallen well below: open at 0.2, close at 0.07, changed six, all for the
-/// better (0.52 → 0.0017 with 0.38 of the time integrated, 0.14 → 0.0014, 0.148 →
-/// 0.0005, the caption's case 0.049 → 0.044 with 0.54 integrated, an all-zero
-/// model's n-fold root from none to exact). The shipped cases' largest ratio
-/// outside their windows is 0.085, and none of them changed.
+/// The two thresholds, from 133 shipped and unseen scenarios (the 131 A/B ones
+/// and two rational M_ẇ cases; bridged RMS error): a window over every ratio
+/// above 0.1 changed eleven, ten for the better (a rational M_ẇ case 0.52 → 0.008,
+/// another 0.14 → 0.004, the largest initial values 0.148 → 0.002) but the
+/// caption's 3-DOF u case had 0.78 of its time integrated and another went 0.015 →
+/// 0.023; with 0.05, most of some cases was integrated and one with no turning
+/// point went 0.022 → 0.041; with 0.2 the rational case kept 0.075 and the
+/// caption's case went 0.049 → 0.092. The hand-over back to the composite at a
+/// window's far edge is itself an O(ε) error, so a window should open only where
+/// the ratio is large and close only where it has fallen well below: open at 0.2,
+/// close at 0.07, changed six, all for the better (0.52 → 0.0017 with 0.38 of the
+/// time integrated, 0.14 → 0.0014, 0.148 → 0.0005, the caption's case 0.049 →
+/// 0.044 with 0.54 integrated, a case over negative times 0.016 → exact, an
+/// all-zero model's n-fold root from null to exact). The shipped cases' largest
+/// ratio outside their windows is 0.085, and no other shipped case changed.
 pub const EPS_OPEN: f64 = 0.2;
 /// Where a window of [`EPS_OPEN`] ends: the ratio back below this.
 pub const EPS_EDGE: f64 = 0.07;
