@@ -110,6 +110,29 @@ pub fn gamma1_vanishes_past_singular(sol: &Solution) -> bool {
     values.len() >= 10 && 10 * zero >= 9 * values.len()
 }
 
+/// An approximation is drawn up to the first sample where |y| exceeds this many
+/// times the exact response's peak (twice the response strip's half-height of
+/// 1.3 peaks) and not beyond; its legend entry says from when. The frozen
+/// solution grows without bound (the hover is oscillatory-unstable), and drawn on,
+/// its swings through the strip stood as a comb of steep dashed strokes every
+/// half-period, which read as event markers (Table 1's 3-DOF u M_w (ii) case from
+/// 13 s on, in both strips).
+pub const OFF_SCALE: f64 = 2.6;
+
+/// The first sample of `a` beyond [`OFF_SCALE`] × `peak`.
+pub fn off_scale_from(a: &[Option<f64>], peak: f64) -> Option<usize> {
+    a.iter()
+        .position(|y| y.is_some_and(|y| !(y.abs() <= OFF_SCALE * peak)))
+}
+
+/// `a` up to sample `cut` (included), null after it.
+fn up_to(a: &[Option<f64>], cut: Option<usize>) -> impl Iterator<Item = Option<f64>> + '_ {
+    let end = cut.unwrap_or(usize::MAX);
+    a.iter()
+        .enumerate()
+        .map(move |(j, y)| if j <= end { *y } else { None })
+}
+
 /// An approximation null on this fraction of the samples or more says so in its
 /// legend entry (the nulls next to a singular or transition point, a few samples,
 /// stay below it).
@@ -133,22 +156,30 @@ pub fn response_panels(
     // (and one null on a part of the window says on how much: its RMS error is over
     // the rest — a bridged response null past a window that starts on t_s had read
     // "RMS error 1.15e-13")
+    let cut_at = |a: &[Option<f64>]| off_scale_from(a, ymax);
+    let off_note = |a: &[Option<f64>]| {
+        cut_at(a)
+            .map(|j| format!(", off scale from t = {:.1} s", t[j]))
+            .unwrap_or_default()
+    };
     let err_label = |n: &str, a: &[Option<f64>]| match relative_rms_error(a, &r.exact) {
         Some(e) => {
             let err = super::locus::fmt(e);
             let null = a.iter().filter(|y| y.is_none()).count() as f64 / a.len().max(1) as f64;
+            let off = off_note(a);
             if null >= NULL_NOTE {
                 format!(
-                    "{n} (RMS error {err} where not null, null on {:.0} %)",
+                    "{n} (RMS error {err} where not null, null on {:.0} %{off})",
                     100.0 * null
                 )
             } else {
-                format!("{n} (RMS error {err})")
+                format!("{n} (RMS error {err}{off})")
             }
         }
         None if a.iter().all(Option::is_none) => format!("{n} (null throughout)"),
         None => n.to_string(),
     };
+    let drawn = |a: &[Option<f64>]| series(t, up_to(a, cut_at(a)));
 
     let mut out = Plot2D {
         title: format!("Response {name}(t): exact and approximations"),
@@ -158,13 +189,13 @@ pub fn response_panels(
     };
     decorate(&mut out, sol, opts);
     out.lines.push(
-        LineSeries::new(series(t, r.frozen.iter().copied()), Style::FROZEN)
+        LineSeries::new(drawn(&r.frozen), Style::FROZEN)
             .dash(&Style::FROZEN_DASH)
             .width(1.6)
             .label(err_label("frozen", &r.frozen)),
     );
     out.lines.push(
-        LineSeries::new(series(t, r.fast.iter().copied()), Style::FAST)
+        LineSeries::new(drawn(&r.fast), Style::FAST)
             .dash(&Style::FAST_DASH)
             .width(1.8)
             .label(err_label("fast clock only", &r.fast)),
@@ -175,8 +206,9 @@ pub fn response_panels(
     let gamma1_label = if gamma1_vanishes_past_singular(sol) {
         match relative_rms_error(&r.composite_gamma1, &r.exact) {
             Some(e) => format!(
-                "composite, γ = 1 (RMS {}, ≈ 0 past t_s)",
-                super::locus::fmt(e)
+                "composite, γ = 1 (RMS {}, ≈ 0 past t_s{})",
+                super::locus::fmt(e),
+                off_note(&r.composite_gamma1)
             ),
             None => "composite, γ = 1 (≈ 0 past t_s)".into(),
         }
@@ -184,7 +216,7 @@ pub fn response_panels(
         err_label("composite, γ = 1", &r.composite_gamma1)
     };
     out.lines.push(
-        LineSeries::new(series(t, r.composite_gamma1.iter().copied()), Style::GAMMA1)
+        LineSeries::new(drawn(&r.composite_gamma1), Style::GAMMA1)
             .dash(&Style::GAMMA1_DASH)
             .width(1.6)
             .label(gamma1_label),
@@ -195,14 +227,14 @@ pub fn response_panels(
             .label("exact (numerical integral)"),
     );
     out.lines.push(
-        LineSeries::new(series(t, r.composite.iter().copied()), Style::COMPOSITE)
+        LineSeries::new(drawn(&r.composite), Style::COMPOSITE)
             .dash(&Style::COMPOSITE_DASH)
             .width(2.2)
             .label(err_label("composite, Eq. 2.12", &r.composite)),
     );
     if !sol.responses.bridged.is_empty() {
         out.lines.push(
-            LineSeries::new(series(t, r.bridged.iter().copied()), BRIDGED)
+            LineSeries::new(drawn(&r.bridged), BRIDGED)
                 .dash(&BRIDGED_DASH)
                 .width(2.0)
                 .label(err_label("bridged", &r.bridged)),
@@ -216,12 +248,13 @@ pub fn response_panels(
         ..Default::default()
     };
     decorate(&mut err, sol, opts);
+    // (cut where the approximation's own line is)
     let diff = |a: &[Option<f64>]| {
         series(
             t,
-            a.iter()
+            up_to(a, cut_at(a))
                 .zip(&r.exact)
-                .map(|(a, e)| Some(a.as_ref()? - e.as_ref()?)),
+                .map(|(a, e)| Some(a? - e.as_ref()?)),
         )
     };
     err.lines.push(

@@ -502,3 +502,54 @@ fn reference_rows_give_way_before_the_labels_are_shortened() {
         "{large:?}"
     );
 }
+
+/// The frozen solution of the M_w (ii) case grows without bound (RMS error 3e5):
+/// it is drawn up to its first sample beyond OFF_SCALE × the exact peak and no
+/// further, in both strips, and its legend says from when; the lines that stay on
+/// scale (exact, bridged) are drawn whole and say nothing of it.
+#[test]
+fn an_approximation_off_scale_ends_where_it_leaves_and_says_so() {
+    let s = sol("table1-3dof-u-mw2");
+    let panels = response_panels(&s, &ViewOptions::default(), [0.0, 0.0, 1.0, 1.0], true);
+    let (PanelContent::Plot2D(resp), PanelContent::Plot2D(err)) =
+        (&panels[0].content, &panels[1].content)
+    else {
+        panic!()
+    };
+    let peak = s
+        .responses
+        .exact
+        .iter()
+        .flatten()
+        .fold(0.0f64, |a, b| a.max(b.abs()));
+    let cut = super::response::off_scale_from(&s.responses.frozen, peak).expect("off scale");
+    assert!(s.responses.frozen[cut].unwrap().abs() > super::response::OFF_SCALE * peak);
+    let last_drawn =
+        |l: &crate::render::LineSeries| l.points.iter().rposition(|p| p[1].is_finite());
+    let frozen = resp
+        .lines
+        .iter()
+        .find(|l| l.label.as_deref().is_some_and(|x| x.starts_with("frozen")))
+        .unwrap();
+    let label = frozen.label.as_deref().unwrap();
+    assert!(
+        label.contains(&format!("off scale from t = {:.1} s", s.t[cut])),
+        "{label}"
+    );
+    assert_eq!(last_drawn(frozen), Some(cut));
+    let frozen_err = err
+        .lines
+        .iter()
+        .find(|l| l.label.as_deref() == Some("frozen"))
+        .unwrap();
+    assert_eq!(last_drawn(frozen_err), Some(cut));
+    for name in ["exact", "bridged"] {
+        let l = resp
+            .lines
+            .iter()
+            .find(|l| l.label.as_deref().is_some_and(|x| x.starts_with(name)))
+            .unwrap();
+        assert!(!l.label.as_deref().unwrap().contains("off scale"), "{name}");
+        assert_eq!(last_drawn(l), Some(s.t.len() - 1), "{name}");
+    }
+}
