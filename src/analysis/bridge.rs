@@ -253,7 +253,7 @@ fn adiabatic_ratio2(s: &Samples, j: usize) -> Option<f64> {
 /// [`adiabatic_ratio2`] for a const order (the pairs' loops unroll).
 #[inline]
 fn ratio2_n<const N: usize>(roots: &[C64; MAX_ORDER], partials: &[Partials; MAX_ORDER]) -> f64 {
-    let dk: [C64; N] = std::array::from_fn(|i| -partials[i].ft / partials[i].fk);
+    let dk = super::samples::rates(partials, N);
     let mut e = 0.0f64;
     for a in 0..N {
         for b in a + 1..N {

@@ -125,6 +125,9 @@ pub fn off_scale_from(a: &[Option<f64>], peak: f64) -> Option<usize> {
         .position(|y| y.is_some_and(|y| !(y.abs() <= OFF_SCALE * peak)))
 }
 
+/// An approximation's samples and the one it goes off scale at ([`off_scale_from`]).
+type Cut<'a> = (&'a [Option<f64>], Option<usize>);
+
 /// `a` up to sample `cut` (included), null after it.
 fn up_to(a: &[Option<f64>], cut: Option<usize>) -> impl Iterator<Item = Option<f64>> + '_ {
     let end = cut.unwrap_or(usize::MAX);
@@ -156,17 +159,25 @@ pub fn response_panels(
     // (and one null on a part of the window says on how much: its RMS error is over
     // the rest — a bridged response null past a window that starts on t_s had read
     // "RMS error 1.15e-13")
-    let cut_at = |a: &[Option<f64>]| off_scale_from(a, ymax);
-    let off_note = |a: &[Option<f64>]| {
-        cut_at(a)
-            .map(|j| format!(", off scale from t = {:.1} s", t[j]))
+    // each approximation with the sample it goes off scale at, found once for the
+    // legend and both strips
+    let with_cut = |a| (a, off_scale_from(a, ymax));
+    let (frozen, fast, gamma1, composite, bridged): (Cut, Cut, Cut, Cut, Cut) = (
+        with_cut(&r.frozen),
+        with_cut(&r.fast),
+        with_cut(&r.composite_gamma1),
+        with_cut(&r.composite),
+        with_cut(&r.bridged),
+    );
+    let off_note = |cut: Option<usize>| {
+        cut.map(|j| format!(", off scale from t = {:.1} s", t[j]))
             .unwrap_or_default()
     };
-    let err_label = |n: &str, a: &[Option<f64>]| match relative_rms_error(a, &r.exact) {
+    let err_label = |n: &str, (a, cut): Cut| match relative_rms_error(a, &r.exact) {
         Some(e) => {
             let err = super::locus::fmt(e);
             let null = a.iter().filter(|y| y.is_none()).count() as f64 / a.len().max(1) as f64;
-            let off = off_note(a);
+            let off = off_note(cut);
             if null >= NULL_NOTE {
                 format!(
                     "{n} (RMS error {err} where not null, null on {:.0} %{off})",
@@ -179,7 +190,7 @@ pub fn response_panels(
         None if a.iter().all(Option::is_none) => format!("{n} (null throughout)"),
         None => n.to_string(),
     };
-    let drawn = |a: &[Option<f64>]| series(t, up_to(a, cut_at(a)));
+    let drawn = |(a, cut): Cut| series(t, up_to(a, cut));
 
     let mut out = Plot2D {
         title: format!("Response {name}(t): exact and approximations"),
@@ -189,16 +200,16 @@ pub fn response_panels(
     };
     decorate(&mut out, sol, opts);
     out.lines.push(
-        LineSeries::new(drawn(&r.frozen), Style::FROZEN)
+        LineSeries::new(drawn(frozen), Style::FROZEN)
             .dash(&Style::FROZEN_DASH)
             .width(1.6)
-            .label(err_label("frozen", &r.frozen)),
+            .label(err_label("frozen", frozen)),
     );
     out.lines.push(
-        LineSeries::new(drawn(&r.fast), Style::FAST)
+        LineSeries::new(drawn(fast), Style::FAST)
             .dash(&Style::FAST_DASH)
             .width(1.8)
-            .label(err_label("fast clock only", &r.fast)),
+            .label(err_label("fast clock only", fast)),
     );
     // the note inside the parentheses, so that a small panel's compact label drops
     // it, and no longer than the bridge window's entry, so that the stacked strips
@@ -208,15 +219,15 @@ pub fn response_panels(
             Some(e) => format!(
                 "composite, γ = 1 (RMS {}, ≈ 0 past t_s{})",
                 super::locus::fmt(e),
-                off_note(&r.composite_gamma1)
+                off_note(gamma1.1)
             ),
             None => "composite, γ = 1 (≈ 0 past t_s)".into(),
         }
     } else {
-        err_label("composite, γ = 1", &r.composite_gamma1)
+        err_label("composite, γ = 1", gamma1)
     };
     out.lines.push(
-        LineSeries::new(drawn(&r.composite_gamma1), Style::GAMMA1)
+        LineSeries::new(drawn(gamma1), Style::GAMMA1)
             .dash(&Style::GAMMA1_DASH)
             .width(1.6)
             .label(gamma1_label),
@@ -227,17 +238,17 @@ pub fn response_panels(
             .label("exact (numerical integral)"),
     );
     out.lines.push(
-        LineSeries::new(drawn(&r.composite), Style::COMPOSITE)
+        LineSeries::new(drawn(composite), Style::COMPOSITE)
             .dash(&Style::COMPOSITE_DASH)
             .width(2.2)
-            .label(err_label("composite, Eq. 2.12", &r.composite)),
+            .label(err_label("composite, Eq. 2.12", composite)),
     );
     if !sol.responses.bridged.is_empty() {
         out.lines.push(
-            LineSeries::new(drawn(&r.bridged), BRIDGED)
+            LineSeries::new(drawn(bridged), BRIDGED)
                 .dash(&BRIDGED_DASH)
                 .width(2.0)
-                .label(err_label("bridged", &r.bridged)),
+                .label(err_label("bridged", bridged)),
         );
     }
 
@@ -249,40 +260,40 @@ pub fn response_panels(
     };
     decorate(&mut err, sol, opts);
     // (cut where the approximation's own line is)
-    let diff = |a: &[Option<f64>]| {
+    let diff = |(a, cut): Cut| {
         series(
             t,
-            up_to(a, cut_at(a))
+            up_to(a, cut)
                 .zip(&r.exact)
                 .map(|(a, e)| Some(a? - e.as_ref()?)),
         )
     };
     err.lines.push(
-        LineSeries::new(diff(&r.frozen), Style::FROZEN)
+        LineSeries::new(diff(frozen), Style::FROZEN)
             .dash(&Style::FROZEN_DASH)
             .width(1.4)
             .label("frozen"),
     );
     err.lines.push(
-        LineSeries::new(diff(&r.fast), Style::FAST)
+        LineSeries::new(diff(fast), Style::FAST)
             .dash(&Style::FAST_DASH)
             .width(1.6)
             .label("fast"),
     );
     err.lines.push(
-        LineSeries::new(diff(&r.composite_gamma1), Style::GAMMA1)
+        LineSeries::new(diff(gamma1), Style::GAMMA1)
             .dash(&Style::GAMMA1_DASH)
             .width(1.4)
             .label("composite, γ = 1"),
     );
     err.lines.push(
-        LineSeries::new(diff(&r.composite), Style::COMPOSITE)
+        LineSeries::new(diff(composite), Style::COMPOSITE)
             .width(2.0)
             .label("composite"),
     );
     if !r.bridged.is_empty() {
         err.lines.push(
-            LineSeries::new(diff(&r.bridged), BRIDGED)
+            LineSeries::new(diff(bridged), BRIDGED)
                 .dash(&BRIDGED_DASH)
                 .width(1.8)
                 .label("bridged"),

@@ -523,7 +523,15 @@ fn an_approximation_off_scale_ends_where_it_leaves_and_says_so() {
         .flatten()
         .fold(0.0f64, |a, b| a.max(b.abs()));
     let cut = super::response::off_scale_from(&s.responses.frozen, peak).expect("off scale");
-    assert!(s.responses.frozen[cut].unwrap().abs() > super::response::OFF_SCALE * peak);
+    // the first sample beyond the bound, by a scan of its own
+    let bound = super::response::OFF_SCALE * peak;
+    assert!(s.responses.frozen[cut].unwrap().abs() > bound);
+    assert!(
+        s.responses.frozen[..cut]
+            .iter()
+            .flatten()
+            .all(|y| y.abs() <= bound)
+    );
     let last_drawn =
         |l: &crate::render::LineSeries| l.points.iter().rposition(|p| p[1].is_finite());
     let frozen = resp
