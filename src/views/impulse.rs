@@ -1,8 +1,8 @@
 //! The variable impulse response of paper Fig. 11 (Eq. 4.27): ỹ(t, t_i) over the
 //! plane of impulse time and observation time, as a colour map.
 
-use super::ViewOptions;
 use super::locus::output_name;
+use super::{Style, ViewOptions};
 use crate::analysis::Solution;
 use crate::render::{
     Axis, Color, ColorBar, Colormap, Heatmap, Plot2D, RefLine, RefLineKind, TextLabel,
@@ -96,7 +96,17 @@ pub fn impulse_plot(sol: &Solution, opts: &ViewOptions) -> Plot2D {
         plot.ref_lines.push(RefLine {
             dash: Some(vec![4.0, 4.0]),
             label: Some("transition point".into()),
-            ..RefLine::new(RefLineKind::Vertical(tp.t), Color::rgb(213, 94, 0))
+            ..RefLine::new(RefLineKind::Vertical(tp.t), Style::TRANSITION)
+        });
+    }
+    // an impulse in y^(n−1) next to a singular point is a large state (O⁻¹ is
+    // unbounded there), so its column of the map stands out as a streak: the line
+    // says why (on the caption's 3-DOF u case, t_s = 22.86 s, it read as an artefact)
+    for sp in &sol.singular_points {
+        plot.ref_lines.push(RefLine {
+            dash: Some(vec![2.0, 3.0]),
+            label: Some("singular point (det O = 0)".into()),
+            ..RefLine::new(RefLineKind::Vertical(sp.t), Style::SINGULAR)
         });
     }
     plot

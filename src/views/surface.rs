@@ -156,8 +156,13 @@ pub fn mode_surface(sol: &Solution, opts: &ViewOptions) -> Surface3D {
             label: Some("trajectory τ₁(τ₀)".into()),
         }],
         // from higher up than Fig. 1's default, so the ridges in front do not hide
-        // the trajectory on the surface
+        // the trajectory on the surface, and from nearer the τ₀ axis: φ grows about
+        // linearly with τ₀, so the trajectory's ground track is near the box's
+        // diagonal, which the default azimuth looks along (the climbs over the ridges
+        // then stacked into one vertical stroke); from here the track is 33° off the
+        // screen's vertical
         camera: OrbitCamera {
+            yaw: -1.9,
             pitch: 0.8,
             distance: 5.2,
             ..OrbitCamera::default()

@@ -444,9 +444,9 @@ fn small_panels_keep_their_legends_off_the_data_and_the_strips_aligned() {
 }
 
 /// The reference lines say what they are: the locus's stability boundary, damping
-/// rays and ωn circles, and the impulse map's diagonal and dashed transition-point
-/// lines are in the legends (their labels had been drawn nowhere). A case without
-/// transition points lists none.
+/// rays and ωn circles, and the impulse map's diagonal and dashed transition- and
+/// singular-point lines are in the legends (their labels had been drawn nowhere). A
+/// case without transition or singular points lists none.
 #[test]
 fn reference_lines_are_in_the_legends() {
     let opts = ViewOptions::default();
@@ -470,6 +470,24 @@ fn reference_lines_are_in_the_legends() {
     );
     let plain = labels(&impulse_plot(&sol("table1-2dof-u"), &opts));
     assert!(!plain.iter().any(|l| l == "transition point"), "{plain:?}");
+    assert!(
+        !plain.iter().any(|l| l.starts_with("singular point")),
+        "{plain:?}"
+    );
+    // the singular point's column of the map (an impulse there is a large state) is
+    // marked, at t_s
+    let caption = impulse_plot(&sol("table1-3dof-u-mw1-caption20"), &opts);
+    let at: Vec<f64> = caption
+        .ref_lines
+        .iter()
+        .filter(|l| l.label.as_deref() == Some("singular point (det O = 0)"))
+        .filter_map(|l| match l.kind {
+            crate::render::RefLineKind::Vertical(x) => Some(x),
+            _ => None,
+        })
+        .collect();
+    assert_eq!(at.len(), 1, "{:?}", labels(&caption));
+    assert!((at[0] - 160.0 / 7.0).abs() < 1e-9, "{at:?}");
 }
 
 /// Where a legend with its reference rows fits nowhere, those rows give way before
@@ -559,5 +577,38 @@ fn an_approximation_off_scale_ends_where_it_leaves_and_says_so() {
             .unwrap();
         assert!(!l.label.as_deref().unwrap().contains("off scale"), "{name}");
         assert_eq!(last_drawn(l), Some(s.t.len() - 1), "{name}");
+    }
+}
+
+/// The trajectory across the extended space reads as a path over the surface, not a
+/// spike: the camera looks across the trajectory's ground track (φ grows about
+/// linearly with τ₀, from one corner of the box to the opposite one), so the track
+/// leaves the screen's vertical, along which the climbs over the ridges run, by a
+/// clear angle. The old azimuth (−2.25 rad, along the box's diagonal) drew the track
+/// 8° from vertical: on Table 1's 3-DOF u case the path over four ridges stood as one
+/// jagged orange stroke. 33° now (the same on every case, as the track runs from
+/// corner to corner); at least 25° asked, on every shipped case with a mode to show.
+#[test]
+fn surface_trajectory_runs_across_the_view() {
+    use crate::render::surface::{height_range, to_box};
+    for name in [
+        "table1-2dof-u",
+        "table1-3dof-u-mw1",
+        "table1-3dof-u-mw1-caption20",
+        "table1-3dof-theta-mw1",
+    ] {
+        let surf = mode_surface(&sol(name), &ViewOptions::default());
+        let traj = &surf.lines_3d[0].points;
+        let z = height_range(&surf);
+        let vp = surf.camera.view_proj(1.4);
+        // the ground track's ends, on the screen
+        let screen = |p: [f64; 3]| {
+            let q = vp * to_box(&surf, z, [p[0], p[1], z.0]).extend(1.0);
+            glam::Vec2::new(q.x / q.w, q.y / q.w / 1.4)
+        };
+        let (a, b) = (screen(traj[0]), screen(*traj.last().unwrap()));
+        let d = b - a;
+        let from_vertical = d.x.abs().atan2(d.y.abs()).to_degrees();
+        assert!(from_vertical >= 25.0, "{name}: {from_vertical:.1}°");
     }
 }
