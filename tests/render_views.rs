@@ -141,3 +141,84 @@ fn locus_branches_are_drawn_where_the_roots_are() {
         "background expected, got {c:?}"
     );
 }
+
+/// The most frequent colour of a pixel column between two rows (the band's fill,
+/// where a curve or a grid line crosses the column only here and there).
+fn column_mode(img: &RgbaImage, x: u32, y0: u32, y1: u32) -> [u8; 4] {
+    let mut counts: std::collections::HashMap<[u8; 4], usize> = Default::default();
+    for y in y0..y1 {
+        if let Some(c) = img.get(x, y) {
+            *counts.entry(c).or_default() += 1;
+        }
+    }
+    counts
+        .into_iter()
+        .max_by_key(|&(_, n)| n)
+        .map(|(c, _)| c)
+        .expect("pixels in the column")
+}
+
+/// The response view's bands keep their colours in the image: orange at a transition
+/// point, neutral grey at a singular point, a faint sky blue in a bridge window.
+/// (Headless once rendered egui into an sRGB texture, where egui's gamma-space
+/// translucent fills came out washed: the orange band read (217, 212, 211), the same
+/// grey as a singular point.)
+#[test]
+fn response_bands_keep_their_colours() {
+    let Some(mut r) = test_renderer() else { return };
+    let sol = solution("table1-3dof-theta-mw1");
+    let opts = ViewOptions::default();
+    let img = render(&mut r, &sol, View::Response, &opts);
+    let fig = views::figure(&sol, View::Response, &opts);
+    let (w, h) = size(View::Response);
+    let rect = egui::Rect::from_min_size(egui::Pos2::ZERO, egui::vec2(w as f32, h as f32));
+    // the last panel, V(t): one curve, the bands the full height of its plot
+    let last = fig.panels.len() - 1;
+    let lay = panel_layout(rect, &fig, last, &FigureView::default()).expect("2D panel");
+    let t = &lay.transform;
+    let fill_at = |time: f64| {
+        let (ylo, yhi) = t.y_range;
+        let top = t.to_screen([time, yhi])[1].ceil() as u32 + 2;
+        let bottom = t.to_screen([time, ylo])[1].floor() as u32 - 2;
+        column_mode(
+            &img,
+            t.to_screen([time, ylo])[0].round() as u32,
+            top,
+            bottom,
+        )
+    };
+    let tp = sol.transition_points.first().expect("a transition point").t;
+    let sp = sol.singular_points.first().expect("a singular point").t;
+    let (a, b) = *sol.bridge_windows.first().expect("a bridge window");
+    let orange = fill_at(tp);
+    let grey = fill_at(sp);
+    // the bridge window away from both kinds of band
+    let events: Vec<f64> = (sol.transition_points.iter().map(|p| p.t))
+        .chain(sol.singular_points.iter().map(|p| p.t))
+        .collect();
+    let gap = (1..10)
+        .map(|i| a + (b - a) * f64::from(i) / 10.0)
+        .find(|m| events.iter().all(|e| (e - m).abs() > 1.0))
+        .expect("a time in the bridge window away from the events");
+    let blue = fill_at(gap);
+    let outside = fill_at(0.5 * (b + sol.t.last().unwrap()));
+    let (r0, g0, b0) = (orange[0] as i32, orange[1] as i32, orange[2] as i32);
+    assert!(
+        r0 - b0 > 30 && r0 > g0 && g0 > b0,
+        "transition band at t = {tp:.2} s is not orange: {orange:?}"
+    );
+    let spread = grey[..3].iter().map(|&c| c as i32).max().unwrap()
+        - grey[..3].iter().map(|&c| c as i32).min().unwrap();
+    assert!(
+        spread < 20 && rgb_dist(grey, [255, 255, 255]) > 60,
+        "singular band at t = {sp:.2} s is not a visible grey: {grey:?}"
+    );
+    assert!(
+        rgb_dist(orange, [grey[0], grey[1], grey[2]]) > 40,
+        "transition {orange:?} and singular {grey:?} bands look alike"
+    );
+    assert!(
+        blue[2] > blue[0] && rgb_dist(blue, [outside[0], outside[1], outside[2]]) > 8,
+        "bridge window at t = {gap:.2} s is not tinted blue: {blue:?} (outside {outside:?})"
+    );
+}

@@ -10,7 +10,8 @@ use wgpu::util::DeviceExt as _;
 /// [`crate::render::install`].
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub struct TargetFormat {
-    /// Colour format; use an `*Srgb` format so that shaders work in linear light.
+    /// Colour format. Either kind works for the wgpu layers (they encode sRGB
+    /// themselves where the target does not); egui wants a non-sRGB one.
     pub color: wgpu::TextureFormat,
     /// Depth attachment of the pass. The 3D surface needs one to hide its back
     /// parts; without it the surface is drawn without depth test.

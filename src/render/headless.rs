@@ -3,8 +3,8 @@
 //!
 //! The same [`crate::render::paint_figure`] that the explorer calls runs here in
 //! an offscreen egui `Context`; egui's shapes and the GPU layers are rendered by
-//! `egui_wgpu::Renderer` into an `Rgba8UnormSrgb` texture (plus an MSAA texture and
-//! a `Depth32Float` buffer), so the PNG carries the labels too.
+//! `egui_wgpu::Renderer` into an `Rgba8Unorm` texture holding sRGB values (plus an
+//! MSAA texture and a `Depth32Float` buffer), so the PNG carries the labels too.
 //!
 //! # Choosing the adapter (copy into the README)
 //!
@@ -29,9 +29,15 @@ use crate::render::error::{ADAPTER_HELP, RenderError};
 use crate::render::figure::{FigureView, paint_figure};
 use crate::render::gpu::{DEPTH_FORMAT, TargetFormat};
 
-/// Colour format of headless images: sRGB so that blending is in linear light
-/// and the bytes read back are ready for PNG.
-pub const COLOR_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8UnormSrgb;
+/// Colour format of headless images: not sRGB, like the explorer's surface
+/// (egui-wgpu picks a non-sRGB one), so that the PNG is what the explorer shows.
+/// egui blends in gamma space and expects such a target: into an `*Srgb` texture it
+/// converts its premultiplied colours to linear, which crushes translucent fills —
+/// the transition points' orange bands (70/255) came out as the singular points'
+/// grey ((217, 212, 211) over the plot's (243, 243, 243)). The wgpu renderers encode
+/// sRGB themselves on such a target (`SRGB_ENCODE`), and the bytes read back are
+/// sRGB, ready for PNG.
+pub const COLOR_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unorm;
 
 /// An 8-bit sRGB RGBA image, rows top to bottom, no padding.
 #[derive(Clone, Debug, PartialEq, Eq)]

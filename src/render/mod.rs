@@ -12,14 +12,18 @@
 //! - [`headless`]: offscreen rendering to images and PNG.
 //! - [`snapshot`]: image comparison for tests.
 //!
-//! Colour: draw data is sRGB with straight alpha; shaders work in linear light with
-//! premultiplied alpha and render into an `*Srgb` target.
+//! Colour: draw data is sRGB with straight alpha; shaders compute in linear light
+//! and output premultiplied alpha. The target is not sRGB, in the explorer (egui-wgpu
+//! picks such a surface format) and headless alike: egui blends in gamma space and
+//! is drawn wrongly into an `*Srgb` target (translucent fills fade), so the shaders
+//! encode sRGB themselves where the target does not ([`TargetFormat`]'s
+//! `SRGB_ENCODE` constant); an `*Srgb` target still works for them.
 //!
 //! # Using the widget in a window (egui-winit + egui-wgpu)
 //!
 //! ```text
 //! // once, after creating the surface/device:
-//! let target = TargetFormat { color: surface_format /* an *Srgb format */,
+//! let target = TargetFormat { color: surface_format /* egui-wgpu's: not sRGB */,
 //!                             depth: Some(DEPTH_FORMAT), sample_count: 1 };
 //! let mut renderer = egui_wgpu::Renderer::new(&device, target.color,
 //!     egui_wgpu::RendererOptions { msaa_samples: target.sample_count,

@@ -32,11 +32,22 @@ fn time_axis(sol: &Solution) -> Axis {
 }
 
 /// Transition and singular points as bands (1 % of the window wide, so that they
-/// show at any zoom), the cursor, and the zero line.
+/// show at any zoom) over the bridge windows' wide ones, the cursor, and the zero
+/// line.
 fn decorate(plot: &mut Plot2D, sol: &Solution, opts: &ViewOptions) {
     let t0 = sol.t.first().copied().unwrap_or(0.0);
     let t1 = sol.t.last().copied().unwrap_or(1.0);
     let w = 0.005 * (t1 - t0);
+    // the bridge windows first: drawn over the events' narrow bands, their grey had
+    // washed the transition points' orange out to the singular points' grey
+    for &(a, b) in &sol.bridge_windows {
+        plot.bands.push(VBand {
+            x0: a,
+            x1: b,
+            color: BRIDGE_BAND,
+            label: Some("bridge window (state equations integrated)".into()),
+        });
+    }
     for tp in &sol.transition_points {
         plot.bands.push(VBand {
             x0: tp.t - w,
@@ -51,14 +62,6 @@ fn decorate(plot: &mut Plot2D, sol: &Solution, opts: &ViewOptions) {
             x1: sp.t + w,
             color: Style::SINGULAR.with_alpha(90),
             label: Some("singular point".into()),
-        });
-    }
-    for &(a, b) in &sol.bridge_windows {
-        plot.bands.push(VBand {
-            x0: a,
-            x1: b,
-            color: BRIDGE_BAND,
-            label: Some("bridge window (state equations integrated)".into()),
         });
     }
     plot.ref_lines.push(RefLine::new(
