@@ -29,6 +29,8 @@ const TEXT: Color32 = Color32::from_rgb(32, 32, 32);
 const AXIS: Color32 = Color32::from_rgb(90, 90, 90);
 const GRID: Color32 = Color32::from_rgb(228, 228, 228);
 const BACKGROUND: Color32 = Color32::WHITE;
+/// Behind a label drawn over a 3D surface: white, a little of the surface showing.
+const LABEL_BACKING: Color32 = Color32::from_rgba_premultiplied(220, 220, 220, 220);
 
 /// Interactive state of a figure that the explorer keeps between frames.
 /// Headless rendering uses `FigureView::default()` (the figure's own ranges and
@@ -1434,13 +1436,12 @@ fn paint_surface(painter: &egui::Painter, s: &Surface3D, panel: Rect, cam: &Orbi
             continue;
         };
         if let Some(q) = project(to_box(s, zr, *p)) {
-            painter.text(
-                q + Vec2::new(6.0, -6.0),
-                Align2::LEFT_BOTTOM,
-                label,
-                font.clone(),
-                c32(l.color),
-            );
+            // on a light backing: drawn over the surface, the trajectory's orange
+            // had faded into the ridges' yellow-green it ends among
+            let galley = painter.layout_no_wrap(label.clone(), font.clone(), c32(l.color));
+            let at = Align2::LEFT_BOTTOM.anchor_size(q + Vec2::new(6.0, -6.0), galley.size());
+            painter.rect_filled(at.expand(1.5), 2.0, LABEL_BACKING);
+            painter.galley(at.min, galley, c32(l.color));
         }
     }
     if s.colorbar {
