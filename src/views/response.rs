@@ -183,11 +183,11 @@ pub fn response_panels(
             let off = off_note(cut);
             if null >= NULL_NOTE {
                 format!(
-                    "{n} (RMS error {err} where not null, null on {:.0} %{off})",
+                    "{n} (rel. RMS error {err} where not null, null on {:.0} %{off})",
                     100.0 * null
                 )
             } else {
-                format!("{n} (RMS error {err}{off})")
+                format!("{n} (rel. RMS error {err}{off})")
             }
         }
         None if a.iter().all(Option::is_none) => format!("{n} (null throughout)"),
@@ -215,12 +215,12 @@ pub fn response_panels(
             .label(err_label("fast clock only", fast)),
     );
     // the note inside the parentheses, so that a small panel's compact label drops
-    // it, and no longer than the bridge window's entry, so that the stacked strips
-    // keep their legends beside them at 800 points
+    // it; kept short ("rel. RMS", not "rel. RMS error") as the frozen entry already
+    // sets the legend's width
     let gamma1_label = if gamma1_vanishes_past_singular(sol) {
         match relative_rms_error(&r.composite_gamma1, &r.exact) {
             Some(e) => format!(
-                "composite, γ = 1 (RMS {}, ≈ 0 past t_s{})",
+                "composite, γ = 1 (rel. RMS {}, ≈ 0 past t_s{})",
                 super::locus::fmt(e),
                 off_note(gamma1.1)
             ),

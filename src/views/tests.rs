@@ -580,6 +580,57 @@ fn an_approximation_off_scale_ends_where_it_leaves_and_says_so() {
     }
 }
 
+/// The legend's errors are relative (RMS(approximation − exact) / RMS(exact)) and
+/// say so: read as an absolute error beside the θ axis, the frozen solution's 1870
+/// on an unseen 3-DOF θ case would have been 1870 rad. Each entry's number is the
+/// one `relative_rms_error` gives, on every shipped case.
+#[test]
+fn legend_errors_are_relative_and_say_so() {
+    use crate::analysis::relative_rms_error;
+    for name in [
+        "table1-2dof-u",
+        "table1-2dof-theta",
+        "table1-3dof-u-mw1",
+        "table1-3dof-u-mw2",
+        "table1-3dof-theta-mw1",
+    ] {
+        let s = sol(name);
+        let panels = response_panels(&s, &ViewOptions::default(), [0.0, 0.0, 1.0, 1.0], true);
+        let PanelContent::Plot2D(resp) = &panels[0].content else {
+            panic!()
+        };
+        let r = &s.responses;
+        let mut checked = 0;
+        for (prefix, a) in [
+            ("frozen (", &r.frozen),
+            ("fast clock only (", &r.fast),
+            ("composite, Eq. 2.12 (", &r.composite),
+            ("composite, γ = 1 (", &r.composite_gamma1),
+            ("bridged (", &r.bridged),
+        ] {
+            let Some(label) = resp
+                .lines
+                .iter()
+                .filter_map(|l| l.label.as_deref())
+                .find(|l| l.starts_with(prefix))
+            else {
+                panic!("{name}: no legend entry {prefix}…)");
+            };
+            let Some(e) = relative_rms_error(a, &r.exact) else {
+                continue;
+            };
+            let want = super::locus::fmt(e);
+            assert!(
+                label.contains(&format!("rel. RMS error {want}"))
+                    || label.contains(&format!("rel. RMS {want}")),
+                "{name}: {label:?} does not give the relative error {want}"
+            );
+            checked += 1;
+        }
+        assert!(checked >= 4, "{name}: only {checked} errors checked");
+    }
+}
+
 /// The trajectory across the extended space reads as a path over the surface, not a
 /// spike: the camera looks across the trajectory's ground track (φ grows about
 /// linearly with τ₀, from one corner of the box to the opposite one), so the track
