@@ -71,9 +71,15 @@ fn vandermonde(k: &[C64], amp: &[C64], y0: &[f64], n: usize) -> Option<Vec<C64>>
             p *= k[j];
         }
     }
-    let rhs = DVector::from_iterator(n, y0[..n].iter().map(|&y| C64::new(y, 0.0)));
+    fit_coefficients(m, &y0[..n])
+}
+
+/// The c_i of M c = y (M's column i: branch i's term and its derivatives at the
+/// fitting sample), or `None` where the fit is ill-conditioned — repeated roots, at
+/// time.start or at a bridge window's far edge — and its residual shows it.
+pub(super) fn fit_coefficients(m: DMatrix<C64>, y: &[f64]) -> Option<Vec<C64>> {
+    let rhs = DVector::from_iterator(y.len(), y.iter().map(|&v| C64::new(v, 0.0)));
     let c = m.clone().lu().solve(&rhs)?;
-    // reject an ill-conditioned fit (repeated roots at the start)
     let resid = (&m * &c - &rhs).norm();
     let ok = c.iter().all(|z| z.re.is_finite() && z.im.is_finite())
         && resid <= 1e-8 * (1.0 + rhs.norm());

@@ -32,7 +32,7 @@
 //!   (clocks referred to t_b, so no e^{τ(t_b)} overflows). The same B is used both
 //!   ways, so leaving and re-entering the composite at one instant is the identity.
 
-use super::approx::{ClockExponentials, exp_c, singular_null_reach};
+use super::approx::{ClockExponentials, exp_c, fit_coefficients, singular_null_reach};
 use super::clocks::g_amp;
 use super::decouple::{Decoupler, MAX_ORDER, solve_small};
 use super::events::Events;
@@ -42,7 +42,7 @@ use super::roots::Partials;
 use super::samples::Samples;
 use super::solution::{ComplexTurningPoint, Solution};
 use crate::model::LinearModel;
-use nalgebra::{DMatrix, DVector};
+use nalgebra::DMatrix;
 use num_complex::Complex64 as C64;
 
 /// Complex turning points with η at most this are bridged (η ≳ 1: the composite is
@@ -434,12 +434,7 @@ pub(super) fn refit(sol: &Solution, s: &Samples, j: usize, y: &[f64]) -> Option<
             m[(r, i)] = a * b[r];
         }
     }
-    let rhs = DVector::from_iterator(n, y[..n].iter().map(|&v| C64::new(v, 0.0)));
-    let c = m.clone().lu().solve(&rhs)?;
-    let resid = (&m * &c - &rhs).norm();
-    let ok = c.iter().all(|z| z.re.is_finite() && z.im.is_finite())
-        && resid <= 1e-8 * (1.0 + rhs.norm());
-    ok.then(|| c.iter().copied().collect())
+    fit_coefficients(m, &y[..n])
 }
 
 /// Fills `responses.bridged`, `bridge_windows` and `bridged_fraction`.
