@@ -27,6 +27,8 @@
 //!   in the slow scale, one order better than the plain Vandermonde k^m), mapped to the
 //!   state with O(t_a)⁻¹. A window starting at time.start takes the initial state.
 //! - **Across it**: x' = A(t) x with DOP853 at the exact response's tolerance, y = c₀x.
+//!   From time.start that is the exact response itself, which is taken as it is
+//!   (where it reached t_b) rather than integrated a second time.
 //! - **Out of it** (t_b): Y = O(t_b) x(t_b), and the c_i re-fixed from
 //!   Σ c_i A_i(t_b) B_{m,i}(t_b) = Y_m; then y = Re Σ c_i A_i(t) e^{τ_i(t) − τ_i(t_b)}
 //!   (clocks referred to t_b, so no e^{τ(t_b)} overflows). The same B is used both
@@ -437,6 +439,14 @@ pub(super) fn refit(sol: &Solution, s: &Samples, j: usize, y: &[f64]) -> Option<
     fit_coefficients(m, &y[..n])
 }
 
+/// The exact state at sample j, where the exact integral reached it.
+fn exact_state(sol: &Solution, j: usize) -> Option<[f64; 4]> {
+    let x: [Option<f64>; 4] = std::array::from_fn(|i| sol.state[i].get(j).copied().flatten());
+    x.iter()
+        .all(Option::is_some)
+        .then(|| x.map(Option::unwrap_or_default))
+}
+
 /// Fills `responses.bridged`, `bridge_windows` and `bridged_fraction`.
 pub fn fill(
     sol: &mut Solution,
@@ -496,7 +506,14 @@ pub fn fill(
             })
         };
         seg = None;
-        if let Some(x0) = x0 {
+        // The state at the far edge. A window from time.start starts from the exact
+        // initial state, so up to that edge it is the exact response: taken from there
+        // (where that reached the edge) instead of integrated again.
+        let exact_edge: Option<[f64; 4]> = (ja == 0).then(|| exact_state(sol, jb)).flatten();
+        let xb = if let Some(xb) = exact_edge {
+            out[..=jb].copy_from_slice(&sol.state[out_idx][..=jb]);
+            Some(xb)
+        } else if let Some(x0) = x0 {
             let mut xb = None;
             let res = ode::integrate(
                 state_rhs(model),
@@ -517,15 +534,18 @@ pub fn fill(
                 }
                 xb = None;
             }
-            // re-fix the c_i at the far edge
-            if let Some(xb) = xb {
-                let o = dec.observability(t[jb]);
-                let mut y = [0.0; MAX_ORDER];
-                for m in 0..n {
-                    y[m] = (0..n).map(|k| o[m][k] * xb[idx[k]]).sum();
-                }
-                seg = refit(sol, s, jb, &y).map(|c| (c, jb));
+            xb
+        } else {
+            None
+        };
+        // re-fix the c_i at the far edge
+        if let Some(xb) = xb {
+            let o = dec.observability(t[jb]);
+            let mut y = [0.0; MAX_ORDER];
+            for m in 0..n {
+                y[m] = (0..n).map(|k| o[m][k] * xb[idx[k]]).sum();
             }
+            seg = refit(sol, s, jb, &y).map(|c| (c, jb));
         }
         // the composite up to the next window
         let next = wins.get(w + 1).map(|x| x.0).unwrap_or(len);

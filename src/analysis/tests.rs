@@ -2832,3 +2832,29 @@ fn a_root_finder_failure_shows_the_polynomial() {
         Err(other) => panic!("{other}"),
     }
 }
+
+/// A bridge window from time.start starts from the exact initial state, so inside it
+/// the bridged response is the exact one: taken from the exact integral rather than
+/// integrated a second time (which had left it 1e-13 of max |exact| off, and cost a
+/// DOP853 run over up to half the span), and its far edge refits the c_i from the
+/// exact state there.
+#[test]
+fn a_bridge_window_from_time_start_is_the_exact_response() {
+    for name in ["table1-3dof-u-mw2", "table1-3dof-theta-mw1"] {
+        let sol = solve(&shipped(name)).expect("solves");
+        let (a, b) = sol.bridge_windows[0];
+        assert_eq!(a, sol.t[0], "{name}: the first window starts at {a}");
+        let inside: Vec<usize> = (0..sol.t.len()).filter(|&j| sol.t[j] <= b).collect();
+        assert!(inside.len() > 100, "{name}: window [{a}, {b}]");
+        for &j in &inside {
+            let (y, e) = (sol.responses.bridged[j], sol.responses.exact[j]);
+            assert_eq!(y, e, "{name}: t = {}", sol.t[j]);
+        }
+        // past the far edge the refitted composite goes on from the exact state
+        let jb = inside[inside.len() - 1];
+        let scale = exact_peak(&sol);
+        let (y, e) = (sol.responses.bridged[jb + 1], sol.responses.exact[jb + 1]);
+        let off = (y.expect("bridged past the edge") - e.expect("exact")).abs();
+        assert!(off <= 1e-2 * scale, "{name}: {off:.3e} off past the edge");
+    }
+}
