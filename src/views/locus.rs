@@ -10,6 +10,10 @@ use crate::render::{
 /// Marker colour of the complex turning points' near-coalescences.
 pub(super) const COMPLEX_TP: Color = Color::rgb(204, 121, 167);
 
+/// How far out (in widths of the central 99 % of the roots) a named point still
+/// widens the view: a start root next to a pole is left out, as the cut branch is.
+const NAMED_REACH: f64 = 2.0;
+
 /// Damping ratios and natural frequencies of the optional grid.
 const ZETAS: [f64; 3] = [0.2, 0.5, 0.8];
 
@@ -137,6 +141,10 @@ pub fn locus_plot(sol: &Solution, opts: &ViewOptions) -> Plot2D {
             });
         }
     }
+    // the points the legend names (start, end, transition and complex turning
+    // points), which the view must show; the cursor's roots move with the cursor and
+    // do not rescale the plane
+    let named: Vec<[f64; 2]> = plot.markers.iter().map(|m| m.pos).collect();
     if let Some(tc) = opts.cursor_t
         && let Some(j) = sample_at(sol, tc)
         && let Some(r) = &sol.roots[j]
@@ -152,7 +160,10 @@ pub fn locus_plot(sol: &Solution, opts: &ViewOptions) -> Plot2D {
     }
 
     // Ranges: the central 99 % of the sampled roots (a branch through ∞ at a
-    // singular point would otherwise crush the plane), always including Re k = 0.
+    // singular point would otherwise crush the plane), always including Re k = 0 and
+    // the named points within reach (an unseen 3-DOF w case from V = 5 ft/s on a
+    // tanh law: its complex pair's start at Im k = ±1.18 lay in the 0.5 % cut off,
+    // and the start crosses the legend names were outside the view).
     let re = sol
         .roots
         .iter()
@@ -167,7 +178,17 @@ pub fn locus_plot(sol: &Solution, opts: &ViewOptions) -> Plot2D {
     xr.0 = xr.0.min(-0.05);
     xr.1 = xr.1.max(0.05);
     let yr = robust_range(im.chain([0.0]), 0.99, 0.08).unwrap_or((-1.0, 1.0));
-    let ym = yr.0.abs().max(yr.1.abs()).max(0.05);
+    let mut ym = yr.0.abs().max(yr.1.abs()).max(0.05);
+    let reach = NAMED_REACH * (xr.1 - xr.0).max(2.0 * ym);
+    for [x, y] in named {
+        // (a point next to a pole, far out, would crush the plane as the cut
+        // branch would: left out)
+        if x.is_finite() && y.is_finite() && x.abs().max(y.abs()) <= reach {
+            let pad = 0.04 * (xr.1 - xr.0).max(2.0 * ym);
+            xr = (xr.0.min(x - pad), xr.1.max(x + pad));
+            ym = ym.max(y.abs() + pad);
+        }
+    }
     plot.x_axis.range = Some(xr);
     plot.y_axis.range = Some((-ym, ym));
 

@@ -663,3 +663,67 @@ fn surface_trajectory_runs_across_the_view() {
         assert!(from_vertical >= 25.0, "{name}: {from_vertical:.1}°");
     }
 }
+
+/// Every point the locus legend names (start crosses, end circles, transition and
+/// complex turning points) lies inside the plane drawn. The central-99 % range had
+/// cut an unseen case's start roots off: a 3-DOF w transition from V = 5 ft/s on a
+/// tanh law, whose complex pair starts at Im k = ±1.18 and falls fast, so its
+/// largest |Im k| were all in the 0.5 % trimmed.
+#[test]
+fn the_locus_shows_every_point_its_legend_names() {
+    let unseen = r#"
+name = "3-DOF w, tanh from hover"
+dof = 3
+output = "w"
+[time]
+start = 0.5
+end = 40.0
+samples = 1501
+[velocity]
+law = "tanh"
+v0 = 5.0
+v1 = 120.0
+t_scale = 12.0
+[derivatives]
+X_u = { num = [-0.05, -0.001] }
+X_w = { num = [0.02] }
+Z_w = { num = [-0.2, -0.005] }
+Z_u = { num = [-0.1, -0.002], den = [1.0, 0.01] }
+M_q = { num = [-0.5, -0.004] }
+M_u = { num = [0.01, 0.0002] }
+M_w = { num = [-0.001, -0.0001] }
+M_wdot = { num = [-0.0005] }
+[initial]
+state = { u = 1.0, w = 0.0, theta = 0.0, q = 0.0 }
+"#;
+    let mut cases = vec![(
+        "unseen".to_string(),
+        solve(&Scenario::from_toml_str(unseen, "unseen.toml").unwrap()).unwrap(),
+    )];
+    for name in [
+        "table1-3dof-u-mw1",
+        "table1-3dof-theta-mw1",
+        "table1-2dof-u",
+    ] {
+        cases.push((name.to_string(), sol(name)));
+    }
+    for (name, s) in &cases {
+        let p = locus_plot(s, &ViewOptions::default());
+        let (x0, x1) = p.x_axis.range.unwrap();
+        let (y0, y1) = p.y_axis.range.unwrap();
+        let named: Vec<_> = p.markers.iter().filter(|m| m.legend.is_some()).collect();
+        assert!(
+            named.len() >= 2 * s.order,
+            "{name}: {} markers",
+            named.len()
+        );
+        for m in named {
+            let [x, y] = m.pos;
+            assert!(
+                (x0..=x1).contains(&x) && (y0..=y1).contains(&y),
+                "{name}: {:?} at ({x:.3}, {y:.3}) outside [{x0:.3}, {x1:.3}] × [{y0:.3}, {y1:.3}]",
+                m.legend
+            );
+        }
+    }
+}
