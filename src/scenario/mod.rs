@@ -220,10 +220,12 @@ impl Scenario {
     }
 
     /// Notes on settings that have no effect (2-DOF derivatives that Eq. 4.15 drops),
-    /// and on a window so far from t = 0 that its times lose precision.
+    /// on a window so far from t = 0 that its times lose precision, and on a schedule
+    /// that flies backwards.
     pub fn warnings(&self) -> Vec<String> {
         let mut w = Vec::new();
         w.extend(self.time.resolution_warning());
+        w.extend(self.reverse_flight_warning());
         if self.model.dof == Dof::Two {
             for d in Derivative::ALL {
                 if !d.used_in_two_dof() && !self.model.derivatives.get(d).is_zero() {
@@ -235,6 +237,36 @@ impl Scenario {
             }
         }
         w
+    }
+
+    /// V(t) < 0 somewhere on the window: the derivatives are still the rational
+    /// functions' values there, but a transition schedule that flies backwards is
+    /// most likely a sign slip (a linear law's accel, a tanh law's v1), and fits like
+    /// Table 1's are made for 0 ≤ V. Every law is monotone on the window (the
+    /// hyperbolic law's pole is refused in it), so V is least at one of its ends.
+    fn reverse_flight_warning(&self) -> Option<String> {
+        let law = &self.model.law;
+        let (t0, t1) = (self.time.start, self.time.end);
+        let (v0, v1) = (law.eval_f64(t0), law.eval_f64(t1));
+        if !(v0 < 0.0 || v1 < 0.0) {
+            return None;
+        }
+        let (t_min, v_min) = if v0 <= v1 { (t0, v0) } else { (t1, v1) };
+        let from = law
+            .times_of(num_complex::Complex64::new(0.0, 0.0), 0.0, 0.0)
+            .into_iter()
+            .map(|t| t.re)
+            .find(|t| (t0..=t1).contains(t));
+        let span = match from {
+            Some(tz) if v0 < 0.0 => format!("from t = {t0} s to t = {tz:.3} s"),
+            Some(tz) => format!("from t = {tz:.3} s to t = {t1} s"),
+            None => "on the whole window".to_string(),
+        };
+        Some(format!(
+            "velocity: V(t) is negative {span} (V = {v_min:.4} ft/s at t = {t_min} s): \
+             the aircraft flies backwards there; the derivatives are evaluated as their \
+             formulas give, but check the schedule's signs"
+        ))
     }
 
     /// The scenario as TOML text in the file format (for the explorer's save).
