@@ -382,6 +382,11 @@ pub struct Plot2D {
     /// pair reads as one plot with a shared time axis, and in the explorer's short
     /// panels the response keeps for data the height its axis labels took.
     pub x_labels_on_next: bool,
+    /// Plots of one figure that set this start their plot areas at the same x: the
+    /// largest left margin any of them needs for its y tick labels. The response
+    /// view's five stacked strips, whose tick labels differ in width (3.0e5, −10000,
+    /// 200 on an unseen 2-DOF u case), had their time axes up to 20 points apart.
+    pub share_left_margin: bool,
 }
 
 impl Plot2D {

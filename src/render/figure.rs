@@ -19,7 +19,8 @@ use crate::render::data::{
 use crate::render::heatmap::HeatmapDrawData;
 use crate::render::labels;
 use crate::render::layout::{
-    PlotLayout, SharedX, Stacking, format_tick, layout_plot_stacked, metrics, nice_ticks,
+    PlotLayout, SharedX, Stacking, format_tick, layout_plot_stacked, metrics, natural_left,
+    nice_ticks,
 };
 use crate::render::lines::{LineDrawData, LineStyle, LineVertex};
 use crate::render::markers::{MarkerDrawData, MarkerInstance, shape_id};
@@ -275,9 +276,26 @@ fn plot_layout(
             }
             _ => None,
         });
+    // the widest left margin of the plots that share theirs, this one's included
+    let min_left = plot.share_left_margin.then(|| {
+        figure
+            .panels
+            .iter()
+            .enumerate()
+            .filter_map(|(i, p)| match &p.content {
+                PanelContent::Plot2D(q) if q.share_left_margin => Some(natural_left(
+                    q,
+                    to_arr(panel_rect(area, p.rect)),
+                    views.get(i).and_then(|v| v.range),
+                )),
+                _ => None,
+            })
+            .fold(f32::MIN, f32::max)
+    });
     let stacking = Stacking {
         shared_x,
         strip_bottom,
+        min_left,
     };
     Some(layout_plot_stacked(plot, to_arr(prect), range, stacking))
 }

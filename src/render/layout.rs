@@ -280,6 +280,70 @@ pub struct Stacking {
     /// The bottom (in points) of the strip below that shares this plot's time axis:
     /// the legend column, which names the styles of both, may reach down beside it.
     pub strip_bottom: Option<f32>,
+    /// The plot area starts no further left than this (points): the largest
+    /// [`natural_left`] of the strips stacked with it ([`Plot2D::share_left_margin`]).
+    pub min_left: Option<f32>,
+}
+
+/// What a plot's layout starts from, before its legend is placed: the ranges, the
+/// title and x labels, and the plot area's top, bottom and left edge (the y tick
+/// labels' width reserved from the first guess of ticks).
+struct Frame {
+    auto_x: (f64, f64),
+    xr: (f64, f64),
+    yr: (f64, f64),
+    x_labels: bool,
+    titled: bool,
+    top: f32,
+    bottom: f32,
+    left: f32,
+}
+
+fn frame(plot: &Plot2D, panel: [f32; 4], view: Option<((f64, f64), (f64, f64))>) -> Frame {
+    use metrics::*;
+    let (auto_x, auto_y) = data_ranges(plot);
+    let (mut xr, mut yr) = view.unwrap_or((
+        plot.x_axis.range.unwrap_or(auto_x),
+        plot.y_axis.range.unwrap_or(auto_y),
+    ));
+    if xr.1 <= xr.0 || !xr.0.is_finite() || !xr.1.is_finite() {
+        xr = auto_x;
+    }
+    if yr.1 <= yr.0 || !yr.0.is_finite() || !yr.1.is_finite() {
+        yr = auto_y;
+    }
+    let [px0, py0, _, py1] = panel;
+    let x_labels = !plot.x_labels_on_next;
+    let bottom = py1
+        - if x_labels {
+            TICK_FONT + LABEL_FONT + 16.0
+        } else {
+            TICK_LEN + 4.0
+        };
+    let titled = !plot.title.is_empty() && bottom - (py0 + TITLE_FONT + 12.0) >= MIN_TITLED_PLOT;
+    let top = py0 + if titled { TITLE_FONT + 12.0 } else { 8.0 };
+    let y_ticks_guess = nice_ticks(yr, ((bottom - top) / 45.0).max(2.0) as usize);
+    let y_label_w = y_ticks_guess
+        .iter()
+        .map(|t| text_width(&format_tick(*t, &y_ticks_guess), TICK_FONT))
+        .fold(0.0f32, f32::max);
+    Frame {
+        auto_x,
+        xr,
+        yr,
+        x_labels,
+        titled,
+        top,
+        bottom,
+        left: px0 + LABEL_FONT + 10.0 + y_label_w + TICK_LEN + 4.0,
+    }
+}
+
+/// The left edge (in points) of `plot`'s area laid out alone in `panel` with the
+/// ranges `view`: the margin its y tick labels and title need. Stacked strips that
+/// share a time axis take the largest of theirs ([`Stacking::min_left`]).
+pub fn natural_left(plot: &Plot2D, panel: [f32; 4], view: Option<((f64, f64), (f64, f64))>) -> f32 {
+    frame(plot, panel, view).left
 }
 
 /// [`layout_plot`] stacked with its neighbours ([`Stacking`]): a strip under a plot
@@ -293,40 +357,25 @@ pub fn layout_plot_stacked(
 ) -> PlotLayout {
     use metrics::*;
     let shared = stacking.shared_x;
-    let (auto_x, auto_y) = data_ranges(plot);
-    let (mut xr, mut yr) = view.unwrap_or((
-        plot.x_axis.range.unwrap_or(auto_x),
-        plot.y_axis.range.unwrap_or(auto_y),
-    ));
+    let Frame {
+        auto_x,
+        mut xr,
+        yr,
+        x_labels,
+        titled,
+        top,
+        bottom,
+        left,
+    } = frame(plot, panel, view);
     if let Some(sh) = shared {
         xr = sh.range;
+        if xr.1 <= xr.0 || !xr.0.is_finite() || !xr.1.is_finite() {
+            xr = auto_x;
+        }
     }
-    if xr.1 <= xr.0 || !xr.0.is_finite() || !xr.1.is_finite() {
-        xr = auto_x;
-    }
-    if yr.1 <= yr.0 || !yr.0.is_finite() || !yr.1.is_finite() {
-        yr = auto_y;
-    }
+    let left = left.max(stacking.min_left.unwrap_or(f32::MIN));
     let x_extent = shared.map(|sh| sh.extent);
-
     let [px0, py0, px1, py1] = panel;
-    let x_labels = !plot.x_labels_on_next;
-    let bottom = py1
-        - if x_labels {
-            TICK_FONT + LABEL_FONT + 16.0
-        } else {
-            TICK_LEN + 4.0
-        };
-    let titled = !plot.title.is_empty() && bottom - (py0 + TITLE_FONT + 12.0) >= MIN_TITLED_PLOT;
-    let top = py0 + if titled { TITLE_FONT + 12.0 } else { 8.0 };
-
-    // Reserve the y tick label width from the first guess of ticks.
-    let y_ticks_guess = nice_ticks(yr, ((bottom - top) / 45.0).max(2.0) as usize);
-    let y_label_w = y_ticks_guess
-        .iter()
-        .map(|t| text_width(&format_tick(*t, &y_ticks_guess), TICK_FONT))
-        .fold(0.0f32, f32::max);
-    let left = px0 + LABEL_FONT + 10.0 + y_label_w + TICK_LEN + 4.0;
 
     let colorbar_w = plot.colorbar.as_ref().map_or(0.0, |cb| {
         let ticks = nice_ticks(cb.range, 5);

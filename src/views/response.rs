@@ -385,6 +385,7 @@ pub fn response_panels(
         .fold(300.0f32, f32::max);
     for (k, mut p) in strips.into_iter().enumerate() {
         p.legend_width = Some(legend_width);
+        p.share_left_margin = true;
         panels.push(Panel {
             rect: [x0, y0 + fr[k] * h, x1, y0 + fr[k + 1] * h],
             content: plot(p),

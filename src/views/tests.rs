@@ -727,3 +727,65 @@ state = { u = 1.0, w = 0.0, theta = 0.0, q = 0.0 }
         }
     }
 }
+
+/// The response view's five stacked strips (response, error, u and w, θ, V) share
+/// one time axis: the same plot-area left and right edges and the same range. Their
+/// y tick labels differ in width — on this unseen 2-DOF u case 3.0e5, −10000 and
+/// 200 — and each strip had reserved only its own, so the time axes were up to 20
+/// points apart.
+#[test]
+fn the_response_view_strips_share_one_time_axis() {
+    use crate::render::figure::panel_layout;
+    use crate::render::{Figure, FigureView};
+    let unseen = r#"
+name = "2-DOF u, unstable at cruise"
+dof = 2
+output = "u"
+[time]
+start = 0.9972659627946215
+end = 52.546
+samples = 2001
+[velocity]
+law = "linear"
+v0 = 4.717
+accel = 4.044
+[derivatives]
+X_u = { num = [-0.2737, -0.00194] }
+M_q = { num = [-0.2060, -0.00567] }
+M_u = { num = [0.0129, -0.000199] }
+[initial]
+state = { u = 1.0, w = 0.0, theta = 0.0, q = 0.0 }
+"#;
+    let mut cases = vec![(
+        "unseen".to_string(),
+        solve(&Scenario::from_toml_str(unseen, "unseen.toml").unwrap()).unwrap(),
+    )];
+    for name in ["table1-3dof-u-mw1", "table1-2dof-w"] {
+        cases.push((name.to_string(), sol(name)));
+    }
+    for (name, s) in &cases {
+        let figure = Figure {
+            panels: response_panels(s, &ViewOptions::default(), [0.0, 0.0, 1.0, 1.0], true),
+            ..Default::default()
+        };
+        assert_eq!(figure.panels.len(), 5, "{name}");
+        for (w, h) in [(1200.0, 1400.0), (900.0, 1050.0), (700.0, 900.0)] {
+            let rect = egui::Rect::from_min_size(egui::Pos2::ZERO, egui::vec2(w, h));
+            let view = FigureView::default();
+            let lays: Vec<_> = (0..5)
+                .map(|i| panel_layout(rect, &figure, i, &view).expect("a plot"))
+                .collect();
+            let axis = |i: usize| {
+                let t = &lays[i].transform;
+                (t.rect[0], t.rect[2], t.x_range)
+            };
+            for i in 1..5 {
+                assert_eq!(
+                    axis(i),
+                    axis(0),
+                    "{name} at {w}×{h}: strip {i}'s time axis is not the response's"
+                );
+            }
+        }
+    }
+}
