@@ -157,6 +157,15 @@ pub fn response_panels(
     let name = output_name(sol);
     let unit = sol.output.map(|o| o.unit()).unwrap_or("");
     let ymax = max_abs(&r.exact).max(1e-12);
+    // The response's range: the exact response's, with zero, and 0.3 of its peak
+    // either side for the approximations. (±1.3 × the peak had left half the plot
+    // empty for a response of one sign: an unseen 2-DOF u case growing to 3e5.)
+    let (lo, hi) = r
+        .exact
+        .iter()
+        .flatten()
+        .filter(|y| y.is_finite())
+        .fold((0.0f64, 0.0f64), |(lo, hi), &y| (lo.min(y), hi.max(y)));
     // (an approximation null at every sample is said to be, not left to an entry
     // with nothing drawn: a start on a singular point, an output with no equation)
     // (and one null on a part of the window says on how much: its RMS error is over
@@ -198,7 +207,7 @@ pub fn response_panels(
     let mut out = Plot2D {
         title: format!("Response {name}(t): exact and approximations"),
         x_axis: time_axis(sol),
-        y_axis: Axis::new(name, unit).with_range(-1.3 * ymax, 1.3 * ymax),
+        y_axis: Axis::new(name, unit).with_range(lo - 0.3 * ymax, hi + 0.3 * ymax),
         ..Default::default()
     };
     decorate(&mut out, sol, opts);

@@ -80,15 +80,22 @@ fn response_view_has_a_legend_entry_for_every_curve_and_exact_range() {
         let label = l.label.as_ref().unwrap();
         assert!(legend.iter().any(|e| &e.label == label));
     }
-    // the vertical range comes from the exact response, not the frozen blow-up
+    // the vertical range comes from the exact response, not the frozen blow-up: its
+    // least and greatest values (and zero), with 0.3 of its peak either side
     let (lo, hi) = p.y_axis.range.unwrap();
-    let m = s
-        .responses
-        .exact
-        .iter()
-        .flatten()
-        .fold(0.0f64, |a, b| a.max(b.abs()));
-    assert!((hi - 1.3 * m).abs() < 1e-12 && (lo + 1.3 * m).abs() < 1e-12);
+    let exact: Vec<f64> = s.responses.exact.iter().flatten().copied().collect();
+    let m = exact.iter().fold(0.0f64, |a, b| a.max(b.abs()));
+    let least = exact.iter().fold(0.0f64, |a, &b| a.min(b));
+    let most = exact.iter().fold(0.0f64, |a, &b| a.max(b));
+    assert!(least < -0.1 * m, "the 2-DOF u response swings both ways");
+    assert!(
+        (hi - (most + 0.3 * m)).abs() < 1e-12,
+        "{hi} vs {most} + 0.3 × {m}"
+    );
+    assert!(
+        (lo - (least - 0.3 * m)).abs() < 1e-12,
+        "{lo} vs {least} − 0.3 × {m}"
+    );
 }
 
 /// Past a singular point the γ = 1 sum is ≈ 0 by export.md's convention (see
@@ -769,6 +776,14 @@ state = { u = 1.0, w = 0.0, theta = 0.0, q = 0.0 }
             ..Default::default()
         };
         assert_eq!(figure.panels.len(), 5, "{name}");
+        // (this response grows to 3e5 and never dips below −0.3 % of that: its range
+        // is mostly above zero, not ±1.3 × its peak)
+        if name == "unseen"
+            && let PanelContent::Plot2D(p) = &figure.panels[0].content
+        {
+            let (lo, hi) = p.y_axis.range.unwrap();
+            assert!(lo < 0.0 && -lo < 0.35 * hi, "{name}: range {lo} … {hi}");
+        }
         for (w, h) in [(1200.0, 1400.0), (900.0, 1050.0), (700.0, 900.0)] {
             let rect = egui::Rect::from_min_size(egui::Pos2::ZERO, egui::vec2(w, h));
             let view = FigureView::default();
