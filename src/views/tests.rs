@@ -11,6 +11,11 @@ fn sol(name: &str) -> Solution {
     solve(&Scenario::from_file(std::path::Path::new(&p)).unwrap()).unwrap()
 }
 
+/// An unseen scenario given as TOML text, solved.
+fn sol_text(text: &str) -> Solution {
+    solve(&Scenario::from_toml_str(text, "unseen.toml").unwrap()).unwrap()
+}
+
 #[test]
 fn locus_has_one_time_coloured_branch_per_root_and_marks_events() {
     let s = sol("table1-3dof-u-mw1");
@@ -703,10 +708,7 @@ M_wdot = { num = [-0.0005] }
 [initial]
 state = { u = 1.0, w = 0.0, theta = 0.0, q = 0.0 }
 "#;
-    let mut cases = vec![(
-        "unseen".to_string(),
-        solve(&Scenario::from_toml_str(unseen, "unseen.toml").unwrap()).unwrap(),
-    )];
+    let mut cases = vec![("unseen".to_string(), sol_text(unseen))];
     for name in [
         "table1-3dof-u-mw1",
         "table1-3dof-theta-mw1",
@@ -763,10 +765,7 @@ M_u = { num = [0.0129, -0.000199] }
 [initial]
 state = { u = 1.0, w = 0.0, theta = 0.0, q = 0.0 }
 "#;
-    let mut cases = vec![(
-        "unseen".to_string(),
-        solve(&Scenario::from_toml_str(unseen, "unseen.toml").unwrap()).unwrap(),
-    )];
+    let mut cases = vec![("unseen".to_string(), sol_text(unseen))];
     for name in ["table1-3dof-u-mw1", "table1-2dof-w"] {
         cases.push((name.to_string(), sol(name)));
     }
