@@ -367,10 +367,19 @@ pub fn response_panels(
             .width(1.8)
             .label("θ"),
     );
+    // V from zero (hover) up: the schedule read against hover, and on a strip this
+    // short 0, 50, 100 rather than the six crowded ticks 20 … 120 that a range from
+    // V(time.start) = 13.6 ft/s gave the 3-DOF u case
+    let (v_lo, v_hi) = sol
+        .velocity
+        .iter()
+        .filter(|v| v.is_finite())
+        .fold((0.0f64, 0.0f64), |(lo, hi), &v| (lo.min(v), hi.max(v)));
+    let v_pad = 0.04 * (v_hi - v_lo).max(1.0);
     let mut v = Plot2D {
         title: "Trim velocity schedule V(t)".into(),
         x_axis: time_axis(sol),
-        y_axis: Axis::new("V", "ft/s"),
+        y_axis: Axis::new("V", "ft/s").with_range(v_lo - v_pad, v_hi + v_pad),
         ..Default::default()
     };
     decorate(&mut v, sol, opts);

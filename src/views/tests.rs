@@ -800,6 +800,20 @@ state = { u = 1.0, w = 0.0, theta = 0.0, q = 0.0 }
                     "{name} at {w}×{h}: strip {i}'s time axis is not the response's"
                 );
             }
+            // the V strip reads from hover (V = 0) up, in a few ticks: the 3-DOF u
+            // case's V(1 s) = 13.6 ft/s had given it 20, 40, … 120 in 50 points
+            let v = &lays[4];
+            assert!(
+                v.transform.y_range.0 <= 0.0,
+                "{name}: V from {:?}",
+                v.transform.y_range
+            );
+            assert!(v.y_ticks.contains(&0.0), "{name}: V ticks {:?}", v.y_ticks);
+            assert!(
+                v.y_ticks.len() <= 4,
+                "{name} at {w}×{h}: V ticks {:?}",
+                v.y_ticks
+            );
         }
     }
 }
