@@ -261,7 +261,7 @@ pub fn solve_timed(scenario: &Scenario) -> Result<(Solution, StageTimes), Analys
 }
 
 #[cfg(test)]
-mod fixtures;
+pub(crate) mod fixtures;
 
 #[cfg(test)]
 mod tests;

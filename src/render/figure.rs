@@ -97,15 +97,19 @@ pub fn paint_figure(
     let scroll = ui.input(|i| i.smooth_scroll_delta.y);
     // the layout of the panel before, for a strip that aligns with it
     let mut previous: Option<PlotLayout> = None;
+    // the margin the strips that share theirs take (once a frame, and again when a
+    // pan or zoom moves a strip's range)
+    let mut left = shared_left(area, figure, &view.panels);
     for (index, panel) in figure.panels.iter().enumerate() {
         let prect = panel_rect(area, panel.rect);
         let over = response.hovered() && pointer.is_some_and(|p| prect.contains(p));
         match &panel.content {
             PanelContent::Plot2D(plot) => {
                 let before = previous.take();
-                let layout =
-                    |views: &[PanelView]| plot_layout(area, figure, index, views, before.as_ref());
-                let mut lay = layout(&view.panels);
+                let layout = |views: &[PanelView], left: Option<f32>| {
+                    plot_layout(area, figure, index, views, before.as_ref(), left)
+                };
+                let mut lay = layout(&view.panels, left);
                 if over && let Some(l) = &lay {
                     let moved = interact_2d(&response, pointer, scroll, l, &mut view.panels[index]);
                     if moved {
@@ -114,7 +118,8 @@ pub fn paint_figure(
                             ui.ctx().request_repaint();
                         }
                         // laid out again with the view it moved to
-                        lay = layout(&view.panels);
+                        left = shared_left(area, figure, &view.panels);
+                        lay = layout(&view.panels, left);
                     }
                 }
                 if let Some(lay) = lay {
@@ -238,20 +243,41 @@ pub fn panel_layout(
     index: usize,
     view: &FigureView,
 ) -> Option<PlotLayout> {
-    plot_layout(panels_area(rect, figure), figure, index, &view.panels, None)
+    let area = panels_area(rect, figure);
+    let left = shared_left(area, figure, &view.panels);
+    plot_layout(area, figure, index, &view.panels, None, left)
+}
+
+/// The left edge the plots that share their margin ([`Plot2D::share_left_margin`])
+/// start at: the largest of their [`natural_left`]s, `None` where none shares it.
+fn shared_left(area: Rect, figure: &Figure, views: &[PanelView]) -> Option<f32> {
+    figure
+        .panels
+        .iter()
+        .enumerate()
+        .filter_map(|(i, p)| match &p.content {
+            PanelContent::Plot2D(q) if q.share_left_margin => Some(natural_left(
+                q,
+                to_arr(panel_rect(area, p.rect)),
+                views.get(i).and_then(|v| v.range),
+            )),
+            _ => None,
+        })
+        .reduce(f32::max)
 }
 
 /// The layout of 2D panel `index` in the panels' `area`, with the pan/zoom of
 /// `views`: [`layout_plot`], the plot area's x extent taken from the panel before
 /// where the plot asks for it ([`Plot2D::align_with_previous`]) — from `previous`,
 /// that panel's layout, where the caller has it (the frame loop), else laid out
-/// anew.
+/// anew; `shared_left` is [`shared_left`]'s margin.
 fn plot_layout(
     area: Rect,
     figure: &Figure,
     index: usize,
     views: &[PanelView],
     previous: Option<&PlotLayout>,
+    shared_left: Option<f32>,
 ) -> Option<PlotLayout> {
     let panel = figure.panels.get(index)?;
     let PanelContent::Plot2D(plot) = &panel.content else {
@@ -262,7 +288,8 @@ fn plot_layout(
     let shared_x = if plot.align_with_previous && index > 0 {
         match previous {
             Some(l) => Some(SharedX::of(l)),
-            None => plot_layout(area, figure, index - 1, views, None).map(|l| SharedX::of(&l)),
+            None => plot_layout(area, figure, index - 1, views, None, shared_left)
+                .map(|l| SharedX::of(&l)),
         }
     } else {
         None
@@ -276,26 +303,10 @@ fn plot_layout(
             }
             _ => None,
         });
-    // the widest left margin of the plots that share theirs, this one's included
-    let min_left = plot.share_left_margin.then(|| {
-        figure
-            .panels
-            .iter()
-            .enumerate()
-            .filter_map(|(i, p)| match &p.content {
-                PanelContent::Plot2D(q) if q.share_left_margin => Some(natural_left(
-                    q,
-                    to_arr(panel_rect(area, p.rect)),
-                    views.get(i).and_then(|v| v.range),
-                )),
-                _ => None,
-            })
-            .fold(f32::MIN, f32::max)
-    });
     let stacking = Stacking {
         shared_x,
         strip_bottom,
-        min_left,
+        min_left: shared_left.filter(|_| plot.share_left_margin),
     };
     Some(layout_plot_stacked(plot, to_arr(prect), range, stacking))
 }

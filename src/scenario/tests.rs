@@ -235,23 +235,14 @@ fn time_resolution_is_the_spacing_of_doubles_over_the_step() {
 /// (from hover, V = 0 exactly at t = 0) and every shipped one are not.
 #[test]
 fn a_schedule_that_flies_backwards_is_warned_of() {
-    let shipped = |name: &str| {
-        let p = format!(
-            "{}/assets/scenarios/{name}.toml",
-            env!("CARGO_MANIFEST_DIR")
-        );
-        Scenario::from_file(std::path::Path::new(&p)).unwrap()
-    };
+    use crate::analysis::fixtures::shipped;
+    let negative = |s: &Scenario| s.warnings().into_iter().find(|w| w.contains("negative"));
     for name in [
         "table1-2dof-u",
         "table1-3dof-u-mw1",
         "table1-3dof-theta-mw1",
     ] {
-        let s = shipped(name);
-        assert!(
-            !s.warnings().iter().any(|w| w.contains("negative")),
-            "{name}"
-        );
+        assert_eq!(negative(&shipped(name)), None, "{name}");
     }
     let with_law = |law: &str| {
         let text = GOOD.replace(
@@ -264,20 +255,12 @@ fn a_schedule_that_flies_backwards_is_warned_of() {
     // decelerating through hover: from 50 ft/s at 0.9 ft/s², V = 0 at t = 55.6 s
     // (not much further: Z_u's denominator 10 + V vanishes at V = −10 ft/s, an error)
     let s = with_law("law = \"linear\"\nv0 = 50.0\naccel = -0.9");
-    let w: Vec<String> = s.warnings();
-    let hit = w
-        .iter()
-        .find(|w| w.contains("negative"))
-        .expect("a warning");
+    let hit = negative(&s).expect("a warning");
     assert!(hit.contains("from t = 55.556 s to t = 60 s"), "{hit}");
     assert!(hit.contains("V = -4.0000 ft/s at t = 60 s"), "{hit}");
     // backwards from the start (V(1) = −3.95 ft/s), forward from t = 100 atanh(1/21)
     let s = with_law("law = \"tanh\"\nv0 = -5.0\nv1 = 100.0\nt_scale = 100.0");
-    let w: Vec<String> = s.warnings();
-    let hit = w
-        .iter()
-        .find(|w| w.contains("negative"))
-        .expect("a warning");
+    let hit = negative(&s).expect("a warning");
     let tz = 100.0 * (1.0f64 / 21.0).atanh();
     assert!(
         hit.contains(&format!("from t = 1 s to t = {tz:.3} s")),
@@ -285,5 +268,5 @@ fn a_schedule_that_flies_backwards_is_warned_of() {
     );
     // forward throughout, decelerating: no warning
     let s = with_law("law = \"linear\"\nv0 = 150.0\naccel = -2.0");
-    assert!(!s.warnings().iter().any(|w| w.contains("negative")));
+    assert_eq!(negative(&s), None);
 }

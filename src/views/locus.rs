@@ -179,12 +179,12 @@ pub fn locus_plot(sol: &Solution, opts: &ViewOptions) -> Plot2D {
     xr.1 = xr.1.max(0.05);
     let yr = robust_range(im.chain([0.0]), 0.99, 0.08).unwrap_or((-1.0, 1.0));
     let mut ym = yr.0.abs().max(yr.1.abs()).max(0.05);
-    let reach = NAMED_REACH * (xr.1 - xr.0).max(2.0 * ym);
+    let width = (xr.1 - xr.0).max(2.0 * ym);
+    let (reach, pad) = (NAMED_REACH * width, 0.04 * width);
     for [x, y] in named {
         // (a point next to a pole, far out, would crush the plane as the cut
         // branch would: left out)
         if x.is_finite() && y.is_finite() && x.abs().max(y.abs()) <= reach {
-            let pad = 0.04 * (xr.1 - xr.0).max(2.0 * ym);
             xr = (xr.0.min(x - pad), xr.1.max(x + pad));
             ym = ym.max(y.abs() + pad);
         }

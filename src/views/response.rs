@@ -78,6 +78,12 @@ fn max_abs(v: &[Option<f64>]) -> f64 {
     )
 }
 
+/// The least and greatest finite values, with zero: a range that shows the zero line.
+fn range_with_zero(v: impl Iterator<Item = f64>) -> (f64, f64) {
+    v.filter(|y| y.is_finite())
+        .fold((0.0f64, 0.0f64), |(lo, hi), y| (lo.min(y), hi.max(y)))
+}
+
 /// Below this fraction of the exact response's peak the γ = 1 sum counts as zero.
 const GAMMA1_ZERO: f64 = 1e-3;
 
@@ -156,16 +162,11 @@ pub fn response_panels(
     let r = &sol.responses;
     let name = output_name(sol);
     let unit = sol.output.map(|o| o.unit()).unwrap_or("");
-    let ymax = max_abs(&r.exact).max(1e-12);
     // The response's range: the exact response's, with zero, and 0.3 of its peak
     // either side for the approximations. (±1.3 × the peak had left half the plot
     // empty for a response of one sign: an unseen 2-DOF u case growing to 3e5.)
-    let (lo, hi) = r
-        .exact
-        .iter()
-        .flatten()
-        .filter(|y| y.is_finite())
-        .fold((0.0f64, 0.0f64), |(lo, hi), &y| (lo.min(y), hi.max(y)));
+    let (lo, hi) = range_with_zero(r.exact.iter().flatten().copied());
+    let ymax = (-lo).max(hi).max(1e-12);
     // (an approximation null at every sample is said to be, not left to an entry
     // with nothing drawn: a start on a singular point, an output with no equation)
     // (and one null on a part of the window says on how much: its RMS error is over
@@ -370,11 +371,7 @@ pub fn response_panels(
     // V from zero (hover) up: the schedule read against hover, and on a strip this
     // short 0, 50, 100 rather than the six crowded ticks 20 … 120 that a range from
     // V(time.start) = 13.6 ft/s gave the 3-DOF u case
-    let (v_lo, v_hi) = sol
-        .velocity
-        .iter()
-        .filter(|v| v.is_finite())
-        .fold((0.0f64, 0.0f64), |(lo, hi), &v| (lo.min(v), hi.max(v)));
+    let (v_lo, v_hi) = range_with_zero(sol.velocity.iter().copied());
     let v_pad = 0.04 * (v_hi - v_lo).max(1.0);
     let mut v = Plot2D {
         title: "Trim velocity schedule V(t)".into(),
