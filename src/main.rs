@@ -68,6 +68,10 @@ enum Command {
         /// Time cursor to mark, in seconds.
         #[arg(long)]
         cursor: Option<f64>,
+        /// The root branch the extended-space surface shows (0 … order − 1; default:
+        /// the mode that carries most of the response).
+        #[arg(long, value_name = "BRANCH")]
+        mode: Option<usize>,
     },
     /// Time the full recompute.
     Bench {
@@ -167,6 +171,7 @@ fn run(cli: Cli) -> Result<(), Failure> {
             size,
             scale,
             cursor,
+            mode,
         }) => {
             let v = View::from_name(&view).ok_or_else(|| {
                 Failure::BadInput(format!(
@@ -192,8 +197,19 @@ fn run(cli: Cli) -> Result<(), Failure> {
                 )));
             }
             let sol = solve(&scenario, &s)?;
+            if let Some(m) = mode
+                && m >= sol.order
+            {
+                return Err(Failure::BadInput(format!(
+                    "--mode {m}: {} has an equation of order {}, so its branches are 0 … {}",
+                    scenario.display(),
+                    sol.order,
+                    sol.order.saturating_sub(1)
+                )));
+            }
             let opts = ViewOptions {
                 cursor_t: cursor,
+                surface_mode: mode,
                 ..Default::default()
             };
             let fig = views::figure(&sol, v, &opts);

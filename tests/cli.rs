@@ -286,6 +286,16 @@ fn out_of_range_arguments_and_endless_files_exit_2() {
         assert!(String::from_utf8_lossy(&out.stderr).contains("--cursor"));
         assert!(!png.exists(), "an image was written for --cursor {cursor}");
     }
+    // the 2-DOF u equation is of order 3: branches 0 … 2
+    let out = vtol()
+        .args(["render", &asset("table1-2dof-u.toml"), "--view", "surface"])
+        .args(["--out", png.to_str().unwrap(), "--mode", "3"])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2), "--mode 3");
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("--mode 3") && err.contains("0 … 2"), "{err}");
+    assert!(!png.exists(), "an image was written for --mode 3");
     if std::path::Path::new("/dev/zero").exists() {
         let out = vtol().args(["export", "/dev/zero"]).output().unwrap();
         assert_eq!(out.status.code(), Some(2));

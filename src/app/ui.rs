@@ -15,6 +15,7 @@ use crate::views::{self, View, ViewOptions};
 use egui::{Color32, Key, KeyboardShortcut, Modifiers, RichText, Slider, SliderClamping, Ui};
 use std::path::PathBuf;
 use std::sync::Arc;
+use std::sync::mpsc::{self, Receiver, Sender};
 use std::time::{Duration, Instant};
 
 /// The shortcuts, as listed in the help panel.
@@ -38,6 +39,9 @@ const SAVE_AS: KeyboardShortcut =
     KeyboardShortcut::new(Modifiers::COMMAND.plus(Modifiers::SHIFT), Key::S);
 const RESET_ALL: KeyboardShortcut = KeyboardShortcut::new(Modifiers::COMMAND, Key::Z);
 
+/// A message for the top bar, and whether it reports an error.
+type Note = (String, bool);
+
 /// The whole explorer.
 pub struct Explorer {
     pub doc: Document,
@@ -49,6 +53,9 @@ pub struct Explorer {
     /// Pan/zoom/orbit of the wgpu-rendered views.
     pub figures: FigureViews,
     pub help_open: bool,
+    /// The branch the extended-space surface shows; `None`: the mode that carries
+    /// most of the response ([`views::dominant_mode`]).
+    pub surface_mode: Option<usize>,
     dialogs: Dialogs,
     /// The scenario last handed to the solver (edits are detected against it).
     sent: Option<Scenario>,
@@ -59,6 +66,9 @@ pub struct Explorer {
     /// A document waiting for "discard unsaved changes?".
     pending: Option<Document>,
     path_text: String,
+    /// The PNG exports' outcomes, from their threads.
+    png_done: (Sender<Note>, Receiver<Note>),
+    wake: Arc<WakeFn>,
 }
 
 impl Explorer {
@@ -71,10 +81,13 @@ impl Explorer {
             doc,
             results: Results::default(),
             solver: SolverHandle::spawn(wake.clone()),
+            png_done: mpsc::channel(),
+            wake: wake.clone(),
             settings,
             views: Views::default(),
             figures: FigureViews::default(),
             help_open: false,
+            surface_mode: None,
             dialogs: Dialogs::new(wake),
             sent: None,
             invalid: None,
@@ -121,6 +134,9 @@ impl Explorer {
                 self.on_path_chosen(d.purpose, path);
             }
         }
+        while let Ok((text, error)) = self.png_done.1.try_recv() {
+            self.set_note(text, error);
+        }
     }
 
     fn set_note(&mut self, text: impl Into<String>, error: bool) {
@@ -147,6 +163,7 @@ impl Explorer {
             ..Default::default()
         };
         self.views.reset();
+        self.surface_mode = None;
         self.settings.last_scenario = Some(self.doc.settings_key());
         self.sync_solver();
     }
@@ -217,6 +234,7 @@ impl Explorer {
         let opts = ViewOptions {
             cursor_t: Some(self.cursor.t),
             impulse_grid: 100,
+            surface_mode: self.surface_mode,
             ..Default::default()
         };
         // Compact forms for the window's panels: no figure title (the window title
@@ -257,6 +275,7 @@ impl Explorer {
         };
         let fig = self.figure_of(&sol, None, View::All);
         let path = path.to_path_buf();
+        let (done, wake) = (self.png_done.0.clone(), self.wake.clone());
         let spawned = std::thread::Builder::new()
             .name("vtol-png-export".into())
             .spawn(move || {
@@ -264,10 +283,17 @@ impl Explorer {
                     sample_count: 4,
                     ..Default::default()
                 };
-                match crate::render::render_to_png(&fig, &opts, &path) {
-                    Ok(()) => log::info!("wrote {}", path.display()),
-                    Err(e) => log::error!("PNG export to {} failed: {e}", path.display()),
-                }
+                let outcome = match crate::render::render_to_png(&fig, &opts, &path) {
+                    Ok(()) => (format!("wrote {}", path.display()), false),
+                    Err(e) => (
+                        format!("PNG export to {} failed: {e}", path.display()),
+                        true,
+                    ),
+                };
+                log::info!("{}", outcome.0);
+                // (the explorer may have closed meanwhile: nobody to tell)
+                let _ = done.send(outcome);
+                wake();
             });
         match spawned {
             Ok(_) => self.set_note("exporting PNG in the background…", false),
@@ -443,8 +469,14 @@ impl Explorer {
                     self.export_dialog(DialogPurpose::ExportCsv);
                     ui.close();
                 }
-                ui.add_enabled(true, egui::Button::new("Export PNG…"))
-                    .on_disabled_hover_text("needs the wgpu renderer, which is not merged yet");
+                if ui
+                    .add_enabled(has, egui::Button::new("Export PNG…"))
+                    .on_hover_text("the four views of the current result (vtol render --view all)")
+                    .clicked()
+                {
+                    self.export_dialog(DialogPurpose::ExportPng);
+                    ui.close();
+                }
             });
             ui.menu_button("View", |ui| {
                 let l = &mut self.settings.layout;
@@ -1007,6 +1039,7 @@ impl Explorer {
                     figure_widget(&mut child, &fig, &mut self.figures.response, &sol, false);
                 }
                 V::Surface => {
+                    surface_mode_picker(&mut child, &sol, &mut self.surface_mode);
                     let fig = self.figure_of(&sol, pinned.as_deref(), View::Surface);
                     figure_widget(&mut child, &fig, &mut self.figures.surface, &sol, false);
                 }
@@ -1393,6 +1426,62 @@ mod tests {
         );
     }
 
+    /// The surface shows the picked mode, "auto" the one that carries most of the
+    /// response; another scenario starts from "auto" again.
+    #[test]
+    fn the_surface_shows_the_picked_mode() {
+        let ctx = egui::Context::default();
+        let mut e = explorer_on("table1-3dof-u-mw1.toml");
+        e.settings.layout.show_surface = true;
+        run_frames(&mut e, &ctx, 2000);
+        let sol = e.results.current.clone().unwrap();
+        let title = |e: &Explorer| match &e.figure_of(&sol, None, View::Surface).panels[0].content {
+            crate::render::PanelContent::Surface3D(s) => s.title.clone(),
+            _ => panic!("not a surface"),
+        };
+        assert!(title(&e).contains("oscillatory mode 1"), "{}", title(&e));
+        e.surface_mode = Some(0);
+        run_frames(&mut e, &ctx, 1);
+        assert!(title(&e).contains("real mode 0"), "{}", title(&e));
+        e.install_document(Document::shipped("table1-2dof-u.toml").unwrap());
+        assert_eq!(e.surface_mode, None);
+    }
+
+    /// A PNG export runs on its own thread; its outcome comes back as the note (it
+    /// had gone to the log only, and the menu entry had not started one at all).
+    #[test]
+    fn a_failed_png_export_says_so() {
+        let ctx = egui::Context::default();
+        let mut e = explorer();
+        run_frames(&mut e, &ctx, 2000);
+        // under a file, which no directory can be made of
+        let file = std::env::temp_dir().join(format!("vtol-a-file-{}", std::process::id()));
+        std::fs::write(&file, b"not a directory").unwrap();
+        let path = file.join("views.png");
+        e.export_png(&path);
+        assert!(
+            e.note
+                .as_ref()
+                .is_some_and(|(t, err, _)| t.contains("background") && !err)
+        );
+        let deadline = Instant::now() + Duration::from_secs(120);
+        while e
+            .note
+            .as_ref()
+            .is_some_and(|(t, _, _)| t.contains("background"))
+        {
+            assert!(
+                Instant::now() < deadline,
+                "no outcome from the export thread"
+            );
+            std::thread::sleep(Duration::from_millis(20));
+            e.poll();
+        }
+        let (text, error, _) = e.note.clone().unwrap();
+        assert!(error, "{text}");
+        assert!(text.contains("views.png"), "{text}");
+    }
+
     #[test]
     fn export_writes_json_and_csv() {
         let ctx = egui::Context::default();
@@ -1421,6 +1510,48 @@ pub struct FigureViews {
     pub response: FigureView,
     pub surface: FigureView,
     pub impulse: FigureView,
+}
+
+/// Which mode the extended-space surface shows: each with its root at
+/// time.start and its mean contribution, and "auto", the largest of them.
+fn surface_mode_picker(ui: &mut Ui, sol: &Solution, surface_mode: &mut Option<usize>) {
+    let modes = views::modes(sol);
+    if modes.len() < 2 {
+        return;
+    }
+    let unit = sol.output.map(|o| o.unit()).unwrap_or("");
+    let name = |m: &views::Mode| {
+        let k = if m.oscillatory {
+            format!("{:.3} ± {:.3}i", m.k0.re, m.k0.im.abs())
+        } else {
+            format!("{:.3}", m.k0.re)
+        };
+        format!(
+            "mode {}: k = {k} at start, mean |contribution| {} {unit}",
+            m.branch,
+            views::label_number(m.share)
+        )
+    };
+    let chosen = surface_mode.and_then(|b| modes.iter().find(|m| m.branch == b));
+    let dominant = views::dominant_mode(sol).and_then(|b| modes.iter().find(|m| m.branch == b));
+    let shown = match (chosen, dominant) {
+        (Some(m), _) => name(m),
+        (None, Some(d)) => format!("auto — {}", name(d)),
+        (None, None) => "auto".to_string(),
+    };
+    egui::ComboBox::from_id_salt("surface mode")
+        .selected_text(RichText::new(shown).small())
+        .width(ui.available_width().min(420.0))
+        .show_ui(ui, |ui| {
+            ui.selectable_value(
+                surface_mode,
+                None,
+                "auto: the mode that carries most of the response",
+            );
+            for m in &modes {
+                ui.selectable_value(surface_mode, Some(m.branch), name(m));
+            }
+        });
 }
 
 /// Paints a figure with the renderer's widget (the same code path as

@@ -236,7 +236,7 @@ pub fn locus_plot(sol: &Solution, opts: &ViewOptions) -> Plot2D {
 }
 
 /// A number for a label: at most 4 significant digits, no float noise.
-pub(super) fn fmt(x: f64) -> String {
+pub fn fmt(x: f64) -> String {
     if x == 0.0 || !x.is_finite() {
         return format!("{x}");
     }

@@ -12,9 +12,9 @@ mod response;
 mod surface;
 
 pub use impulse::impulse_plot;
-pub use locus::locus_plot;
+pub use locus::{fmt as label_number, locus_plot};
 pub use response::response_panels;
-pub use surface::{fig1_example, mode_surface, oscillatory_mode};
+pub use surface::{Mode, dominant_mode, fig1_example, mode_surface, modes, oscillatory_mode};
 
 use crate::analysis::Solution;
 use crate::render::{Color, Figure, Panel, PanelContent};
@@ -73,7 +73,7 @@ pub struct ViewOptions {
     /// Lines of constant damping ratio and natural frequency on the locus.
     pub damping_grid: bool,
     /// The mode (branch index) of the extended-space surface; `None` picks the
-    /// first oscillatory mode.
+    /// one that carries most of the response ([`dominant_mode`]).
     pub surface_mode: Option<usize>,
     /// Grid size of the impulse-response map (impulse times × observation times).
     pub impulse_grid: usize,

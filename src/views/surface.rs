@@ -15,6 +15,82 @@ use num_complex::Complex64 as C64;
 const NX: usize = 160;
 const NY: usize = 120;
 
+/// One mode of the composite response, as the surface can show it: a real branch,
+/// or a conjugate pair at time.start, counted once by its upper member.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Mode {
+    /// The branch drawn.
+    pub branch: usize,
+    /// Its root at time.start.
+    pub k0: C64,
+    /// A conjugate pair at time.start (the fast coordinate is then the phase).
+    pub oscillatory: bool,
+    /// How much of the response it carries: the mean over the window of its
+    /// contribution's envelope |w cᵢ Aᵢ e^{τᵢ}|, each sample capped at
+    /// [`SHARE_CAP`] × max |exact| (next to a singular point Aᵢ grows without
+    /// bound, which would otherwise make a pole branch the largest).
+    pub share: f64,
+}
+
+/// The cap of a sample's envelope in [`Mode::share`], in units of the exact
+/// response's largest |value|: modes can cancel, so one mode may well exceed the
+/// response, but not by orders of magnitude except next to a pole.
+pub const SHARE_CAP: f64 = 10.0;
+
+/// The modes of `sol`, in branch order.
+pub fn modes(sol: &Solution) -> Vec<Mode> {
+    let Some(r) = sol.roots.iter().flatten().next() else {
+        return Vec::new();
+    };
+    let peak = sol
+        .responses
+        .exact
+        .iter()
+        .flatten()
+        .fold(0.0f64, |m, y| m.max(y.abs()));
+    let cap = if peak > 0.0 && peak.is_finite() {
+        SHARE_CAP * peak
+    } else {
+        f64::INFINITY
+    };
+    (0..r.len())
+        .filter(|&i| !(r[i].im < 0.0 && r.iter().any(|k| *k == r[i].conj())))
+        .map(|i| {
+            let c = sol.c_composite.get(i).copied().unwrap_or_default();
+            let w = weight(sol, i);
+            let (sum, count) = sol
+                .amplitudes
+                .iter()
+                .zip(&sol.clocks)
+                .filter_map(|(a, tau)| {
+                    let e = (w * c * a[i]? * tau[i]?.exp()).norm();
+                    e.is_finite().then(|| e.min(cap))
+                })
+                .fold((0.0, 0usize), |(s, n), e| (s + e, n + 1));
+            Mode {
+                branch: i,
+                k0: r[i],
+                oscillatory: r[i].im != 0.0,
+                share: if count > 0 { sum / count as f64 } else { 0.0 },
+            }
+        })
+        .collect()
+}
+
+/// The mode that carries most of the response ([`Mode::share`]; the first of equal
+/// ones): the surface's default. The first oscillatory mode, the default before,
+/// can be one damped out within seconds while a slower mode or a pair that turns
+/// complex later makes the response (an unseen 3-DOF θ case: a flat surface).
+pub fn dominant_mode(sol: &Solution) -> Option<usize> {
+    modes(sol)
+        .into_iter()
+        .fold(None::<Mode>, |best, m| match best {
+            Some(b) if b.share >= m.share => Some(b),
+            _ => Some(m),
+        })
+        .map(|m| m.branch)
+}
+
 /// The first branch that starts as the upper member of a conjugate pair.
 pub fn oscillatory_mode(sol: &Solution) -> Option<usize> {
     let r = sol.roots.iter().flatten().next()?;
@@ -33,7 +109,7 @@ pub fn mode_surface(sol: &Solution, opts: &ViewOptions) -> Surface3D {
     let mode = opts
         .surface_mode
         .filter(|&m| m < n)
-        .or_else(|| oscillatory_mode(sol))
+        .or_else(|| dominant_mode(sol))
         .unwrap_or(0);
     let len = sol.t.len();
     let c = sol
@@ -63,7 +139,10 @@ pub fn mode_surface(sol: &Solution, opts: &ViewOptions) -> Surface3D {
                     env.push(Some(w * c * a * tau.re.exp()));
                     fast.push(tau.im);
                 } else {
-                    env.push(Some(w * c * a));
+                    // (the phase is constant while the branch is real, −πρ past a
+                    // pole; past a transition point into a complex pair it turns, and
+                    // the height along the trajectory stays the contribution)
+                    env.push(Some(w * c * a * C64::from_polar(1.0, tau.im)));
                     fast.push(tau.re);
                 }
             }

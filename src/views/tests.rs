@@ -1,7 +1,9 @@
 use super::*;
+use crate::analysis::Row;
 use crate::analysis::solve;
 use crate::render::{LineColor, PanelContent};
 use crate::scenario::Scenario;
+use num_complex::Complex64 as C64;
 
 fn sol(name: &str) -> Solution {
     let p = format!(
@@ -159,6 +161,103 @@ fn surface_trajectory_height_is_the_mode_contribution() {
         assert!((traj[j][2] - want).abs() < 1e-9 * want.abs().max(1.0));
     }
     assert_eq!(surf.heights.len(), surf.nx * surf.ny);
+}
+
+/// A real mode's height along its trajectory is its contribution Re(c A e^τ) also
+/// where its clock is complex: past the singular point of Table 1's 3-DOF u case
+/// the pole branch's clock carries −iπρ (export.md), and the height had dropped
+/// that phase (Re(c A) e^{Re τ}: the sign of the contribution flipped there).
+#[test]
+fn a_real_mode_height_keeps_the_phase_of_its_clock() {
+    let s = sol("table1-3dof-u-mw1");
+    let k0 = s.roots[0].unwrap();
+    let mut phased = 0;
+    for mode in (0..s.order).filter(|&i| k0[i].im == 0.0) {
+        let opts = ViewOptions {
+            surface_mode: Some(mode),
+            ..Default::default()
+        };
+        let surf = mode_surface(&s, &opts);
+        let c = s.c_composite[mode];
+        for (j, p) in surf.lines_3d[0].points.iter().enumerate() {
+            let (Some(a), Some(tau)) = (s.amplitudes[j][mode], s.clocks[j][mode]) else {
+                continue;
+            };
+            let want = (c * a * tau.exp()).re;
+            assert!(
+                (p[2] - want).abs() <= 1e-9 * want.abs().max(1e-12),
+                "mode {mode} at t = {}: {} against {want}",
+                s.t[j],
+                p[2]
+            );
+            phased += usize::from(tau.im.abs() > 1.0);
+        }
+    }
+    assert!(
+        phased > 100,
+        "no real branch with a phase: {phased} samples"
+    );
+}
+
+/// The surface shows by default the mode that carries most of the response. On
+/// Table 1's 3-DOF u case that is the oscillatory pair; with its c_i made 10⁴
+/// times smaller it is the larger real mode, which the first oscillatory mode (the
+/// default before) is not.
+#[test]
+fn the_surface_shows_the_mode_that_carries_the_response() {
+    let mut s = sol("table1-3dof-u-mw1");
+    let pair = oscillatory_mode(&s).unwrap();
+    assert_eq!(dominant_mode(&s), Some(pair));
+    let before = modes(&s);
+    assert_eq!(before.len(), 3, "the pair counts once: {before:?}");
+    s.c_composite[pair] *= 1e-4;
+    s.c_composite[pair + 1] *= 1e-4;
+    let after = modes(&s);
+    let largest_real = after
+        .iter()
+        .filter(|m| !m.oscillatory)
+        .max_by(|a, b| a.share.total_cmp(&b.share))
+        .unwrap();
+    assert_eq!(dominant_mode(&s), Some(largest_real.branch));
+    assert_ne!(dominant_mode(&s), oscillatory_mode(&s));
+    let surf = mode_surface(&s, &ViewOptions::default());
+    assert!(surf.title.contains("real mode"), "{}", surf.title);
+    // the share is the mean envelope: the pair's dropped by the factor exactly
+    let (b, a) = (before[1].share, after[1].share);
+    assert!((a / b - 1e-4).abs() < 1e-12, "{a} / {b}");
+}
+
+/// Next to a singular point a pole branch's amplitude grows without bound; capped
+/// at [`surface::SHARE_CAP`] × max |exact| a sample there cannot make a small mode
+/// the largest.
+#[test]
+fn a_pole_does_not_make_a_mode_dominant() {
+    let mut s = sol("table1-3dof-u-mw1");
+    let pair = dominant_mode(&s).unwrap();
+    let small = modes(&s)
+        .into_iter()
+        .filter(|m| !m.oscillatory)
+        .min_by(|a, b| a.share.total_cmp(&b.share))
+        .unwrap()
+        .branch;
+    let j = s.t.len() / 2;
+    let with = |r: &Row<Option<C64>>, z: C64| {
+        let mut v = [None; 4];
+        v[..r.len()].copy_from_slice(r);
+        v[small] = Some(z);
+        Row::new(v, r.len())
+    };
+    s.amplitudes[j] = with(&s.amplitudes[j], C64::new(1e300, 0.0));
+    s.clocks[j] = with(&s.clocks[j], C64::new(0.0, 0.0));
+    assert_eq!(dominant_mode(&s), Some(pair));
+    let m = modes(&s).into_iter().find(|m| m.branch == small).unwrap();
+    let peak = s
+        .responses
+        .exact
+        .iter()
+        .flatten()
+        .fold(0.0f64, |a, y| a.max(y.abs()));
+    assert!(m.share <= surface::SHARE_CAP * peak, "{m:?}");
 }
 
 #[test]
