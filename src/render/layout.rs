@@ -106,8 +106,20 @@ pub fn format_tick(v: f64, ticks: &[f64]) -> String {
     };
     let max_abs = ticks.iter().fold(0.0f64, |m, t| m.max(t.abs()));
     if max_abs >= 1e5 || (step < 1e-3 && max_abs > 0.0) {
-        let s = format!("{v:.1e}");
-        return s;
+        // zero is "0", not 0.0e0; mantissas are whole on every tick of a 1-2-5 step
+        // of the ticks' own magnitude (−1e5, −5e4, 0), and take one decimal only
+        // where a tick needs it (1.5e5)
+        if v == 0.0 {
+            return "0".into();
+        }
+        let whole = ticks
+            .iter()
+            .all(|t| *t == 0.0 || format!("{t:.1e}").contains(".0e"));
+        return if whole {
+            format!("{v:.0e}")
+        } else {
+            format!("{v:.1e}")
+        };
     }
     let decimals = (-step.log10().floor()).max(0.0) as usize;
     let s = format!("{v:.decimals$}");
@@ -845,6 +857,23 @@ mod tests {
             "{s:?}"
         );
         assert!(!s.iter().any(|x| x == "-0" || x == "-0.0"));
+    }
+
+    /// Ticks of a large range in e-notation: zero as "0" and whole mantissas
+    /// without a ".0" (the response of an unseen divergent case had
+    /// "0.0e0, −5.0e4, −1.0e5"); a tick that needs a decimal keeps one on all.
+    #[test]
+    fn large_ticks_read_as_written_by_hand() {
+        let fmt = |t: &[f64]| -> Vec<String> { t.iter().map(|v| format_tick(*v, t)).collect() };
+        assert_eq!(fmt(&[-1e5, -5e4, 0.0]), ["-1e5", "-5e4", "0"]);
+        assert_eq!(fmt(&[1e5, 1.5e5, 2e5]), ["1.0e5", "1.5e5", "2.0e5"]);
+        assert_eq!(fmt(&[0.0, 2e-4, 4e-4]), ["0", "2e-4", "4e-4"]);
+        let t = nice_ticks((-1.2e6, 1.2e6), 5);
+        assert!(
+            fmt(&t).iter().all(|s| !s.contains(".0e") && s != "0e0"),
+            "{:?}",
+            fmt(&t)
+        );
     }
 
     #[test]
