@@ -1505,9 +1505,11 @@ mod tests {
         let room = |range| panel.shrink(4.0).max.x - surface_viewport(&surface(range), panel).max.x;
         assert_eq!(room((0.0, 1.0)), 70.0);
         assert_eq!(room((-10.0, 10.0)), 70.0);
-        // the bar (8 + 14), the ticks' gap (10), "8.0e-13" (5 characters and 2 of
-        // half their width) and the label's line (12.5)
-        let tick = crate::render::layout::text_width("8.0e13", metrics::TICK_FONT);
+        // the bar (8 + 14), the ticks' gap (10), the widest tick label, "8e-13"
+        // (whole mantissas drop their ".0", `format_tick`: 4 characters and the
+        // sign at half their width), and the label's line (12.5)
+        let tick = crate::render::layout::text_width("8e-13", metrics::TICK_FONT)
+            - 0.5 * metrics::TICK_FONT * metrics::CHAR_WIDTH;
         assert!(
             room((0.0, 1e-12)) >= 8.0 + 14.0 + 10.0 + tick + 12.5,
             "{}",
