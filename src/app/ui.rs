@@ -1477,6 +1477,7 @@ mod tests {
             std::thread::sleep(Duration::from_millis(20));
             e.poll();
         }
+        std::fs::remove_file(&file).ok();
         let (text, error, _) = e.note.clone().unwrap();
         assert!(error, "{text}");
         assert!(text.contains("views.png"), "{text}");

@@ -71,7 +71,8 @@ fn decorate(plot: &mut Plot2D, sol: &Solution, opts: &ViewOptions) {
     plot.cursor_x = opts.cursor_t;
 }
 
-fn max_abs(v: &[Option<f64>]) -> f64 {
+/// The largest finite |value| of a response (0 for none).
+pub(super) fn max_abs(v: &[Option<f64>]) -> f64 {
     v.iter().flatten().fold(
         0.0f64,
         |m, x| if x.is_finite() { m.max(x.abs()) } else { m },

@@ -42,13 +42,8 @@ pub fn modes(sol: &Solution) -> Vec<Mode> {
     let Some(r) = sol.roots.iter().flatten().next() else {
         return Vec::new();
     };
-    let peak = sol
-        .responses
-        .exact
-        .iter()
-        .flatten()
-        .fold(0.0f64, |m, y| m.max(y.abs()));
-    let cap = if peak > 0.0 && peak.is_finite() {
+    let peak = super::response::max_abs(&sol.responses.exact);
+    let cap = if peak > 0.0 {
         SHARE_CAP * peak
     } else {
         f64::INFINITY

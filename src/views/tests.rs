@@ -251,12 +251,7 @@ fn a_pole_does_not_make_a_mode_dominant() {
     s.clocks[j] = with(&s.clocks[j], C64::new(0.0, 0.0));
     assert_eq!(dominant_mode(&s), Some(pair));
     let m = modes(&s).into_iter().find(|m| m.branch == small).unwrap();
-    let peak = s
-        .responses
-        .exact
-        .iter()
-        .flatten()
-        .fold(0.0f64, |a, y| a.max(y.abs()));
+    let peak = super::response::max_abs(&s.responses.exact);
     assert!(m.share <= surface::SHARE_CAP * peak, "{m:?}");
 }
 
@@ -645,12 +640,7 @@ fn an_approximation_off_scale_ends_where_it_leaves_and_says_so() {
     else {
         panic!()
     };
-    let peak = s
-        .responses
-        .exact
-        .iter()
-        .flatten()
-        .fold(0.0f64, |a, b| a.max(b.abs()));
+    let peak = super::response::max_abs(&s.responses.exact);
     let cut = super::response::off_scale_from(&s.responses.frozen, peak).expect("off scale");
     // the first sample beyond the bound, by a scan of its own
     let bound = super::response::OFF_SCALE * peak;
