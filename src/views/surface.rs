@@ -5,7 +5,10 @@
 //! surface is w Re[cᵢ Aᵢ(τ₀) e^{Re τ₁ᵢ(τ₀) + iφ}] (w = 2 when the conjugate branch is
 //! folded in); for a real mode it is Re τ₁ᵢ itself with w cᵢ Aᵢ(τ₀) e^{τ₁}, exactly
 //! as Fig. 1. Along the trajectory φ = Im τ₁ᵢ(τ₀) (or τ₁ = Re τ₁ᵢ(τ₀)) the height is
-//! the mode's contribution to the composite response.
+//! the mode's contribution to the composite response. Where a pair stops being
+//! conjugate (a transition point splits it into two real roots) w is 1 and the
+//! partner's own term is added at every φ, so that the trajectory still carries the
+//! pair's contribution.
 
 use super::ViewOptions;
 use crate::analysis::Solution;
@@ -92,10 +95,25 @@ pub fn oscillatory_mode(sol: &Solution) -> Option<usize> {
     (0..r.len()).find(|&i| r[i].im > 0.0)
 }
 
+/// The conjugate partner at time.start of an oscillatory branch.
+fn partner(sol: &Solution, i: usize) -> Option<usize> {
+    let r = sol.roots.iter().flatten().next()?;
+    (r[i].im != 0.0)
+        .then(|| (0..r.len()).find(|&m| m != i && r[m] == r[i].conj()))
+        .flatten()
+}
+
 fn weight(sol: &Solution, i: usize) -> f64 {
-    match sol.roots.iter().flatten().next() {
-        Some(r) if r[i].im != 0.0 && r.iter().any(|k| *k == r[i].conj()) => 2.0,
-        _ => 1.0,
+    if partner(sol, i).is_some() { 2.0 } else { 1.0 }
+}
+
+/// The surface's height over fast coordinate `y` for envelope `e`, without the
+/// part that does not move with it.
+fn height(e: C64, y: f64, oscillatory: bool) -> f64 {
+    if oscillatory {
+        (e * C64::from_polar(1.0, y)).re
+    } else {
+        e.re * y.exp()
     }
 }
 
@@ -107,12 +125,6 @@ pub fn mode_surface(sol: &Solution, opts: &ViewOptions) -> Surface3D {
         .or_else(|| dominant_mode(sol))
         .unwrap_or(0);
     let len = sol.t.len();
-    let c = sol
-        .c_composite
-        .get(mode)
-        .copied()
-        .unwrap_or(C64::new(0.0, 0.0));
-    let w = weight(sol, mode);
     let oscillatory = sol
         .roots
         .iter()
@@ -120,30 +132,49 @@ pub fn mode_surface(sol: &Solution, opts: &ViewOptions) -> Surface3D {
         .next()
         .map(|r| r[mode].im != 0.0)
         .unwrap_or(false);
-    // per sample: envelope E = w c A e^{Re τ} and the fast coordinate
+    let partner = partner(sol, mode);
+    // per sample: envelope E (c A e^{Re τ} for a pair, c A e^{i Im τ} for a real
+    // mode), the fast coordinate, and the part of the contribution that does not
+    // move with it: 0 while the pair is conjugate (E carries 2 c A, w = 2), the
+    // partner's own term Re(c_m A_m e^{τ_m}) where it is not (past a transition
+    // point that splits the pair into two real roots: 2 Re of one branch had been
+    // drawn for the sum of two)
     let mut env = Vec::with_capacity(len);
     let mut fast = Vec::with_capacity(len);
+    let mut offset = Vec::with_capacity(len);
+    let term = |j: usize, i: usize| -> Option<(C64, C64, C64)> {
+        let c = sol.c_composite.get(i).copied()?;
+        Some((c, sol.amplitudes.get(j)?[i]?, sol.clocks.get(j)?[i]?))
+    };
     for j in 0..len {
-        let (a, tau) = (
-            sol.amplitudes.get(j).and_then(|r| r[mode]),
-            sol.clocks.get(j).and_then(|r| r[mode]),
-        );
-        match (a, tau) {
-            (Some(a), Some(tau)) => {
-                if oscillatory {
-                    env.push(Some(w * c * a * tau.re.exp()));
-                    fast.push(tau.im);
-                } else {
-                    // (the phase is constant while the branch is real, −πρ past a
-                    // pole; past a transition point into a complex pair it turns, and
-                    // the height along the trajectory stays the contribution)
-                    env.push(Some(w * c * a * C64::from_polar(1.0, tau.im)));
-                    fast.push(tau.re);
-                }
+        let part = term(j, mode).and_then(|(c, a, tau)| {
+            if !oscillatory {
+                // (the phase is constant while the branch is real, −πρ past a
+                // pole; past a transition point into a complex pair it turns, and
+                // the height along the trajectory stays the contribution)
+                return Some((c * a * C64::from_polar(1.0, tau.im), tau.re, 0.0));
             }
-            _ => {
+            let e = c * a * tau.re.exp();
+            let Some(m) = partner else {
+                return Some((e, tau.im, 0.0));
+            };
+            let (cm, am, tm) = term(j, m)?;
+            if cm == c.conj() && am == a.conj() && tm == tau.conj() {
+                Some((2.0 * e, tau.im, 0.0))
+            } else {
+                Some((e, tau.im, (cm * am * tm.exp()).re))
+            }
+        });
+        match part {
+            Some((e, y, o)) => {
+                env.push(Some(e));
+                fast.push(y);
+                offset.push(o);
+            }
+            None => {
                 env.push(None);
                 fast.push(f64::NAN);
+                offset.push(0.0);
             }
         }
     }
@@ -167,23 +198,15 @@ pub fn mode_surface(sol: &Solution, opts: &ViewOptions) -> Surface3D {
         };
         for iy in 0..NY {
             let y = y0 + (y1 - y0) * iy as f64 / (NY - 1) as f64;
-            let z = if oscillatory {
-                (e * C64::from_polar(1.0, y)).re
-            } else {
-                e.re * y.exp()
-            };
-            heights[iy * NX + ix] = z as f32;
+            heights[iy * NX + ix] = (height(e, y, oscillatory) + offset[j]) as f32;
         }
     }
-    let mut traj = Vec::with_capacity(len);
-    for j in 0..len {
-        let z = match env[j] {
-            Some(e) if oscillatory => (e * C64::from_polar(1.0, fast[j])).re,
-            Some(e) => e.re * fast[j].exp(),
-            None => f64::NAN,
-        };
-        traj.push([sol.t[j], fast[j], z]);
-    }
+    let traj = (0..len)
+        .map(|j| {
+            let z = env[j].map_or(f64::NAN, |e| height(e, fast[j], oscillatory) + offset[j]);
+            [sol.t[j], fast[j], z]
+        })
+        .collect();
     let k0 = sol.roots.iter().flatten().next().map(|r| r[mode]);
     let mode_name = match k0 {
         Some(k) if oscillatory => format!(

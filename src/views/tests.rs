@@ -199,6 +199,45 @@ fn a_real_mode_height_keeps_the_phase_of_its_clock() {
     );
 }
 
+/// Where a pair that was conjugate at time.start is no longer (a transition point
+/// splits it into two real roots), the height along the trajectory is the sum of
+/// both branches' terms, not twice one of them. Table 1's 3-DOF u pair is made to
+/// split at the middle sample by moving its second branch's clock.
+#[test]
+fn a_split_pair_height_is_the_sum_of_both_branches() {
+    let mut s = sol("table1-3dof-u-mw1");
+    let mode = oscillatory_mode(&s).unwrap();
+    let k0 = s.roots[0].unwrap();
+    let m = (0..s.order).find(|&i| k0[i] == k0[mode].conj()).unwrap();
+    let half = s.t.len() / 2;
+    for j in half..s.t.len() {
+        let row = &s.clocks[j];
+        let mut v = [None; 4];
+        v[..row.len()].copy_from_slice(row);
+        v[m] = v[m].map(|z| z + 0.1);
+        s.clocks[j] = Row::new(v, row.len());
+    }
+    let surf = mode_surface(&s, &ViewOptions::default());
+    let term = |j: usize, i: usize| -> Option<f64> {
+        Some((s.c_composite[i] * s.amplitudes[j][i]? * s.clocks[j][i]?.exp()).re)
+    };
+    let mut checked = 0;
+    for (j, p) in surf.lines_3d[0].points.iter().enumerate().step_by(50) {
+        let (Some(a), Some(b)) = (term(j, mode), term(j, m)) else {
+            continue;
+        };
+        let want = if j < half { 2.0 * a } else { a + b };
+        assert!(
+            (p[2] - want).abs() <= 1e-9 * want.abs().max(1e-9),
+            "t = {}: {} against {want}",
+            s.t[j],
+            p[2]
+        );
+        checked += usize::from(j >= half && (a - b).abs() > 1e-6 * a.abs());
+    }
+    assert!(checked > 5, "{checked} split samples checked");
+}
+
 /// The surface shows by default the mode that carries most of the response. On
 /// Table 1's 3-DOF u case that is the oscillatory pair; with its c_i made 10⁴
 /// times smaller it is the larger real mode, which the first oscillatory mode (the
