@@ -159,7 +159,9 @@ pub fn mode_surface(sol: &Solution, opts: &ViewOptions) -> Surface3D {
                 return Some((e, tau.im, 0.0));
             };
             let (cm, am, tm) = term(j, m)?;
-            if cm == c.conj() && am == a.conj() && tm == tau.conj() {
+            // (the composite's rule, `approx::fill`: its c_i are conjugate to
+            // rounding only, from the LU fit, and are not compared)
+            if am == a.conj() && tm == tau.conj() {
                 Some((2.0 * e, tau.im, 0.0))
             } else {
                 Some((e, tau.im, (cm * am * tm.exp()).re))
