@@ -29,7 +29,8 @@ pub struct Mode {
     /// A conjugate pair at time.start (the fast coordinate is then the phase).
     pub oscillatory: bool,
     /// How much of the response it carries: the mean over the window of its
-    /// contribution's envelope |w cᵢ Aᵢ e^{τᵢ}|, each sample capped at
+    /// contribution's envelope (|w cᵢ Aᵢ e^{τᵢ}|, w = 2 while a pair is
+    /// conjugate; where it has split, the two branches' |terms| added), each sample capped at
     /// [`SHARE_CAP`] × max |exact| (next to a singular point Aᵢ grows without
     /// bound, which would otherwise make a pole branch the largest).
     pub share: f64,
@@ -54,21 +55,18 @@ pub fn modes(sol: &Solution) -> Vec<Mode> {
     (0..r.len())
         .filter(|&i| !(r[i].im < 0.0 && r.iter().any(|k| *k == r[i].conj())))
         .map(|i| {
-            let c = sol.c_composite.get(i).copied().unwrap_or_default();
-            let w = weight(sol, i);
-            let (sum, count) = sol
-                .amplitudes
-                .iter()
-                .zip(&sol.clocks)
-                .filter_map(|(a, tau)| {
-                    let e = (w * c * a[i]? * tau[i]?.exp()).norm();
+            let oscillatory = r[i].im != 0.0;
+            let partner = partner(sol, i);
+            let (sum, count) = (0..sol.t.len())
+                .filter_map(|j| {
+                    let e = Part::at(sol, j, i, partner, oscillatory)?.envelope(oscillatory);
                     e.is_finite().then(|| e.min(cap))
                 })
                 .fold((0.0, 0usize), |(s, n), e| (s + e, n + 1));
             Mode {
                 branch: i,
                 k0: r[i],
-                oscillatory: r[i].im != 0.0,
+                oscillatory,
                 share: if count > 0 { sum / count as f64 } else { 0.0 },
             }
         })
@@ -103,8 +101,82 @@ fn partner(sol: &Solution, i: usize) -> Option<usize> {
         .flatten()
 }
 
-fn weight(sol: &Solution, i: usize) -> f64 {
-    if partner(sol, i).is_some() { 2.0 } else { 1.0 }
+/// A mode's contribution at one sample, split as the surface draws it: the height
+/// over the fast coordinate y is Re(E e^{iy}) for a pair, Re(E) e^y for a real mode,
+/// plus `offset`, which does not move with y.
+#[derive(Clone, Copy)]
+struct Part {
+    /// E: c A e^{Re τ} for a pair (2 c A e^{Re τ} while it is conjugate), c A
+    /// e^{i Im τ} for a real mode (the phase is constant while the branch is real,
+    /// −πρ past a pole; past a transition point into a complex pair it turns, and
+    /// the height along the trajectory stays the contribution).
+    env: C64,
+    /// The fast coordinate on the trajectory: Im τ for a pair, Re τ for a real mode.
+    fast: f64,
+    /// 0, or where a pair has stopped being conjugate (a transition point split it
+    /// into two real roots) the partner's own term Re(c_m A_m e^{τ_m}): 2 Re of one
+    /// branch had been drawn for the sum of two.
+    offset: f64,
+}
+
+impl Part {
+    /// Branch `i`'s part at sample j (`partner`: its conjugate at time.start), or
+    /// `None` where a clock, amplitude or c_i is missing.
+    fn at(sol: &Solution, j: usize, i: usize, partner: Option<usize>, osc: bool) -> Option<Part> {
+        let term = |i: usize| -> Option<(C64, C64, C64)> {
+            let c = sol.c_composite.get(i).copied()?;
+            Some((c, sol.amplitudes.get(j)?[i]?, sol.clocks.get(j)?[i]?))
+        };
+        let (c, a, tau) = term(i)?;
+        if !osc {
+            let env = c * a * C64::from_polar(1.0, tau.im);
+            return Some(Part {
+                env,
+                fast: tau.re,
+                offset: 0.0,
+            });
+        }
+        let e = c * a * tau.re.exp();
+        let Some(m) = partner else {
+            return Some(Part {
+                env: e,
+                fast: tau.im,
+                offset: 0.0,
+            });
+        };
+        let (cm, am, tm) = term(m)?;
+        // (the composite's rule, `approx::fill`: its c_i are conjugate to rounding
+        // only, from the LU fit, and are not compared)
+        Some(if am == a.conj() && tm == tau.conj() {
+            Part {
+                env: 2.0 * e,
+                fast: tau.im,
+                offset: 0.0,
+            }
+        } else {
+            Part {
+                env: e,
+                fast: tau.im,
+                offset: (cm * am * tm.exp()).re,
+            }
+        })
+    }
+
+    /// The height on the trajectory, y = `fast`: the mode's contribution.
+    fn height(&self, osc: bool) -> f64 {
+        height(self.env, self.fast, osc) + self.offset
+    }
+
+    /// The mode's envelope at this sample: |c A e^τ| (with its weight), whatever
+    /// the phase, plus the partner's |Re term| where a pair has split.
+    fn envelope(&self, osc: bool) -> f64 {
+        let e = if osc {
+            self.env.norm()
+        } else {
+            self.env.norm() * self.fast.exp()
+        };
+        e + self.offset.abs()
+    }
 }
 
 /// The surface's height over fast coordinate `y` for envelope `e`, without the
@@ -133,53 +205,13 @@ pub fn mode_surface(sol: &Solution, opts: &ViewOptions) -> Surface3D {
         .map(|r| r[mode].im != 0.0)
         .unwrap_or(false);
     let partner = partner(sol, mode);
-    // per sample: envelope E (c A e^{Re τ} for a pair, c A e^{i Im τ} for a real
-    // mode), the fast coordinate, and the part of the contribution that does not
-    // move with it: 0 while the pair is conjugate (E carries 2 c A, w = 2), the
-    // partner's own term Re(c_m A_m e^{τ_m}) where it is not (past a transition
-    // point that splits the pair into two real roots: 2 Re of one branch had been
-    // drawn for the sum of two)
-    let mut env = Vec::with_capacity(len);
-    let mut fast = Vec::with_capacity(len);
-    let mut offset = Vec::with_capacity(len);
-    let term = |j: usize, i: usize| -> Option<(C64, C64, C64)> {
-        let c = sol.c_composite.get(i).copied()?;
-        Some((c, sol.amplitudes.get(j)?[i]?, sol.clocks.get(j)?[i]?))
-    };
-    for j in 0..len {
-        let part = term(j, mode).and_then(|(c, a, tau)| {
-            if !oscillatory {
-                // (the phase is constant while the branch is real, −πρ past a
-                // pole; past a transition point into a complex pair it turns, and
-                // the height along the trajectory stays the contribution)
-                return Some((c * a * C64::from_polar(1.0, tau.im), tau.re, 0.0));
-            }
-            let e = c * a * tau.re.exp();
-            let Some(m) = partner else {
-                return Some((e, tau.im, 0.0));
-            };
-            let (cm, am, tm) = term(j, m)?;
-            // (the composite's rule, `approx::fill`: its c_i are conjugate to
-            // rounding only, from the LU fit, and are not compared)
-            if am == a.conj() && tm == tau.conj() {
-                Some((2.0 * e, tau.im, 0.0))
-            } else {
-                Some((e, tau.im, (cm * am * tm.exp()).re))
-            }
-        });
-        match part {
-            Some((e, y, o)) => {
-                env.push(Some(e));
-                fast.push(y);
-                offset.push(o);
-            }
-            None => {
-                env.push(None);
-                fast.push(f64::NAN);
-                offset.push(0.0);
-            }
-        }
-    }
+    let parts: Vec<Option<Part>> = (0..len)
+        .map(|j| Part::at(sol, j, mode, partner, oscillatory))
+        .collect();
+    let fast: Vec<f64> = parts
+        .iter()
+        .map(|p| p.map_or(f64::NAN, |p| p.fast))
+        .collect();
     let t0 = sol.t.first().copied().unwrap_or(0.0);
     let t1 = sol.t.last().copied().unwrap_or(1.0).max(t0 + 1e-9);
     let (mut y0, mut y1) = fast
@@ -195,17 +227,17 @@ pub fn mode_surface(sol: &Solution, opts: &ViewOptions) -> Surface3D {
     let mut heights = vec![f32::NAN; NX * NY];
     for ix in 0..NX {
         let j = ((ix as f64 / (NX - 1) as f64) * (len.max(1) - 1) as f64).round() as usize;
-        let Some(e) = env.get(j).copied().flatten() else {
+        let Some(p) = parts.get(j).copied().flatten() else {
             continue;
         };
         for iy in 0..NY {
             let y = y0 + (y1 - y0) * iy as f64 / (NY - 1) as f64;
-            heights[iy * NX + ix] = (height(e, y, oscillatory) + offset[j]) as f32;
+            heights[iy * NX + ix] = (height(p.env, y, oscillatory) + p.offset) as f32;
         }
     }
     let traj = (0..len)
         .map(|j| {
-            let z = env[j].map_or(f64::NAN, |e| height(e, fast[j], oscillatory) + offset[j]);
+            let z = parts[j].map_or(f64::NAN, |p| p.height(oscillatory));
             [sol.t[j], fast[j], z]
         })
         .collect();
@@ -221,7 +253,7 @@ pub fn mode_surface(sol: &Solution, opts: &ViewOptions) -> Surface3D {
     };
     // an empty box would say nothing: the title says why it is empty (and it has no
     // colour bar, whose 0 … 1 would be a scale of nothing)
-    let empty = !env.iter().any(Option::is_some);
+    let empty = !parts.iter().any(Option::is_some);
     let title = if !empty {
         format!("Extended space (Fig. 1): {mode_name}")
     } else {
