@@ -1423,7 +1423,7 @@ fn paint_surface(painter: &egui::Painter, s: &Surface3D, panel: Rect, cam: &Orbi
     for l in &s.lines_3d {
         let color = l.color.to_linear_premultiplied();
         let verts = l.points.iter().map(|p| {
-            let q = project(to_box(s, zr, *p))?;
+            let q = project(crate::render::surface::curve_point(s, zr, *p)?)?;
             Some(LineVertex {
                 pos: [f64::from((q.x - ox) * ppp), f64::from((q.y - oy) * ppp)],
                 color,
@@ -1454,17 +1454,17 @@ fn paint_surface(painter: &egui::Painter, s: &Surface3D, panel: Rect, cam: &Orbi
             vr,
             PanelCallback::new(data, vpx),
         ));
-    // Labels of 3D curves at their last point.
+    // Labels of 3D curves at their last point drawn (inside the box).
     for l in &s.lines_3d {
         let last = l
             .points
             .iter()
             .rev()
-            .find(|p| p.iter().all(|v| v.is_finite()));
-        let (Some(label), Some(p)) = (&l.label, last) else {
+            .find_map(|p| crate::render::surface::curve_point(s, zr, *p));
+        let (Some(label), Some(b)) = (&l.label, last) else {
             continue;
         };
-        if let Some(q) = project(to_box(s, zr, *p)) {
+        if let Some(q) = project(b) {
             // on a light backing: drawn over the surface, the trajectory's orange
             // had faded into the ridges' yellow-green it ends among
             let galley = painter.layout_no_wrap(label.clone(), font.clone(), c32(l.color));

@@ -86,6 +86,21 @@ pub fn to_box(s: &Surface3D, z_range: (f64, f64), p: [f64; 3]) -> Vec3 {
     )
 }
 
+/// How far above or below its box a 3-D curve may go, in units of the box's
+/// height: a little, for a line's width at the top and bottom of the surface.
+pub const CURVE_Z_SLACK: f32 = 0.02;
+
+/// A 3-D curve's point in the box, or `None` where it leaves the box's height (or
+/// is not finite): the curve then breaks there. The box's height is the surface's
+/// range, which its 160 columns sample; a trajectory drawn at every sample had
+/// risen far out of the box through an amplitude's spike next to a transition
+/// point that the columns missed (an unseen 2-DOF u case).
+pub fn curve_point(s: &Surface3D, z_range: (f64, f64), p: [f64; 3]) -> Option<Vec3> {
+    let b = to_box(s, z_range, p);
+    let inside = b.is_finite() && b.z.abs() <= BOX[2] * (1.0 + 2.0 * CURVE_Z_SLACK);
+    inside.then_some(b)
+}
+
 #[repr(C)]
 #[derive(Clone, Copy, Debug, PartialEq, bytemuck::Pod, bytemuck::Zeroable)]
 pub struct SurfaceVertex {
@@ -299,5 +314,29 @@ impl SurfaceRenderer {
         pass.set_vertex_buffer(0, prepared.vertices.slice(..));
         pass.set_index_buffer(prepared.indices.slice(..), wgpu::IndexFormat::Uint32);
         pass.draw_indexed(0..prepared.count, 0, 0..1);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_curve_breaks_where_it_leaves_the_box() {
+        let s = Surface3D {
+            x_range: (0.0, 10.0),
+            y_range: (0.0, 1.0),
+            ..Default::default()
+        };
+        let zr = (-1.0, 1.0);
+        let top = curve_point(&s, zr, [5.0, 0.5, 1.0]).unwrap();
+        assert!((top.z - BOX[2]).abs() < 1e-6);
+        assert!(
+            curve_point(&s, zr, [5.0, 0.5, 1.03]).is_some(),
+            "within the slack"
+        );
+        assert!(curve_point(&s, zr, [5.0, 0.5, 1.2]).is_none());
+        assert!(curve_point(&s, zr, [5.0, 0.5, -40.0]).is_none());
+        assert!(curve_point(&s, zr, [5.0, f64::NAN, 0.0]).is_none());
     }
 }
