@@ -48,9 +48,14 @@ pub fn nice_ticks(range: (f64, f64), target: usize) -> Vec<f64> {
         return Vec::new();
     }
     let mut step = nice_step((hi - lo) / target.max(1) as f64);
-    // at least three labelled ticks, also on a short strip
+    let count = |step: f64| (hi / step).floor() - (lo / step).ceil() + 1.0;
+    // three labelled ticks where the next smaller step allows, also on a short
+    // strip; but two rather than the five or six that a step from 5 to 2 can give
+    // (an unseen case's 55-point θ strip: 0.00 … −0.08, labels touching)
+    let most = (target + 2).max(4) as f64;
     for _ in 0..8 {
-        if (hi / step).floor() - (lo / step).ceil() >= 2.0 {
+        let n = count(step);
+        if n >= 3.0 || (n >= 2.0 && count(smaller_step(step)) > most) {
             break;
         }
         step = smaller_step(step);
@@ -813,6 +818,19 @@ mod tests {
             let t = nice_ticks((lo, hi), 2);
             assert!(t.len() >= 3 || hi - lo < 1e-6, "{lo}..{hi}: {t:?}");
         }
+    }
+
+    /// A short strip keeps two ticks where the next smaller step would crowd it with
+    /// five (θ from −0.09 to 0.005: −0.05, 0 and not 0.00 … −0.08), and still gets
+    /// three or four where that step gives as many.
+    #[test]
+    fn short_strips_are_not_crowded() {
+        assert_eq!(nice_ticks((-0.09, 0.005), 2), [-0.05, 0.0]);
+        assert_eq!(nice_ticks((0.0, 5.0), 2), [0.0, 2.0, 4.0]);
+        // four still fit (the 3-DOF u case's u, w strip: −20, −10, 0, 10)
+        assert_eq!(nice_ticks((-20.0, 16.0), 2), [-20.0, -10.0, 0.0, 10.0]);
+        // a taller axis steps down as before
+        assert_eq!(nice_ticks((-0.09, 0.005), 5).len(), 5);
     }
 
     #[test]
