@@ -1064,6 +1064,18 @@ fn surface_colorbar_room(s: &Surface3D, height: f32) -> f32 {
     (8.0 + metrics::COLORBAR_WIDTH + 10.0 + w + metrics::LABEL_FONT).max(70.0)
 }
 
+/// Where the label of a 3-D curve ending at `q` goes: above right of it, or above
+/// left where the right would run past the viewport into the colour bar (a
+/// trajectory ending at the box's right corner: its label lay over the bar's ticks).
+fn curve_label_rect(q: Pos2, size: Vec2, viewport: Rect) -> Rect {
+    let right = Align2::LEFT_BOTTOM.anchor_size(q + Vec2::new(6.0, -6.0), size);
+    if right.max.x <= viewport.max.x {
+        right
+    } else {
+        Align2::RIGHT_BOTTOM.anchor_size(q + Vec2::new(-6.0, -6.0), size)
+    }
+}
+
 /// The axes of a surface panel as laid out for one viewport: lines, ticks and the
 /// texts with their centres.
 struct SurfaceAxes {
@@ -1468,7 +1480,7 @@ fn paint_surface(painter: &egui::Painter, s: &Surface3D, panel: Rect, cam: &Orbi
             // on a light backing: drawn over the surface, the trajectory's orange
             // had faded into the ridges' yellow-green it ends among
             let galley = painter.layout_no_wrap(label.clone(), font.clone(), c32(l.color));
-            let at = Align2::LEFT_BOTTOM.anchor_size(q + Vec2::new(6.0, -6.0), galley.size());
+            let at = curve_label_rect(q, galley.size(), vr);
             painter.rect_filled(at.expand(1.5), 2.0, LABEL_BACKING);
             painter.galley(at.min, galley, c32(l.color));
         }
@@ -1515,6 +1527,16 @@ mod tests {
             "{}",
             room((0.0, 1e-12))
         );
+    }
+
+    #[test]
+    fn a_curve_label_stays_left_of_the_viewport_edge() {
+        let vr = Rect::from_min_max(Pos2::new(0.0, 0.0), Pos2::new(500.0, 400.0));
+        let size = Vec2::new(100.0, 14.0);
+        let mid = curve_label_rect(Pos2::new(200.0, 200.0), size, vr);
+        assert_eq!(mid.min, Pos2::new(206.0, 180.0));
+        let edge = curve_label_rect(Pos2::new(450.0, 200.0), size, vr);
+        assert!(edge.max.x <= vr.max.x && edge.max.x == 444.0, "{edge:?}");
     }
 
     /// Every character half the font size wide.
