@@ -3,8 +3,8 @@
 //!
 //! For an oscillatory mode the fast coordinate is the phase φ = Im τ₁ᵢ and the
 //! surface is w Re[cᵢ Aᵢ(τ₀) e^{Re τ₁ᵢ(τ₀) + iφ}] (w = 2 when the conjugate branch is
-//! folded in); for a real mode it is Re τ₁ᵢ itself with w cᵢ Aᵢ(τ₀) e^{τ₁}, exactly
-//! as Fig. 1. Along the trajectory φ = Im τ₁ᵢ(τ₀) (or τ₁ = Re τ₁ᵢ(τ₀)) the height is
+//! folded in); for a real mode it is Re τ₁ᵢ itself with Re[cᵢ Aᵢ(τ₀) e^{i Im τ₁ᵢ}] e^{τ₁},
+//! as Fig. 1 (the phase is 0 on a real branch, −πρ past a pole). Along the trajectory φ = Im τ₁ᵢ(τ₀) (or τ₁ = Re τ₁ᵢ(τ₀)) the height is
 //! the mode's contribution to the composite response. Where a pair stops being
 //! conjugate (a transition point splits it into two real roots) w is 1 and the
 //! partner's own term is added at every φ, so that the trajectory still carries the
@@ -30,9 +30,9 @@ pub struct Mode {
     pub oscillatory: bool,
     /// How much of the response it carries: the mean over the window of its
     /// contribution's envelope (|w cᵢ Aᵢ e^{τᵢ}|, w = 2 while a pair is
-    /// conjugate; where it has split, the two branches' |terms| added), each sample capped at
-    /// [`SHARE_CAP`] × max |exact| (next to a singular point Aᵢ grows without
-    /// bound, which would otherwise make a pole branch the largest).
+    /// conjugate; where it has split, the two branches' terms added), each sample
+    /// capped at [`SHARE_CAP`] × max |exact| (next to a singular point Aᵢ grows
+    /// without bound, which would otherwise make a pole branch the largest).
     pub share: f64,
 }
 
