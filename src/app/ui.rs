@@ -1534,7 +1534,7 @@ fn surface_mode_picker(ui: &mut Ui, sol: &Solution, surface_mode: &mut Option<us
         )
     };
     let chosen = surface_mode.and_then(|b| modes.iter().find(|m| m.branch == b));
-    let dominant = views::dominant_mode(sol).and_then(|b| modes.iter().find(|m| m.branch == b));
+    let dominant = views::dominant(&modes).and_then(|b| modes.iter().find(|m| m.branch == b));
     let shown = match (chosen, dominant) {
         (Some(m), _) => name(m),
         (None, Some(d)) => format!("auto — {}", name(d)),

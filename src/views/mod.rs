@@ -14,7 +14,7 @@ mod surface;
 pub use impulse::impulse_plot;
 pub use locus::{fmt as label_number, locus_plot};
 pub use response::response_panels;
-pub use surface::{Mode, dominant_mode, fig1_example, mode_surface, modes, oscillatory_mode};
+pub use surface::{Mode, dominant, dominant_mode, fig1_example, mode_surface, modes};
 
 use crate::analysis::Solution;
 use crate::render::{Color, Figure, Panel, PanelContent};

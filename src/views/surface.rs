@@ -78,19 +78,18 @@ pub fn modes(sol: &Solution) -> Vec<Mode> {
 /// can be one damped out within seconds while a slower mode or a pair that turns
 /// complex later makes the response (an unseen 3-DOF θ case: a flat surface).
 pub fn dominant_mode(sol: &Solution) -> Option<usize> {
-    modes(sol)
-        .into_iter()
-        .fold(None::<Mode>, |best, m| match best {
+    dominant(&modes(sol))
+}
+
+/// [`dominant_mode`] of modes already listed (the explorer's menu lists them).
+pub fn dominant(modes: &[Mode]) -> Option<usize> {
+    modes
+        .iter()
+        .fold(None::<&Mode>, |best, m| match best {
             Some(b) if b.share >= m.share => Some(b),
             _ => Some(m),
         })
         .map(|m| m.branch)
-}
-
-/// The first branch that starts as the upper member of a conjugate pair.
-pub fn oscillatory_mode(sol: &Solution) -> Option<usize> {
-    let r = sol.roots.iter().flatten().next()?;
-    (0..r.len()).find(|&i| r[i].im > 0.0)
 }
 
 /// The conjugate partner at time.start of an oscillatory branch.

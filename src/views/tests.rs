@@ -13,6 +13,15 @@ fn sol(name: &str) -> Solution {
     solve(&Scenario::from_file(std::path::Path::new(&p)).unwrap()).unwrap()
 }
 
+/// The first mode that is a conjugate pair at time.start (the surface's default
+/// before it showed the dominant mode).
+fn first_pair(s: &Solution) -> Option<usize> {
+    modes(s)
+        .into_iter()
+        .find(|m| m.oscillatory)
+        .map(|m| m.branch)
+}
+
 /// An unseen scenario given as TOML text, solved.
 fn sol_text(text: &str) -> Solution {
     solve(&Scenario::from_toml_str(text, "unseen.toml").unwrap()).unwrap()
@@ -153,7 +162,7 @@ fn the_gamma1_legend_says_where_the_sum_vanishes_past_a_singular_point() {
 fn surface_trajectory_height_is_the_mode_contribution() {
     let s = sol("table1-2dof-u");
     let surf = mode_surface(&s, &ViewOptions::default());
-    let mode = oscillatory_mode(&s).unwrap();
+    let mode = first_pair(&s).unwrap();
     let c = s.c_composite[mode];
     let traj = &surf.lines_3d[0].points;
     for j in [0, 500, 1500] {
@@ -206,7 +215,7 @@ fn a_real_mode_height_keeps_the_phase_of_its_clock() {
 #[test]
 fn a_split_pair_height_is_the_sum_of_both_branches() {
     let mut s = sol("table1-3dof-u-mw1");
-    let mode = oscillatory_mode(&s).unwrap();
+    let mode = first_pair(&s).unwrap();
     let k0 = s.roots[0].unwrap();
     let m = (0..s.order).find(|&i| k0[i] == k0[mode].conj()).unwrap();
     let half = s.t.len() / 2;
@@ -245,7 +254,7 @@ fn a_split_pair_height_is_the_sum_of_both_branches() {
 #[test]
 fn the_surface_shows_the_mode_that_carries_the_response() {
     let mut s = sol("table1-3dof-u-mw1");
-    let pair = oscillatory_mode(&s).unwrap();
+    let pair = first_pair(&s).unwrap();
     assert_eq!(dominant_mode(&s), Some(pair));
     let before = modes(&s);
     assert_eq!(before.len(), 3, "the pair counts once: {before:?}");
@@ -258,12 +267,62 @@ fn the_surface_shows_the_mode_that_carries_the_response() {
         .max_by(|a, b| a.share.total_cmp(&b.share))
         .unwrap();
     assert_eq!(dominant_mode(&s), Some(largest_real.branch));
-    assert_ne!(dominant_mode(&s), oscillatory_mode(&s));
+    assert_ne!(dominant_mode(&s), first_pair(&s));
     let surf = mode_surface(&s, &ViewOptions::default());
     assert!(surf.title.contains("real mode"), "{}", surf.title);
     // the share is the mean envelope: the pair's dropped by the factor exactly
     let (b, a) = (before[1].share, after[1].share);
     assert!((a / b - 1e-4).abs() < 1e-12, "{a} / {b}");
+}
+
+/// The share the mode menu shows, against a closed form: with constant derivatives
+/// the composite is the exact solution Σ dᵢ e^{kᵢ (t − t₀)}, its dᵢ from the
+/// Vandermonde system of the initial values (solved here, not through the clocks
+/// and amplitudes), so a mode's share is the mean of |w dᵢ e^{kᵢ (t − t₀)}|.
+#[test]
+fn a_mode_share_is_its_mean_envelope_at_constant_speed() {
+    let s = sol_text(
+        r#"
+name = "2-DOF u, constant derivatives"
+dof = 2
+output = "u"
+[time]
+start = 0.0
+end = 30.0
+samples = 601
+[velocity]
+law = "linear"
+v0 = 20.0
+accel = 2.0
+[derivatives]
+X_u = { num = [-0.1] }
+M_q = { num = [-0.5] }
+M_u = { num = [0.01] }
+[initial]
+output = [0.0, 1.0, 0.0]
+"#,
+    );
+    let k = s.roots[0].unwrap();
+    let n = s.order;
+    let v = nalgebra::DMatrix::<C64>::from_fn(n, n, |r, c| k[c].powi(r as i32));
+    let y0 = nalgebra::DVector::<C64>::from_vec(vec![0.0.into(), 1.0.into(), 0.0.into()]);
+    let d = v.lu().solve(&y0).unwrap();
+    let found = modes(&s);
+    assert_eq!(found.len(), 2, "{found:?}");
+    for m in found {
+        let i = m.branch;
+        let w = if m.oscillatory { 2.0 } else { 1.0 };
+        let want =
+            s.t.iter()
+                .map(|&t| (w * d[i] * (k[i] * t).exp()).norm())
+                .sum::<f64>()
+                / s.t.len() as f64;
+        assert!(
+            (m.share - want).abs() <= 1e-9 * want,
+            "mode {i}: {} against {want}",
+            m.share
+        );
+    }
 }
 
 /// Next to a singular point a pole branch's amplitude grows without bound; capped
