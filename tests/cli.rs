@@ -22,10 +22,13 @@ fn export_edited(asset_name: &str, name: &str, edits: &[(&str, &str)]) -> std::p
         text = text.replace(from, to);
     }
     std::fs::write(&path, text).unwrap();
-    vtol()
+    let out = vtol()
         .args(["export", path.to_str().unwrap()])
         .output()
-        .unwrap()
+        .unwrap();
+    // (left behind, every run of the suite had added seven folders to the temp dir)
+    std::fs::remove_dir_all(&dir).ok();
+    out
 }
 
 #[test]

@@ -515,9 +515,12 @@ fn inv_sqrt_kernel(fk: C64, ln_fk: C64) -> C64 {
     } else {
         -FRAC_PI_2
     };
-    let m = ((ln_fk.im + off) / TAU).round() as i64;
+    // m's parity from the low mantissa bit of x + 1.5·2^52, which rounds x to the
+    // nearest integer (x is within ¼ of m, so no tie; an f64 → i64 conversion, or
+    // f64::round, has no vector instruction on AVX2 and had kept these lanes scalar)
+    let mt = (ln_fk.im + off) / TAU + 6_755_399_441_055_744.0;
     // 1/√F_k = conj(√F_k)/|F_k|
-    let sign = if m & 1 == 0 { 1.0 } else { -1.0 };
+    let sign = if mt.to_bits() & 1 == 0 { 1.0 } else { -1.0 };
     let f = sign / r;
     C64::new(u * f, -v * f)
 }

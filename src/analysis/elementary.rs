@@ -48,15 +48,19 @@ fn exp_kernel(x: f64) -> f64 {
     const P3: f64 = 6.613_756_321_437_934_361_17e-5;
     const P4: f64 = -1.653_390_220_546_525_153_90e-6;
     const P5: f64 = 4.138_136_797_057_238_460_39e-8;
-    let k = x * INV_LN2 + TOINT - TOINT;
+    // (kt's low mantissa bits are k in two's complement: the integer is read from
+    // them, as an f64 → i64 conversion has no vector instruction before AVX-512)
+    let kt = x * INV_LN2 + TOINT;
+    let k = kt - TOINT;
     let hi = x - k * LN2_HI;
     let lo = k * LN2_LO;
     let r = hi - lo;
     let rr = r * r;
     let c = r - rr * (P1 + rr * (P2 + rr * (P3 + rr * (P4 + rr * P5))));
     let y = 1.0 + (r * c / (2.0 - c) - lo + hi);
-    // 2^k: k is an integer in [−1022, 1022], its biased exponent in [1, 2045]
-    let scale = f64::from_bits(((k as i64 + 1023) as u64) << 52);
+    // 2^k: k is an integer in [−1022, 1022], its biased exponent in [1, 2045]; the
+    // shift keeps the low 12 bits of kt's, 2^51 + k + 1023 ≡ k + 1023 (mod 2^12)
+    let scale = f64::from_bits(kt.to_bits().wrapping_add(1023) << 52);
     y * scale
 }
 
@@ -77,7 +81,8 @@ fn sin_cos_kernel(x: f64) -> (f64, f64) {
     use std::f64::consts::FRAC_2_PI;
     const PIO2_1: f64 = 1.570_796_326_734_125_614_17; // first 33 bits of π/2
     const PIO2_1T: f64 = 6.077_100_506_506_192_249_30e-11; // π/2 − PIO2_1
-    let k = x * FRAC_2_PI + TOINT - TOINT;
+    let kt = x * FRAC_2_PI + TOINT;
+    let k = kt - TOINT;
     let r = (x - k * PIO2_1) - k * PIO2_1T;
     let z = r * r;
     // musl __sin (with y = 0)
@@ -104,7 +109,8 @@ fn sin_cos_kernel(x: f64) -> (f64, f64) {
     let cs = wc + (((1.0 - wc) - hz) + z * cr);
     // the quadrant k mod 4: odd swaps sine and cosine, 2 and 3 negate the sine,
     // 1 and 2 the cosine (as selects, so that lanes vectorise)
-    let q = (k as i64) & 3;
+    // (from kt's bits, as in [`exp_kernel`]: 2^51 + k ≡ k (mod 4))
+    let q = (kt.to_bits() & 3) as i64;
     let (s, c) = if q & 1 == 1 { (cs, sn) } else { (sn, cs) };
     let s = if q >= 2 { -s } else { s };
     let c = if q == 1 || q == 2 { -c } else { c };
