@@ -11,6 +11,9 @@
 //!   one [`analysis::Solution`]. No GPU, no UI.
 //! - [`render`]: wgpu renderers fed with prepared draw data; knows no equations.
 //! - [`app`]: the interactive explorer wiring the two together.
+//!
+//! Beside them, [`export`] (the JSON of export.md) and [`summary`] (a text digest for
+//! the terminal) read a solved [`analysis::Solution`] for the command line.
 
 pub mod analysis;
 pub mod app;
@@ -18,4 +21,5 @@ pub mod export;
 pub mod model;
 pub mod render;
 pub mod scenario;
+pub mod summary;
 pub mod views;

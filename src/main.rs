@@ -9,6 +9,7 @@ use vtol_transition::analysis::{self, AnalysisError};
 use vtol_transition::export;
 use vtol_transition::render::{self, ImageOptions};
 use vtol_transition::scenario::{Scenario, ScenarioError};
+use vtol_transition::summary;
 use vtol_transition::views::{self, View, ViewOptions};
 
 /// mimalloc instead of glibc's malloc: a recompute allocates ~3 MB of tables
@@ -73,6 +74,13 @@ enum Command {
         #[arg(long, value_name = "BRANCH")]
         mode: Option<usize>,
     },
+    /// Print a text digest of each scenario: order, roots at both ends, events,
+    /// each approximation's error, warnings.
+    Summary {
+        /// One or more scenario files (TOML, scenario.md).
+        #[arg(value_name = "SCENARIO.toml", required = true)]
+        scenarios: Vec<PathBuf>,
+    },
     /// Time the full recompute.
     Bench {
         /// The scenario file (TOML, scenario.md).
@@ -88,6 +96,8 @@ enum Command {
 enum Failure {
     BadInput(String),
     Other(anyhow::Error),
+    /// An exit status whose messages are on stderr already (`summary`, file by file).
+    Reported(u8),
 }
 
 impl From<ScenarioError> for Failure {
@@ -223,6 +233,45 @@ fn run(cli: Cli) -> Result<(), Failure> {
                 .map_err(|e| Failure::Other(anyhow::anyhow!("{e}")))?;
             Ok(())
         }
+        Some(Command::Summary { scenarios }) => {
+            // every file is summarised; a bad one is reported and the next one read,
+            // and the exit status is the worst (2 for bad input, 1 for anything else)
+            let mut worst: Option<Failure> = None;
+            let mut stdout = std::io::stdout().lock();
+            for (i, path) in scenarios.iter().enumerate() {
+                let solved = Scenario::from_file(path)
+                    .map_err(Failure::from)
+                    .and_then(|s| analysis::solve(&s).map_err(|e| analysis_failure(path, e)));
+                match solved {
+                    Ok(sol) => {
+                        let gap = if i == 0 { "" } else { "\n" };
+                        write!(
+                            stdout,
+                            "{gap}{}",
+                            summary::text(&sol, &path.display().to_string())
+                        )
+                        .context("writing to standard output")?;
+                    }
+                    Err(e) => {
+                        stdout.flush().context("writing to standard output")?;
+                        match &e {
+                            Failure::BadInput(m) => eprintln!("error: {m}"),
+                            Failure::Other(e) => eprintln!("error: {e:#}"),
+                            Failure::Reported(_) => {}
+                        }
+                        if !matches!(worst, Some(Failure::Other(_))) {
+                            worst = Some(e);
+                        }
+                    }
+                }
+            }
+            match worst {
+                // (its message is printed already)
+                Some(Failure::BadInput(_)) => Err(Failure::Reported(2)),
+                Some(_) => Err(Failure::Reported(1)),
+                None => Ok(()),
+            }
+        }
         Some(Command::Bench { scenario, repeat }) => {
             let s = load(&scenario)?;
             let repeat = repeat as usize;
@@ -306,5 +355,6 @@ fn main() -> ExitCode {
             eprintln!("error: {e:#}");
             ExitCode::from(1)
         }
+        Err(Failure::Reported(code)) => ExitCode::from(code),
     }
 }

@@ -319,3 +319,32 @@ fn out_of_range_arguments_and_endless_files_exit_2() {
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(err.contains(":3:3:") && err.contains("UTF-8"), "{err}");
 }
+
+#[test]
+fn summary_prints_every_file_and_names_the_bad_one() {
+    let out = vtol()
+        .args(["summary", &asset("table1-2dof-u.toml")])
+        .args(["/nonexistent/x.toml", &asset("table1-3dof-u-mw1.toml")])
+        .output()
+        .unwrap();
+    // the good files are summarised on either side of the bad one, and the exit
+    // status is that of the bad input
+    assert_eq!(out.status.code(), Some(2));
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(text.contains("order 3 in u (dof 2)"), "{text}");
+    assert!(text.contains("order 4 in u (dof 3)"), "{text}");
+    assert!(text.contains("singular    t = 11.4286 s"), "{text}");
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("/nonexistent/x.toml") && !err.contains("panicked"),
+        "{err}"
+    );
+    let out = vtol().arg("summary").output().unwrap();
+    assert_eq!(out.status.code(), Some(2), "no file");
+    let out = vtol()
+        .args(["summary", &asset("table1-2dof-w.toml")])
+        .output()
+        .unwrap();
+    assert!(out.status.success());
+    assert!(String::from_utf8_lossy(&out.stdout).contains("warnings    none"));
+}

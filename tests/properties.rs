@@ -127,6 +127,9 @@ proptest! {
                 let v: serde_json::Value = serde_json::from_str(&text).expect("parses");
                 prop_assert_eq!(v["t"].as_array().map(|a| a.len()), Some(s.time.samples));
                 prop_assert_eq!(sol.responses.exact.len(), s.time.samples);
+                // the terminal digest of the same solution: no panic, no NaN
+                let digest = vtol_transition::summary::text(&sol, "random.toml");
+                prop_assert!(digest.contains("order") && !digest.contains("NaN"), "{}", digest);
                 // an exact response that stops short (a blow-up) says where
                 if sol.responses.exact.iter().any(Option::is_none) {
                     prop_assert!(
