@@ -19,13 +19,17 @@ use std::sync::mpsc::{self, Receiver, Sender};
 use std::time::{Duration, Instant};
 
 /// The shortcuts, as listed in the help panel.
-pub const SHORTCUTS: [(&str, &str); 11] = [
+pub const SHORTCUTS: [(&str, &str); 12] = [
     ("Space", "play / pause the time cursor"),
     ("← / →", "step the time cursor (1 % of the window)"),
     ("Home / End", "cursor to the start / end"),
     ("D", "transition-point demo"),
     ("P", "pin the current result (again: unpin)"),
     ("R", "reset all views (pan, zoom, orbit)"),
+    (
+        "I",
+        "show / hide the summary (events, roots, errors: vtol summary)",
+    ),
     ("Ctrl+O", "open a scenario file"),
     ("Ctrl+S", "save (a shipped case: save as)"),
     ("Ctrl+Shift+S", "save as"),
@@ -53,6 +57,10 @@ pub struct Explorer {
     /// Pan/zoom/orbit of the wgpu-rendered views.
     pub figures: FigureViews,
     pub help_open: bool,
+    /// The summary window (`vtol summary`'s text of the current result).
+    pub summary_open: bool,
+    /// That text, with the result it was made from.
+    summary: Option<(Arc<Solution>, String)>,
     /// The branch the extended-space surface shows; `None`: the mode that carries
     /// most of the response ([`views::dominant_mode`]).
     pub surface_mode: Option<usize>,
@@ -87,6 +95,8 @@ impl Explorer {
             views: Views::default(),
             figures: FigureViews::default(),
             help_open: false,
+            summary_open: false,
+            summary: None,
             surface_mode: None,
             dialogs: Dialogs::new(wake),
             sent: None,
@@ -378,10 +388,22 @@ impl Explorer {
                 Key::P,
                 Key::R,
                 Key::F1,
+                Key::I,
             ]
             .map(|k| i.consume_key(Modifiers::NONE, k))
         });
-        let [space, left, right, home, end_k, demo, pin, reset, help] = keys;
+        let [
+            space,
+            left,
+            right,
+            home,
+            end_k,
+            demo,
+            pin,
+            reset,
+            help,
+            info,
+        ] = keys;
         if space {
             self.cursor.toggle_play(start, end);
         }
@@ -409,6 +431,9 @@ impl Explorer {
         if help {
             self.help_open = !self.help_open;
         }
+        if info {
+            self.summary_open = !self.summary_open;
+        }
     }
 
     /// One frame of UI.
@@ -430,6 +455,7 @@ impl Explorer {
         self.settings.layout.editor_width = panel.response.rect.width();
         egui::CentralPanel::default().show(ui, |ui| self.views_ui(ui));
         self.help_window(ui);
+        self.summary_window(ui);
         self.discard_window(ui);
 
         self.sync_solver();
@@ -498,6 +524,13 @@ impl Explorer {
                     self.views.reset();
                 }
             });
+            if ui
+                .button("Summary (I)")
+                .on_hover_text("events, roots at both ends, each approximation's error, warnings")
+                .clicked()
+            {
+                self.summary_open = !self.summary_open;
+            }
             if ui.button("Help (F1)").clicked() {
                 self.help_open = !self.help_open;
             }
@@ -1075,6 +1108,41 @@ impl Explorer {
         self.help_open = open;
     }
 
+    /// The text of `vtol summary` for the current result, in a window; built once
+    /// per result (kept with the result it was made from).
+    fn summary_window(&mut self, ui: &mut Ui) {
+        if !self.summary_open {
+            return;
+        }
+        let Some(sol) = self.results.current.clone() else {
+            return;
+        };
+        let stale = !matches!(&self.summary, Some((made_from, _)) if Arc::ptr_eq(made_from, &sol));
+        if stale {
+            let name = match &self.doc.source {
+                super::state::Source::Shipped(n) => n.clone(),
+                super::state::Source::File(p) => p.display().to_string(),
+            };
+            self.summary = Some((sol.clone(), crate::summary::text(&sol, &name)));
+        }
+        let Some((_, text)) = &self.summary else {
+            return;
+        };
+        let mut open = self.summary_open;
+        egui::Window::new("Summary")
+            .open(&mut open)
+            .default_width(760.0)
+            .show(ui.ctx(), |ui| {
+                if ui.button("Copy").clicked() {
+                    ui.ctx().copy_text(text.clone());
+                }
+                egui::ScrollArea::both().max_height(480.0).show(ui, |ui| {
+                    ui.label(RichText::new(text.as_str()).monospace().size(12.0));
+                });
+            });
+        self.summary_open = open;
+    }
+
     fn discard_window(&mut self, ui: &mut Ui) {
         if self.pending.is_none() {
             return;
@@ -1408,6 +1476,14 @@ mod tests {
         assert!(e.cursor.demo.is_some() && e.cursor.playing);
         press(&mut e, Key::F1);
         assert!(e.help_open);
+        // the summary of the result on screen, built once and kept with it
+        press(&mut e, Key::I);
+        assert!(e.summary_open);
+        let (made_from, text) = e.summary.clone().expect("the summary was built");
+        assert!(Arc::ptr_eq(&made_from, e.results.current.as_ref().unwrap()));
+        assert!(text.contains("singular    t = 11.4286 s"), "{text}");
+        press(&mut e, Key::I);
+        assert!(!e.summary_open);
     }
 
     #[test]
