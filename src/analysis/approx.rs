@@ -376,6 +376,20 @@ pub fn fill(
             ));
         }
     }
+    for tr in ev.transitions.iter().filter(|tr| tr.point.real_to_complex) {
+        let w = choice_dependence(sol, s, &e_all, (&cf, &cc), tr.point.t, tr.point.branches);
+        if let Some((lead, plus)) = w {
+            sol.warnings.push(format!(
+                "past the transition point at t = {:.6} s, where branches {} and {} become \
+                 a complex pair, the fast and composite sums depend on which of the two \
+                 takes +iω: branch {lead}'s term is not real before it (its clock carries \
+                 a phase its partner's does not, from an earlier pair or a singular \
+                 point); export.md leaves the choice free, and here branch {plus}, the \
+                 larger real root before t_c, takes +iω",
+                tr.point.t, tr.point.branches.0, tr.point.branches.1
+            ));
+        }
+    }
     sol.c_fast = c_fast.unwrap_or_default();
     sol.c_composite = c_comp.unwrap_or_default();
     sol.responses.fast = fast;
@@ -392,6 +406,45 @@ pub fn fill(
             })
             .collect(),
     )
+}
+
+/// Whether the sums past a transition point where branches `pair` become a complex
+/// pair depend on which of them takes +iω — export.md's free choice. The choice
+/// conjugates each branch's increments past t_c, so it leaves the real part of the
+/// sum alone where both branches' terms (fast c e^τ, composite c A e^τ) are real just
+/// before t_c, and only there: a term whose clock carries a phase its partner's does
+/// not (from an earlier pair that split into real roots, or a singular point only
+/// one of them passed) is moved differently by the two choices. `Some((branch whose
+/// term is not real, branch that takes +iω))`; `None` where the choice does not
+/// matter or the terms are missing next to t_c.
+fn choice_dependence(
+    sol: &Solution,
+    s: &Samples,
+    e_all: &[C64],
+    (cf, cc): (&[C64; MAX_ORDER], &[C64; MAX_ORDER]),
+    tc: f64,
+    (a, b): (usize, usize),
+) -> Option<(usize, usize)> {
+    let n = s.n;
+    let t = &sol.t;
+    // the last sample before t_c with both terms (a few steps back at most: the one
+    // next to t_c may be null)
+    let below = t.partition_point(|&x| x < tc);
+    let j = (below.saturating_sub(4)..below).rev().find(|&j| {
+        [a, b].iter().all(|&i| {
+            sol.amplitudes[j].get(i).copied().flatten().is_some() && e_all[j * n + i].re.is_finite()
+        })
+    })?;
+    let not_real = |z: C64| z.im.abs() > 1e-6 * z.norm();
+    let lead = [a, b].into_iter().find(|&i| {
+        let e = e_all[j * n + i];
+        let amp = sol.amplitudes[j][i].unwrap_or(C64::new(f64::NAN, 0.0));
+        not_real(cf[i] * e) || not_real(cc[i] * amp * e)
+    })?;
+    // the branch with Im k > 0 on the first sample past t_c
+    let after = (below..t.len().min(below + 4)).find_map(|j| s.roots.get(j).copied().flatten())?;
+    let plus = if after[a].im > 0.0 { a } else { b };
+    Some((lead, plus))
 }
 
 /// `f(j, i)` for samples j < len and branches i < n, at j·n + i. (By index: collected

@@ -2858,3 +2858,69 @@ fn a_bridge_window_from_time_start_is_the_exact_response() {
         assert!(off <= 1e-2 * scale, "{name}: {off:.3e} off past the edge");
     }
 }
+
+/// A reverse 2-DOF u transition (168 → 22 ft/s) in which a complex pair splits into
+/// two real roots and one of them then meets the third real root at t = 2.68 s (an
+/// independent implementation's sweep found it: its composite error past that point
+/// was 0.43 with the other branch taking +iω, 0.57 with this program's choice).
+const NEW_PAIR_FROM_A_SPLIT_ONE: &str = r#"
+name = "reverse hyperbolic"
+dof = 2
+output = "u"
+[time]
+start = 0.0
+end = 41.597
+samples = SAMPLES
+[velocity]
+law = "hyperbolic"
+v0 = 168.1363578221952
+v1 = 21.8716109419573
+t_half = 18.072527937414293
+[derivatives]
+X_u = { num = [-0.1681310102193208] }
+Z_w = { num = [-0.07495934002918159, -0.0029983736011672635] }
+M_q = { num = [-0.07950369797287714, -0.002703125731077822] }
+M_u = { num = [0.017446845130464173, -0.00011631230086976117] }
+[initial]
+state = { u = -0.563, w = -0.609, theta = -0.223, q = 0.031 }
+"#;
+
+#[test]
+fn a_transition_whose_pair_sums_depend_on_the_choice_of_plus_i_omega_is_warned_of() {
+    // The choice of which branch of a new pair takes +iω conjugates each branch's
+    // increments past t_c, so the sums' real part is untouched exactly where both
+    // branches' terms c A e^τ are real before t_c. Checked here from the solution's
+    // own c_i, amplitudes and clocks, by the phase of each term modulo π, against
+    // the warnings.
+    let phase_off = |sol: &Solution, j: usize, i: usize| -> f64 {
+        let c = sol.c_composite[i];
+        let a = sol.amplitudes[j][i].expect("amplitude before t_c");
+        let tau = sol.clocks[j][i].expect("clock before t_c");
+        let phase = c.arg() + a.arg() + tau.im;
+        let m = phase / std::f64::consts::PI;
+        (m - m.round()).abs()
+    };
+    let mut cases: Vec<(String, Solution)> = super::fixtures::WITH_EVENTS
+        .iter()
+        .map(|n| (n.to_string(), solve(&shipped(n)).unwrap()))
+        .collect();
+    cases.push((
+        "reverse".into(),
+        solve_text(NEW_PAIR_FROM_A_SPLIT_ONE, 1250),
+    ));
+    let mut warned = 0;
+    for (name, sol) in &cases {
+        for tp in sol.transition_points.iter().filter(|tp| tp.real_to_complex) {
+            // two samples before t_c (the one next to it may be null)
+            let j = sol.t.partition_point(|&x| x < tp.t) - 2;
+            let (a, b) = tp.branches;
+            let off = phase_off(sol, j, a).max(phase_off(sol, j, b));
+            let said = warns(sol, &format!("transition point at t = {:.6} s", tp.t));
+            assert_eq!(said, off > 1e-6, "{name} at {}: phase off by {off}π", tp.t);
+            warned += said as usize;
+        }
+    }
+    // the 3-DOF θ case's third transition (its pair's clocks carry different
+    // phases from the singular points at 4.23 and 14.91 s) and the reverse case's
+    assert_eq!(warned, 2);
+}
