@@ -380,12 +380,11 @@ pub fn fill(
         let w = choice_dependence(sol, s, &e_all, (&cf, &cc), tr.point.t, tr.point.branches);
         if let Some((lead, plus)) = w {
             sol.warnings.push(format!(
-                "past the transition point at t = {:.6} s, where branches {} and {} become \
-                 a complex pair, the fast and composite sums depend on which of the two \
-                 takes +iω: branch {lead}'s term is not real before it (its clock carries \
-                 a phase its partner's does not, from an earlier pair or a singular \
-                 point); export.md leaves the choice free, and here branch {plus}, the \
-                 larger real root before t_c, takes +iω",
+                "past the transition point at t = {:.6} s the fast and composite sums \
+                 depend on which of branches {} and {} takes +iω, a choice export.md \
+                 leaves free: branch {lead}'s term is not real before it (a phase from an \
+                 earlier pair or a singular point); branch {plus}, the larger real root, \
+                 takes it here",
                 tr.point.t, tr.point.branches.0, tr.point.branches.1
             ));
         }
