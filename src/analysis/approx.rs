@@ -376,16 +376,26 @@ pub fn fill(
             ));
         }
     }
+    let peak = sol
+        .responses
+        .exact
+        .iter()
+        .flatten()
+        .fold(0.0f64, |m, y| m.max(y.abs()));
     for tr in ev.transitions.iter().filter(|tr| tr.point.real_to_complex) {
-        let w = choice_dependence(sol, s, &e_all, (&cf, &cc), tr.point.t, tr.point.branches);
-        if let Some((lead, plus)) = w {
+        let dep = choice_dependence(sol, s, &e_all, (&cf, &cc), tr.point.t, tr.point.branches);
+        if let Some((lead, plus, by)) = dep.filter(|d| peak > 0.0 && d.2 > CHOICE_NOTED * peak) {
             sol.warnings.push(format!(
                 "past the transition point at t = {:.6} s the fast and composite sums \
                  depend on which of branches {} and {} takes +iω, a choice export.md \
                  leaves free: branch {lead}'s term is not real before it (a phase from an \
-                 earlier pair or a singular point); branch {plus}, the larger real root, \
+                 earlier pair or a singular point), and the other choice would move them \
+                 by up to {:.1e} of max |exact|; branch {plus}, the larger real root, \
                  takes it here",
-                tr.point.t, tr.point.branches.0, tr.point.branches.1
+                tr.point.t,
+                tr.point.branches.0,
+                tr.point.branches.1,
+                by / peak
             ));
         }
     }
@@ -407,15 +417,21 @@ pub fn fill(
     )
 }
 
-/// Whether the sums past a transition point where branches `pair` become a complex
+/// How far the other choice of +iω at a transition point may move the sums (relative
+/// to max |exact|) before [`fill`] says so: below the smallest error an approximation
+/// is compared at (compare.py's absolute 1e-3).
+const CHOICE_NOTED: f64 = 1e-3;
+
+/// How much the sums past a transition point where branches `pair` become a complex
 /// pair depend on which of them takes +iω — export.md's free choice. The choice
-/// conjugates each branch's increments past t_c, so it leaves the real part of the
-/// sum alone where both branches' terms (fast c e^τ, composite c A e^τ) are real just
-/// before t_c, and only there: a term whose clock carries a phase its partner's does
-/// not (from an earlier pair that split into real roots, or a singular point only
-/// one of them passed) is moved differently by the two choices. `Some((branch whose
-/// term is not real, branch that takes +iω))`; `None` where the choice does not
-/// matter or the terms are missing next to t_c.
+/// conjugates each branch's increments past t_c, so a term w = c A e^τ (composite; c
+/// e^τ fast) that is real just before t_c gives the same real part either way, and
+/// one with the phase φ there (a phase its partner's clock does not carry, from an
+/// earlier pair that split into real roots or a singular point only one of them
+/// passed) gives real parts that differ by |2 Im(w e^{iΩ} g)/…| ≤ 2 |sin φ| |w(t)|
+/// later. `Some((branch whose term is not real, branch that takes +iω, that bound at
+/// its largest past t_c))`; `None` where both terms are real or missing next to t_c.
+/// (The bound is the measured change on the cases of the test that flips the choice.)
 fn choice_dependence(
     sol: &Solution,
     s: &Samples,
@@ -423,27 +439,50 @@ fn choice_dependence(
     (cf, cc): (&[C64; MAX_ORDER], &[C64; MAX_ORDER]),
     tc: f64,
     (a, b): (usize, usize),
-) -> Option<(usize, usize)> {
+) -> Option<(usize, usize, f64)> {
     let n = s.n;
     let t = &sol.t;
+    let amp = |j: usize, i: usize| sol.amplitudes[j].get(i).copied().flatten();
+    // the composite's and the fast sum's term of branch i at sample j
+    let terms = |j: usize, i: usize| -> Option<[C64; 2]> {
+        let e = e_all[j * n + i];
+        Some([cc[i] * amp(j, i)? * e, cf[i] * e]).filter(|_| e.re.is_finite())
+    };
     // the last sample before t_c with both terms (a few steps back at most: the one
     // next to t_c may be null)
     let below = t.partition_point(|&x| x < tc);
-    let j = (below.saturating_sub(4)..below).rev().find(|&j| {
-        [a, b].iter().all(|&i| {
-            sol.amplitudes[j].get(i).copied().flatten().is_some() && e_all[j * n + i].re.is_finite()
-        })
-    })?;
-    let not_real = |z: C64| z.im.abs() > 1e-6 * z.norm();
-    let lead = [a, b].into_iter().find(|&i| {
-        let e = e_all[j * n + i];
-        let amp = sol.amplitudes[j][i].unwrap_or(C64::new(f64::NAN, 0.0));
-        not_real(cf[i] * e) || not_real(cc[i] * amp * e)
-    })?;
+    let j = (below.saturating_sub(4)..below)
+        .rev()
+        .find(|&j| terms(j, a).is_some() && terms(j, b).is_some())?;
+    let sin_phase = |z: C64| {
+        if z.norm() > 0.0 {
+            z.im.abs() / z.norm()
+        } else {
+            0.0
+        }
+    };
+    let mut by = 0.0f64;
+    let mut lead = None;
+    for i in [a, b] {
+        let before = terms(j, i)?;
+        let sines = before.map(sin_phase);
+        if sines.iter().all(|&x| x <= 1e-9) {
+            continue;
+        }
+        lead.get_or_insert(i);
+        for k in below..t.len() {
+            if let Some(w) = terms(k, i) {
+                for m in 0..2 {
+                    by = by.max(2.0 * sines[m] * w[m].norm());
+                }
+            }
+        }
+    }
+    let lead = lead?;
     // the branch with Im k > 0 on the first sample past t_c
     let after = (below..t.len().min(below + 4)).find_map(|j| s.roots.get(j).copied().flatten())?;
     let plus = if after[a].im > 0.0 { a } else { b };
-    Some((lead, plus))
+    Some((lead, plus, by))
 }
 
 /// `f(j, i)` for samples j < len and branches i < n, at j·n + i. (By index: collected

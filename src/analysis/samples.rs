@@ -753,7 +753,7 @@ impl Samples {
     }
 
     /// Branches a and b trade columns at samples `from..`.
-    fn swap_from(&mut self, from: usize, a: usize, b: usize) {
+    pub(crate) fn swap_from(&mut self, from: usize, a: usize, b: usize) {
         let mut order = [0, 1, 2, 3];
         order.swap(a, b);
         self.permute_from(from, &order);

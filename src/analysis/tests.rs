@@ -2885,42 +2885,105 @@ M_u = { num = [0.017446845130464173, -0.00011631230086976117] }
 state = { u = -0.563, w = -0.609, theta = -0.223, q = 0.031 }
 "#;
 
-#[test]
-fn a_transition_whose_pair_sums_depend_on_the_choice_of_plus_i_omega_is_warned_of() {
-    // The choice of which branch of a new pair takes +iω conjugates each branch's
-    // increments past t_c, so the sums' real part is untouched exactly where both
-    // branches' terms c A e^τ are real before t_c. Checked here from the solution's
-    // own c_i, amplitudes and clocks, by the phase of each term modulo π, against
-    // the warnings.
-    let phase_off = |sol: &Solution, j: usize, i: usize| -> f64 {
-        let c = sol.c_composite[i];
-        let a = sol.amplitudes[j][i].expect("amplitude before t_c");
-        let tau = sol.clocks[j][i].expect("clock before t_c");
-        let phase = c.arg() + a.arg() + tau.im;
-        let m = phase / std::f64::consts::PI;
-        (m - m.round()).abs()
+/// The composite of `sc`, with the two branches of its transition point at `tc`
+/// trading columns past it (the other branch taking +iω) when `flip` is `Some`, and
+/// back from the transition point given there (where the pair turns real again, so
+/// that each real root continues as before): the pipeline of [`solve`] up to the
+/// approximations, with the choice injected.
+fn composite_with_choice(sc: &Scenario, tc: f64, flip: Option<f64>) -> Vec<Option<f64>> {
+    let dec = decouple::Decoupler::new(&sc.model, sc.output);
+    let t = sc.time.times();
+    let mut s = samples::Samples::compute(&dec, &t).unwrap();
+    let ev = events::find(&dec, &s, &t);
+    let near = |x: f64| {
+        ev.transitions
+            .iter()
+            .find(|tr| (tr.point.t - x).abs() < 1e-3)
+            .map(|tr| (tr.point.t, tr.point.branches))
     };
-    let mut cases: Vec<(String, Solution)> = super::fixtures::WITH_EVENTS
-        .iter()
-        .map(|n| (n.to_string(), solve(&shipped(n)).unwrap()))
-        .collect();
-    cases.push((
-        "reverse".into(),
-        solve_text(NEW_PAIR_FROM_A_SPLIT_ONE, 1250),
-    ));
-    let mut warned = 0;
-    for (name, sol) in &cases {
-        for tp in sol.transition_points.iter().filter(|tp| tp.real_to_complex) {
-            // two samples before t_c (the one next to it may be null)
-            let j = sol.t.partition_point(|&x| x < tp.t) - 2;
-            let (a, b) = tp.branches;
-            let off = phase_off(sol, j, a).max(phase_off(sol, j, b));
-            let said = warns(sol, &format!("transition point at t = {:.6} s", tp.t));
-            assert_eq!(said, off > 1e-6, "{name} at {}: phase off by {off}π", tp.t);
-            warned += said as usize;
+    if let Some(back) = flip {
+        let (tc, (a, b)) = near(tc).expect("the transition point");
+        let mut at = vec![tc];
+        at.extend(near(back).map(|p| p.0));
+        for x in at {
+            s.swap_from(t.partition_point(|&y| y < x), a, b);
+            // and on the finer path the step holding the point was followed on
+            for r in &mut s.resolved {
+                for (_, k) in r.path.iter_mut().filter(|(y, _)| *y > x) {
+                    k.swap(a, b);
+                }
+            }
         }
     }
-    // the 3-DOF θ case's third transition (its pair's clocks carry different
-    // phases from the singular points at 4.23 and 14.91 s) and the reverse case's
-    assert_eq!(warned, 2);
+    let ev = events::find(&dec, &s, &t);
+    let ig = clocks::integrate(&dec, &s, &ev, &t);
+    let init = exact::initial_state(sc, &dec).unwrap();
+    let ex = exact::integrate_state(&sc.model, &init.x0, &t, sc.time.start);
+    let mut sol = Solution {
+        order: dec.order(),
+        t,
+        ..Default::default()
+    };
+    sol.responses.exact = ex.x[sc.output.state_index()].clone();
+    approx::fill(&mut sol, &s, &ig, &ev, &init.y0, &dec);
+    sol.responses.composite
+}
+
+#[test]
+fn the_other_choice_of_plus_i_omega_is_warned_of_where_it_moves_the_composite() {
+    // The choice of which branch of a new pair takes +iω, injected into the pipeline:
+    // it leaves the composite alone where both branches' terms are real before t_c,
+    // and where one is not, the warning says so with a bound on the change. Checked
+    // on every real → complex transition of the shipped cases and on the reverse case
+    // an independent sweep found.
+    let text = NEW_PAIR_FROM_A_SPLIT_ONE.replace("SAMPLES", "1250");
+    let reverse = Scenario::from_toml_str(&text, "reverse.toml").unwrap();
+    let cases = [
+        (shipped("table1-3dof-u-mw1"), 16.3601, 0.0),
+        (shipped("table1-3dof-u-mw2"), 5.0759, 0.0),
+        (shipped("table1-3dof-u-mw1-caption20"), 30.3688, 0.0),
+        // a complex excursion: flipped until the pair turns real again at 3.1454 s
+        (shipped("table1-3dof-theta-mw1"), 1.1285, 3.1454),
+        // its third transition: branch 2's term has a phase (|Im w| 1.5e-5 of max
+        // |exact|), the change stays ~1e-5, below what is noted
+        (shipped("table1-3dof-theta-mw1"), 18.5165, 0.0),
+        (reverse, 2.6814, 0.0),
+    ];
+    let mut noted = 0;
+    for (sc, tc, back) in &cases {
+        let sol = solve(sc).unwrap();
+        let peak = exact_peak(&sol);
+        let a = composite_with_choice(sc, *tc, None);
+        let b = composite_with_choice(sc, *tc, Some(*back));
+        // the plain pipeline is the solve's, bit for bit
+        assert_eq!(a, sol.responses.composite);
+        let moved = a
+            .iter()
+            .zip(&b)
+            .filter_map(|(x, y)| Some((x.as_ref()? - y.as_ref()?).abs()))
+            .fold(0.0f64, f64::max)
+            / peak;
+        let tp = sol
+            .transition_points
+            .iter()
+            .find(|p| (p.t - tc).abs() < 1e-3);
+        let head = format!("transition point at t = {:.6} s", tp.expect("reported").t);
+        let warning = sol.warnings.iter().find(|w| w.contains(&head));
+        assert_eq!(warning.is_some(), moved > 1e-3, "at {tc}: moved {moved:e}");
+        if let Some(w) = warning {
+            noted += 1;
+            let by: f64 = w
+                .split("by up to ")
+                .nth(1)
+                .and_then(|r| r.split(' ').next())
+                .and_then(|x| x.parse().ok())
+                .expect("the bound in the warning");
+            // a bound, and a fair one (stated to two digits)
+            assert!(
+                moved <= by * 1.05 && by <= 3.0 * moved,
+                "{moved} vs {by}: {w}"
+            );
+        }
+    }
+    assert_eq!(noted, 1);
 }
