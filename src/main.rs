@@ -100,6 +100,24 @@ enum Failure {
     Reported(u8),
 }
 
+impl Failure {
+    /// Prints the message (`error: …`) and gives the exit status: 2 for bad input,
+    /// 1 for anything else.
+    fn report(&self) -> u8 {
+        match self {
+            Failure::BadInput(m) => {
+                eprintln!("error: {m}");
+                2
+            }
+            Failure::Other(e) => {
+                eprintln!("error: {e:#}");
+                1
+            }
+            Failure::Reported(code) => *code,
+        }
+    }
+}
+
 impl From<ScenarioError> for Failure {
     fn from(e: ScenarioError) -> Self {
         Failure::BadInput(e.to_string())
@@ -235,8 +253,9 @@ fn run(cli: Cli) -> Result<(), Failure> {
         }
         Some(Command::Summary { scenarios }) => {
             // every file is summarised; a bad one is reported and the next one read,
-            // and the exit status is the worst (2 for bad input, 1 for anything else)
-            let mut worst: Option<Failure> = None;
+            // and the exit status is 1 if any failed for other reasons than bad input,
+            // else 2 if any was bad
+            let mut status = 0u8;
             let mut stdout = std::io::stdout().lock();
             for (i, path) in scenarios.iter().enumerate() {
                 let solved = Scenario::from_file(path)
@@ -254,22 +273,14 @@ fn run(cli: Cli) -> Result<(), Failure> {
                     }
                     Err(e) => {
                         stdout.flush().context("writing to standard output")?;
-                        match &e {
-                            Failure::BadInput(m) => eprintln!("error: {m}"),
-                            Failure::Other(e) => eprintln!("error: {e:#}"),
-                            Failure::Reported(_) => {}
-                        }
-                        if !matches!(worst, Some(Failure::Other(_))) {
-                            worst = Some(e);
-                        }
+                        let code = e.report();
+                        status = if status == 1 { 1 } else { code };
                     }
                 }
             }
-            match worst {
-                // (its message is printed already)
-                Some(Failure::BadInput(_)) => Err(Failure::Reported(2)),
-                Some(_) => Err(Failure::Reported(1)),
-                None => Ok(()),
+            match status {
+                0 => Ok(()),
+                code => Err(Failure::Reported(code)),
             }
         }
         Some(Command::Bench { scenario, repeat }) => {
@@ -347,14 +358,6 @@ fn main() -> ExitCode {
     };
     match run(cli) {
         Ok(()) => ExitCode::SUCCESS,
-        Err(Failure::BadInput(m)) => {
-            eprintln!("error: {m}");
-            ExitCode::from(2)
-        }
-        Err(Failure::Other(e)) => {
-            eprintln!("error: {e:#}");
-            ExitCode::from(1)
-        }
-        Err(Failure::Reported(code)) => ExitCode::from(code),
+        Err(f) => ExitCode::from(f.report()),
     }
 }

@@ -351,6 +351,28 @@ mod tests {
             s.contains("composite γ = 1  0.989     (null on 0.1 %"),
             "{s}"
         );
+        // the composite's null share, counted here, and the bridge windows' share of
+        // the window, from their ends
+        let exact_n = r.exact.iter().flatten().count();
+        let null = r
+            .composite
+            .iter()
+            .zip(&r.exact)
+            .filter(|(a, e)| a.is_none() && e.is_some())
+            .count();
+        let share = 100.0 * null as f64 / exact_n as f64;
+        let want = format!(
+            "{:<9} (null on {share:.1} % of the window)",
+            num((d2 / e2).sqrt())
+        );
+        assert!(s.contains(&want), "{want} not in {s}");
+        let (t0, t1) = (sol.t[0], sol.t[sol.len() - 1]);
+        let bridged: f64 = sol.bridge_windows.iter().map(|(a, b)| b - a).sum();
+        let want = format!(
+            "integrated over {:.0} % of the window",
+            100.0 * bridged / (t1 - t0)
+        );
+        assert!(s.contains(&want), "{want} not in {s}");
     }
 
     #[test]

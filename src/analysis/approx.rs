@@ -376,15 +376,13 @@ pub fn fill(
             ));
         }
     }
-    let peak = sol
-        .responses
-        .exact
-        .iter()
-        .flatten()
-        .fold(0.0f64, |m, y| m.max(y.abs()));
     for tr in ev.transitions.iter().filter(|tr| tr.point.real_to_complex) {
         let dep = choice_dependence(sol, s, &e_all, (&cf, &cc), tr.point.t, tr.point.branches);
-        if let Some((lead, plus, by)) = dep.filter(|d| peak > 0.0 && d.2 > CHOICE_NOTED * peak) {
+        let Some((lead, plus, by)) = dep else {
+            continue;
+        };
+        let peak = super::max_abs(&sol.responses.exact);
+        if peak > 0.0 && by > CHOICE_NOTED * peak {
             sol.warnings.push(format!(
                 "past the transition point at t = {:.6} s the fast and composite sums \
                  depend on which of branches {} and {} takes +iω, a choice export.md \
@@ -424,12 +422,12 @@ const CHOICE_NOTED: f64 = 1e-3;
 
 /// How much the sums past a transition point where branches `pair` become a complex
 /// pair depend on which of them takes +iω — export.md's free choice. The choice
-/// conjugates each branch's increments past t_c, so a term w = c A e^τ (composite; c
-/// e^τ fast) that is real just before t_c gives the same real part either way, and
-/// one with the phase φ there (a phase its partner's clock does not carry, from an
-/// earlier pair that split into real roots or a singular point only one of them
-/// passed) gives real parts that differ by |2 Im(w e^{iΩ} g)/…| ≤ 2 |sin φ| |w(t)|
-/// later. `Some((branch whose term is not real, branch that takes +iω, that bound at
+/// conjugates each branch's increments past t_c: its term w(t) = w₀ z(t) (w₀ = c A
+/// e^τ just before t_c for the composite, c e^τ for the fast sum) becomes w₀ z̄(t),
+/// whose real part is that of w̄₀ z(t). The two differ by |Re((w₀ − w̄₀) z)| ≤
+/// 2 |sin φ| |w(t)|, φ the phase of w₀: nothing where w₀ is real, and where it is not
+/// (a phase its partner's clock does not carry, from an earlier pair that split into
+/// real roots or a singular point only one of them passed), up to that bound. `Some((branch whose term is not real, branch that takes +iω, that bound at
 /// its largest past t_c))`; `None` where both terms are real or missing next to t_c.
 /// (The bound is the measured change on the cases of the test that flips the choice.)
 fn choice_dependence(

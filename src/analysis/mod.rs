@@ -51,7 +51,7 @@ pub mod turning;
 pub use decouple::{Decoupler, EquationPoint, Singular};
 pub use solution::{
     ComplexTurningPoint, Responses, RootBranch, Row, SingularPoint, Solution, TransitionPoint,
-    relative_rms_error,
+    max_abs, relative_rms_error,
 };
 
 use crate::scenario::{InitialCondition, Scenario};

@@ -111,6 +111,15 @@ impl Responses {
     }
 }
 
+/// The largest finite |value| of a response (0 for none): the scale its errors and
+/// the views' axes are measured against.
+pub fn max_abs(v: &[Option<f64>]) -> f64 {
+    v.iter().flatten().fold(
+        0.0f64,
+        |m, x| if x.is_finite() { m.max(x.abs()) } else { m },
+    )
+}
+
 /// Relative RMS error of an approximation: RMS(approx − exact) / RMS(exact), both
 /// over the samples where the two exist (an approximation that is null over part of
 /// the window is judged on the rest, against the same part of the exact response).
@@ -118,7 +127,7 @@ impl Responses {
 /// f64::MAX (a blow-up) does not overflow them; `None` where the ratio is not a
 /// finite number.
 pub fn relative_rms_error(approx: &[Option<f64>], exact: &[Option<f64>]) -> Option<f64> {
-    let scale = exact.iter().flatten().fold(0.0f64, |m, y| m.max(y.abs()));
+    let scale = max_abs(exact);
     if !(scale > 0.0 && scale.is_finite()) {
         return None;
     }

@@ -1119,11 +1119,8 @@ impl Explorer {
         };
         let stale = !matches!(&self.summary, Some((made_from, _)) if Arc::ptr_eq(made_from, &sol));
         if stale {
-            let name = match &self.doc.source {
-                super::state::Source::Shipped(n) => n.clone(),
-                super::state::Source::File(p) => p.display().to_string(),
-            };
-            self.summary = Some((sol.clone(), crate::summary::text(&sol, &name)));
+            let text = crate::summary::text(&sol, &self.doc.file_name());
+            self.summary = Some((sol.clone(), text));
         }
         let Some((_, text)) = &self.summary else {
             return;

@@ -71,14 +71,6 @@ fn decorate(plot: &mut Plot2D, sol: &Solution, opts: &ViewOptions) {
     plot.cursor_x = opts.cursor_t;
 }
 
-/// The largest finite |value| of a response (0 for none).
-pub(super) fn max_abs(v: &[Option<f64>]) -> f64 {
-    v.iter().flatten().fold(
-        0.0f64,
-        |m, x| if x.is_finite() { m.max(x.abs()) } else { m },
-    )
-}
-
 /// The least and greatest finite values, with zero: a range that shows the zero line.
 fn range_with_zero(v: impl Iterator<Item = f64>) -> (f64, f64) {
     v.filter(|y| y.is_finite())
@@ -105,7 +97,7 @@ pub fn gamma1_vanishes_past_singular(sol: &Solution) -> bool {
         .map(|p| p.t)
         .filter(|&x| x > ts)
         .fold(f64::INFINITY, f64::min);
-    let peak = max_abs(&sol.responses.exact);
+    let peak = crate::analysis::max_abs(&sol.responses.exact);
     let values: Vec<f64> = sol
         .t
         .iter()

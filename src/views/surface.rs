@@ -46,7 +46,7 @@ pub fn modes(sol: &Solution) -> Vec<Mode> {
     let Some(r) = sol.roots.iter().flatten().next() else {
         return Vec::new();
     };
-    let peak = super::response::max_abs(&sol.responses.exact);
+    let peak = crate::analysis::max_abs(&sol.responses.exact);
     let cap = if peak > 0.0 {
         SHARE_CAP * peak
     } else {

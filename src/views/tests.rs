@@ -349,7 +349,7 @@ fn a_pole_does_not_make_a_mode_dominant() {
     s.clocks[j] = with(&s.clocks[j], C64::new(0.0, 0.0));
     assert_eq!(dominant_mode(&s), Some(pair));
     let m = modes(&s).into_iter().find(|m| m.branch == small).unwrap();
-    let peak = super::response::max_abs(&s.responses.exact);
+    let peak = crate::analysis::max_abs(&s.responses.exact);
     assert!(m.share <= surface::SHARE_CAP * peak, "{m:?}");
 }
 
@@ -738,7 +738,7 @@ fn an_approximation_off_scale_ends_where_it_leaves_and_says_so() {
     else {
         panic!()
     };
-    let peak = super::response::max_abs(&s.responses.exact);
+    let peak = crate::analysis::max_abs(&s.responses.exact);
     let cut = super::response::off_scale_from(&s.responses.frozen, peak).expect("off scale");
     // the first sample beyond the bound, by a scan of its own
     let bound = super::response::OFF_SCALE * peak;
