@@ -7,6 +7,7 @@
 //! are scaled by pixels-per-point at draw time).
 
 use crate::render::colormap::Colormap;
+use crate::render::scale::Scale;
 
 /// An sRGB colour with straight (not premultiplied) alpha, as designers write it.
 ///
@@ -98,6 +99,11 @@ pub struct Axis {
     /// clipped at the plot border, so one blowing-up approximation cannot crush the
     /// scale of the others.
     pub range: Option<(f64, f64)>,
+    /// How the values given are drawn: they are already in drawn coordinates, the
+    /// scale places and labels the ticks in data units ([`Scale`]). Linear unless
+    /// a view says otherwise (the extended-space surface, for heights spanning
+    /// orders of magnitude).
+    pub scale: Scale,
 }
 
 impl Axis {
@@ -106,7 +112,12 @@ impl Axis {
             label: label.into(),
             unit: unit.into(),
             range: None,
+            scale: Scale::Linear,
         }
+    }
+    pub fn with_scale(mut self, scale: Scale) -> Self {
+        self.scale = scale;
+        self
     }
     pub fn with_range(mut self, min: f64, max: f64) -> Self {
         self.range = Some((min, max));

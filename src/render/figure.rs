@@ -20,10 +20,10 @@ use crate::render::heatmap::HeatmapDrawData;
 use crate::render::labels;
 use crate::render::layout::{
     PlotLayout, SharedX, Stacking, format_tick, layout_plot_stacked, metrics, natural_left,
-    nice_ticks,
 };
 use crate::render::lines::{LineDrawData, LineStyle, LineVertex};
 use crate::render::markers::{MarkerDrawData, MarkerInstance, shape_id};
+use crate::render::scale::Scale;
 use crate::render::surface::{SurfaceDrawData, height_range, to_box};
 
 const TEXT: Color32 = Color32::from_rgb(32, 32, 32);
@@ -713,6 +713,7 @@ fn paint_plot(
             r,
             cb.colormap,
             cb.range,
+            Scale::Linear,
             &crate::render::data::Axis::new(cb.label.clone(), cb.unit.clone()).title(),
         );
     }
@@ -762,9 +763,10 @@ fn legend_marker(painter: &egui::Painter, c: Pos2, shape: MarkerShape, filled: b
 }
 
 /// A vertical colour bar in `r` with ticks and the rotated label to its right.
-/// The ticks of a colour bar `height` points tall: one per 40 points, 2 to 8.
-fn colorbar_ticks(range: (f64, f64), height: f32) -> Vec<f64> {
-    nice_ticks(range, ((height / 40.0) as usize).clamp(2, 8))
+/// The ticks of a colour bar `height` points tall: one per 40 points, 2 to 8
+/// (drawn position, label).
+fn colorbar_ticks(range: (f64, f64), height: f32, scale: Scale) -> Vec<(f64, String)> {
+    scale.ticks(range, ((height / 40.0) as usize).clamp(2, 8))
 }
 
 fn paint_colorbar(
@@ -772,6 +774,7 @@ fn paint_colorbar(
     r: Rect,
     cmap: Colormap,
     range: (f64, f64),
+    scale: Scale,
     label: &str,
 ) {
     let mut mesh = egui::Mesh::default();
@@ -790,10 +793,10 @@ fn paint_colorbar(
     }
     painter.add(Shape::mesh(mesh));
     painter.rect_stroke(r, 0.0, Stroke::new(1.0, AXIS), StrokeKind::Outside);
-    let ticks = colorbar_ticks(range, r.height());
+    let ticks = colorbar_ticks(range, r.height(), scale);
     let font = FontId::proportional(metrics::TICK_FONT);
     let mut w = 0.0f32;
-    for &v in &ticks {
+    for (v, label) in ticks {
         let y = r.max.y - normalize(v, range) as f32 * r.height();
         painter.line_segment(
             [Pos2::new(r.max.x, y), Pos2::new(r.max.x + 3.0, y)],
@@ -802,7 +805,7 @@ fn paint_colorbar(
         let tr = painter.text(
             Pos2::new(r.max.x + 5.0, y),
             Align2::LEFT_CENTER,
-            format_tick(v, &ticks),
+            label,
             font.clone(),
             TEXT,
         );
@@ -1045,19 +1048,18 @@ pub fn surface_viewport(s: &Surface3D, panel: Rect) -> Rect {
 /// title.
 fn surface_colorbar_room(s: &Surface3D, height: f32) -> f32 {
     let range = crate::render::surface::height_range(s);
-    let ticks = colorbar_ticks(range, 0.7 * height);
+    let ticks = colorbar_ticks(range, 0.7 * height, s.z_axis.scale);
     // (a sign or a point is about half a digit wide: `text_width`'s digit width for
     // every character had taken "-0.5" for 26 points, and a small panel's room had
     // shrunk for nothing)
     let w = ticks
         .iter()
-        .map(|t| {
-            let label = format_tick(*t, &ticks);
+        .map(|(_, label)| {
             let narrow = label
                 .chars()
                 .filter(|c| matches!(c, '.' | '-' | '+'))
                 .count();
-            crate::render::layout::text_width(&label, metrics::TICK_FONT)
+            crate::render::layout::text_width(label, metrics::TICK_FONT)
                 - 0.5 * narrow as f32 * metrics::TICK_FONT * metrics::CHAR_WIDTH
         })
         .fold(0.0f32, f32::max);
@@ -1154,6 +1156,7 @@ fn surface_axes(
     let mut axis = |from: glam::Vec3,
                     to: glam::Vec3,
                     range: (f64, f64),
+                    scale: Scale,
                     title: String,
                     world: &dyn Fn(f64) -> glam::Vec3| {
         let (Some(a), Some(b)) = (project(from), project(to)) else {
@@ -1170,12 +1173,11 @@ fn surface_axes(
         if n.dot(mid - center) < 0.0 {
             n = -n;
         }
-        let ticks = nice_ticks(range, 5);
         let mut reach = 4.0f32;
-        for &v in &ticks {
+        for (v, label) in scale.ticks(range, 5) {
             if let Some(p) = project(world(v)) {
                 out.lines.push([p, p + n * 4.0]);
-                let galley = painter.layout_no_wrap(format_tick(v, &ticks), font.clone(), TEXT);
+                let galley = painter.layout_no_wrap(label, font.clone(), TEXT);
                 let e = extent(galley.size(), n);
                 out.texts.push(AxisText {
                     center: p + n * (7.0 + e),
@@ -1212,6 +1214,7 @@ fn surface_axes(
         glam::Vec3::new(-1.0, ys, zf),
         glam::Vec3::new(1.0, ys, zf),
         s.x_range,
+        s.x_axis.scale,
         title(&s.x_axis),
         &xw,
     );
@@ -1226,13 +1229,21 @@ fn surface_axes(
         glam::Vec3::new(xs, -1.0, zf),
         glam::Vec3::new(xs, 1.0, zf),
         s.y_range,
+        s.y_axis.scale,
         title(&s.y_axis),
         &yw,
     );
     let zx = if xs > 0.0 { s.x_range.1 } else { s.x_range.0 };
     let zy = if ys > 0.0 { s.y_range.0 } else { s.y_range.1 };
     let zw = |v: f64| to_box(s, zr, [zx, zy, v]);
-    axis(zw(zr.0), zw(zr.1), zr, title(&s.z_axis), &zw);
+    axis(
+        zw(zr.0),
+        zw(zr.1),
+        zr,
+        s.z_axis.scale,
+        title(&s.z_axis),
+        &zw,
+    );
     out
 }
 
@@ -1494,7 +1505,14 @@ fn paint_surface(painter: &egui::Painter, s: &Surface3D, panel: Rect, cam: &Orbi
                 room.max.y - 0.15 * room.height(),
             ),
         );
-        paint_colorbar(painter, r, s.colormap, zr, &s.z_axis.title());
+        paint_colorbar(
+            painter,
+            r,
+            s.colormap,
+            zr,
+            s.z_axis.scale,
+            &s.z_axis.title(),
+        );
     }
 }
 

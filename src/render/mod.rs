@@ -60,6 +60,7 @@ pub mod labels;
 pub mod layout;
 pub mod lines;
 pub mod markers;
+pub mod scale;
 pub mod snapshot;
 pub mod surface;
 
@@ -73,4 +74,5 @@ pub use headless::{AdapterPreference, HeadlessRenderer, ImageOptions, RgbaImage,
 pub use heatmap::HeatmapRenderer;
 pub use lines::LineRenderer;
 pub use markers::MarkerRenderer;
+pub use scale::Scale;
 pub use surface::SurfaceRenderer;

@@ -12,7 +12,7 @@
 
 use super::ViewOptions;
 use crate::analysis::Solution;
-use crate::render::{Axis, Color, Colormap, Line3D, OrbitCamera, Surface3D};
+use crate::render::{Axis, Color, Colormap, Line3D, OrbitCamera, Scale, Surface3D};
 use num_complex::Complex64 as C64;
 
 const NX: usize = 160;
@@ -188,6 +188,38 @@ fn height(e: C64, y: f64, oscillatory: bool) -> f64 {
     }
 }
 
+/// A real mode's surface Re(E(τ₀)) e^{τ₁} spans the whole τ₁ range of its
+/// trajectory at every τ₀, so where the mode grows (or its amplitude decays) it is
+/// e^{Δτ₁} larger at one corner than at the opposite one. Where the share of the
+/// surface below 1 % of its largest |height| exceeds this, it is drawn on a signed
+/// log scale: on a linear one it was a flat sheet with one deep corner, and a
+/// trajectory that climbs through six decades lay flat on it until its last seconds
+/// (an unseen 2-DOF u case, k = 0.415 at start, the response growing to −8e4). A
+/// decaying oscillation of Fig. 1's kind (e^{−0.1 t} over 60 s) is below 1 % on a
+/// quarter of its surface; the paper's cases keep their linear heights.
+pub const FLAT_SHARE: f64 = 0.5;
+
+/// The decades a signed log scale shows below the surface's largest |height|
+/// before its near-linear band around zero ([`Scale::SymLog`]).
+pub const LOG_DECADES: i32 = 6;
+
+/// The scale of a real mode's heights: linear, or a signed log where most of the
+/// surface is flat on a linear one ([`FLAT_SHARE`]). An oscillatory mode's surface
+/// changes sign along every period of φ, which a log scale would draw as cliffs; it
+/// stays linear.
+fn height_scale(heights: &[f64], oscillatory: bool) -> Scale {
+    let finite = || heights.iter().filter(|x| x.is_finite());
+    let peak = finite().fold(0.0f64, |m, x| m.max(x.abs()));
+    let count = finite().count();
+    let flat = finite().filter(|x| x.abs() < 1e-2 * peak).count();
+    if oscillatory || !(peak > 0.0) || (flat as f64) <= FLAT_SHARE * count as f64 {
+        return Scale::Linear;
+    }
+    Scale::SymLog {
+        linear: peak * 10f64.powi(-LOG_DECADES),
+    }
+}
+
 pub fn mode_surface(sol: &Solution, opts: &ViewOptions) -> Surface3D {
     let n = sol.order;
     let mode = opts
@@ -223,7 +255,7 @@ pub fn mode_surface(sol: &Solution, opts: &ViewOptions) -> Surface3D {
         y0 = 0.0;
         y1 = 1.0;
     }
-    let mut heights = vec![f32::NAN; NX * NY];
+    let mut heights = vec![f64::NAN; NX * NY];
     for ix in 0..NX {
         let j = ((ix as f64 / (NX - 1) as f64) * (len.max(1) - 1) as f64).round() as usize;
         let Some(p) = parts.get(j).copied().flatten() else {
@@ -231,15 +263,23 @@ pub fn mode_surface(sol: &Solution, opts: &ViewOptions) -> Surface3D {
         };
         for iy in 0..NY {
             let y = y0 + (y1 - y0) * iy as f64 / (NY - 1) as f64;
-            heights[iy * NX + ix] = (height(p.env, y, oscillatory) + p.offset) as f32;
+            heights[iy * NX + ix] = height(p.env, y, oscillatory) + p.offset;
         }
     }
-    let traj = (0..len)
+    let mut traj: Vec<[f64; 3]> = (0..len)
         .map(|j| {
             let z = parts[j].map_or(f64::NAN, |p| p.height(oscillatory));
             [sol.t[j], fast[j], z]
         })
         .collect();
+    let scale = height_scale(&heights, oscillatory);
+    for h in &mut heights {
+        *h = scale.forward(*h);
+    }
+    for p in &mut traj {
+        p[2] = scale.forward(p[2]);
+    }
+    let heights = heights.into_iter().map(|h| h as f32).collect();
     let k0 = sol.roots.iter().flatten().next().map(|r| r[mode]);
     let mode_name = match k0 {
         Some(k) if oscillatory => format!(
@@ -276,9 +316,14 @@ pub fn mode_surface(sol: &Solution, opts: &ViewOptions) -> Surface3D {
             Axis::new("fast clock τ₁ = ∫k dt", "")
         },
         z_axis: Axis::new(
-            "mode contribution",
+            if scale == Scale::Linear {
+                "mode contribution"
+            } else {
+                "mode contribution, signed log scale"
+            },
             sol.output.map(|o| o.unit()).unwrap_or(""),
-        ),
+        )
+        .with_scale(scale),
         lines_3d: vec![Line3D {
             points: traj,
             color: Color::rgb(213, 94, 0),

@@ -1,7 +1,7 @@
 use super::*;
 use crate::analysis::Row;
 use crate::analysis::solve;
-use crate::render::{LineColor, PanelContent};
+use crate::render::{LineColor, PanelContent, Scale};
 use crate::scenario::Scenario;
 use num_complex::Complex64 as C64;
 
@@ -193,11 +193,11 @@ fn a_real_mode_height_keeps_the_phase_of_its_clock() {
                 continue;
             };
             let want = (c * a * tau.exp()).re;
+            let got = surf.z_axis.scale.inverse(p[2]);
             assert!(
-                (p[2] - want).abs() <= 1e-9 * want.abs().max(1e-12),
-                "mode {mode} at t = {}: {} against {want}",
+                (got - want).abs() <= 1e-9 * want.abs().max(1e-12),
+                "mode {mode} at t = {}: {got} against {want}",
                 s.t[j],
-                p[2]
             );
             phased += usize::from(tau.im.abs() > 1.0);
         }
@@ -206,6 +206,93 @@ fn a_real_mode_height_keeps_the_phase_of_its_clock() {
         phased > 100,
         "no real branch with a phase: {phased} samples"
     );
+}
+
+/// A real mode that grows while its amplitude decays spans orders of magnitude over
+/// its surface (Re(E(τ₀)) e^{τ₁} over the whole τ₁ range at every τ₀): drawn on a
+/// signed log scale, labelled so, with the trajectory on the same scale, and no
+/// longer flat (on a linear one ¾ of it was within 1 % of zero and the trajectory
+/// lay on that sheet until its last seconds). An unseen 2-DOF θ case whose pitch
+/// diverges (θ to −8e4 rad). Table 1's 2-DOF w case, a mode decaying through e^{−30},
+/// is drawn so too; the oscillatory modes of the paper's other cases stay linear.
+#[test]
+fn a_real_mode_spanning_decades_is_drawn_on_a_signed_log_scale() {
+    let diverging = sol_text(
+        r#"
+name = "2-DOF θ, pitch divergence"
+dof = 2
+output = "theta"
+[time]
+start = 0.0
+end = 33.636
+samples = 2001
+[velocity]
+law = "hyperbolic"
+v0 = 12.198
+v1 = 138.023
+t_half = 19.851
+[derivatives]
+X_u = { num = [-0.1277, -0.00044] }
+M_q = { num = [-0.6409, -0.00429] }
+M_u = { num = [-0.0033, -0.000167] }
+[initial]
+state = { u = 1.0, w = 0.0, theta = 0.0, q = 0.0 }
+"#,
+    );
+    for (name, s) in [
+        ("diverging", diverging),
+        ("table1-2dof-w", sol("table1-2dof-w")),
+    ] {
+        let surf = mode_surface(&s, &ViewOptions::default());
+        let scale = surf.z_axis.scale;
+        assert!(matches!(scale, Scale::SymLog { .. }), "{name}: {scale:?}");
+        assert!(
+            surf.z_axis.label.contains("signed log"),
+            "{name}: {}",
+            surf.z_axis.label
+        );
+        let mode = surface::dominant_mode(&s).unwrap();
+        let c = s.c_composite[mode];
+        let mut checked = 0;
+        for (j, p) in surf.lines_3d[0].points.iter().enumerate().step_by(40) {
+            let (Some(a), Some(tau)) = (s.amplitudes[j][mode], s.clocks[j][mode]) else {
+                continue;
+            };
+            let want = (c * a * tau.exp()).re;
+            assert!(
+                (scale.inverse(p[2]) - want).abs() <= 1e-9 * want.abs().max(1e-300),
+                "{name} at t = {}: {} against {want}",
+                s.t[j],
+                scale.inverse(p[2])
+            );
+            checked += 1;
+        }
+        assert!(checked > 40, "{name}: {checked}");
+        // drawn, far less of the surface lies on its flat floor than on a linear
+        // scale (what is left flat is below the LOG_DECADES shown: 2-DOF w's mode
+        // decays through 13 decades)
+        let flat_share = |h: &[f64]| {
+            let peak = h.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+            h.iter().filter(|x| x.abs() < 1e-2 * peak).count() as f64 / h.len() as f64
+        };
+        let drawn: Vec<f64> = surf.heights.iter().map(|&x| f64::from(x)).collect();
+        let linear: Vec<f64> = drawn.iter().map(|&d| scale.inverse(d)).collect();
+        let (was, is) = (flat_share(&linear), flat_share(&drawn));
+        assert!(
+            was > surface::FLAT_SHARE && is < 0.5 && is < was - 0.3,
+            "{name}: flat {was} → {is}"
+        );
+    }
+    for name in [
+        "table1-2dof-u",
+        "table1-2dof-theta",
+        "table1-3dof-u-mw1",
+        "table1-3dof-u-mw2",
+    ] {
+        let surf = mode_surface(&sol(name), &ViewOptions::default());
+        assert_eq!(surf.z_axis.scale, Scale::Linear, "{name}");
+        assert_eq!(surf.z_axis.label, "mode contribution", "{name}");
+    }
 }
 
 /// Where a pair that was conjugate at time.start is no longer (a transition point

@@ -1,0 +1,178 @@
+//! How an axis maps data values to drawn positions: linear, or signed-logarithmic
+//! for heights that span orders of magnitude and both signs.
+//!
+//! The signed log is matplotlib's "symlog" in the smooth form
+//! d = sign(v) · log₁₀(1 + |v|/L): linear within ~L of zero (so zero and sign
+//! changes stay where they are), one unit of d per decade beyond. The data handed
+//! to a renderer is already in display coordinates d (a view transforms its values
+//! with [`Scale::forward`]); the scale is needed again only to place and label the
+//! ticks in data units. Written by hand: the plotting crates that have a symlog
+//! (plotters, egui_plot) bring their own drawing, and the mapping is two lines.
+
+use super::layout::{format_tick, nice_ticks};
+
+/// The mapping of an axis (or a colour bar) from data value to drawn coordinate.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub enum Scale {
+    /// Drawn as the value itself.
+    #[default]
+    Linear,
+    /// d = sign(v) log₁₀(1 + |v|/`linear`): `linear` (> 0) is the width of the
+    /// near-linear band around zero, in data units.
+    SymLog { linear: f64 },
+}
+
+impl Scale {
+    /// The drawn coordinate of data value `v`.
+    pub fn forward(self, v: f64) -> f64 {
+        match self {
+            Scale::Linear => v,
+            Scale::SymLog { linear } => {
+                v.signum() * (v.abs() / linear).ln_1p() / std::f64::consts::LN_10
+            }
+        }
+    }
+
+    /// The data value drawn at `d` ([`Self::forward`]'s inverse).
+    pub fn inverse(self, d: f64) -> f64 {
+        match self {
+            Scale::Linear => d,
+            Scale::SymLog { linear } => {
+                d.signum() * linear * (d.abs() * std::f64::consts::LN_10).exp_m1()
+            }
+        }
+    }
+
+    /// Ticks over the drawn `range`, about `target` of them: (drawn position,
+    /// label in data units). Linear: the 1-2-5 ticks of [`nice_ticks`]. Signed log:
+    /// 0 and ±10^m, every decade or every few decades so that there are at most
+    /// `target` + 1, the smallest decade at least 3 L (drawn ≥ 0.6 from zero, clear
+    /// of the zero tick's label).
+    pub fn ticks(self, range: (f64, f64), target: usize) -> Vec<(f64, String)> {
+        let Scale::SymLog { linear } = self else {
+            let ticks = nice_ticks(range, target);
+            return ticks.iter().map(|&v| (v, format_tick(v, &ticks))).collect();
+        };
+        let (lo, hi) = (range.0.min(range.1), range.0.max(range.1));
+        if !(lo.is_finite() && hi.is_finite() && linear > 0.0 && hi > lo) {
+            return Vec::new();
+        }
+        let top = self.inverse(lo.abs().max(hi.abs())).abs();
+        let first = (3.0 * linear).log10().ceil() as i32;
+        let last = top.log10().floor() as i32;
+        let decades: Vec<i32> = (first..=last.max(first - 1)).collect();
+        // the decades each side that fall in range, thinned to a stride
+        let in_range = |v: f64| {
+            let d = self.forward(v);
+            lo <= d && d <= hi
+        };
+        let count = |stride: i32| {
+            decades
+                .iter()
+                .filter(|&&m| (m - first) % stride == 0)
+                .map(|&m| {
+                    let v = 10f64.powi(m);
+                    usize::from(in_range(v)) + usize::from(in_range(-v))
+                })
+                .sum::<usize>()
+                + usize::from(in_range(0.0))
+        };
+        let stride = (1..=8)
+            .find(|&s| count(s) <= target.max(2) + 1)
+            .unwrap_or(8);
+        let mut out: Vec<(f64, String)> = Vec::new();
+        for &m in decades.iter().rev().filter(|&&m| (m - first) % stride == 0) {
+            let v = -(10f64.powi(m));
+            if in_range(v) {
+                out.push((self.forward(v), decade_label(-1.0, m)));
+            }
+        }
+        if in_range(0.0) {
+            out.push((0.0, "0".to_string()));
+        }
+        for &m in decades.iter().filter(|&&m| (m - first) % stride == 0) {
+            let v = 10f64.powi(m);
+            if in_range(v) {
+                out.push((self.forward(v), decade_label(1.0, m)));
+            }
+        }
+        out
+    }
+}
+
+/// ±10^m as a tick label: plain from 0.001 to 1000, "1e5" beyond.
+fn decade_label(sign: f64, m: i32) -> String {
+    let minus = if sign < 0.0 { "-" } else { "" };
+    if (0..=3).contains(&m) {
+        format!("{minus}{}", 10i64.pow(m as u32))
+    } else if (-3..0).contains(&m) {
+        format!("{minus}{:.*}", (-m) as usize, 10f64.powi(m))
+    } else {
+        format!("{minus}1e{m}")
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn symlog_is_odd_monotone_and_inverted_by_its_inverse() {
+        let s = Scale::SymLog { linear: 0.02 };
+        let mut last = f64::NEG_INFINITY;
+        for k in -400..=400 {
+            let v = (k as f64 / 40.0).powi(3) * 1e3;
+            let d = s.forward(v);
+            assert!(d > last, "not increasing at {v}");
+            last = d;
+            assert_eq!(s.forward(-v), -d);
+            // round trip to rounding of exp/ln over the range (|v| up to 1e6)
+            assert!(
+                (s.inverse(d) - v).abs() <= 1e-12 * (1.0 + v.abs()),
+                "{v}: {}",
+                s.inverse(d)
+            );
+        }
+        // one drawn unit per decade far from zero, linear with slope 1/(L ln 10) at it
+        let far = s.forward(2e5) - s.forward(2e4);
+        assert!((far - 1.0).abs() < 1e-6, "{far}");
+        let near = s.forward(1e-9) / 1e-9;
+        assert!((near - 1.0 / (0.02 * std::f64::consts::LN_10)).abs() < 1e-6 * near);
+    }
+
+    #[test]
+    fn symlog_ticks_are_signed_decades_labelled_in_data_units() {
+        let s = Scale::SymLog { linear: 0.1 };
+        // drawn range of −1e5 … 3: 0 and the decades 1 (≥ 3 L = 0.3) … 1e5
+        let ticks = s.ticks((s.forward(-1e5), s.forward(3.0)), 8);
+        let labels: Vec<&str> = ticks.iter().map(|(_, l)| l.as_str()).collect();
+        assert_eq!(
+            labels,
+            ["-1e5", "-1e4", "-1000", "-100", "-10", "-1", "0", "1"]
+        );
+        for (d, l) in &ticks {
+            let v: f64 = l.parse().unwrap();
+            assert!((s.forward(v) - d).abs() < 1e-12, "{l} drawn at {d}");
+        }
+        // fewer wanted: every other decade, still from the smallest
+        let thin = s.ticks((s.forward(-1e5), s.forward(3.0)), 4);
+        let labels: Vec<&str> = thin.iter().map(|(_, l)| l.as_str()).collect();
+        assert_eq!(labels, ["-1e4", "-100", "-1", "0", "1"]);
+        // small decades keep their decimals
+        let s = Scale::SymLog { linear: 1e-4 };
+        let labels: Vec<String> = s
+            .ticks((0.0, s.forward(0.05)), 8)
+            .into_iter()
+            .map(|x| x.1)
+            .collect();
+        assert_eq!(labels, ["0", "0.001", "0.01"]);
+    }
+
+    #[test]
+    fn linear_ticks_are_the_nice_ticks() {
+        let t = Scale::Linear.ticks((-0.3, 1.2), 5);
+        let want = nice_ticks((-0.3, 1.2), 5);
+        assert_eq!(t.iter().map(|x| x.0).collect::<Vec<_>>(), want);
+        assert_eq!(t[0].1, format_tick(want[0], &want));
+    }
+}
