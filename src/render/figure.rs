@@ -1174,7 +1174,10 @@ fn surface_axes(
             n = -n;
         }
         let mut reach = 4.0f32;
-        for (v, label) in scale.ticks(range, 5) {
+        // one tick per 24 points of the axis on screen, at most 5: six decades on the
+        // short height axis of an explorer panel had stacked their labels
+        let target = ((along.length() / 24.0) as usize).clamp(2, 5);
+        for (v, label) in scale.ticks(range, target) {
             if let Some(p) = project(world(v)) {
                 out.lines.push([p, p + n * 4.0]);
                 let galley = painter.layout_no_wrap(label, font.clone(), TEXT);

@@ -41,7 +41,9 @@ fn span(r: (f64, f64)) -> f64 {
     if s.abs() < 1e-300 { 1.0 } else { s }
 }
 
-/// Tick positions at 1-2-5 steps covering `range`, roughly `target` of them.
+/// Tick positions at 1-2-5 steps covering `range`, roughly `target` of them (at
+/// twice such a step where the one step gives a single tick and the next smaller
+/// one too many).
 pub fn nice_ticks(range: (f64, f64), target: usize) -> Vec<f64> {
     let (lo, hi) = (range.0.min(range.1), range.0.max(range.1));
     if !(lo.is_finite() && hi.is_finite()) || hi <= lo {
@@ -59,6 +61,12 @@ pub fn nice_ticks(range: (f64, f64), target: usize) -> Vec<f64> {
             break;
         }
         step = smaller_step(step);
+    }
+    // from one tick to too many (a step of 5e4 gives one on ±4.5e4, 2e4 gives five,
+    // which stood 14 points apart on an explorer's error strip): twice the step
+    // gives three
+    if count(step) > most && count(2.0 * step) >= 3.0 {
+        step *= 2.0;
     }
     let first = (lo / step).ceil() as i64;
     let last = (hi / step).floor() as i64;
@@ -829,6 +837,10 @@ mod tests {
         assert_eq!(nice_ticks((0.0, 5.0), 2), [0.0, 2.0, 4.0]);
         // four still fit (the 3-DOF u case's u, w strip: −20, −10, 0, 10)
         assert_eq!(nice_ticks((-20.0, 16.0), 2), [-20.0, -10.0, 0.0, 10.0]);
+        // where the step from one tick to the next gives five (±4.5e4: 5e4, then
+        // 2e4, an unseen case's error strip in the explorer), twice it gives three
+        assert_eq!(nice_ticks((-4.5e4, 4.5e4), 2), [-4e4, 0.0, 4e4]);
+        assert_eq!(nice_ticks((-4.5e4, 4.5e4), 5).len(), 5);
         // a taller axis steps down as before
         assert_eq!(nice_ticks((-0.09, 0.005), 5).len(), 5);
     }
