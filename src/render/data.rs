@@ -308,9 +308,13 @@ impl RefLine {
 #[derive(Clone, Debug)]
 pub struct ColorBar {
     pub colormap: Colormap,
+    /// In drawn coordinates, like the values coloured.
     pub range: (f64, f64),
     pub label: String,
     pub unit: String,
+    /// How the values coloured were mapped ([`Axis::scale`]): the ticks are placed
+    /// and labelled through it.
+    pub scale: Scale,
 }
 
 /// One legend row; [`Plot2D::legend_entries`] derives them from labelled items.

@@ -3,6 +3,7 @@
 //! `examples/render_demo.rs`.
 
 use crate::render::Colormap;
+use crate::render::Scale;
 use crate::render::data::*;
 
 const T_END: f64 = 30.0;
@@ -99,6 +100,7 @@ pub fn demo_locus() -> Plot2D {
             range: (0.0, T_END),
             label: "time".into(),
             unit: "s".into(),
+            scale: Scale::Linear,
         }),
         extra_legend: vec![
             LegendEntry {
@@ -271,6 +273,7 @@ pub fn demo_heatmap() -> Plot2D {
             range: (-1.0, 1.0),
             label: "g(t, τ)".into(),
             unit: "".into(),
+            scale: Scale::Linear,
         }),
         ..Default::default()
     }

@@ -713,7 +713,7 @@ fn paint_plot(
             r,
             cb.colormap,
             cb.range,
-            Scale::Linear,
+            cb.scale,
             &crate::render::data::Axis::new(cb.label.clone(), cb.unit.clone()).title(),
         );
     }

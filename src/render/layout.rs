@@ -403,10 +403,11 @@ pub fn layout_plot_stacked(
     let [px0, py0, px1, py1] = panel;
 
     let colorbar_w = plot.colorbar.as_ref().map_or(0.0, |cb| {
-        let ticks = nice_ticks(cb.range, 5);
-        let w = ticks
+        let w = cb
+            .scale
+            .ticks(cb.range, 5)
             .iter()
-            .map(|t| text_width(&format_tick(*t, &ticks), TICK_FONT))
+            .map(|(_, label)| text_width(label, TICK_FONT))
             .fold(0.0f32, f32::max);
         COLORBAR_WIDTH + 6.0 + w + LABEL_FONT + 14.0
     });

@@ -5,12 +5,39 @@ use super::locus::output_name;
 use super::{Style, ViewOptions};
 use crate::analysis::Solution;
 use crate::render::{
-    Axis, Color, ColorBar, Colormap, Heatmap, Plot2D, RefLine, RefLineKind, TextLabel,
+    Axis, Color, ColorBar, Colormap, Heatmap, Plot2D, RefLine, RefLineKind, Scale, TextLabel,
 };
 
 /// Below this many samples the map's cells are seconds wide and it shows little but
 /// the diagonal: it says so.
 const MIN_SAMPLES: usize = 8;
+
+/// Where more than this share of the map is white on a linear colour scale (|ỹ|
+/// below 1 % of the 98th percentile), it is coloured on a signed log scale. The
+/// percentile keeps one corner of growth at hover from bleaching the map, but a
+/// response that grows over the whole window (an unseen 2-DOF θ case whose pitch
+/// diverges: ỹ to 2e6 at late t from early t_i) makes the late rows that
+/// percentile, and ¾ of the map was white. The paper's cases are white on at most
+/// a third of theirs.
+pub const FLAT_SHARE: f64 = 0.5;
+
+/// The decades a signed log colour scale shows below the map's largest |ỹ|.
+pub const LOG_DECADES: i32 = 6;
+
+/// The map's colour scale from its sorted magnitudes and the linear scale's
+/// range `vmax`: linear, or a signed log where most of the map would be white
+/// ([`FLAT_SHARE`]).
+fn colour_scale(sorted_mags: &[f32], vmax: f64) -> Scale {
+    let white = sorted_mags.partition_point(|&m| f64::from(m) < 1e-2 * vmax);
+    let peak = sorted_mags.last().map_or(0.0, |&m| f64::from(m));
+    if peak > 0.0 && (white as f64) > FLAT_SHARE * sorted_mags.len() as f64 {
+        Scale::SymLog {
+            linear: peak * 10f64.powi(-LOG_DECADES),
+        }
+    } else {
+        Scale::Linear
+    }
+}
 
 pub fn impulse_plot(sol: &Solution, opts: &ViewOptions) -> Plot2D {
     let len = sol.t.len();
@@ -36,12 +63,19 @@ pub fn impulse_plot(sol: &Solution, opts: &ViewOptions) -> Plot2D {
         .map(|v| v.abs())
         .collect();
     mags.sort_by(f32::total_cmp);
-    let vmax = mags
+    let mut vmax = mags
         .get(((mags.len() as f64) * 0.98) as usize)
         .or(mags.last())
         .copied()
         .unwrap_or(1.0)
         .max(1e-12) as f64;
+    let scale = colour_scale(&mags, vmax);
+    if let Scale::SymLog { .. } = scale {
+        vmax = scale.forward(f64::from(mags.last().copied().unwrap_or(1.0)));
+        for v in &mut values {
+            *v = scale.forward(f64::from(*v)) as f32;
+        }
+    }
     let t0 = sol.t.first().copied().unwrap_or(0.0);
     let t1 = sol.t.last().copied().unwrap_or(1.0).max(t0 + 1e-9);
     let name = output_name(sol);
@@ -61,8 +95,16 @@ pub fn impulse_plot(sol: &Solution, opts: &ViewOptions) -> Plot2D {
         colorbar: Some(ColorBar {
             colormap: Colormap::Diverging,
             range: (-vmax, vmax),
-            label: format!("y(t, t_i), unit impulse in d^(n-1){name}/dt^(n-1)"),
+            label: format!(
+                "y(t, t_i), unit impulse in d^(n-1){name}/dt^(n-1){}",
+                if scale == Scale::Linear {
+                    ""
+                } else {
+                    ", signed log scale"
+                }
+            ),
             unit: String::new(),
+            scale,
         }),
         ..Default::default()
     };

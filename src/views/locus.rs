@@ -4,7 +4,7 @@ use super::{Style, ViewOptions, robust_range, sample_at};
 use crate::analysis::Solution;
 use crate::render::{
     Axis, Color, ColorBar, Colormap, LineColor, LineSeries, Marker, MarkerShape, Plot2D, RefLine,
-    RefLineKind,
+    RefLineKind, Scale,
 };
 
 /// Marker colour of the complex turning points' near-coalescences.
@@ -42,6 +42,7 @@ pub fn locus_plot(sol: &Solution, opts: &ViewOptions) -> Plot2D {
             range: trange,
             label: "time".into(),
             unit: "s".into(),
+            scale: Scale::Linear,
         }),
         ..Default::default()
     };

@@ -208,17 +208,9 @@ fn a_real_mode_height_keeps_the_phase_of_its_clock() {
     );
 }
 
-/// A real mode that grows while its amplitude decays spans orders of magnitude over
-/// its surface (Re(E(τ₀)) e^{τ₁} over the whole τ₁ range at every τ₀): drawn on a
-/// signed log scale, labelled so, with the trajectory on the same scale, and no
-/// longer flat (on a linear one ¾ of it was within 1 % of zero and the trajectory
-/// lay on that sheet until its last seconds). An unseen 2-DOF θ case whose pitch
-/// diverges (θ to −8e4 rad). Table 1's 2-DOF w case, a mode decaying through e^{−30},
-/// is drawn so too; the oscillatory modes of the paper's other cases stay linear.
-#[test]
-fn a_real_mode_spanning_decades_is_drawn_on_a_signed_log_scale() {
-    let diverging = sol_text(
-        r#"
+/// An unseen 2-DOF θ case whose pitch diverges (k = 0.415 at start, θ to −8e4 rad
+/// over the window): its views span orders of magnitude.
+const DIVERGING: &str = r#"
 name = "2-DOF θ, pitch divergence"
 dof = 2
 output = "theta"
@@ -237,8 +229,18 @@ M_q = { num = [-0.6409, -0.00429] }
 M_u = { num = [-0.0033, -0.000167] }
 [initial]
 state = { u = 1.0, w = 0.0, theta = 0.0, q = 0.0 }
-"#,
-    );
+"#;
+
+/// A real mode that grows while its amplitude decays spans orders of magnitude over
+/// its surface (Re(E(τ₀)) e^{τ₁} over the whole τ₁ range at every τ₀): drawn on a
+/// signed log scale, labelled so, with the trajectory on the same scale, and no
+/// longer flat (on a linear one ¾ of it was within 1 % of zero and the trajectory
+/// lay on that sheet until its last seconds). An unseen 2-DOF θ case whose pitch
+/// diverges (θ to −8e4 rad). Table 1's 2-DOF w case, a mode decaying through e^{−30},
+/// is drawn so too; the oscillatory modes of the paper's other cases stay linear.
+#[test]
+fn a_real_mode_spanning_decades_is_drawn_on_a_signed_log_scale() {
+    let diverging = sol_text(DIVERGING);
     for (name, s) in [
         ("diverging", diverging),
         ("table1-2dof-w", sol("table1-2dof-w")),
@@ -453,6 +455,64 @@ fn impulse_map_is_empty_before_the_impulse() {
     let h = p.heatmap.unwrap();
     assert!(h.values[h.nx - 1].is_nan(), "t < t_i has no response");
     assert!(h.values[(h.ny - 1) * h.nx].is_finite());
+}
+
+/// A map mostly white on a linear colour scale is coloured on a signed log scale,
+/// its colour bar ticked in ỹ and labelled so: the diverging 2-DOF θ case (ỹ to 2e6
+/// from early impulses) and Table 1's 2-DOF w case (an impulse decaying through
+/// e^{−30}). Each cell is ỹ through the scale (f32 cells: 1e-5 relative); the
+/// paper's oscillatory cases keep a linear scale.
+#[test]
+fn a_map_spanning_decades_is_coloured_on_a_signed_log_scale() {
+    let opts = ViewOptions {
+        impulse_grid: 60,
+        ..Default::default()
+    };
+    for (name, s) in [
+        ("diverging", sol_text(DIVERGING)),
+        ("table1-2dof-w", sol("table1-2dof-w")),
+    ] {
+        let p = impulse_plot(&s, &opts);
+        let cb = p.colorbar.as_ref().unwrap();
+        let scale = cb.scale;
+        assert!(matches!(scale, Scale::SymLog { .. }), "{name}: {scale:?}");
+        assert!(cb.label.contains("signed log"), "{name}: {}", cb.label);
+        let h = p.heatmap.as_ref().unwrap();
+        assert_eq!(h.value_range, Some(cb.range), "{name}");
+        let (g, len) = (h.nx, s.t.len());
+        let idx = |a: usize| ((a as f64 / (g - 1) as f64) * (len - 1) as f64).round() as usize;
+        let mut peak = 0.0f64;
+        let mut checked = 0;
+        for a in (0..g).step_by(7) {
+            let c = s.impulse_coefficients(idx(a)).unwrap();
+            for b in (a..g).step_by(5) {
+                let want = s.impulse_eval(&c, idx(a), idx(b)).unwrap();
+                let got = scale.inverse(f64::from(h.values[b * g + a]));
+                assert!(
+                    (got - want).abs() <= 1e-5 * want.abs() + 1e-300,
+                    "{name}, t_i = {}, t = {}: {got} against {want}",
+                    s.t[idx(a)],
+                    s.t[idx(b)]
+                );
+                peak = peak.max(want.abs());
+                checked += 1;
+            }
+        }
+        assert!(checked > 30, "{name}: {checked}");
+        // the bar reaches the map's largest |ỹ|, not the linear scale's percentile
+        assert!(scale.inverse(cb.range.1) >= peak * (1.0 - 1e-6), "{name}");
+        assert!(cb.range.0 == -cb.range.1, "{name}");
+    }
+    for name in [
+        "table1-2dof-u",
+        "table1-3dof-u-mw1",
+        "table1-3dof-theta-mw1",
+    ] {
+        let p = impulse_plot(&sol(name), &opts);
+        let cb = p.colorbar.unwrap();
+        assert_eq!(cb.scale, Scale::Linear, "{name}");
+        assert!(!cb.label.contains("log"), "{name}");
+    }
 }
 
 #[test]
