@@ -23,6 +23,19 @@ pub enum Scale {
 }
 
 impl Scale {
+    /// The signed log scale that shows `decades` decades below `peak` (its
+    /// near-linear band `peak`·10^−`decades` wide), or [`Scale::Linear`] where that
+    /// band is not a positive finite number (a peak of 0, or so small that the band
+    /// underflows: its mapping would divide by zero).
+    pub fn symlog_below(peak: f64, decades: i32) -> Scale {
+        let linear = peak * 10f64.powi(-decades);
+        if linear > 0.0 && linear.is_finite() {
+            Scale::SymLog { linear }
+        } else {
+            Scale::Linear
+        }
+    }
+
     /// The drawn coordinate of data value `v`.
     pub fn forward(self, v: f64) -> f64 {
         match self {
@@ -166,6 +179,17 @@ mod tests {
             .map(|x| x.1)
             .collect();
         assert_eq!(labels, ["0", "0.001", "0.01"]);
+    }
+
+    #[test]
+    fn a_band_that_underflows_leaves_the_scale_linear() {
+        assert_eq!(
+            Scale::symlog_below(2e5, 6),
+            Scale::SymLog { linear: 2e5 * 1e-6 }
+        );
+        for peak in [0.0, 1e-320, f64::INFINITY, f64::NAN] {
+            assert_eq!(Scale::symlog_below(peak, 6), Scale::Linear, "{peak}");
+        }
     }
 
     #[test]

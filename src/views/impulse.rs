@@ -30,10 +30,8 @@ pub const LOG_DECADES: i32 = 6;
 fn colour_scale(sorted_mags: &[f32], vmax: f64) -> Scale {
     let white = sorted_mags.partition_point(|&m| f64::from(m) < 1e-2 * vmax);
     let peak = sorted_mags.last().map_or(0.0, |&m| f64::from(m));
-    if peak > 0.0 && (white as f64) > FLAT_SHARE * sorted_mags.len() as f64 {
-        Scale::SymLog {
-            linear: peak * 10f64.powi(-LOG_DECADES),
-        }
+    if (white as f64) > FLAT_SHARE * sorted_mags.len() as f64 {
+        Scale::symlog_below(peak, LOG_DECADES)
     } else {
         Scale::Linear
     }

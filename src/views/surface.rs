@@ -212,12 +212,10 @@ fn height_scale(heights: &[f64], oscillatory: bool) -> Scale {
     let peak = finite().fold(0.0f64, |m, x| m.max(x.abs()));
     let count = finite().count();
     let flat = finite().filter(|x| x.abs() < 1e-2 * peak).count();
-    if oscillatory || !(peak > 0.0) || (flat as f64) <= FLAT_SHARE * count as f64 {
+    if oscillatory || (flat as f64) <= FLAT_SHARE * count as f64 {
         return Scale::Linear;
     }
-    Scale::SymLog {
-        linear: peak * 10f64.powi(-LOG_DECADES),
-    }
+    Scale::symlog_below(peak, LOG_DECADES)
 }
 
 pub fn mode_surface(sol: &Solution, opts: &ViewOptions) -> Surface3D {
