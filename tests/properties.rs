@@ -130,6 +130,12 @@ proptest! {
                 // the terminal digest of the same solution: no panic, no NaN
                 let digest = vtol_transition::summary::text(&sol, "random.toml");
                 prop_assert!(digest.contains("order") && !digest.contains("NaN"), "{}", digest);
+                // the views of the same solution build, with nothing infinite to draw
+                // (missing values are NaN, drawn as gaps) and every axis's ticks
+                // finite through its scale (a log scale's band from the data's peak)
+                if let Err(e) = views_are_drawable(&sol) {
+                    prop_assert!(false, "{}", e);
+                }
                 // an exact response that stops short (a blow-up) says where
                 if sol.responses.exact.iter().any(Option::is_none) {
                     prop_assert!(
@@ -154,6 +160,60 @@ proptest! {
             }
         }
     }
+}
+
+/// Every view of `sol` builds (a small impulse grid: the map's cost is its cells),
+/// with no infinite value to draw and finite ticks on every scaled axis.
+fn views_are_drawable(sol: &vtol_transition::analysis::Solution) -> Result<(), String> {
+    use vtol_transition::render::{PanelContent, Scale};
+    use vtol_transition::views::{View, ViewOptions, figure};
+    let opts = ViewOptions {
+        impulse_grid: 24,
+        ..Default::default()
+    };
+    let ticks_ok = |scale: Scale, range: (f64, f64)| {
+        scale
+            .ticks(range, 5)
+            .iter()
+            .all(|(d, label)| d.is_finite() && !label.contains("NaN") && !label.contains("inf"))
+    };
+    fn no_inf(mut v: impl Iterator<Item = f64>) -> bool {
+        v.all(|x| !x.is_infinite())
+    }
+    for v in View::ALL {
+        for panel in figure(sol, v, &opts).panels {
+            match panel.content {
+                PanelContent::Surface3D(s) => {
+                    let drawn = s.heights.iter().map(|&h| f64::from(h));
+                    let path = s
+                        .lines_3d
+                        .iter()
+                        .flat_map(|l| l.points.iter().map(|p| p[2]));
+                    let z = vtol_transition::render::surface::height_range(&s);
+                    if !no_inf(drawn) || !no_inf(path) {
+                        return Err(format!("{v:?}: an infinite height, {:?}", s.z_axis));
+                    }
+                    if !ticks_ok(s.z_axis.scale, z) {
+                        return Err(format!("{v:?}: surface ticks {:?} over {z:?}", s.z_axis));
+                    }
+                }
+                PanelContent::Plot2D(p) => {
+                    if let Some(h) = &p.heatmap
+                        && !no_inf(h.values.iter().map(|&x| f64::from(x)))
+                    {
+                        return Err(format!("{v:?}: an infinite cell in the impulse map"));
+                    }
+                    if let Some(cb) = &p.colorbar {
+                        let range_ok = cb.range.0.is_finite() && cb.range.1.is_finite();
+                        if !(range_ok && ticks_ok(cb.scale, cb.range)) {
+                            return Err(format!("{v:?}: colour bar {cb:?}"));
+                        }
+                    }
+                }
+            }
+        }
+    }
+    Ok(())
 }
 
 /// A·V + B with A, B drawn from the given ranges: a derivative that varies with V.

@@ -56,6 +56,28 @@ impl Scale {
         }
     }
 
+    /// [`Self::forward`] as the f32 the renderers take, NaN where it is missing: a
+    /// finite value beyond f32's range saturates at ±f32::MAX (drawn at the end of
+    /// its colour or height range, like any value past it) instead of becoming an
+    /// infinity, which the renderers leave out; a value that is not finite itself
+    /// (missing, or past f64's range: e^τ overflowed) is NaN, the one mark of a gap
+    /// in the drawn data.
+    pub fn drawn_f32(self, v: f64) -> f32 {
+        let d = self.forward(v);
+        if d.is_finite() {
+            d.clamp(-f64::from(f32::MAX), f64::from(f32::MAX)) as f32
+        } else {
+            f32::NAN
+        }
+    }
+
+    /// [`Self::forward`] for the f64 coordinates of curves, NaN where not finite
+    /// (the curve breaks there, as [`Self::drawn_f32`]'s gaps).
+    pub fn drawn(self, v: f64) -> f64 {
+        let d = self.forward(v);
+        if d.is_finite() { d } else { f64::NAN }
+    }
+
     /// Ticks over the drawn `range`, about `target` of them: (drawn position,
     /// label in data units). Linear: the 1-2-5 ticks of [`nice_ticks`]. Signed log:
     /// 0 and ±10^m, every decade or every few decades so that there are at most
@@ -190,6 +212,19 @@ mod tests {
         for peak in [0.0, 1e-320, f64::INFINITY, f64::NAN] {
             assert_eq!(Scale::symlog_below(peak, 6), Scale::Linear, "{peak}");
         }
+    }
+
+    #[test]
+    fn drawn_values_saturate_instead_of_overflowing_f32() {
+        assert_eq!(Scale::Linear.drawn_f32(1e39), f32::MAX);
+        assert_eq!(Scale::Linear.drawn_f32(-1e300), -f32::MAX);
+        assert_eq!(Scale::Linear.drawn_f32(0.5), 0.5);
+        assert!(Scale::Linear.drawn_f32(f64::NAN).is_nan());
+        assert!(Scale::Linear.drawn_f32(f64::INFINITY).is_nan());
+        assert!(Scale::Linear.drawn(f64::NEG_INFINITY).is_nan());
+        assert_eq!(Scale::Linear.drawn(-2.5), -2.5);
+        let log = Scale::SymLog { linear: 1.0 };
+        assert!((log.drawn_f32(1e39) - 39.0).abs() < 1e-5);
     }
 
     #[test]

@@ -27,9 +27,9 @@ pub const LOG_DECADES: i32 = 6;
 /// The map's colour scale from its sorted magnitudes and the linear scale's
 /// range `vmax`: linear, or a signed log where most of the map would be white
 /// ([`FLAT_SHARE`]).
-fn colour_scale(sorted_mags: &[f32], vmax: f64) -> Scale {
-    let white = sorted_mags.partition_point(|&m| f64::from(m) < 1e-2 * vmax);
-    let peak = sorted_mags.last().map_or(0.0, |&m| f64::from(m));
+fn colour_scale(sorted_mags: &[f64], vmax: f64) -> Scale {
+    let white = sorted_mags.partition_point(|&m| m < 1e-2 * vmax);
+    let peak = sorted_mags.last().copied().unwrap_or(0.0);
     if (white as f64) > FLAT_SHARE * sorted_mags.len() as f64 {
         Scale::symlog_below(peak, LOG_DECADES)
     } else {
@@ -41,39 +41,41 @@ pub fn impulse_plot(sol: &Solution, opts: &ViewOptions) -> Plot2D {
     let len = sol.t.len();
     let g = opts.impulse_grid.clamp(8, 600).min(len.max(2));
     let idx = |a: usize| ((a as f64 / (g - 1) as f64) * (len - 1) as f64).round() as usize;
-    let mut values = vec![f32::NAN; g * g];
+    // ỹ in f64 first: growth over a long window can exceed f32's 3.4e38 (the
+    // property test's random 3-DOF u case from hover, 38 s on a 2-sample grid), and
+    // such a cell had been cast to an infinity, drawn as a hole; the colour scale is
+    // chosen on these, and the drawn values saturate
+    let mut exact = vec![f64::NAN; g * g];
     for a in 0..g {
         let i = idx(a);
         let Some(c) = sol.impulse_coefficients(i) else {
             continue;
         };
         for b in a..g {
-            if let Some(y) = sol.impulse_eval(&c, i, idx(b)) {
-                values[b * g + a] = y as f32;
+            if let Some(y) = sol.impulse_eval(&c, i, idx(b)).filter(|y| y.is_finite()) {
+                exact[b * g + a] = y;
             }
         }
     }
     // symmetric colour range from the 98th percentile of |ỹ|: growth at hover would
     // otherwise leave everything else white
-    let mut mags: Vec<f32> = values
+    let mut mags: Vec<f64> = exact
         .iter()
         .filter(|v| v.is_finite())
         .map(|v| v.abs())
         .collect();
-    mags.sort_by(f32::total_cmp);
+    mags.sort_by(f64::total_cmp);
     let mut vmax = mags
         .get(((mags.len() as f64) * 0.98) as usize)
         .or(mags.last())
         .copied()
         .unwrap_or(1.0)
-        .max(1e-12) as f64;
+        .max(1e-12);
     let scale = colour_scale(&mags, vmax);
     if let Scale::SymLog { .. } = scale {
-        vmax = scale.forward(f64::from(mags.last().copied().unwrap_or(1.0)));
-        for v in &mut values {
-            *v = scale.forward(f64::from(*v)) as f32;
-        }
+        vmax = scale.forward(mags.last().copied().unwrap_or(1.0));
     }
+    let values: Vec<f32> = exact.iter().map(|&v| scale.drawn_f32(v)).collect();
     let t0 = sol.t.first().copied().unwrap_or(0.0);
     let t1 = sol.t.last().copied().unwrap_or(1.0).max(t0 + 1e-9);
     let name = output_name(sol);

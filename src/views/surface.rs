@@ -271,13 +271,11 @@ pub fn mode_surface(sol: &Solution, opts: &ViewOptions) -> Surface3D {
         })
         .collect();
     let scale = height_scale(&heights, oscillatory);
-    for h in &mut heights {
-        *h = scale.forward(*h);
-    }
+    // (a height past f64's range, e^τ overflowed, is a gap: NaN)
     for p in &mut traj {
-        p[2] = scale.forward(p[2]);
+        p[2] = scale.drawn(p[2]);
     }
-    let heights = heights.into_iter().map(|h| h as f32).collect();
+    let heights = heights.into_iter().map(|h| scale.drawn_f32(h)).collect();
     let k0 = sol.roots.iter().flatten().next().map(|r| r[mode]);
     let mode_name = match k0 {
         Some(k) if oscillatory => format!(
