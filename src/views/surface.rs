@@ -203,16 +203,28 @@ pub const FLAT_SHARE: f64 = 0.5;
 /// before its near-linear band around zero ([`Scale::SymLog`]).
 pub const LOG_DECADES: i32 = 6;
 
-/// The scale of a real mode's heights: linear, or a signed log where most of the
-/// surface is flat on a linear one ([`FLAT_SHARE`]). An oscillatory mode's surface
-/// changes sign along every period of φ, which a log scale would draw as cliffs; it
-/// stays linear.
+/// [`FLAT_SHARE`] for an oscillatory mode. Its surface changes sign along every
+/// period of φ, which a log scale draws as ridges through zero, and a decaying
+/// oscillation is flat on much of its surface without anything hidden (Table 1's
+/// 3-DOF u (ii) case: 0.68). Only a growth over many decades is past this: a pair
+/// that splits at a transition point into a real root growing to 2e5 (an unseen
+/// 2-DOF u case, 0.82; three more of the 181 unseen cases at hand, 0.90–0.92,
+/// growing to 6e7 … 2e18), whose linear surface was flat with a wall at its end.
+pub const FLAT_SHARE_OSCILLATORY: f64 = 0.8;
+
+/// The scale of a mode's heights: linear, or a signed log where most of the
+/// surface is flat on a linear one ([`FLAT_SHARE`], [`FLAT_SHARE_OSCILLATORY`]).
 fn height_scale(heights: &[f64], oscillatory: bool) -> Scale {
     let finite = || heights.iter().filter(|x| x.is_finite());
     let peak = finite().fold(0.0f64, |m, x| m.max(x.abs()));
     let count = finite().count();
     let flat = finite().filter(|x| x.abs() < 1e-2 * peak).count();
-    if oscillatory || (flat as f64) <= FLAT_SHARE * count as f64 {
+    let share = if oscillatory {
+        FLAT_SHARE_OSCILLATORY
+    } else {
+        FLAT_SHARE
+    };
+    if (flat as f64) <= share * count as f64 {
         return Scale::Linear;
     }
     Scale::symlog_below(peak, LOG_DECADES)

@@ -237,7 +237,8 @@ state = { u = 1.0, w = 0.0, theta = 0.0, q = 0.0 }
 /// longer flat (on a linear one ¾ of it was within 1 % of zero and the trajectory
 /// lay on that sheet until its last seconds). An unseen 2-DOF θ case whose pitch
 /// diverges (θ to −8e4 rad). Table 1's 2-DOF w case, a mode decaying through e^{−30},
-/// is drawn so too; the oscillatory modes of the paper's other cases stay linear.
+/// is drawn so too; the oscillatory modes of the paper's other cases stay linear
+/// (3-DOF u (ii)'s, flat on 0.68 of its surface, below [`surface::FLAT_SHARE_OSCILLATORY`]).
 #[test]
 fn a_real_mode_spanning_decades_is_drawn_on_a_signed_log_scale() {
     let diverging = sol_text(DIVERGING);
@@ -295,6 +296,74 @@ fn a_real_mode_spanning_decades_is_drawn_on_a_signed_log_scale() {
         assert_eq!(surf.z_axis.scale, Scale::Linear, "{name}");
         assert_eq!(surf.z_axis.label, "mode contribution", "{name}");
     }
+}
+
+/// An oscillatory mode is drawn on a signed log scale only where its surface is
+/// flatter still ([`surface::FLAT_SHARE_OSCILLATORY`]): an unseen 2-DOF u case whose
+/// pair splits at t = 14.35 s into two real roots, one growing to 0.45/s and the
+/// response to 3e5, had a linear surface flat but for a wall at its end. Along the
+/// trajectory the height read back through the scale is the pair's contribution,
+/// 2 Re(c A e^τ) while conjugate and the two branches' terms added after the split.
+/// Table 1's 3-DOF u (ii) case, a decaying oscillation flat on 0.68 of its surface,
+/// stays linear (the test above).
+#[test]
+fn an_oscillatory_mode_growing_through_decades_is_drawn_on_a_signed_log_scale() {
+    let s = sol_text(
+        r#"
+name = "2-DOF u, a pair that splits and grows"
+dof = 2
+output = "u"
+[time]
+start = 0.9972659627946215
+end = 52.546
+samples = 2001
+[velocity]
+law = "linear"
+v0 = 4.717
+accel = 4.044
+[derivatives]
+X_u = { num = [-0.2737, -0.00194] }
+M_q = { num = [-0.2060, -0.00567] }
+M_u = { num = [0.0129, -0.000199] }
+[initial]
+state = { u = 1.0, w = 0.0, theta = 0.0, q = 0.0 }
+"#,
+    );
+    let surf = mode_surface(&s, &ViewOptions::default());
+    let scale = surf.z_axis.scale;
+    assert!(matches!(scale, Scale::SymLog { .. }), "{scale:?}");
+    assert!(surf.z_axis.label.contains("signed log"));
+    let mode = surface::dominant_mode(&s).unwrap();
+    let k0 = s.roots[0].unwrap();
+    assert!(k0[mode].im != 0.0, "the mode shown is the pair");
+    let m = (0..s.order).find(|&i| k0[i] == k0[mode].conj()).unwrap();
+    let term = |j: usize, i: usize| -> Option<C64> {
+        Some(s.c_composite[i] * s.amplitudes[j][i]? * s.clocks[j][i]?.exp())
+    };
+    let (mut paired, mut split) = (0, 0);
+    for (j, p) in surf.lines_3d[0].points.iter().enumerate().step_by(20) {
+        let (Some(a), Some(b)) = (term(j, mode), term(j, m)) else {
+            continue;
+        };
+        let conj = s.amplitudes[j][m] == s.amplitudes[j][mode].map(|z| z.conj())
+            && s.clocks[j][m] == s.clocks[j][mode].map(|z| z.conj());
+        let want = if conj { 2.0 * a.re } else { a.re + b.re };
+        let got = scale.inverse(p[2]);
+        assert!(
+            (got - want).abs() <= 1e-9 * want.abs().max(1e-12),
+            "t = {}: {got} against {want}",
+            s.t[j]
+        );
+        if conj {
+            paired += 1;
+        } else {
+            split += 1;
+        }
+    }
+    assert!(
+        paired > 10 && split > 10,
+        "{paired} conjugate, {split} split samples"
+    );
 }
 
 /// Where a pair that was conjugate at time.start is no longer (a transition point
