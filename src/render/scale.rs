@@ -23,6 +23,16 @@ pub enum Scale {
 }
 
 impl Scale {
+    /// `label` as an axis or colour bar names it on this scale: with ", signed log
+    /// scale" after it where it is one (the ticks alone, ±10^m, would not tell a
+    /// reader that the heights between them are not linear).
+    pub fn labelled(self, label: &str) -> String {
+        match self {
+            Scale::Linear => label.to_string(),
+            Scale::SymLog { .. } => format!("{label}, signed log scale"),
+        }
+    }
+
     /// The signed log scale that shows `decades` decades below `peak` (its
     /// near-linear band `peak`·10^−`decades` wide), or [`Scale::Linear`] where that
     /// band is not a positive finite number (a peak of 0, or so small that the band
@@ -225,6 +235,15 @@ mod tests {
         assert_eq!(Scale::Linear.drawn(-2.5), -2.5);
         let log = Scale::SymLog { linear: 1.0 };
         assert!((log.drawn_f32(1e39) - 39.0).abs() < 1e-5);
+    }
+
+    #[test]
+    fn a_log_scale_says_so_in_its_label() {
+        assert_eq!(Scale::Linear.labelled("f"), "f");
+        assert_eq!(
+            Scale::SymLog { linear: 1.0 }.labelled("f"),
+            "f, signed log scale"
+        );
     }
 
     #[test]

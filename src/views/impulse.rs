@@ -16,7 +16,7 @@ const MIN_SAMPLES: usize = 8;
 /// below 1 % of the 98th percentile), it is coloured on a signed log scale. The
 /// percentile keeps one corner of growth at hover from bleaching the map, but a
 /// response that grows over the whole window (an unseen 2-DOF θ case whose pitch
-/// diverges: ỹ to 2e6 at late t from early t_i) makes the late rows that
+/// diverges: ỹ to 1.6e7 at late t from early t_i) makes the late rows that
 /// percentile, and ¾ of the map was white. The paper's cases are white on at most
 /// a third of theirs.
 pub const FLAT_SHARE: f64 = 0.5;
@@ -95,14 +95,9 @@ pub fn impulse_plot(sol: &Solution, opts: &ViewOptions) -> Plot2D {
         colorbar: Some(ColorBar {
             colormap: Colormap::Diverging,
             range: (-vmax, vmax),
-            label: format!(
-                "y(t, t_i), unit impulse in d^(n-1){name}/dt^(n-1){}",
-                if scale == Scale::Linear {
-                    ""
-                } else {
-                    ", signed log scale"
-                }
-            ),
+            label: scale.labelled(&format!(
+                "y(t, t_i), unit impulse in d^(n-1){name}/dt^(n-1)"
+            )),
             unit: String::new(),
             scale,
         }),

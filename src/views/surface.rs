@@ -194,7 +194,7 @@ fn height(e: C64, y: f64, oscillatory: bool) -> f64 {
 /// surface below 1 % of its largest |height| exceeds this, it is drawn on a signed
 /// log scale: on a linear one it was a flat sheet with one deep corner, and a
 /// trajectory that climbs through six decades lay flat on it until its last seconds
-/// (an unseen 2-DOF u case, k = 0.415 at start, the response growing to −8e4). A
+/// (an unseen 2-DOF θ case, k = 0.415 at start, the response growing to −8e4). A
 /// decaying oscillation of Fig. 1's kind (e^{−0.1 t} over 60 s) is below 1 % on a
 /// quarter of its surface; the paper's cases keep their linear heights.
 pub const FLAT_SHARE: f64 = 0.5;
@@ -324,11 +324,7 @@ pub fn mode_surface(sol: &Solution, opts: &ViewOptions) -> Surface3D {
             Axis::new("fast clock τ₁ = ∫k dt", "")
         },
         z_axis: Axis::new(
-            if scale == Scale::Linear {
-                "mode contribution"
-            } else {
-                "mode contribution, signed log scale"
-            },
+            scale.labelled("mode contribution"),
             sol.output.map(|o| o.unit()).unwrap_or(""),
         )
         .with_scale(scale),

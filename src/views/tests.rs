@@ -298,18 +298,10 @@ fn a_real_mode_spanning_decades_is_drawn_on_a_signed_log_scale() {
     }
 }
 
-/// An oscillatory mode is drawn on a signed log scale only where its surface is
-/// flatter still ([`surface::FLAT_SHARE_OSCILLATORY`]): an unseen 2-DOF u case whose
-/// pair splits at t = 14.35 s into two real roots, one growing to 0.45/s and the
-/// response to 3e5, had a linear surface flat but for a wall at its end. Along the
-/// trajectory the height read back through the scale is the pair's contribution,
-/// 2 Re(c A e^τ) while conjugate and the two branches' terms added after the split.
-/// Table 1's 3-DOF u (ii) case, a decaying oscillation flat on 0.68 of its surface,
-/// stays linear (the test above).
-#[test]
-fn an_oscillatory_mode_growing_through_decades_is_drawn_on_a_signed_log_scale() {
-    let s = sol_text(
-        r#"
+/// An unseen 2-DOF u case unstable at cruise: its pair splits at t = 14.35 s into
+/// two real roots, one growing to 0.45/s, and u grows to 3e5 (tick labels from
+/// 3.0e5 down to 200 across the response view's strips).
+const SPLITS_AND_GROWS: &str = r#"
 name = "2-DOF u, a pair that splits and grows"
 dof = 2
 output = "u"
@@ -327,8 +319,19 @@ M_q = { num = [-0.2060, -0.00567] }
 M_u = { num = [0.0129, -0.000199] }
 [initial]
 state = { u = 1.0, w = 0.0, theta = 0.0, q = 0.0 }
-"#,
-    );
+"#;
+
+/// An oscillatory mode is drawn on a signed log scale only where its surface is
+/// flatter still ([`surface::FLAT_SHARE_OSCILLATORY`]): an unseen 2-DOF u case whose
+/// pair splits at t = 14.35 s into two real roots, one growing to 0.45/s and the
+/// response to 3e5, had a linear surface flat but for a wall at its end. Along the
+/// trajectory the height read back through the scale is the pair's contribution,
+/// 2 Re(c A e^τ) while conjugate and the two branches' terms added after the split.
+/// Table 1's 3-DOF u (ii) case, a decaying oscillation flat on 0.68 of its surface,
+/// stays linear (the test above).
+#[test]
+fn an_oscillatory_mode_growing_through_decades_is_drawn_on_a_signed_log_scale() {
+    let s = sol_text(SPLITS_AND_GROWS);
     let surf = mode_surface(&s, &ViewOptions::default());
     let scale = surf.z_axis.scale;
     assert!(matches!(scale, Scale::SymLog { .. }), "{scale:?}");
@@ -1149,26 +1152,7 @@ state = { u = 1.0, w = 0.0, theta = 0.0, q = 0.0 }
 fn the_response_view_strips_share_one_time_axis() {
     use crate::render::figure::panel_layout;
     use crate::render::{Figure, FigureView};
-    let unseen = r#"
-name = "2-DOF u, unstable at cruise"
-dof = 2
-output = "u"
-[time]
-start = 0.9972659627946215
-end = 52.546
-samples = 2001
-[velocity]
-law = "linear"
-v0 = 4.717
-accel = 4.044
-[derivatives]
-X_u = { num = [-0.2737, -0.00194] }
-M_q = { num = [-0.2060, -0.00567] }
-M_u = { num = [0.0129, -0.000199] }
-[initial]
-state = { u = 1.0, w = 0.0, theta = 0.0, q = 0.0 }
-"#;
-    let mut cases = vec![("unseen".to_string(), sol_text(unseen))];
+    let mut cases = vec![("unseen".to_string(), sol_text(SPLITS_AND_GROWS))];
     for name in ["table1-3dof-u-mw1", "table1-2dof-w"] {
         cases.push((name.to_string(), sol(name)));
     }
