@@ -1666,8 +1666,8 @@ mod tests {
 
 /// The extended-space and impulse figures of one result, built once per result (and
 /// surface mode): neither reads the cursor or the pinned result, and rebuilding both
-/// every frame took ~1.7 ms of each frame while the cursor played (a 160 × 120
-/// surface with its Fig. 1 twin and a 100 × 100 impulse map, 3-DOF u case).
+/// every frame took about 1.7 ms of each frame while the cursor played (the 100 × 100
+/// impulse map 0.87 ms, the 160 × 120 surface most of the rest; 3-DOF u case).
 struct Still {
     of: Arc<Solution>,
     mode: Option<usize>,
