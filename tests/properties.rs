@@ -198,6 +198,28 @@ fn views_are_drawable(sol: &vtol_transition::analysis::Solution) -> Result<(), S
                     }
                 }
                 PanelContent::Plot2D(p) => {
+                    // the lines (the response strips on a signed log scale too) and
+                    // the y ticks of the plot as laid out
+                    if !no_inf(p.lines.iter().flat_map(|l| l.points.iter().map(|q| q[1]))) {
+                        return Err(format!("{v:?}: an infinite point in {:?}", p.title));
+                    }
+                    let lay = vtol_transition::render::layout::layout_plot(
+                        &p,
+                        [0.0, 0.0, 900.0, 300.0],
+                        None,
+                    );
+                    let labels_ok = lay.y_tick_labels.iter().all(|l| {
+                        !(l.contains("NaN") || l.contains("inf")) && l.parse::<f64>().is_ok()
+                    });
+                    if !(lay.y_ticks.iter().all(|y| y.is_finite())
+                        && lay.y_ticks.len() == lay.y_tick_labels.len()
+                        && labels_ok)
+                    {
+                        return Err(format!(
+                            "{v:?}: {:?} y ticks {:?} {:?} ({:?})",
+                            p.title, lay.y_ticks, lay.y_tick_labels, p.y_axis
+                        ));
+                    }
                     if let Some(h) = &p.heatmap
                         && !no_inf(h.values.iter().map(|&x| f64::from(x)))
                     {

@@ -590,7 +590,7 @@ fn paint_plot(
         }
     }
     let mut y_label_w = 0.0f32;
-    for &y in &lay.y_ticks {
+    for (&y, label) in lay.y_ticks.iter().zip(&lay.y_tick_labels) {
         let py = sy(y);
         painter.line_segment(
             [
@@ -602,7 +602,7 @@ fn paint_plot(
         let r = painter.text(
             Pos2::new(pr.min.x - metrics::TICK_LEN - 3.0, py),
             Align2::RIGHT_CENTER,
-            format_tick(y, &lay.y_ticks),
+            label,
             tick_font.clone(),
             TEXT,
         );

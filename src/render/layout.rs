@@ -168,7 +168,10 @@ pub fn text_width(text: &str, size: f32) -> f32 {
 pub struct PlotLayout {
     pub transform: PlotTransform,
     pub x_ticks: Vec<f64>,
+    /// Drawn positions of the y ticks; their labels, in data units through the y
+    /// axis's [`Scale`], are [`Self::y_tick_labels`].
     pub y_ticks: Vec<f64>,
+    pub y_tick_labels: Vec<String>,
     /// Legend box: right of the plot area, or in a corner free of data, or above the
     /// plot (see [`layout_plot`]).
     pub legend_rect: Option<[f32; 4]>,
@@ -347,10 +350,12 @@ fn frame(plot: &Plot2D, panel: [f32; 4], view: Option<((f64, f64), (f64, f64))>)
         };
     let titled = !plot.title.is_empty() && bottom - (py0 + TITLE_FONT + 12.0) >= MIN_TITLED_PLOT;
     let top = py0 + if titled { TITLE_FONT + 12.0 } else { 8.0 };
-    let y_ticks_guess = nice_ticks(yr, ((bottom - top) / 45.0).max(2.0) as usize);
-    let y_label_w = y_ticks_guess
+    let y_label_w = plot
+        .y_axis
+        .scale
+        .ticks(yr, ((bottom - top) / 45.0).max(2.0) as usize)
         .iter()
-        .map(|t| text_width(&format_tick(*t, &y_ticks_guess), TICK_FONT))
+        .map(|(_, label)| text_width(label, TICK_FONT))
         .fold(0.0f32, f32::max);
     Frame {
         auto_x,
@@ -562,7 +567,13 @@ pub fn layout_plot_stacked(
     let legend = legend_entries;
 
     let x_ticks = nice_ticks(xr, ((rect[2] - rect[0]) / 80.0).max(2.0) as usize);
-    let y_ticks = nice_ticks(yr, ((rect[3] - rect[1]) / 45.0).max(2.0) as usize);
+    // (on a linear axis the ticks of [`nice_ticks`], labelled by [`format_tick`])
+    let (y_ticks, y_tick_labels) = plot
+        .y_axis
+        .scale
+        .ticks(yr, ((rect[3] - rect[1]) / 45.0).max(2.0) as usize)
+        .into_iter()
+        .unzip();
 
     let colorbar_rect = plot.colorbar.as_ref().map(|_| {
         let cx = rect[2] + column_w + 12.0;
@@ -576,6 +587,7 @@ pub fn layout_plot_stacked(
         },
         x_ticks,
         y_ticks,
+        y_tick_labels,
         legend_rect,
         legend,
         colorbar_rect,

@@ -90,9 +90,10 @@ impl Scale {
 
     /// Ticks over the drawn `range`, about `target` of them: (drawn position,
     /// label in data units). Linear: the 1-2-5 ticks of [`nice_ticks`]. Signed log:
-    /// 0 and ±10^m, every decade or every few decades so that there are at most
-    /// `target` + 1, the smallest decade at least 3 L (drawn ≥ 0.6 from zero, clear
-    /// of the zero tick's label).
+    /// 0 and ±10^m, every decade or every few decades (counted down from the
+    /// largest) so that there are at most `target` + 1, the smallest decade at least
+    /// 3 L (drawn ≥ 0.6 from zero, clear of the zero tick's label) and, thinned, at
+    /// least half a stride from zero.
     pub fn ticks(self, range: (f64, f64), target: usize) -> Vec<(f64, String)> {
         let Scale::SymLog { linear } = self else {
             let ticks = nice_ticks(range, target);
@@ -106,15 +107,28 @@ impl Scale {
         let first = (3.0 * linear).log10().ceil() as i32;
         let last = top.log10().floor() as i32;
         let decades: Vec<i32> = (first..=last.max(first - 1)).collect();
-        // the decades each side that fall in range, thinned to a stride
+        // the decades each side that fall in range, thinned to a stride counted down
+        // from the largest (so that the peak's decade is labelled); with a stride
+        // above one, a decade drawn closer to zero than half a stride is left out too
+        // (the smallest decades crowd zero: "0.1, 0, −0.1" within a few points on a
+        // short strip)
         let in_range = |v: f64| {
             let d = self.forward(v);
             lo <= d && d <= hi
         };
-        let count = |stride: i32| {
+        let kept = |stride: i32| {
             decades
                 .iter()
-                .filter(|&&m| (m - first) % stride == 0)
+                .copied()
+                .filter(move |&m| {
+                    (last - m) % stride == 0
+                        && (stride == 1 || self.forward(10f64.powi(m)) >= 0.5 * stride as f64)
+                })
+                .collect::<Vec<i32>>()
+        };
+        let count = |stride: i32| {
+            kept(stride)
+                .iter()
                 .map(|&m| {
                     let v = 10f64.powi(m);
                     usize::from(in_range(v)) + usize::from(in_range(-v))
@@ -125,8 +139,9 @@ impl Scale {
         let stride = (1..=8)
             .find(|&s| count(s) <= target.max(2) + 1)
             .unwrap_or(8);
+        let kept = kept(stride);
         let mut out: Vec<(f64, String)> = Vec::new();
-        for &m in decades.iter().rev().filter(|&&m| (m - first) % stride == 0) {
+        for &m in kept.iter().rev() {
             let v = -(10f64.powi(m));
             if in_range(v) {
                 out.push((self.forward(v), decade_label(-1.0, m)));
@@ -135,7 +150,7 @@ impl Scale {
         if in_range(0.0) {
             out.push((0.0, "0".to_string()));
         }
-        for &m in decades.iter().filter(|&&m| (m - first) % stride == 0) {
+        for &m in &kept {
             let v = 10f64.powi(m);
             if in_range(v) {
                 out.push((self.forward(v), decade_label(1.0, m)));
@@ -199,10 +214,14 @@ mod tests {
             let v: f64 = l.parse().unwrap();
             assert!((s.forward(v) - d).abs() < 1e-12, "{l} drawn at {d}");
         }
-        // fewer wanted: every other decade, still from the smallest
+        // fewer wanted: every other decade, down from the largest
         let thin = s.ticks((s.forward(-1e5), s.forward(3.0)), 4);
         let labels: Vec<&str> = thin.iter().map(|(_, l)| l.as_str()).collect();
-        assert_eq!(labels, ["-1e4", "-100", "-1", "0", "1"]);
+        assert_eq!(labels, ["-1e5", "-1000", "-10", "0"]);
+        // fewer still: every third
+        let sparse = s.ticks((s.forward(-1e5), s.forward(3.0)), 2);
+        let labels: Vec<&str> = sparse.iter().map(|(_, l)| l.as_str()).collect();
+        assert_eq!(labels, ["-1e5", "-100", "0"]);
         // small decades keep their decimals
         let s = Scale::SymLog { linear: 1e-4 };
         let labels: Vec<String> = s

@@ -6,7 +6,7 @@ use super::{Style, ViewOptions};
 use crate::analysis::{Solution, relative_rms_error};
 use crate::render::layout::legend_entry_width;
 use crate::render::{
-    Axis, Color, LineSeries, Panel, PanelContent, Plot2D, RefLine, RefLineKind, VBand,
+    Axis, Color, LineSeries, Panel, PanelContent, Plot2D, RefLine, RefLineKind, Scale, VBand,
 };
 
 /// The bridged approximation's line and its windows' shading: the palette's sky blue
@@ -23,6 +23,108 @@ pub(super) fn series(t: &[f64], y: impl Iterator<Item = Option<f64>>) -> Vec<[f6
         .zip(y)
         .map(|(&t, v)| [t, v.unwrap_or(f64::NAN)])
         .collect()
+}
+
+/// [`series`] with its values drawn on `scale` ([`Scale::drawn`]).
+fn scaled(t: &[f64], y: impl Iterator<Item = Option<f64>>, scale: Scale) -> Vec<[f64; 2]> {
+    series(t, y.map(|v| v.map(|x| scale.drawn(x))))
+}
+
+/// Below this fraction of its peak a response is flat on a linear scale.
+pub const VISIBLE: f64 = 1e-2;
+
+/// A strip whose values stay below [`VISIBLE`] of their peak over more than this
+/// share of the window from its start is drawn on the signed log scale: a response
+/// that diverges through decades (an unseen 2-DOF θ case, k = 0.415 at start, θ to
+/// −8e4 rad) was a flat line for its first 22 of 34 s and then a wall, so the part
+/// where the approximations do or do not follow it could not be seen. A decaying
+/// response, largest early, is never past it (every paper case keeps its linear
+/// strips), and a growth that shows within the first half stays linear too.
+pub const FLAT_SHARE: f64 = 0.5;
+
+/// [`FLAT_SHARE`] for a line that oscillates ([`OSCILLATING`] sign changes or
+/// more): on a log scale each swing through zero is drawn as a near-vertical
+/// edge, a growing oscillation as a square wave (an unseen case from 10 to 3000 rad
+/// over 40 s, flat for 53 % of it), which reads less at a glance than its linear
+/// picture; only an oscillation that stays flat for most of the window switches
+/// (as the extended-space surface's
+/// [`super::surface::FLAT_SHARE_OSCILLATORY`]).
+pub const FLAT_SHARE_OSCILLATING: f64 = 0.8;
+
+/// Sign changes (of values beyond the log scale's near-linear band) that make a
+/// line oscillating for [`FLAT_SHARE_OSCILLATING`]: more than a response that
+/// turns over once or twice (a pitch that swings up and then diverges down).
+pub const OSCILLATING: usize = 3;
+
+/// The decades a strip on the signed log scale shows below its peak before the
+/// near-linear band around zero (as the extended-space surface's
+/// [`super::surface::LOG_DECADES`]).
+pub const LOG_DECADES: i32 = 6;
+
+/// The scale of a strip drawing `lines`: [`Scale::Linear`], or the signed log scale
+/// of [`LOG_DECADES`] below their peak where every line stays below [`VISIBLE`]
+/// of that peak for more than [`FLAT_SHARE`] of the window
+/// ([`FLAT_SHARE_OSCILLATING`] if one of them oscillates).
+pub fn growth_scale(lines: &[&[Option<f64>]]) -> Scale {
+    let values = |a: &'_ [Option<f64>]| {
+        a.iter()
+            .filter_map(|y| y.filter(|v| v.is_finite()))
+            .collect::<Vec<f64>>()
+    };
+    let peak = lines
+        .iter()
+        .flat_map(|a| values(a))
+        .fold(0.0f64, |m, y| m.max(y.abs()));
+    let scale = Scale::symlog_below(peak, LOG_DECADES);
+    let Scale::SymLog { linear } = scale else {
+        return Scale::Linear;
+    };
+    let len = lines.iter().map(|a| a.len()).max().unwrap_or(0);
+    let first_visible = lines
+        .iter()
+        .filter_map(|a| {
+            a.iter()
+                .position(|y| y.is_some_and(|v| v.abs() >= VISIBLE * peak))
+        })
+        .min()
+        .unwrap_or(0);
+    let sign_changes = |a: &[Option<f64>]| {
+        let signs: Vec<bool> = values(a)
+            .into_iter()
+            .filter(|v| v.abs() > linear)
+            .map(|v| v > 0.0)
+            .collect();
+        signs.windows(2).filter(|w| w[0] != w[1]).count()
+    };
+    let share = if lines.iter().any(|a| sign_changes(a) >= OSCILLATING) {
+        FLAT_SHARE_OSCILLATING
+    } else {
+        FLAT_SHARE
+    };
+    if first_visible as f64 > share * len as f64 {
+        scale
+    } else {
+        Scale::Linear
+    }
+}
+
+/// The drawn range of a strip on `scale` around the data range (`lo`, `hi`, zero
+/// among them): `pad` of the larger |bound| beyond each (linear), or a tenth of the
+/// larger drawn |bound| (signed log: 0.6 of a decade, room for an approximation up
+/// to [`OFF_SCALE`] × the peak, 0.41 decade above it, and no half-plot below zero
+/// for a response of one sign).
+fn padded_range(scale: Scale, lo: f64, hi: f64, pad: f64) -> (f64, f64) {
+    match scale {
+        Scale::Linear => {
+            let m = (-lo).max(hi).max(1e-12);
+            (lo - pad * m, hi + pad * m)
+        }
+        Scale::SymLog { .. } => {
+            let (dlo, dhi) = (scale.forward(lo), scale.forward(hi));
+            let m = (-dlo).max(dhi).max(1e-12);
+            (dlo - 0.1 * m, dhi + 0.1 * m)
+        }
+    }
 }
 
 fn time_axis(sol: &Solution) -> Axis {
@@ -160,6 +262,8 @@ pub fn response_panels(
     // empty for a response of one sign: an unseen 2-DOF u case growing to 3e5.)
     let (lo, hi) = range_with_zero(r.exact.iter().flatten().copied());
     let ymax = (-lo).max(hi).max(1e-12);
+    // one scale for the response and its errors, from the exact response
+    let scale = growth_scale(&[&r.exact]);
     // (an approximation null at every sample is said to be, not left to an entry
     // with nothing drawn: a start on a singular point, an output with no equation)
     // (and one null on a part of the window says on how much: its RMS error is over
@@ -196,12 +300,15 @@ pub fn response_panels(
         None if a.iter().all(Option::is_none) => format!("{n} (null throughout)"),
         None => n.to_string(),
     };
-    let drawn = |(a, cut): Cut| series(t, up_to(a, cut));
+    let drawn = |(a, cut): Cut| scaled(t, up_to(a, cut), scale);
 
+    let (y_lo, y_hi) = padded_range(scale, lo, hi, 0.3);
     let mut out = Plot2D {
         title: format!("Response {name}(t): exact and approximations"),
         x_axis: time_axis(sol),
-        y_axis: Axis::new(name, unit).with_range(lo - 0.3 * ymax, hi + 0.3 * ymax),
+        y_axis: Axis::new(scale.labelled(name), unit)
+            .with_range(y_lo, y_hi)
+            .with_scale(scale),
         ..Default::default()
     };
     decorate(&mut out, sol, opts);
@@ -239,7 +346,7 @@ pub fn response_panels(
             .label(gamma1_label),
     );
     out.lines.push(
-        LineSeries::new(series(t, r.exact.iter().copied()), Style::EXACT)
+        LineSeries::new(scaled(t, r.exact.iter().copied(), scale), Style::EXACT)
             .width(2.2)
             .label("exact (numerical integral)"),
     );
@@ -258,20 +365,28 @@ pub fn response_panels(
         );
     }
 
+    // the errors of either sign, up to about the response's own size
+    let err_half = match scale {
+        Scale::Linear => 0.6 * ymax,
+        Scale::SymLog { .. } => 1.1 * scale.forward(ymax),
+    };
     let mut err = Plot2D {
         title: "Error of each approximation (approximation − exact)".into(),
         x_axis: time_axis(sol),
-        y_axis: Axis::new(format!("Δ{name}"), unit).with_range(-0.6 * ymax, 0.6 * ymax),
+        y_axis: Axis::new(scale.labelled(&format!("Δ{name}")), unit)
+            .with_range(-err_half, err_half)
+            .with_scale(scale),
         ..Default::default()
     };
     decorate(&mut err, sol, opts);
     // (cut where the approximation's own line is)
     let diff = |(a, cut): Cut| {
-        series(
+        scaled(
             t,
             up_to(a, cut)
                 .zip(&r.exact)
                 .map(|(a, e)| Some(a? - e.as_ref()?)),
+            scale,
         )
     };
     err.lines.push(
@@ -331,35 +446,46 @@ pub fn response_panels(
         });
         return panels;
     }
+    let uw_scale = growth_scale(&[&sol.state[0], &sol.state[1]]);
     let mut uw = Plot2D {
         title: "Exact state: surge u and plunge w".into(),
         x_axis: time_axis(sol),
-        y_axis: Axis::new("u, w", "ft/s"),
+        y_axis: Axis::new(uw_scale.labelled("u, w"), "ft/s").with_scale(uw_scale),
         ..Default::default()
     };
     decorate(&mut uw, sol, opts);
     uw.lines.push(
-        LineSeries::new(series(t, sol.state[0].iter().copied()), Color::PALETTE[0])
-            .width(1.8)
-            .label("u"),
+        LineSeries::new(
+            scaled(t, sol.state[0].iter().copied(), uw_scale),
+            Color::PALETTE[0],
+        )
+        .width(1.8)
+        .label("u"),
     );
     uw.lines.push(
-        LineSeries::new(series(t, sol.state[1].iter().copied()), Color::PALETTE[1])
-            .width(1.8)
-            .dash(&[6.0, 3.0])
-            .label("w"),
+        LineSeries::new(
+            scaled(t, sol.state[1].iter().copied(), uw_scale),
+            Color::PALETTE[1],
+        )
+        .width(1.8)
+        .dash(&[6.0, 3.0])
+        .label("w"),
     );
+    let th_scale = growth_scale(&[&sol.state[2]]);
     let mut th = Plot2D {
         title: "Exact state: pitch θ".into(),
         x_axis: time_axis(sol),
-        y_axis: Axis::new("θ", "rad"),
+        y_axis: Axis::new(th_scale.labelled("θ"), "rad").with_scale(th_scale),
         ..Default::default()
     };
     decorate(&mut th, sol, opts);
     th.lines.push(
-        LineSeries::new(series(t, sol.state[2].iter().copied()), Color::PALETTE[2])
-            .width(1.8)
-            .label("θ"),
+        LineSeries::new(
+            scaled(t, sol.state[2].iter().copied(), th_scale),
+            Color::PALETTE[2],
+        )
+        .width(1.8)
+        .label("θ"),
     );
     // V from zero (hover) up: the schedule read against hover, and on a strip this
     // short 0, 50, 100 rather than the six crowded ticks 20 … 120 that a range from

@@ -1204,3 +1204,125 @@ fn the_response_view_strips_share_one_time_axis() {
         }
     }
 }
+
+/// The plot of each strip of the full response view, in order: the response, its
+/// errors, u and w, θ, V.
+fn response_strips(s: &Solution) -> Vec<crate::render::Plot2D> {
+    response_panels(s, &ViewOptions::default(), [0.0, 0.0, 1.0, 1.0], true)
+        .into_iter()
+        .map(|p| match p.content {
+            PanelContent::Plot2D(p) => *p,
+            _ => panic!("a response strip is a 2-D plot"),
+        })
+        .collect()
+}
+
+/// A response that diverges through decades is flat on a linear scale for most of
+/// the window (the unseen 2-DOF θ case: θ below 1 % of its −8e4 rad until 22 of
+/// 34 s): its response, error and state strips are drawn on the signed log scale,
+/// labelled so, every line read back through the scale is the solution's values,
+/// and the ticks are signed decades in data units. V stays linear, and every paper
+/// case keeps linear strips (their snapshots are unchanged).
+#[test]
+fn a_response_diverging_through_decades_is_drawn_on_a_signed_log_scale() {
+    let s = sol_text(DIVERGING);
+    let strips = response_strips(&s);
+    for (k, p) in strips.iter().enumerate().take(4) {
+        let scale = p.y_axis.scale;
+        let Scale::SymLog { linear } = scale else {
+            panic!("strip {k} ({}): {scale:?}", p.title);
+        };
+        assert!(p.y_axis.label.contains("signed log"), "{}", p.y_axis.label);
+        // its band: 10^-LOG_DECADES of the strip's peak
+        assert!(linear > 0.0 && linear < 1e-4 * 8e4, "strip {k}: {linear}");
+        let lay = crate::render::layout::layout_plot(p, [0.0, 0.0, 800.0, 300.0], None);
+        assert!(
+            lay.y_tick_labels.len() >= 3,
+            "strip {k}: {:?}",
+            lay.y_tick_labels
+        );
+        for (&d, label) in lay.y_ticks.iter().zip(&lay.y_tick_labels) {
+            let v: f64 = label.parse().unwrap();
+            assert!((scale.forward(v) - d).abs() < 1e-12, "{label} at {d}");
+        }
+    }
+    assert_eq!(strips[4].y_axis.scale, Scale::Linear, "V");
+    // the lines are the values on the scale: exact (response strip), u (state), θ
+    let read_back = |p: &crate::render::Plot2D, line: usize, want: &[Option<f64>]| {
+        let scale = p.y_axis.scale;
+        let mut checked = 0;
+        for (pt, w) in p.lines[line].points.iter().zip(want).step_by(50) {
+            let Some(w) = *w else { continue };
+            let got = scale.inverse(pt[1]);
+            assert!(
+                (got - w).abs() <= 1e-9 * w.abs().max(1e-12),
+                "{}: {got} against {w}",
+                p.title
+            );
+            checked += 1;
+        }
+        assert!(checked > 30, "{}: {checked}", p.title);
+    };
+    let exact_line = strips[0]
+        .lines
+        .iter()
+        .position(|l| l.label.as_deref() == Some("exact (numerical integral)"))
+        .unwrap();
+    read_back(&strips[0], exact_line, &s.responses.exact);
+    read_back(&strips[2], 0, &s.state[0]);
+    read_back(&strips[3], 0, &s.state[2]);
+    // on the log scale, most of the response rises clear of the flat floor it lay on
+    let drawn: Vec<f64> = strips[0].lines[exact_line]
+        .points
+        .iter()
+        .map(|p| p[1])
+        .collect();
+    let peak = drawn.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+    let flat = drawn.iter().filter(|x| x.abs() < 1e-2 * peak).count();
+    assert!(flat * 10 < drawn.len(), "{flat} of {} flat", drawn.len());
+
+    for name in [
+        "table1-2dof-u",
+        "table1-2dof-theta",
+        "table1-2dof-w",
+        "table1-3dof-u-mw1",
+        "table1-3dof-u-mw1-caption20",
+        "table1-3dof-u-mw2",
+        "table1-3dof-theta-mw1",
+    ] {
+        for p in response_strips(&sol(name)) {
+            assert_eq!(p.y_axis.scale, Scale::Linear, "{name}: {}", p.title);
+        }
+    }
+}
+
+/// [`response::growth_scale`]'s rule on lines with closed forms over 1001 samples:
+/// e^{t/2} on t ∈ [0, 20] (below 1 % of its peak e^{10} until t = 10.8, 54 % of the
+/// window) switches; an oscillation with the same envelope, e^{t/2} sin 3t, needs
+/// more than [`response::FLAT_SHARE_OSCILLATING`] of the window flat and stays
+/// linear, and so does e^{t} sin 3t (flat until t = 15.4, 77 %), while
+/// e^{1.5 t} sin 3t (flat until 16.9 s, 85 %) switches. A decay, largest at the
+/// start, never does; nor does a line of zeros or nulls.
+#[test]
+fn a_strip_switches_to_the_log_scale_only_where_its_first_part_is_flat() {
+    let t: Vec<f64> = (0..=1000).map(|j| 0.02 * j as f64).collect();
+    let line = |f: &dyn Fn(f64) -> f64| t.iter().map(|&x| Some(f(x))).collect::<Vec<_>>();
+    let is_log = |a: &[Option<f64>]| matches!(response::growth_scale(&[a]), Scale::SymLog { .. });
+    assert!(is_log(&line(&|x| (0.5 * x).exp())));
+    assert!(is_log(&line(&|x| -(0.5 * x).exp())));
+    assert!(!is_log(&line(&|x| (0.5 * x).exp() * (3.0 * x).sin())));
+    assert!(!is_log(&line(&|x| x.exp() * (3.0 * x).sin())));
+    assert!(is_log(&line(&|x| (1.5 * x).exp() * (3.0 * x).sin())));
+    assert!(!is_log(&line(&|x| (-0.5 * x).exp())));
+    assert!(!is_log(&line(&|_| 0.0)));
+    assert!(!is_log(&vec![None; 1001]));
+    // two lines: the earlier to show decides (w visible from the start keeps u, w
+    // linear however late u grows)
+    let u = line(&|x| (0.5 * x).exp());
+    let w = line(&|_| 2e-2 * 10f64.exp());
+    assert!(matches!(
+        response::growth_scale(&[&u]),
+        Scale::SymLog { .. }
+    ));
+    assert_eq!(response::growth_scale(&[&u, &w]), Scale::Linear);
+}
