@@ -181,7 +181,13 @@ pub fn overlay_pinned(fig: &mut Figure, pinned: &Solution, view: View) {
             }
         }
         View::Response => {
-            let pts = response::series(&pinned.t, pinned.responses.exact.iter().copied());
+            // on the live strip's scale (a signed log one where the live response
+            // diverges through decades)
+            let pts = response::scaled(
+                &pinned.t,
+                pinned.responses.exact.iter().copied(),
+                plot.y_axis.scale,
+            );
             plot.lines.insert(
                 0,
                 LineSeries::new(pts, grey)

@@ -26,7 +26,11 @@ pub(super) fn series(t: &[f64], y: impl Iterator<Item = Option<f64>>) -> Vec<[f6
 }
 
 /// [`series`] with its values drawn on `scale` ([`Scale::drawn`]).
-fn scaled(t: &[f64], y: impl Iterator<Item = Option<f64>>, scale: Scale) -> Vec<[f64; 2]> {
+pub(super) fn scaled(
+    t: &[f64],
+    y: impl Iterator<Item = Option<f64>>,
+    scale: Scale,
+) -> Vec<[f64; 2]> {
     series(t, y.map(|v| v.map(|x| scale.drawn(x))))
 }
 

@@ -1326,3 +1326,34 @@ fn a_strip_switches_to_the_log_scale_only_where_its_first_part_is_flat() {
     ));
     assert_eq!(response::growth_scale(&[&u, &w]), Scale::Linear);
 }
+
+/// A pinned result's exact response is drawn on the live response strip's scale:
+/// read back through it, it is the pinned solution's values, on a signed log strip
+/// (the live case diverging) as on a linear one.
+#[test]
+fn a_pinned_response_is_drawn_on_the_live_strip_scale() {
+    let diverging = sol_text(DIVERGING);
+    let paper = sol("table1-2dof-theta");
+    for (live, pinned, log) in [(&diverging, &paper, true), (&paper, &diverging, false)] {
+        let mut fig = figure(live, View::Response, &ViewOptions::default());
+        overlay_pinned(&mut fig, pinned, View::Response);
+        let PanelContent::Plot2D(p) = &fig.panels[0].content else {
+            panic!("the response strip is a 2-D plot")
+        };
+        let scale = p.y_axis.scale;
+        assert_eq!(matches!(scale, Scale::SymLog { .. }), log, "{scale:?}");
+        let line = &p.lines[0];
+        assert_eq!(line.label.as_deref(), Some("pinned result (exact)"));
+        let mut checked = 0;
+        for (pt, want) in line.points.iter().zip(&pinned.responses.exact).step_by(50) {
+            let Some(want) = *want else { continue };
+            let got = scale.inverse(pt[1]);
+            assert!(
+                (got - want).abs() <= 1e-9 * want.abs().max(1e-12),
+                "{got} against {want}"
+            );
+            checked += 1;
+        }
+        assert!(checked > 30, "{checked}");
+    }
+}
