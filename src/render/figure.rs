@@ -621,6 +621,12 @@ fn paint_plot(
         );
     }
     let [_, py0, _, py1] = lay.panel;
+    // (below the title: a long label, "Δθ, signed log scale [rad]" on the explorer's
+    // short error strip, had run over its first word)
+    let top = lay
+        .title_y
+        .map_or(py0, |y| y + metrics::TITLE_FONT + 4.0)
+        .min(pr.center().y);
     vertical_fitted(
         painter,
         Pos2::new(
@@ -629,7 +635,7 @@ fn paint_plot(
         ),
         &plot.y_axis.title(),
         metrics::LABEL_FONT,
-        (pr.center().y - py0).min(py1 - pr.center().y) * 2.0 - 4.0,
+        (pr.center().y - top).min(py1 - pr.center().y) * 2.0 - 4.0,
     );
     if let Some(title_y) = lay.title_y {
         paint_title(

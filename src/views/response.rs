@@ -435,6 +435,12 @@ pub fn response_panels(
         // of its own would cover most of the strip.
         err.lines.iter_mut().for_each(|l| l.label = None);
         err.bands.iter_mut().for_each(|b| b.label = None);
+        // and on a log scale its axis says so in short ("Δθ, signed log scale [rad]"
+        // did not fit the strip's height and was cut to "Δθ, signed …"); the
+        // response's axis right above says it in full
+        if let Scale::SymLog { .. } = scale {
+            err.y_axis.label = format!("Δ{name}, log");
+        }
         // the same time axis as the response, wherever its legend went: its labels
         // under the strip only, and the response's margin for them given to the
         // strip (which in the explorer's short panels had no room for them)

@@ -1247,6 +1247,14 @@ fn a_response_diverging_through_decades_is_drawn_on_a_signed_log_scale() {
         }
     }
     assert_eq!(strips[4].y_axis.scale, Scale::Linear, "V");
+    // the explorer's short error strip says it in short, under the response's full
+    // label
+    let short = response_panels(&s, &ViewOptions::default(), [0.0, 0.0, 1.0, 1.0], false);
+    let PanelContent::Plot2D(err) = &short[1].content else {
+        panic!("the error strip is a 2-D plot")
+    };
+    assert!(matches!(err.y_axis.scale, Scale::SymLog { .. }));
+    assert_eq!(err.y_axis.title(), "Δθ, log [rad]");
     // the lines are the values on the scale: exact (response strip), u (state), θ
     let read_back = |p: &crate::render::Plot2D, line: usize, want: &[Option<f64>]| {
         let scale = p.y_axis.scale;
