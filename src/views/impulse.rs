@@ -2,7 +2,7 @@
 //! plane of impulse time and observation time, as a colour map.
 
 use super::locus::output_name;
-use super::{Style, ViewOptions};
+use super::{FLAT_BELOW, LOG_DECADES, Style, ViewOptions};
 use crate::analysis::Solution;
 use crate::render::{
     Axis, Color, ColorBar, Colormap, Heatmap, Plot2D, RefLine, RefLineKind, Scale, TextLabel,
@@ -21,14 +21,11 @@ const MIN_SAMPLES: usize = 8;
 /// a third of theirs.
 pub const FLAT_SHARE: f64 = 0.5;
 
-/// The decades a signed log colour scale shows below the map's largest |ỹ|.
-pub const LOG_DECADES: i32 = 6;
-
 /// The map's colour scale from its sorted magnitudes and the linear scale's
 /// range `vmax`: linear, or a signed log where most of the map would be white
 /// ([`FLAT_SHARE`]).
 fn colour_scale(sorted_mags: &[f64], vmax: f64) -> Scale {
-    let white = sorted_mags.partition_point(|&m| m < 1e-2 * vmax);
+    let white = sorted_mags.partition_point(|&m| m < FLAT_BELOW * vmax);
     let peak = sorted_mags.last().copied().unwrap_or(0.0);
     if (white as f64) > FLAT_SHARE * sorted_mags.len() as f64 {
         Scale::symlog_below(peak, LOG_DECADES)

@@ -19,6 +19,16 @@ pub use surface::{Mode, dominant, dominant_mode, fig1_example, mode_surface, mod
 use crate::analysis::Solution;
 use crate::render::{Color, Figure, Panel, PanelContent};
 
+/// Below this fraction of its largest magnitude a value is flat on a linear scale:
+/// the measure of each view that turns to a signed log scale where too much of it is
+/// flat (the extended-space surface's heights, the impulse map's cells against its
+/// 98th percentile, how long a response strip stays flat from its start).
+pub const FLAT_BELOW: f64 = 1e-2;
+
+/// The decades those views' signed log scale shows below their largest |value|,
+/// before its near-linear band around zero ([`crate::render::Scale::symlog_below`]).
+pub const LOG_DECADES: i32 = 6;
+
 /// What `vtol render --view` draws.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum View {

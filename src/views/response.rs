@@ -2,7 +2,7 @@
 //! errors, and the exact state u, w, θ and V(t) on a shared time axis.
 
 use super::locus::output_name;
-use super::{Style, ViewOptions};
+use super::{FLAT_BELOW, LOG_DECADES, Style, ViewOptions};
 use crate::analysis::{Solution, relative_rms_error};
 use crate::render::layout::legend_entry_width;
 use crate::render::{
@@ -34,10 +34,7 @@ pub(super) fn scaled(
     series(t, y.map(|v| v.map(|x| scale.drawn(x))))
 }
 
-/// Below this fraction of its peak a response is flat on a linear scale.
-pub const VISIBLE: f64 = 1e-2;
-
-/// A strip whose values stay below [`VISIBLE`] of their peak over more than this
+/// A strip whose values stay below [`FLAT_BELOW`] of their peak over more than this
 /// share of the window from its start is drawn on the signed log scale: a response
 /// that diverges through decades (an unseen 2-DOF θ case, k = 0.415 at start, θ to
 /// −8e4 rad) was a flat line for its first 22 of 34 s and then a wall, so the part
@@ -60,24 +57,19 @@ pub const FLAT_SHARE_OSCILLATING: f64 = 0.8;
 /// turns over once or twice (a pitch that swings up and then diverges down).
 pub const OSCILLATING: usize = 3;
 
-/// The decades a strip on the signed log scale shows below its peak before the
-/// near-linear band around zero (as the extended-space surface's
-/// [`super::surface::LOG_DECADES`]).
-pub const LOG_DECADES: i32 = 6;
-
 /// The scale of a strip drawing `lines`: [`Scale::Linear`], or the signed log scale
-/// of [`LOG_DECADES`] below their peak where every line stays below [`VISIBLE`]
+/// of [`LOG_DECADES`] below their peak where every line stays below [`FLAT_BELOW`]
 /// of that peak for more than [`FLAT_SHARE`] of the window
-/// ([`FLAT_SHARE_OSCILLATING`] if one of them oscillates).
+/// ([`FLAT_SHARE_OSCILLATING`] if one of them oscillates). (Run whenever the
+/// strips are built, every frame the explorer's cursor moves: a pass or two over
+/// the samples, nothing collected.)
 pub fn growth_scale(lines: &[&[Option<f64>]]) -> Scale {
-    let values = |a: &'_ [Option<f64>]| {
-        a.iter()
-            .filter_map(|y| y.filter(|v| v.is_finite()))
-            .collect::<Vec<f64>>()
-    };
+    fn finite(a: &[Option<f64>]) -> impl Iterator<Item = f64> + '_ {
+        a.iter().filter_map(|y| y.filter(|v| v.is_finite()))
+    }
     let peak = lines
         .iter()
-        .flat_map(|a| values(a))
+        .flat_map(|a| finite(a))
         .fold(0.0f64, |m, y| m.max(y.abs()));
     let scale = Scale::symlog_below(peak, LOG_DECADES);
     let Scale::SymLog { linear } = scale else {
@@ -88,17 +80,19 @@ pub fn growth_scale(lines: &[&[Option<f64>]]) -> Scale {
         .iter()
         .filter_map(|a| {
             a.iter()
-                .position(|y| y.is_some_and(|v| v.abs() >= VISIBLE * peak))
+                .position(|y| y.is_some_and(|v| v.abs() >= FLAT_BELOW * peak))
         })
         .min()
         .unwrap_or(0);
+    // the signs of the values beyond the near-linear band, counted where they flip
     let sign_changes = |a: &[Option<f64>]| {
-        let signs: Vec<bool> = values(a)
-            .into_iter()
+        finite(a)
             .filter(|v| v.abs() > linear)
             .map(|v| v > 0.0)
-            .collect();
-        signs.windows(2).filter(|w| w[0] != w[1]).count()
+            .fold((0usize, None), |(n, last), s| {
+                (n + usize::from(last.is_some_and(|l| l != s)), Some(s))
+            })
+            .0
     };
     let share = if lines.iter().any(|a| sign_changes(a) >= OSCILLATING) {
         FLAT_SHARE_OSCILLATING
@@ -112,23 +106,19 @@ pub fn growth_scale(lines: &[&[Option<f64>]]) -> Scale {
     }
 }
 
-/// The drawn range of a strip on `scale` around the data range (`lo`, `hi`, zero
-/// among them): `pad` of the larger |bound| beyond each (linear), or a tenth of the
-/// larger drawn |bound| (signed log: 0.6 of a decade, room for an approximation up
-/// to [`OFF_SCALE`] × the peak, 0.41 decade above it, and no half-plot below zero
-/// for a response of one sign).
-fn padded_range(scale: Scale, lo: f64, hi: f64, pad: f64) -> (f64, f64) {
-    match scale {
-        Scale::Linear => {
-            let m = (-lo).max(hi).max(1e-12);
-            (lo - pad * m, hi + pad * m)
-        }
-        Scale::SymLog { .. } => {
-            let (dlo, dhi) = (scale.forward(lo), scale.forward(hi));
-            let m = (-dlo).max(dhi).max(1e-12);
-            (dlo - 0.1 * m, dhi + 0.1 * m)
-        }
-    }
+/// The drawn range of the response strip on `scale` around the data range (`lo`,
+/// `hi`, zero among them): 0.3 of the larger |bound| beyond each (linear), or a
+/// tenth of the larger drawn |bound| (signed log: 0.6 of a decade, room for an
+/// approximation up to [`OFF_SCALE`] × the peak, 0.41 decade above it, and no
+/// half-plot below zero for a response of one sign).
+fn padded_range(scale: Scale, lo: f64, hi: f64) -> (f64, f64) {
+    let (dlo, dhi) = (scale.forward(lo), scale.forward(hi));
+    let m = (-dlo).max(dhi).max(1e-12);
+    let pad = match scale {
+        Scale::Linear => 0.3,
+        Scale::SymLog { .. } => 0.1,
+    };
+    (dlo - pad * m, dhi + pad * m)
 }
 
 fn time_axis(sol: &Solution) -> Axis {
@@ -306,7 +296,7 @@ pub fn response_panels(
     };
     let drawn = |(a, cut): Cut| scaled(t, up_to(a, cut), scale);
 
-    let (y_lo, y_hi) = padded_range(scale, lo, hi, 0.3);
+    let (y_lo, y_hi) = padded_range(scale, lo, hi);
     let mut out = Plot2D {
         title: format!("Response {name}(t): exact and approximations"),
         x_axis: time_axis(sol),

@@ -10,7 +10,7 @@
 //! partner's own term is added at every φ, so that the trajectory still carries the
 //! pair's contribution.
 
-use super::ViewOptions;
+use super::{FLAT_BELOW, LOG_DECADES, ViewOptions};
 use crate::analysis::Solution;
 use crate::render::{Axis, Color, Colormap, Line3D, OrbitCamera, Scale, Surface3D};
 use num_complex::Complex64 as C64;
@@ -199,10 +199,6 @@ fn height(e: C64, y: f64, oscillatory: bool) -> f64 {
 /// quarter of its surface; the paper's cases keep their linear heights.
 pub const FLAT_SHARE: f64 = 0.5;
 
-/// The decades a signed log scale shows below the surface's largest |height|
-/// before its near-linear band around zero ([`Scale::SymLog`]).
-pub const LOG_DECADES: i32 = 6;
-
 /// [`FLAT_SHARE`] for an oscillatory mode. Its surface changes sign along every
 /// period of φ, which a log scale draws as ridges through zero, and a decaying
 /// oscillation is flat on much of its surface without anything hidden (Table 1's
@@ -218,7 +214,7 @@ fn height_scale(heights: &[f64], oscillatory: bool) -> Scale {
     let finite = || heights.iter().filter(|x| x.is_finite());
     let peak = finite().fold(0.0f64, |m, x| m.max(x.abs()));
     let count = finite().count();
-    let flat = finite().filter(|x| x.abs() < 1e-2 * peak).count();
+    let flat = finite().filter(|x| x.abs() < FLAT_BELOW * peak).count();
     let share = if oscillatory {
         FLAT_SHARE_OSCILLATORY
     } else {
